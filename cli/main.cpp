@@ -1,0 +1,2 @@
+#include <cstdio>
+int main() { std::puts("isokit: under construction"); return 0; }

@@ -1,0 +1,31 @@
+# The library: volumes, readers, gradient filters, marching/dividing cubes, export, metrics.
+# One static library per module so that a module builds and tests on its own; isokit::extract is
+# all of them together.
+function(isokit_module name dir)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${dir})
+  add_library(isokit_${name} STATIC ${_src})
+  add_library(isokit::${name} ALIAS isokit_${name})
+  target_include_directories(isokit_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  set_target_properties(isokit_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+isokit_module(core "*.cpp")
+file(GLOB _metrics CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/metrics/*.cpp)
+target_sources(isokit_core PRIVATE ${_metrics})
+
+isokit_module(io "io/*.cpp")
+target_link_libraries(isokit_io PUBLIC isokit::core PRIVATE ZLIB::ZLIB)
+
+isokit_module(gradient "gradient/*.cpp")
+target_link_libraries(isokit_gradient PUBLIC isokit::core)
+
+isokit_module(surface "surface/*.cpp")
+target_link_libraries(isokit_surface PUBLIC isokit::gradient TBB::tbb)
+
+isokit_module(export "export/*.cpp")
+target_link_libraries(isokit_export PUBLIC isokit::core)
+include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake OPTIONAL)
+
+add_library(isokit_extract INTERFACE)
+add_library(isokit::extract ALIAS isokit_extract)
+target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::export)

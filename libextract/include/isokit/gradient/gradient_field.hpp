@@ -1,0 +1,63 @@
+#pragma once
+// The gradient of a volume under a chosen filter, computed only where it is asked for.
+//
+// There is never a full 3-vector copy of the volume: at_grid() computes the gradient of one grid
+// point from the voxels around it (1-D convolution along each axis, or the 3x3x3 stencil), in
+// physical units (each component divided by the spacing of its axis). Indices outside the volume
+// are clamped to the border, so a border row sees its own value repeated (a one-sided estimate).
+// GradientCache remembers grid points already computed, so each is computed once per cache.
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "isokit/gradient/filter.hpp"
+#include "isokit/vec.hpp"
+#include "isokit/volume.hpp"
+
+namespace isokit {
+
+class GradientField {
+public:
+    // Keeps a reference to the volume: it must outlive the field.
+    GradientField(const Volume& volume, GradientFilter filter);
+
+    // Gradient of the values at grid point (i, j, k), in value units per physical unit.
+    Vec3 at_grid(std::size_t i, std::size_t j, std::size_t k) const;
+
+    // Trilinear interpolation of the grid gradients at a physical position (clamped to the grid).
+    // Uncached: for random access. Hot loops use GradientCache.
+    Vec3 interpolate(const Vec3& position) const;
+
+    const Volume& volume() const { return *volume_; }
+    const GradientFilter& filter() const { return filter_; }
+
+private:
+    const Volume* volume_;
+    GradientFilter filter_;
+    Kernel deriv_phys_[3];  // derivative taps divided by each axis' spacing
+};
+
+// Remembers gradients of grid points, in bricks of 8x8x8 allocated on first use. Not thread-safe:
+// each worker owns one (results do not depend on which worker computed a point).
+class GradientCache {
+public:
+    explicit GradientCache(const GradientField& field);
+    ~GradientCache();
+    GradientCache(GradientCache&&) noexcept;
+
+    Vec3 at_grid(std::size_t i, std::size_t j, std::size_t k);
+    Vec3 interpolate(const Vec3& position);
+    // Frees bricks lying wholly below slice z (for sweeps along z).
+    void release_below(std::size_t z);
+    std::size_t computed_points() const { return computed_; }
+    std::size_t bytes() const;
+
+private:
+    struct Brick;
+    const GradientField* field_;
+    std::unordered_map<std::uint64_t, std::unique_ptr<Brick>> bricks_;
+    std::size_t computed_ = 0;
+};
+
+}  // namespace isokit

@@ -1,0 +1,119 @@
+#pragma once
+// A volume: a regular grid of voxels kept in their native type. Index x fastest, then y, then z.
+// Physical position of voxel (i, j, k) = origin + (i * sx, j * sy, k * sz).
+//
+// Stored values may carry a linear map (NIfTI's scl_slope/scl_inter): value = scale * stored + offset.
+// It is applied when values are read, never by converting the volume.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "isokit/error.hpp"
+#include "isokit/vec.hpp"
+
+namespace isokit {
+
+enum class VoxelType { u8, i8, u16, i16, u32, i32, f32, f64 };
+
+// "u8", "i16", "f32", ... (the names DESIGN.md and the CLI use).
+std::string_view type_name(VoxelType t);
+// Parses the names above; throws Error naming `what` (an option or field) for anything else.
+VoxelType parse_voxel_type(std::string_view name, std::string_view what = "type");
+std::size_t type_size(VoxelType t);
+
+template <class T> struct voxel_type_of;
+template <> struct voxel_type_of<std::uint8_t> { static constexpr VoxelType value = VoxelType::u8; };
+template <> struct voxel_type_of<std::int8_t> { static constexpr VoxelType value = VoxelType::i8; };
+template <> struct voxel_type_of<std::uint16_t> { static constexpr VoxelType value = VoxelType::u16; };
+template <> struct voxel_type_of<std::int16_t> { static constexpr VoxelType value = VoxelType::i16; };
+template <> struct voxel_type_of<std::uint32_t> { static constexpr VoxelType value = VoxelType::u32; };
+template <> struct voxel_type_of<std::int32_t> { static constexpr VoxelType value = VoxelType::i32; };
+template <> struct voxel_type_of<float> { static constexpr VoxelType value = VoxelType::f32; };
+template <> struct voxel_type_of<double> { static constexpr VoxelType value = VoxelType::f64; };
+
+using Dims = std::array<std::size_t, 3>;
+
+struct Volume {
+    using Storage = std::variant<std::vector<std::uint8_t>, std::vector<std::int8_t>, std::vector<std::uint16_t>,
+                                 std::vector<std::int16_t>, std::vector<std::uint32_t>, std::vector<std::int32_t>,
+                                 std::vector<float>, std::vector<double>>;
+
+    Dims dims{0, 0, 0};
+    Vec3 spacing{1, 1, 1};
+    Vec3 origin{0, 0, 0};
+    double scale = 1.0;   // value = scale * stored + offset
+    double offset = 0.0;
+    Storage voxels;
+    std::string source;   // file path or sample spec, for messages and export metadata
+
+    VoxelType type() const { return static_cast<VoxelType>(voxels.index()); }
+    std::size_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }
+    std::size_t byte_size() const { return voxel_count() * type_size(type()); }
+    std::size_t index(std::size_t i, std::size_t j, std::size_t k) const {
+        return i + dims[0] * (j + dims[1] * k);
+    }
+    // Value at a voxel in value units (scale and offset applied). For tests and tools, not hot loops.
+    double value(std::size_t i, std::size_t j, std::size_t k) const;
+    Vec3 position(double i, double j, double k) const {
+        return {origin[0] + i * spacing[0], origin[1] + j * spacing[1], origin[2] + k * spacing[2]};
+    }
+    // Raw bytes of the voxel array (native endianness).
+    const void* data() const;
+    void* data();
+};
+
+// Allocates a zero-filled volume. Checks that nx*ny*nz does not overflow and that the bytes fit in
+// `max_bytes` (0: the machine's physical memory) before allocating; throws Error naming `what`.
+Volume make_volume(Dims dims, VoxelType type, std::string_view what = "volume", std::size_t max_bytes = 0);
+
+// Checks dims and spacing: every dim >= 1, product without overflow, spacing finite and > 0.
+// Throws Error prefixed with `what` (usually the file name).
+void validate_geometry(const Dims& dims, const Vec3& spacing, std::string_view what);
+
+// Bytes of physical memory of this machine (sysconf); the default limit for allocations.
+std::size_t physical_memory_bytes();
+
+// Min and max of the values (scale and offset applied). Throws Error naming `what` and the first
+// non-finite voxel (i, j, k) if a float volume holds NaN or Inf: isokit never extracts from those.
+std::array<double, 2> value_range(const Volume& v, std::string_view what = "volume");
+
+// Throws Error naming the first NaN/Inf voxel; no-op for integer volumes.
+void check_finite(const Volume& v, std::string_view what = "volume");
+
+// Typed read-only view: the one place algorithms see the voxel type.
+template <class T>
+struct VolumeView {
+    const T* data = nullptr;
+    Dims dims{0, 0, 0};
+    std::size_t sy = 0, sz = 0;  // strides of y and z in elements
+    double scale = 1.0, offset = 0.0;
+
+    T raw(std::size_t i, std::size_t j, std::size_t k) const { return data[i + sy * j + sz * k]; }
+    double value(std::size_t i, std::size_t j, std::size_t k) const {
+        return scale * static_cast<double>(raw(i, j, k)) + offset;
+    }
+};
+
+template <class T>
+VolumeView<T> view_of(const Volume& v) {
+    const auto& vec = std::get<std::vector<T>>(v.voxels);
+    return VolumeView<T>{vec.data(), v.dims, v.dims[0], v.dims[0] * v.dims[1], v.scale, v.offset};
+}
+
+// The one dispatch point from a Volume to typed code: calls f(VolumeView<T>) for the stored type.
+template <class F>
+decltype(auto) visit(const Volume& v, F&& f) {
+    return std::visit(
+        [&](const auto& vec) -> decltype(auto) {
+            using T = typename std::decay_t<decltype(vec)>::value_type;
+            return f(view_of<T>(v));
+        },
+        v.voxels);
+}
+
+}  // namespace isokit

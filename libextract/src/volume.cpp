@@ -1,0 +1,152 @@
+#include "isokit/volume.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace isokit {
+
+std::string_view type_name(VoxelType t) {
+    switch (t) {
+        case VoxelType::u8: return "u8";
+        case VoxelType::i8: return "i8";
+        case VoxelType::u16: return "u16";
+        case VoxelType::i16: return "i16";
+        case VoxelType::u32: return "u32";
+        case VoxelType::i32: return "i32";
+        case VoxelType::f32: return "f32";
+        case VoxelType::f64: return "f64";
+    }
+    return "?";
+}
+
+VoxelType parse_voxel_type(std::string_view name, std::string_view what) {
+    for (int t = 0; t <= static_cast<int>(VoxelType::f64); ++t)
+        if (type_name(static_cast<VoxelType>(t)) == name) return static_cast<VoxelType>(t);
+    throw Error(std::string(what) + ": unknown voxel type '" + std::string(name) +
+                "' (expected u8, i8, u16, i16, u32, i32, f32 or f64)");
+}
+
+std::size_t type_size(VoxelType t) {
+    switch (t) {
+        case VoxelType::u8: case VoxelType::i8: return 1;
+        case VoxelType::u16: case VoxelType::i16: return 2;
+        case VoxelType::u32: case VoxelType::i32: case VoxelType::f32: return 4;
+        case VoxelType::f64: return 8;
+    }
+    return 1;
+}
+
+double Volume::value(std::size_t i, std::size_t j, std::size_t k) const {
+    return visit(*this, [&](auto view) { return view.value(i, j, k); });
+}
+
+const void* Volume::data() const {
+    return std::visit([](const auto& vec) -> const void* { return vec.data(); }, voxels);
+}
+void* Volume::data() {
+    return std::visit([](auto& vec) -> void* { return vec.data(); }, voxels);
+}
+
+std::size_t physical_memory_bytes() {
+    const long pages = sysconf(_SC_PHYS_PAGES);
+    const long page = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page <= 0) return std::numeric_limits<std::size_t>::max();
+    return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page);
+}
+
+void validate_geometry(const Dims& dims, const Vec3& spacing, std::string_view what) {
+    std::size_t count = 1;
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] == 0) {
+            std::ostringstream m;
+            m << what << ": dimension " << "xyz"[a] << " is 0; every dimension must be at least 1";
+            throw Error(m.str());
+        }
+        if (count > std::numeric_limits<std::size_t>::max() / dims[a]) {
+            std::ostringstream m;
+            m << what << ": dimensions " << dims[0] << " x " << dims[1] << " x " << dims[2]
+              << " overflow the voxel count";
+            throw Error(m.str());
+        }
+        count *= dims[a];
+        if (!std::isfinite(spacing[a]) || spacing[a] <= 0) {
+            std::ostringstream m;
+            m << what << ": spacing along " << "xyz"[a] << " is " << spacing[a]
+              << "; it must be finite and greater than 0";
+            throw Error(m.str());
+        }
+    }
+}
+
+Volume make_volume(Dims dims, VoxelType type, std::string_view what, std::size_t max_bytes) {
+    validate_geometry(dims, {1, 1, 1}, what);
+    const std::size_t count = dims[0] * dims[1] * dims[2];
+    const std::size_t size = type_size(type);
+    if (max_bytes == 0) max_bytes = physical_memory_bytes();
+    if (count > max_bytes / size) {
+        std::ostringstream m;
+        m << what << ": " << dims[0] << " x " << dims[1] << " x " << dims[2] << " " << type_name(type)
+          << " voxels need " << (static_cast<double>(count) * size / (1 << 20)) << " MiB, more than the limit of "
+          << (static_cast<double>(max_bytes) / (1 << 20)) << " MiB";
+        throw Error(m.str());
+    }
+    Volume v;
+    v.dims = dims;
+    switch (type) {
+        case VoxelType::u8: v.voxels = std::vector<std::uint8_t>(count); break;
+        case VoxelType::i8: v.voxels = std::vector<std::int8_t>(count); break;
+        case VoxelType::u16: v.voxels = std::vector<std::uint16_t>(count); break;
+        case VoxelType::i16: v.voxels = std::vector<std::int16_t>(count); break;
+        case VoxelType::u32: v.voxels = std::vector<std::uint32_t>(count); break;
+        case VoxelType::i32: v.voxels = std::vector<std::int32_t>(count); break;
+        case VoxelType::f32: v.voxels = std::vector<float>(count); break;
+        case VoxelType::f64: v.voxels = std::vector<double>(count); break;
+    }
+    return v;
+}
+
+namespace {
+template <class T>
+void check_finite_typed(const VolumeView<T>& view, std::string_view what) {
+    if constexpr (std::is_floating_point_v<T>) {
+        const std::size_t n = view.dims[0] * view.dims[1] * view.dims[2];
+        for (std::size_t idx = 0; idx < n; ++idx) {
+            if (!std::isfinite(view.data[idx])) {
+                const std::size_t i = idx % view.dims[0], j = (idx / view.dims[0]) % view.dims[1],
+                                  k = idx / (view.dims[0] * view.dims[1]);
+                std::ostringstream m;
+                m << what << ": voxel (" << i << ", " << j << ", " << k << ") is " << view.data[idx]
+                  << "; isokit needs finite values (replace NaN/Inf before extracting)";
+                throw Error(m.str());
+            }
+        }
+    }
+}
+}  // namespace
+
+void check_finite(const Volume& v, std::string_view what) {
+    visit(v, [&](auto view) { check_finite_typed(view, what); });
+}
+
+std::array<double, 2> value_range(const Volume& v, std::string_view what) {
+    check_finite(v, what);
+    return visit(v, [&](auto view) {
+        using T = std::remove_cv_t<std::remove_reference_t<decltype(*view.data)>>;
+        const std::size_t n = view.dims[0] * view.dims[1] * view.dims[2];
+        if (n == 0) return std::array<double, 2>{0, 0};
+        T lo = view.data[0], hi = view.data[0];
+        for (std::size_t idx = 1; idx < n; ++idx) {
+            lo = view.data[idx] < lo ? view.data[idx] : lo;
+            hi = view.data[idx] > hi ? view.data[idx] : hi;
+        }
+        double a = view.scale * static_cast<double>(lo) + view.offset;
+        double b = view.scale * static_cast<double>(hi) + view.offset;
+        if (a > b) std::swap(a, b);
+        return std::array<double, 2>{a, b};
+    });
+}
+
+}  // namespace isokit
