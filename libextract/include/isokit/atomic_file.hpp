@@ -1,0 +1,41 @@
+#pragma once
+// Writes a file so that readers see either the old file or the complete new one, never a part:
+// the bytes go to a temporary file in the target's folder, which commit() flushes and renames over
+// the target. If commit() is never reached (an error, an exception) the temporary is removed and
+// the previous file is untouched. A target that exists and is not a regular file is never renamed
+// over: character devices and FIFOs (/dev/null, /dev/stdout) are written directly; anything else
+// (a directory) is refused.
+#include <cstddef>
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace isokit {
+
+class AtomicFile {
+public:
+    // Opens the temporary file; throws Error naming `path` if its folder is missing or unwritable.
+    explicit AtomicFile(std::string path);
+    ~AtomicFile();
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    // Appends bytes; throws Error naming the path on any failure (disk full, file-size limit).
+    void write(const void* data, std::size_t size);
+    void write(std::string_view text) { write(text.data(), text.size()); }
+    // Flushes, syncs and renames into place; throws Error naming the path on failure.
+    void commit();
+
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_, temp_;
+    std::FILE* file_ = nullptr;
+    bool direct_ = false;     // writing straight to a device or FIFO
+    bool committed_ = false;
+};
+
+// Convenience: the whole content at once.
+void write_file_atomically(const std::string& path, std::string_view content);
+
+}  // namespace isokit
