@@ -3,6 +3,10 @@
 # all of them together.
 function(isokit_module name dir)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${dir})
+  if(NOT _src)  # a module still being written: keep the target so the rest configures
+    set(_src ${CMAKE_CURRENT_BINARY_DIR}/empty_${name}.cpp)
+    file(WRITE ${_src} "")
+  endif()
   add_library(isokit_${name} STATIC ${_src})
   add_library(isokit::${name} ALIAS isokit_${name})
   target_include_directories(isokit_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -32,7 +32,8 @@ struct GradientFilter {
     Kernel derivative;           // separable: along the component's axis
     Kernel smoothing;            // separable: along both other axes
     // stencil: weights w[dz][dy][dx] (offsets -1..1) of the x component, applied as
-    // g_x(i,j,k) = sum w[dz+1][dy+1][dx+1] v(i+dx, j+dy, k+dz).
+    // g_x(i,j,k) = sum w[dz+1][dy+1][dx+1] v(i+dx, j+dy, k+dz); odd in dx, symmetric in dy and dz.
+    // Separable derivative kernels are odd-symmetric (h(-n) = -h(n)), smoothing kernels symmetric.
     std::array<std::array<std::array<double, 3>, 3>, 3> stencil{};
     int radius() const;          // how far the filter reaches from the centre voxel
 };

@@ -33,9 +33,10 @@ public:
     const GradientFilter& filter() const { return filter_; }
 
 private:
+    struct Impl;  // the typed evaluator chosen once for the voxel type, and the folded taps
     const Volume* volume_;
     GradientFilter filter_;
-    Kernel deriv_phys_[3];  // derivative taps divided by each axis' spacing
+    std::shared_ptr<const Impl> impl_;
 };
 
 // Remembers gradients of grid points, in bricks of 8x8x8 allocated on first use. Not thread-safe:
