@@ -181,3 +181,32 @@ TEST_CASE("the cache computes each grid point once and frees what a sweep has pa
     CHECK(cache.at_grid(0, 5, 0) == field.at_grid(0, 5, 0));
     CHECK(cache.computed_points() == 7 * 20 + 1);
 }
+
+TEST_CASE("rows give the same gradients as single points, borders included") {
+    Volume v = make_volume({23, 9, 8}, VoxelType::u16);
+    auto& d = std::get<std::vector<std::uint16_t>>(v.voxels);
+    std::mt19937 rng(3);
+    for (auto& x : d) x = static_cast<std::uint16_t>(rng() % 65536);
+    v.spacing = {0.5, 1, 3};
+    for (const char* name : kAllFilters) {
+        INFO(name);
+        const GradientField f(v, make_filter(parse_filter(name)));
+        for (std::size_t k : {0u, 3u, 7u})
+            for (std::size_t j : {0u, 4u, 8u}) {
+                std::vector<double> gx(23), gy(23), gz(23);
+                f.at_row(0, 23, j, k, gx.data(), gy.data(), gz.data());
+                for (std::size_t i = 0; i < 23; ++i) {
+                    const Vec3 g = f.at_grid(i, j, k);
+                    CHECK(gx[i] == Approx(g[0]).epsilon(1e-12).margin(1e-9));
+                    CHECK(gy[i] == Approx(g[1]).epsilon(1e-12).margin(1e-9));
+                    CHECK(gz[i] == Approx(g[2]).epsilon(1e-12).margin(1e-9));
+                }
+                std::vector<double> hx(5), hy(5), hz(5);
+                f.at_row(9, 5, j, k, hx.data(), hy.data(), hz.data());
+                for (std::size_t t = 0; t < 5; ++t) CHECK(hx[t] == Approx(gx[9 + t]).margin(1e-9));
+            }
+    }
+    const GradientField f(v, make_filter(parse_filter("central")));
+    double a[4], b[4], c[4];
+    CHECK_THROWS_AS(f.at_row(20, 4, 0, 0, a, b, c), Error);
+}

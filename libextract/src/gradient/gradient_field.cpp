@@ -122,15 +122,64 @@ Vec3 stencil_eval(const VolumeView<T>& v, const Prepared& p, std::size_t i, std:
 
 }  // namespace
 
+// A run along x for the separable filters without cross smoothing (center difference, Goss): each
+// component is sum_m c_m (v(p + m e_a) - v(p - m e_a)), computed for the whole run with x innermost.
+// Points whose stencil would leave the volume fall back to the clamped per-point path.
+template <class T>
+void separable_identity_row(const VolumeView<T>& v, const Prepared& p, std::size_t i0, std::size_t count,
+                            std::size_t j, std::size_t k, double* gx, double* gy, double* gz) {
+    const std::size_t r = p.deriv[0].size() / 2;
+    const bool yz_inside = j >= r && j + r < v.dims[1] && k >= r && k + r < v.dims[2];
+    const std::size_t lo = std::max(i0, r), hi = std::min(i0 + count, v.dims[0] >= r ? v.dims[0] - r : 0);
+    double* out[3] = {gx, gy, gz};
+    for (std::size_t i = i0; i < i0 + count; ++i) {
+        if (yz_inside && i >= lo && i < hi) continue;
+        const Vec3 g = separable_identity(v, p, i, j, k);
+        gx[i - i0] = g[0], gy[i - i0] = g[1], gz[i - i0] = g[2];
+    }
+    if (!yz_inside || lo >= hi) return;
+    const T* row = v.data + v.sy * j + v.sz * k;
+    const std::size_t stride[3] = {1, v.sy, v.sz};
+    for (int a = 0; a < 3; ++a) {
+        double* o = out[a] + (lo - i0);
+        const std::size_t n = hi - lo;
+        for (std::size_t t = 0; t < n; ++t) o[t] = 0;
+        for (std::size_t m = 1; m <= r; ++m) {
+            const double c = p.deriv[a][r + m];
+            const T* ahead = row + lo + m * stride[a];
+            const T* behind = row + lo - m * stride[a];
+            for (std::size_t t = 0; t < n; ++t)
+                o[t] += c * (static_cast<double>(ahead[t]) - static_cast<double>(behind[t]));
+        }
+    }
+}
+
+template <class T>
+void generic_row(const VolumeView<T>& v, const Prepared& p, std::size_t i0, std::size_t count, std::size_t j,
+                 std::size_t k, double* gx, double* gy, double* gz) {
+    for (std::size_t i = i0; i < i0 + count; ++i) {
+        const Vec3 g = p.separable ? separable_general(v, p, i, j, k) : stencil_eval(v, p, i, j, k);
+        gx[i - i0] = g[0], gy[i - i0] = g[1], gz[i - i0] = g[2];
+    }
+}
+
 struct GradientField::Impl {
     Prepared prepared;
     Vec3 (*eval)(const Volume&, const Prepared&, std::size_t, std::size_t, std::size_t) = nullptr;
+    void (*row)(const Volume&, const Prepared&, std::size_t, std::size_t, std::size_t, std::size_t, double*,
+                double*, double*) = nullptr;
 };
 
 namespace {
 template <class T, Vec3 (*F)(const VolumeView<T>&, const Prepared&, std::size_t, std::size_t, std::size_t)>
 Vec3 typed_entry(const Volume& vol, const Prepared& p, std::size_t i, std::size_t j, std::size_t k) {
     return F(view_of<T>(vol), p, i, j, k);
+}
+template <class T, void (*F)(const VolumeView<T>&, const Prepared&, std::size_t, std::size_t, std::size_t,
+                             std::size_t, double*, double*, double*)>
+void typed_row(const Volume& vol, const Prepared& p, std::size_t i0, std::size_t count, std::size_t j,
+               std::size_t k, double* gx, double* gy, double* gz) {
+    F(view_of<T>(vol), p, i0, count, j, k, gx, gy, gz);
 }
 }  // namespace
 
@@ -164,6 +213,8 @@ GradientField::GradientField(const Volume& volume, GradientFilter filter)
             if (!filter_.separable) impl->eval = &typed_entry<T, &stencil_eval<T>>;
             else if (identity) impl->eval = &typed_entry<T, &separable_identity<T>>;
             else impl->eval = &typed_entry<T, &separable_general<T>>;
+            impl->row = identity && filter_.separable ? &typed_row<T, &separable_identity_row<T>>
+                                                      : &typed_row<T, &generic_row<T>>;
         },
         volume.voxels);
     impl_ = std::move(impl);
@@ -171,6 +222,13 @@ GradientField::GradientField(const Volume& volume, GradientFilter filter)
 
 Vec3 GradientField::at_grid(std::size_t i, std::size_t j, std::size_t k) const {
     return impl_->eval(*volume_, impl_->prepared, i, j, k);
+}
+
+void GradientField::at_row(std::size_t i0, std::size_t count, std::size_t j, std::size_t k, double* gx, double* gy,
+                           double* gz) const {
+    if (i0 + count > volume_->dims[0] || j >= volume_->dims[1] || k >= volume_->dims[2])
+        throw Error("gradient row outside the volume");
+    impl_->row(*volume_, impl_->prepared, i0, count, j, k, gx, gy, gz);
 }
 
 namespace {

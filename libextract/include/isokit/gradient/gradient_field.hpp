@@ -25,6 +25,11 @@ public:
     // Gradient of the values at grid point (i, j, k), in value units per physical unit.
     Vec3 at_grid(std::size_t i, std::size_t j, std::size_t k) const;
 
+    // Gradients of the run of grid points (i0 .. i0 + count - 1, j, k) into three arrays (one per
+    // component). Same values as at_grid; the loops run along x so that the compiler vectorises them.
+    void at_row(std::size_t i0, std::size_t count, std::size_t j, std::size_t k, double* gx, double* gy,
+                double* gz) const;
+
     // Trilinear interpolation of the grid gradients at a physical position (clamped to the grid).
     // Uncached: for random access. Hot loops use GradientCache.
     Vec3 interpolate(const Vec3& position) const;
