@@ -1,0 +1,16 @@
+# Benchmark programs: built on request (`cmake --build build --target benchmarks`), never by ctest.
+# Each prints its figures; BENCHMARKS.md records them with the machine and the command.
+find_package(benchmark REQUIRED)
+add_custom_target(benchmarks)
+
+# isokit_benchmark(NAME SOURCE LIBS...): one program, excluded from the default build.
+function(isokit_benchmark name source)
+  add_executable(${name} EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/bench/${source})
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  add_dependencies(benchmarks ${name})
+endfunction()
+
+# --- gradient field (lead) ---
+isokit_benchmark(bench_gradient gradient_throughput.cpp isokit::gradient isokit::samples benchmark::benchmark)
+isokit_benchmark(bench_gradient_memory gradient_memory.cpp isokit::gradient isokit::samples)
+# --- other modules add their programs below, one block each ---
