@@ -1,0 +1,191 @@
+// NIfTI-1 reader (the 348-byte header of the NIfTI-1 standard, nifti1.h), single-file "n+1"
+// images, plain or gzip-compressed. The byte order of the whole file follows from sizeof_hdr.
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "axis_frame.hpp"
+#include "byte_swap.hpp"
+#include "gzip_inflate.hpp"
+#include "input_file.hpp"
+#include "isokit/error.hpp"
+#include "isokit/io/read_volume.hpp"
+#include "text_fields.hpp"
+#include "voxel_data.hpp"
+
+namespace isokit {
+
+namespace {
+
+constexpr std::size_t header_size = 348;
+
+// Field access on the raw header bytes, in the file's byte order.
+struct RawHeader {
+    unsigned char bytes[header_size];
+    Endian endian = Endian::little;
+
+    template <class T>
+    T at(std::size_t offset) const {
+        T value;
+        std::memcpy(&value, bytes + offset, sizeof(T));
+        io::to_native(&value, 1, sizeof(T), endian);
+        return value;
+    }
+    std::int16_t dim(int i) const { return at<std::int16_t>(40 + 2 * static_cast<std::size_t>(i)); }
+    float pixdim(int i) const { return at<float>(76 + 4 * static_cast<std::size_t>(i)); }
+    float srow(int row, int col) const { return at<float>(280 + 16 * static_cast<std::size_t>(row) + 4 * static_cast<std::size_t>(col)); }
+};
+
+// NIfTI-1 datatype codes (nifti1.h DT_*), with names for the refused ones.
+bool nifti_type(int code, VoxelType& type) {
+    switch (code) {
+        case 2: type = VoxelType::u8; return true;
+        case 4: type = VoxelType::i16; return true;
+        case 8: type = VoxelType::i32; return true;
+        case 16: type = VoxelType::f32; return true;
+        case 64: type = VoxelType::f64; return true;
+        case 256: type = VoxelType::i8; return true;
+        case 512: type = VoxelType::u16; return true;
+        case 768: type = VoxelType::u32; return true;
+        default: return false;
+    }
+}
+
+std::string refused_type_name(int code) {
+    switch (code) {
+        case 0: return "unknown (0)";
+        case 1: return "binary (1 bit)";
+        case 32: return "complex64";
+        case 128: return "rgb24";
+        case 1024: return "int64";
+        case 1280: return "uint64";
+        case 1536: return "float128";
+        case 1792: return "complex128";
+        case 2048: return "complex256";
+        case 2304: return "rgba32";
+        default: return "code " + std::to_string(code);
+    }
+}
+
+}  // namespace
+
+Volume read_nifti(const std::string& path, const ReadOptions& options) {
+    io::InputFile file(path);
+    const bool gz = io::starts_with_gzip_magic(file);
+    RawHeader h;
+    if (gz) {
+        io::GzipReader reader(file, 0, file.size());
+        reader.read_exact(h.bytes, header_size, "NIfTI-1 header");
+    } else {
+        if (file.size() < header_size)
+            throw Error(path + ": too short for a NIfTI-1 header: " + std::to_string(file.size()) +
+                        " bytes, the header alone is 348");
+        file.seek(0);
+        file.read_exact(h.bytes, header_size, "NIfTI-1 header");
+    }
+
+    // sizeof_hdr is 348 in the file's byte order: reading it swapped tells a big-endian file.
+    const std::int32_t sizeof_hdr = h.at<std::int32_t>(0);
+    if (sizeof_hdr != 348) {
+        h.endian = h.endian == Endian::little ? Endian::big : Endian::little;
+        const std::int32_t swapped = h.at<std::int32_t>(0);
+        if (swapped == 540 || sizeof_hdr == 540)
+            throw Error(io::field_context(path, "sizeof_hdr") + ": 540 means NIfTI-2, which is not supported (NIfTI-1 only)");
+        if (swapped != 348)
+            throw Error(io::field_context(path, "sizeof_hdr") + ": " + std::to_string(sizeof_hdr) +
+                        " in either byte order, expected 348: not a NIfTI-1 file");
+    }
+    const std::string magic(reinterpret_cast<const char*>(h.bytes + 344), 3);
+    if (magic == "ni1" && h.bytes[347] == 0)
+        throw Error(io::field_context(path, "magic") + ": 'ni1' is a .hdr/.img pair; isokit reads single-file "
+                    ".nii images (magic 'n+1')");
+    if (magic != "n+1" || h.bytes[347] != 0)
+        throw Error(io::field_context(path, "magic") + ": not 'n+1' (an Analyze 7.5 file or not NIfTI-1)");
+
+    io::VoxelData data;
+    data.header = path;
+    data.file = path;
+    data.endian = h.endian;
+    const int ndim = h.dim(0);
+    if (ndim < 1 || ndim > 7)
+        throw Error(io::field_context(path, "dim[0]") + ": " + std::to_string(ndim) + " dimensions, expected 1 to 7");
+    for (int i = 1; i <= 7; ++i) {
+        const int d = i <= ndim ? h.dim(i) : 1;
+        const std::string ctx = io::field_context(path, "dim[" + std::to_string(i) + "]");
+        if (d < 1) throw Error(ctx + ": size " + std::to_string(d) + " must be at least 1");
+        if (i <= 3) data.dims[i - 1] = static_cast<std::size_t>(d);
+        else if (d != 1)
+            throw Error(ctx + ": size " + std::to_string(d) + " (a 4-D or higher series) is not supported; isokit "
+                        "reads one 3-D volume");
+    }
+
+    const int code = h.at<std::int16_t>(70);
+    if (!nifti_type(code, data.type))
+        throw Error(io::field_context(path, "datatype") + ": " + refused_type_name(code) +
+                    " is not supported (expected uint8, int8, int16, uint16, int32, uint32, float32 or float64)");
+    const int bitpix = h.at<std::int16_t>(72);
+    if (bitpix != static_cast<int>(8 * type_size(data.type)))
+        io::add_note(options, path + ": bitpix " + std::to_string(bitpix) + " disagrees with datatype " +
+                                  std::string(type_name(data.type)) + "; the datatype is used");
+
+    for (int a = 0; a < 3; ++a) {
+        if (a >= ndim) break;  // pixdim of an absent axis is often 0: the spacing stays 1
+        const float s = h.pixdim(a + 1);
+        if (!std::isfinite(s) || s <= 0) {
+            std::ostringstream m;
+            m << io::field_context(path, "pixdim[" + std::to_string(a + 1) + "]") << ": spacing " << s
+              << " must be finite and greater than 0";
+            throw Error(m.str());
+        }
+        data.spacing[a] = s;
+    }
+
+    const float vox_offset = h.at<float>(108);
+    if (!std::isfinite(vox_offset) || vox_offset < static_cast<float>(header_size) || vox_offset > 9.0e15f ||
+        std::floor(vox_offset) != vox_offset) {
+        std::ostringstream m;
+        m << io::field_context(path, "vox_offset") << ": " << vox_offset
+          << " is not a whole byte offset of at least 348 (bad vox_offset)";
+        throw Error(m.str());
+    }
+    if (gz) {
+        data.encoding = io::Encoding::gzip;
+        data.offset = 0;
+        data.inflated_skip = static_cast<std::uint64_t>(vox_offset);
+        data.gzip_must_end = false;  // as for .nii files, bytes after the image are ignored
+    } else {
+        data.offset = static_cast<std::uint64_t>(vox_offset);
+    }
+
+    // Origin: the world position of voxel (0,0,0), from the sform if present, else the qform.
+    const int qform_code = h.at<std::int16_t>(252), sform_code = h.at<std::int16_t>(254);
+    if (sform_code > 0) {
+        std::array<Vec3, 3> axes{};
+        for (int a = 0; a < 3; ++a)
+            for (int w = 0; w < 3; ++w) axes[a][w] = h.srow(w, a);
+        for (int w = 0; w < 3; ++w) data.origin[w] = h.srow(w, 3);
+        if (!io::analyse_axes(axes).axis_aligned)
+            io::add_note(options, path + ": the sform is not axis-aligned; read on the index grid with spacing "
+                                      "pixdim[1..3], origin from the sform, the orientation is dropped");
+    } else if (qform_code > 0) {
+        for (int w = 0; w < 3; ++w) data.origin[w] = h.at<float>(268 + 4 * static_cast<std::size_t>(w));
+        const float b = h.at<float>(256), c = h.at<float>(260), d = h.at<float>(264);
+        if (b != 0 || c != 0 || d != 0 || h.pixdim(0) < 0)
+            io::add_note(options, path + ": the qform rotates or flips the axes; read on the index grid, the "
+                                      "orientation is dropped");
+    }
+    for (int w = 0; w < 3; ++w)
+        if (!std::isfinite(data.origin[w]))
+            throw Error(io::field_context(path, sform_code > 0 ? "srow" : "qoffset") + ": origin is not finite");
+
+    Volume volume = io::load_voxels(data, options);
+    const float slope = h.at<float>(112), inter = h.at<float>(116);
+    if (std::isfinite(slope) && slope != 0) {
+        if (!std::isfinite(inter)) throw Error(io::field_context(path, "scl_inter") + ": not finite");
+        volume.scale = slope;
+        volume.offset = inter;
+    }
+    return volume;
+}
+
+}  // namespace isokit

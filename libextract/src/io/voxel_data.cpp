@@ -1,0 +1,78 @@
+#include "voxel_data.hpp"
+
+#include "byte_swap.hpp"
+#include "gzip_inflate.hpp"
+#include "input_file.hpp"
+#include "isokit/error.hpp"
+
+namespace isokit::io {
+
+std::uint64_t data_bytes(const Dims& dims, VoxelType type, const std::string& context) {
+    std::uint64_t bytes = type_size(type);
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] != 0 && bytes > std::numeric_limits<std::uint64_t>::max() / dims[a])
+            throw Error(context + ": dimensions " + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
+                        std::to_string(dims[2]) + " of " + std::string(type_name(type)) +
+                        " overflow 64 bits: no file can hold that many bytes");
+        bytes *= dims[a];
+    }
+    return bytes;
+}
+
+void add_note(const ReadOptions& options, const std::string& note) {
+    if (options.notes) options.notes->push_back(note);
+}
+
+Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
+    validate_geometry(data.dims, data.spacing, data.header);
+    const std::uint64_t bytes = data_bytes(data.dims, data.type, data.header);
+    const std::string where =
+        data.file == data.header ? data.header : data.header + ": data file '" + data.file + "'";
+
+    InputFile file(data.file);
+    const std::uint64_t size = file.size();
+    std::uint64_t offset = data.offset;
+    if (data.encoding == Encoding::raw) {
+        if (data.from_end) offset = size >= bytes ? size - bytes : 0;
+        const std::uint64_t available = offset <= size ? size - offset : 0;
+        if (available < bytes)
+            throw Error(where + ": data is short: " + std::to_string(bytes) + " bytes of voxels (" +
+                        std::to_string(data.dims[0]) + " x " + std::to_string(data.dims[1]) + " x " +
+                        std::to_string(data.dims[2]) + " " + std::string(type_name(data.type)) + ") from byte " +
+                        std::to_string(offset) + " need a file of " + std::to_string(offset + bytes) +
+                        " bytes, it holds " + std::to_string(size) + " (" + std::to_string(bytes - available) +
+                        " missing)");
+        if (data.exact && available > bytes)
+            throw Error(where + ": file holds " + std::to_string(available - bytes) + " bytes more than the " +
+                        std::to_string(offset) + " header bytes + " + std::to_string(bytes) +
+                        " bytes of voxels; check the dimensions, type and header bytes");
+    } else {
+        if (offset >= size)
+            throw Error(where + ": data is short: the gzip data should start at byte " + std::to_string(offset) +
+                        " but the file holds only " + std::to_string(size) + " bytes");
+        if (data.inflated_skip > std::numeric_limits<std::uint64_t>::max() - bytes)
+            throw Error(where + ": byte skip " + std::to_string(data.inflated_skip) + " is too large");
+        check_inflatable(where, size - offset, data.inflated_skip + bytes, "data is short");
+    }
+
+    Volume volume = make_volume(data.dims, data.type, data.header, options.max_bytes);
+    volume.spacing = data.spacing;
+    volume.origin = data.origin;
+    volume.source = data.header;
+    void* out = volume.data();
+    if (data.encoding == Encoding::raw) {
+        file.seek(offset);
+        file.read_exact(out, bytes, "voxel data");
+    } else {
+        GzipReader gz(file, offset, size - offset);
+        gz.skip(data.inflated_skip, "bytes before the voxels");
+        gz.read_exact(out, bytes, "voxel data");
+        if (data.gzip_must_end && !gz.at_end())
+            throw Error(where + ": gzip data holds more than the " + std::to_string(data.inflated_skip + bytes) +
+                        " bytes the header promises; the sizes or type are wrong");
+    }
+    to_native(out, volume.voxel_count(), type_size(data.type), data.endian);
+    return volume;
+}
+
+}  // namespace isokit::io
