@@ -16,6 +16,9 @@ endfunction()
 isokit_module(core "*.cpp")
 file(GLOB _metrics CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/metrics/*.cpp)
 target_sources(isokit_core PRIVATE ${_metrics})
+# metrics/filter_benchmark.cpp runs gradient filters through marching cubes: a deliberate cycle of
+# static libraries (core -> surface -> gradient -> core), which CMake resolves by repeating them.
+target_link_libraries(isokit_core INTERFACE isokit_surface)
 
 isokit_module(io "io/*.cpp")
 target_link_libraries(isokit_io PUBLIC isokit::core PRIVATE ZLIB::ZLIB)
