@@ -30,7 +30,74 @@ struct Prepared {
     std::array<std::array<std::array<double, 3>, 3>, 3> stencil{};
     double stencil_factor[3] = {1, 1, 1};
     bool separable = true;
+    // The whole 3-D operator of each component as mirrored pairs: g_a = sum w (v[c + plus] - v[c + minus])
+    // with linear offsets, for points whose neighbourhood lies inside the volume (no clamping needed).
+    struct Pairs {
+        std::vector<std::ptrdiff_t> plus, minus;
+        std::vector<double> weight;
+    } pairs[3];
+    std::size_t reach = 0;
 };
+
+// Flattens a separable operator (derivative along a, smoothing across) or the stencil into pairs.
+void build_pairs(Prepared& p, const Dims& dims) {
+    const std::ptrdiff_t stride[3] = {1, static_cast<std::ptrdiff_t>(dims[0]),
+                                      static_cast<std::ptrdiff_t>(dims[0] * dims[1])};
+    for (int a = 0; a < 3; ++a) {
+        const int b = (a + 1) % 3, e = (a + 2) % 3;
+        auto& out = p.pairs[a];
+        if (p.separable) {
+            const std::ptrdiff_t rd = static_cast<std::ptrdiff_t>(p.deriv[a].size() / 2);
+            const std::ptrdiff_t rs = static_cast<std::ptrdiff_t>(p.smooth.size() / 2);
+            p.reach = static_cast<std::size_t>(std::max(rd, rs));
+            for (std::ptrdiff_t l = -rs; l <= rs; ++l)
+                for (std::ptrdiff_t q = -rs; q <= rs; ++q)
+                    for (std::ptrdiff_t m = 1; m <= rd; ++m) {
+                        const double w = p.smooth[q + rs] * p.smooth[l + rs] * p.deriv[a][m + rd];
+                        if (w == 0) continue;
+                        const std::ptrdiff_t across = q * stride[b] + l * stride[e];
+                        out.plus.push_back(across + m * stride[a]);
+                        out.minus.push_back(across - m * stride[a]);
+                        out.weight.push_back(w);
+                    }
+        } else {
+            p.reach = 1;
+            // stencil[e][q][2]: weight of the +1 neighbour along the component's axis, at cross offsets.
+            for (int e2 = 0; e2 < 3; ++e2)
+                for (int q = 0; q < 3; ++q) {
+                    const double w = p.stencil[e2][q][2] * p.stencil_factor[a];
+                    if (w == 0) continue;
+                    // The x operator's (y, z) roles go to the two other axes of component a, in the same
+                    // order the clamped path uses: x -> (y: q, z: e2), y -> (x: q, z: e2), z -> (x: q, y: e2).
+                    const int qa = a == 0 ? 1 : 0, ea = a == 2 ? 1 : 2;
+                    const std::ptrdiff_t across = (q - 1) * stride[qa] + (e2 - 1) * stride[ea];
+                    out.plus.push_back(across + stride[a]);
+                    out.minus.push_back(across - stride[a]);
+                    out.weight.push_back(w);
+                }
+        }
+    }
+}
+
+template <class T>
+bool pairs_fit(const VolumeView<T>& v, const Prepared& p, std::size_t i, std::size_t j, std::size_t k) {
+    const std::size_t r = p.reach;
+    return i >= r && j >= r && k >= r && i + r < v.dims[0] && j + r < v.dims[1] && k + r < v.dims[2];
+}
+
+template <class T>
+Vec3 pairs_eval(const VolumeView<T>& v, const Prepared& p, std::size_t i, std::size_t j, std::size_t k) {
+    const T* c = v.data + i + v.sy * j + v.sz * k;
+    Vec3 g{0, 0, 0};
+    for (int a = 0; a < 3; ++a) {
+        const auto& pa = p.pairs[a];
+        double s = 0;
+        for (std::size_t t = 0; t < pa.weight.size(); ++t)
+            s += pa.weight[t] * (static_cast<double>(c[pa.plus[t]]) - static_cast<double>(c[pa.minus[t]]));
+        g[a] = s;
+    }
+    return g;
+}
 
 template <class T>
 Vec3 separable_identity(const VolumeView<T>& v, const Prepared& p, std::size_t i, std::size_t j, std::size_t k) {
@@ -66,6 +133,7 @@ Vec3 separable_identity(const VolumeView<T>& v, const Prepared& p, std::size_t i
 
 template <class T>
 Vec3 separable_general(const VolumeView<T>& v, const Prepared& p, std::size_t i, std::size_t j, std::size_t k) {
+    if (pairs_fit(v, p, i, j, k)) return pairs_eval(v, p, i, j, k);
     Vec3 g{0, 0, 0};
     const std::size_t n[3] = {v.dims[0], v.dims[1], v.dims[2]};
     const std::ptrdiff_t c[3] = {static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j),
@@ -99,6 +167,7 @@ Vec3 separable_general(const VolumeView<T>& v, const Prepared& p, std::size_t i,
 
 template <class T>
 Vec3 stencil_eval(const VolumeView<T>& v, const Prepared& p, std::size_t i, std::size_t j, std::size_t k) {
+    if (pairs_fit(v, p, i, j, k)) return pairs_eval(v, p, i, j, k);
     Vec3 g{0, 0, 0};
     const std::size_t n[3] = {v.dims[0], v.dims[1], v.dims[2]};
     double val[3][3][3];
@@ -206,6 +275,7 @@ GradientField::GradientField(const Volume& volume, GradientFilter filter)
         p.stencil = filter_.stencil;
         for (int a = 0; a < 3; ++a) p.stencil_factor[a] = volume.scale / volume.spacing[a];
     }
+    if (!identity || !filter_.separable) build_pairs(p, volume.dims);
     // The one dispatch on the voxel type: pick the typed evaluator now, not per point.
     std::visit(
         [&](const auto& vec) {
