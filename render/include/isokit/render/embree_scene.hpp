@@ -1,0 +1,50 @@
+#pragma once
+// What the renderer traces: triangle meshes (smooth-shaded from their per-vertex normals) and
+// point clouds (oriented discs), each optionally carrying one scalar per vertex or point for false
+// colour. The scene copies what it is given into Embree's padded buffers, so the inputs need not
+// outlive it.
+#include <cstddef>
+#include <memory>
+#include <span>
+
+#include "isokit/mesh.hpp"
+#include "isokit/render/embree_device.hpp"
+
+namespace isokit::render {
+
+class Scene {
+public:
+    // The device must outlive the scene.
+    explicit Scene(const Device& device);
+    ~Scene();
+    Scene(Scene&&) noexcept;
+    Scene& operator=(Scene&&) noexcept;
+
+    // Adds a triangle mesh. `scalars` is empty or holds one value per vertex. Throws Error for
+    // mismatched sizes, indices out of range or non-finite positions. An empty mesh adds nothing.
+    void add_mesh(const TriangleMesh& mesh, std::span<const float> scalars = {});
+
+    // Adds points as discs facing their normals, of radius radius_scale * points.spacing (the
+    // spacing must be > 0). `scalars` is empty or one per point. Throws Error like add_mesh.
+    // radius_scale 0.75 closes the gaps of points on a lattice of that spacing seen at any angle.
+    void add_points(const PointCloud& points, std::span<const float> scalars = {}, double radius_scale = 0.75);
+
+    // Builds the BVH. threads = 0: all cores; the result does not depend on the count.
+    // Must be called after the last add and before rendering.
+    void commit(int threads = 0);
+
+    Bounds bounds() const;                 // of everything added (discs included)
+    bool has_scalars() const;              // some geometry carries scalars
+    float scalar_max() const;              // largest finite scalar (0 if none)
+    std::size_t primitive_count() const;   // triangles + points
+    double build_seconds() const;          // time of the last commit()
+    bool committed() const;
+
+    struct Impl;
+    const Impl& impl() const { return *impl_; }
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace isokit::render

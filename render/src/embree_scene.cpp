@@ -1,0 +1,220 @@
+#include "isokit/render/embree_scene.hpp"
+
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "isokit/error.hpp"
+#include "isokit/metrics/timer.hpp"
+#include "scene_impl.hpp"
+
+namespace isokit::render {
+
+namespace {
+
+constexpr std::size_t padding_floats = 4;
+
+void grow(Bounds& b, const Vec3& lo, const Vec3& hi) {
+    if (!b.valid) {
+        b.lo = lo;
+        b.hi = hi;
+        b.valid = true;
+        return;
+    }
+    for (int k = 0; k < 3; ++k) {
+        b.lo[k] = std::min(b.lo[k], lo[k]);
+        b.hi[k] = std::max(b.hi[k], hi[k]);
+    }
+}
+
+bool finite(const Vec3f& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+
+// Unit normal, or zero for a zero or non-finite input (the tracer then falls back to the face).
+void push_normal(std::vector<float>& out, const Vec3f& n) {
+    const double len = std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]);
+    const bool ok = std::isfinite(len) && len > 0;
+    for (int k = 0; k < 3; ++k) out.push_back(ok ? static_cast<float>(n[k] / len) : 0.0f);
+}
+
+// Area-weighted vertex normals, for meshes that arrive without any.
+std::vector<Vec3f> area_weighted_normals(const TriangleMesh& mesh) {
+    std::vector<Vec3> acc(mesh.positions.size(), Vec3{0, 0, 0});
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        const std::uint32_t* i = &mesh.indices[3 * t];
+        const Vec3 a = to_double(mesh.positions[i[0]]), b = to_double(mesh.positions[i[1]]),
+                   c = to_double(mesh.positions[i[2]]);
+        const Vec3 n = cross(b - a, c - a);  // length = twice the area
+        for (int k = 0; k < 3; ++k) acc[i[k]] = acc[i[k]] + n;
+    }
+    std::vector<Vec3f> out(acc.size());
+    for (std::size_t v = 0; v < acc.size(); ++v) out[v] = to_float(acc[v]);
+    return out;
+}
+
+std::vector<float> copy_scalars(std::span<const float> scalars, std::size_t count, const char* what, float& max) {
+    if (scalars.empty()) return {};
+    if (scalars.size() != count)
+        throw Error(std::string("render: ") + what + ": " + std::to_string(scalars.size()) +
+                    " scalars for " + std::to_string(count) + " elements");
+    std::vector<float> out(scalars.begin(), scalars.end());
+    for (float& s : out) {
+        if (!std::isfinite(s)) s = 0;  // an unknown value shows as the bottom of the map
+        max = std::max(max, s);
+    }
+    out.resize(out.size() + padding_floats, 0.0f);
+    return out;
+}
+
+}  // namespace
+
+Scene::Impl::~Impl() {
+    for (auto& g : geometries)
+        if (g->geometry) rtcReleaseGeometry(g->geometry);
+    if (scene) rtcReleaseScene(scene);
+}
+
+Scene::Scene(const Device& device) : impl_(std::make_unique<Impl>()) {
+    impl_->device = &device;
+    impl_->scene = rtcNewScene(device.handle());
+    device.check("creating a scene");
+    // Robust traversal: no cracks between neighbouring triangles of a fine mesh.
+    rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+}
+
+Scene::~Scene() = default;
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+
+void Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> scalars) {
+    if (mesh.indices.size() % 3 != 0)
+        throw Error("render: mesh: " + std::to_string(mesh.indices.size()) + " indices is not a whole number of triangles");
+    if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
+        throw Error("render: mesh: " + std::to_string(mesh.normals.size()) + " normals for " +
+                    std::to_string(mesh.positions.size()) + " vertices");
+    if (mesh.triangle_count() == 0) return;
+    const std::size_t nv = mesh.positions.size();
+    for (std::uint32_t i : mesh.indices)
+        if (i >= nv) throw Error("render: mesh: vertex index " + std::to_string(i) + " out of range (" +
+                                 std::to_string(nv) + " vertices)");
+
+    auto g = std::make_unique<SceneGeometry>();
+    g->kind = SceneGeometry::Kind::mesh;
+    g->vertices.reserve(3 * nv + padding_floats);
+    Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    for (std::size_t v = 0; v < nv; ++v) {
+        const Vec3f& p = mesh.positions[v];
+        if (!finite(p)) throw Error("render: mesh: vertex " + std::to_string(v) + " has a non-finite position");
+        for (int k = 0; k < 3; ++k) {
+            g->vertices.push_back(p[k]);
+            lo[k] = std::min(lo[k], double(p[k]));
+            hi[k] = std::max(hi[k], double(p[k]));
+        }
+    }
+    g->vertices.resize(g->vertices.size() + padding_floats, 0.0f);
+    const std::vector<Vec3f> computed = mesh.normals.empty() ? area_weighted_normals(mesh) : std::vector<Vec3f>{};
+    const std::vector<Vec3f>& normals = mesh.normals.empty() ? computed : mesh.normals;
+    g->normals.reserve(3 * nv + padding_floats);
+    for (const Vec3f& n : normals) push_normal(g->normals, n);
+    g->normals.resize(g->normals.size() + padding_floats, 0.0f);
+    g->indices = mesh.indices;
+    g->indices.resize(g->indices.size() + padding_floats, 0u);
+    g->scalars = copy_scalars(scalars, nv, "mesh", impl_->scalar_max);
+
+    RTCDevice device = impl_->device->handle();
+    g->geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    const unsigned nt = static_cast<unsigned>(mesh.triangle_count());
+    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g->vertices.data(), 0,
+                               3 * sizeof(float), nv);
+    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g->indices.data(), 0,
+                               3 * sizeof(std::uint32_t), nt);
+    // Slot 0: the normals (interpolated at each hit); slot 1: the false-colour scalar.
+    rtcSetGeometryVertexAttributeCount(g->geometry, g->has_scalars() ? 2 : 1);
+    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE, 0, RTC_FORMAT_FLOAT3, g->normals.data(),
+                               0, 3 * sizeof(float), nv);
+    if (g->has_scalars())
+        rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE, 1, RTC_FORMAT_FLOAT,
+                                   g->scalars.data(), 0, sizeof(float), nv);
+    rtcCommitGeometry(g->geometry);
+    rtcAttachGeometryByID(impl_->scene, g->geometry, static_cast<unsigned>(impl_->geometries.size()));
+    impl_->device->check("adding a mesh");
+
+    grow(impl_->bounds, lo, hi);
+    impl_->primitives += nt;
+    impl_->geometries.push_back(std::move(g));
+    impl_->committed = false;
+}
+
+void Scene::add_points(const PointCloud& points, std::span<const float> scalars, double radius_scale) {
+    if (points.normals.size() != points.positions.size())
+        throw Error("render: points: " + std::to_string(points.normals.size()) + " normals for " +
+                    std::to_string(points.positions.size()) + " points");
+    if (points.size() == 0) return;
+    const double radius = points.spacing * radius_scale;
+    if (!(std::isfinite(radius) && radius > 0))
+        throw Error("render: points: spacing " + std::to_string(points.spacing) + " and radius scale " +
+                    std::to_string(radius_scale) + " give no disc radius (both must be > 0)");
+    const std::size_t np = points.size();
+    auto g = std::make_unique<SceneGeometry>();
+    g->kind = SceneGeometry::Kind::points;
+    g->vertices.reserve(4 * np + padding_floats);
+    Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    for (std::size_t i = 0; i < np; ++i) {
+        const Vec3f& p = points.positions[i];
+        if (!finite(p)) throw Error("render: points: point " + std::to_string(i) + " has a non-finite position");
+        for (int k = 0; k < 3; ++k) {
+            g->vertices.push_back(p[k]);
+            lo[k] = std::min(lo[k], p[k] - radius);
+            hi[k] = std::max(hi[k], p[k] + radius);
+        }
+        g->vertices.push_back(static_cast<float>(radius));
+    }
+    g->vertices.resize(g->vertices.size() + padding_floats, 0.0f);
+    g->normals.reserve(3 * np + padding_floats);
+    for (const Vec3f& n : points.normals) push_normal(g->normals, n);
+    g->normals.resize(g->normals.size() + padding_floats, 0.0f);
+    g->scalars = copy_scalars(scalars, np, "points", impl_->scalar_max);
+
+    RTCDevice device = impl_->device->handle();
+    g->geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
+    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g->vertices.data(), 0,
+                               4 * sizeof(float), np);
+    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, g->normals.data(), 0,
+                               3 * sizeof(float), np);
+    rtcCommitGeometry(g->geometry);
+    rtcAttachGeometryByID(impl_->scene, g->geometry, static_cast<unsigned>(impl_->geometries.size()));
+    impl_->device->check("adding points");
+
+    grow(impl_->bounds, lo, hi);
+    impl_->primitives += np;
+    impl_->geometries.push_back(std::move(g));
+    impl_->committed = false;
+}
+
+void Scene::commit(int threads) {
+    if (threads < 0) throw Error("--threads: must be >= 0");
+    Timer timer;
+    // Embree's builder runs on TBB, inside the arena it is called from.
+    tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
+    arena.execute([&] { rtcCommitScene(impl_->scene); });
+    impl_->device->check("building the BVH");
+    impl_->build_seconds = timer.seconds();
+    impl_->committed = true;
+    if (impl_->bounds.valid) {
+        const double d = length(impl_->bounds.hi - impl_->bounds.lo);
+        impl_->extent = d > 0 ? d : 1;
+    }
+}
+
+Bounds Scene::bounds() const { return impl_->bounds; }
+bool Scene::has_scalars() const {
+    return std::any_of(impl_->geometries.begin(), impl_->geometries.end(),
+                       [](const auto& g) { return g->has_scalars(); });
+}
+float Scene::scalar_max() const { return impl_->scalar_max; }
+std::size_t Scene::primitive_count() const { return impl_->primitives; }
+double Scene::build_seconds() const { return impl_->build_seconds; }
+bool Scene::committed() const { return impl_->committed; }
+
+}  // namespace isokit::render
