@@ -6,7 +6,8 @@
 
 namespace isokit::io {
 
-HeaderLines read_header_lines(InputFile& file, const std::function<bool(std::string_view)>& is_last) {
+HeaderLines read_header_lines(InputFile& file, const std::function<bool(std::string_view)>& is_last,
+                              std::string_view header_end) {
     HeaderLines header;
     std::string line;
     std::array<char, 1 << 14> buffer;
@@ -31,12 +32,12 @@ HeaderLines read_header_lines(InputFile& file, const std::function<bool(std::str
                 continue;
             }
             if (c == '\0')
-                throw Error(file.path() + ": binary data in the header at byte " + std::to_string(position - 1) +
-                            " (a NUL byte before the header's end)");
+                throw Error(file.path() + ": binary data (a NUL byte) at byte " + std::to_string(position - 1) +
+                            " of the header, before " + std::string(header_end));
             line += c;
             if (position > max_header_bytes)
                 throw Error(file.path() + ": header longer than " + std::to_string(max_header_bytes >> 20) +
-                            " MiB without its end; this is not a text header");
+                            " MiB without " + std::string(header_end) + "; this is not a text header");
         }
     }
     if (!line.empty()) {

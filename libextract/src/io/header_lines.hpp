@@ -22,7 +22,9 @@ struct HeaderLines {
 inline constexpr std::uint64_t max_header_bytes = 16u << 20;
 
 // Reads lines until `is_last(line)` is true (that line included) or the end of the file. Throws
-// Error naming the file if the header holds a NUL byte or exceeds max_header_bytes.
-HeaderLines read_header_lines(InputFile& file, const std::function<bool(std::string_view)>& is_last);
+// Error naming the file and `header_end` (what ends the header, for the message) if the header
+// holds a NUL byte or exceeds max_header_bytes.
+HeaderLines read_header_lines(InputFile& file, const std::function<bool(std::string_view)>& is_last,
+                              std::string_view header_end);
 
 }  // namespace isokit::io

@@ -59,7 +59,7 @@ Volume read_metaimage(const std::string& path, const ReadOptions& options) {
         }
         // ElementDataFile is the last field of a MetaImage header: the data may follow it.
         return io::lower(io::trim(line.substr(0, eq))) == "elementdatafile";
-    });
+    }, "the ElementDataFile line, which must come last");
 
     std::map<std::string, Entry> entries;  // by lower-case key
     for (const std::string& line : header.lines) {
@@ -71,7 +71,7 @@ Volume read_metaimage(const std::string& path, const ReadOptions& options) {
         entries[id] = {key, std::string(io::trim(std::string_view(line).substr(eq + 1)))};
     }
     auto has = [&](const char* id) { return entries.count(id) > 0; };
-    auto context = [&](const char* id) { return io::field_context(path, entries.at(id).key); };
+    auto context = [&](const char* id) { return io::field_context(path, has(id) ? entries.at(id).key : id); };
     auto require = [&](const char* id, const char* name) -> const std::string& {
         if (!has(id)) throw Error(io::field_context(path, name) + ": missing (a MetaImage header needs it)");
         return entries.at(id).value;

@@ -111,7 +111,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
             return false;
         }
         return line.empty();
-    });
+    }, "the blank line that ends it");
     const std::string& magic = header.lines.at(0);
     if (magic.size() != 8 || magic.substr(0, 7) != "NRRD000" || magic[7] < '1' || magic[7] > '9')
         throw Error(path + ": not a NRRD file: bad magic '" + magic.substr(0, 20) + "'");
@@ -143,10 +143,14 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
         if (!known_fields().count(id))
             throw Error(field_context(path, name) + ": unknown field (not in the NRRD format definition)");
         if (fields.count(id)) throw Error(field_context(path, name) + ": given twice");
+        // The lines after "data file: LIST" name files, they are not fields.
+        if (id == "datafile" && value.rfind("LIST", 0) == 0)
+            throw Error(field_context(path, name) + ": data split over several files (LIST) is not supported; "
+                        "join the files into one");
         fields[id] = {name, value};
     }
     auto has = [&](const char* id) { return fields.count(id) > 0; };
-    auto context = [&](const char* id) { return field_context(path, fields.at(id).name); };
+    auto context = [&](const char* id) { return field_context(path, has(id) ? fields.at(id).name : id); };
     auto require = [&](const char* id, const char* name) -> const std::string& {
         if (!has(id)) throw Error(field_context(path, name) + ": missing (a NRRD header needs it)");
         return fields.at(id).value;

@@ -1,0 +1,227 @@
+// read_nifti on crafted NIfTI-1 files: both byte orders, gzip, scl_slope/scl_inter through
+// Volume::value, origin, and each malformed header refused naming the file and field.
+#include <cmath>
+
+#include "io_test_support.hpp"
+
+using namespace isokit;
+using isokit::test::require_error;
+using isokit::test::TempDir;
+using isokit::test::write_file;
+
+namespace {
+
+// A NIfTI-1 "n+1" header (348 bytes + 4 bytes of empty extension flag) built field by field.
+struct NiftiHeader {
+    Endian endian = Endian::little;
+    std::array<std::int16_t, 8> dim{3, 3, 2, 2, 1, 1, 1, 1};
+    std::int16_t datatype = 4, bitpix = 16;
+    std::array<float, 8> pixdim{1, 1.5f, 2, 2.5f, 1, 1, 1, 1};
+    float vox_offset = 352, scl_slope = 0, scl_inter = 0;
+    std::int16_t qform_code = 0, sform_code = 0;
+    std::array<float, 3> qoffset{0, 0, 0};
+    std::array<float, 12> srow{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    std::int32_t sizeof_hdr = 348;
+    std::string magic{"n+1\0", 4};
+
+    std::string bytes() const {
+        std::string h(352, '\0');
+        auto put = [&](std::size_t at, auto value) {
+            unsigned char b[sizeof value];
+            std::memcpy(b, &value, sizeof value);
+            if (endian == Endian::big) std::reverse(b, b + sizeof value);
+            std::memcpy(h.data() + at, b, sizeof value);
+        };
+        put(0, sizeof_hdr);
+        for (int i = 0; i < 8; ++i) put(40 + 2 * i, dim[i]);
+        put(70, datatype);
+        put(72, bitpix);
+        for (int i = 0; i < 8; ++i) put(76 + 4 * i, pixdim[i]);
+        put(108, vox_offset);
+        put(112, scl_slope);
+        put(116, scl_inter);
+        put(252, qform_code);
+        put(254, sform_code);
+        for (int i = 0; i < 3; ++i) put(268 + 4 * i, qoffset[i]);
+        for (int i = 0; i < 12; ++i) put(280 + 4 * i, srow[i]);
+        std::memcpy(h.data() + 344, magic.data(), 4);
+        return h;
+    }
+};
+
+// 3 x 2 x 2 int16 voxels 100 * (i - 5).
+std::string voxels(Endian e) {
+    std::string s;
+    for (int i = 0; i < 12; ++i) {
+        const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(100 * (i - 5)));
+        const char lo = static_cast<char>(u & 0xff), hi = static_cast<char>(u >> 8);
+        s += e == Endian::little ? std::string{lo, hi} : std::string{hi, lo};
+    }
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("NIfTI-1 in both byte orders, plain and gzip", "[nifti]") {
+    TempDir dir;
+    for (Endian e : {Endian::little, Endian::big}) {
+        NiftiHeader h;
+        h.endian = e;
+        const std::string file = h.bytes() + voxels(e);
+        const std::string tag = e == Endian::little ? "le" : "be";
+        write_file(dir.file(tag + ".nii"), file);
+        write_file(dir.file(tag + ".nii.gz"), test::gzip_of(file, dir.file("scratch.nrrd")));
+        for (const std::string& name : {tag + ".nii", tag + ".nii.gz"}) {
+            INFO(name);
+            const Volume v = read_volume(dir.file(name));
+            CHECK(v.type() == VoxelType::i16);
+            CHECK(v.dims == Dims{3, 2, 2});
+            CHECK(v.spacing == Vec3{1.5, 2, 2.5});
+            CHECK(v.scale == 1.0);
+            CHECK(v.value(0, 0, 0) == -500);
+            CHECK(v.value(2, 1, 1) == 600);
+            CHECK(v.source == dir.file(name));
+        }
+    }
+}
+
+TEST_CASE("NIfTI-1 scl_slope and scl_inter apply through Volume::value; slope 0 means none", "[nifti]") {
+    TempDir dir;
+    NiftiHeader h;
+    h.scl_slope = 0.5f;
+    h.scl_inter = -3;
+    write_file(dir.file("scaled.nii"), h.bytes() + voxels(Endian::little));
+    Volume v = read_nifti(dir.file("scaled.nii"));
+    CHECK(v.scale == 0.5);
+    CHECK(v.offset == -3);
+    CHECK(std::get<std::vector<std::int16_t>>(v.voxels)[11] == 600);  // stored values are untouched
+    CHECK(v.value(2, 1, 1) == 0.5 * 600 - 3);
+    CHECK(value_range(v) == std::array<double, 2>{-253, 297});
+    h.scl_slope = -2;  // a negative slope flips the range
+    write_file(dir.file("neg.nii"), h.bytes() + voxels(Endian::little));
+    CHECK(value_range(read_nifti(dir.file("neg.nii"))) == std::array<double, 2>{-1203, 997});
+    h.scl_slope = 0;
+    h.scl_inter = 1000;
+    write_file(dir.file("none.nii"), h.bytes() + voxels(Endian::little));
+    v = read_nifti(dir.file("none.nii"));
+    CHECK(v.scale == 1.0);
+    CHECK(v.offset == 0.0);
+    h.scl_slope = std::nanf("");
+    write_file(dir.file("nan.nii"), h.bytes() + voxels(Endian::little));
+    CHECK(read_nifti(dir.file("nan.nii")).scale == 1.0);
+}
+
+TEST_CASE("NIfTI-1 types, origin, extensions before vox_offset, 2-D images", "[nifti]") {
+    TempDir dir;
+    const std::vector<std::pair<int, VoxelType>> types{{2, VoxelType::u8},    {4, VoxelType::i16}, {8, VoxelType::i32},
+                                                       {16, VoxelType::f32},  {64, VoxelType::f64}, {256, VoxelType::i8},
+                                                       {512, VoxelType::u16}, {768, VoxelType::u32}};
+    for (const auto& [code, type] : types) {
+        NiftiHeader h;
+        h.datatype = static_cast<std::int16_t>(code);
+        h.bitpix = static_cast<std::int16_t>(8 * type_size(type));
+        write_file(dir.file("t.nii"), h.bytes() + std::string(12 * type_size(type), '\x02'));
+        CHECK(read_nifti(dir.file("t.nii")).type() == type);
+    }
+    NiftiHeader h;
+    h.vox_offset = 400;  // an extension between the header and the data
+    h.qform_code = 1;
+    h.qoffset = {-10, 20, 30.5f};
+    write_file(dir.file("q.nii"), h.bytes() + std::string(48, 'e') + voxels(Endian::little) + "trailing bytes");
+    Volume v = read_nifti(dir.file("q.nii"));
+    CHECK(v.origin == Vec3{-10, 20, 30.5});
+    CHECK(v.value(0, 0, 0) == -500);
+    h.sform_code = 2;
+    h.srow = {1.5f, 0, 0, 7, 0, 2, 0, 8, 0, 0, 2.5f, 9};
+    write_file(dir.file("s.nii"), h.bytes() + std::string(48, 'e') + voxels(Endian::little));
+    CHECK(read_nifti(dir.file("s.nii")).origin == Vec3{7, 8, 9});
+    NiftiHeader flat;
+    flat.dim = {2, 6, 2, 0, 0, 0, 0, 0};
+    flat.pixdim = {1, 0.5f, 0.25f, 0, 0, 0, 0, 0};
+    write_file(dir.file("flat.nii"), flat.bytes() + voxels(Endian::little));
+    v = read_nifti(dir.file("flat.nii"));
+    CHECK(v.dims == Dims{6, 2, 1});
+    CHECK(v.spacing == Vec3{0.5, 0.25, 1});
+}
+
+TEST_CASE("NIfTI-1 malformed headers are refused naming the file and field", "[nifti][malformed]") {
+    TempDir dir;
+    auto expect = [&](const std::string& name, const NiftiHeader& h, std::initializer_list<std::string> words,
+                      std::string body = voxels(Endian::little)) {
+        INFO(name);
+        write_file(dir.file(name), h.bytes() + body);
+        require_error([&] { read_nifti(dir.file(name)); }, words);
+    };
+    NiftiHeader h;
+    h.sizeof_hdr = 350;
+    expect("size.nii", h, {"size.nii", "sizeof_hdr", "350"});
+    h = {};
+    h.sizeof_hdr = 540;
+    expect("two.nii", h, {"two.nii", "NIfTI-2"});
+    h = {};
+    h.magic = std::string("ni1\0", 4);
+    expect("pair.nii", h, {"pair.nii", "magic", "ni1"});
+    h.magic = std::string("\0\0\0\0", 4);
+    expect("analyze.nii", h, {"analyze.nii", "magic"});
+    for (int code : {0, 1, 32, 128, 1024, 1280, 1536, 1792, 2048, 2304, 77}) {
+        h = {};
+        h.datatype = static_cast<std::int16_t>(code);
+        expect("type" + std::to_string(code) + ".nii", h, {"type" + std::to_string(code) + ".nii", "datatype", "not supported"});
+    }
+    h = {};
+    h.datatype = 1024;
+    expect("int64.nii", h, {"int64.nii", "datatype", "int64"});
+    h = {};
+    h.dim = {4, 3, 2, 2, 5, 1, 1, 1};
+    expect("time.nii", h, {"time.nii", "dim[4]", "not supported"});
+    h.dim = {8, 3, 2, 2, 1, 1, 1, 1};
+    expect("ndim.nii", h, {"ndim.nii", "dim[0]"});
+    h.dim = {3, 3, 0, 2, 1, 1, 1, 1};
+    expect("zero.nii", h, {"zero.nii", "dim[2]", "at least 1"});
+    h.dim = {3, 3, -2, 2, 1, 1, 1, 1};
+    expect("negdim.nii", h, {"negdim.nii", "dim[2]"});
+    for (float bad : {0.0f, -1.0f, std::nanf(""), INFINITY}) {
+        h = {};
+        h.pixdim[3] = bad;
+        expect("pixdim.nii", h, {"pixdim.nii", "pixdim[3]", "greater than 0"});
+    }
+    for (float bad : {100.0f, -352.0f, 352.5f, std::nanf("")}) {
+        h = {};
+        h.vox_offset = bad;
+        expect("offset.nii", h, {"offset.nii", "vox_offset"});
+    }
+    h = {};
+    h.vox_offset = 1e9f;
+    expect("far.nii", h, {"far.nii", "short"});
+    h = {};
+    expect("short.nii", h, {"short.nii", "short", "1 missing"}, voxels(Endian::little).substr(1));
+    h.scl_slope = 2;
+    h.scl_inter = INFINITY;
+    expect("inter.nii", h, {"inter.nii", "scl_inter"});
+    h = {};
+    h.sform_code = 1;
+    h.srow[3] = std::nanf("");
+    expect("origin.nii", h, {"origin.nii", "srow", "not finite"});
+
+    write_file(dir.file("tiny.nii"), "not a header");
+    require_error([&] { read_nifti(dir.file("tiny.nii")); }, {"tiny.nii", "too short"});
+    const std::string gz = test::gzip_of(NiftiHeader{}.bytes() + voxels(Endian::little), dir.file("scratch.nrrd"));
+    write_file(dir.file("cut.nii.gz"), gz.substr(0, gz.size() / 2));
+    require_error([&] { read_nifti(dir.file("cut.nii.gz")); }, {"cut.nii.gz", "gzip"});
+    write_file(dir.file("fewer.nii.gz"), test::gzip_of(NiftiHeader{}.bytes() + "xx", dir.file("scratch.nrrd")));
+    require_error([&] { read_nifti(dir.file("fewer.nii.gz")); }, {"fewer.nii.gz", "gzip", "short"});
+    std::string corrupt = gz;
+    corrupt[20] = static_cast<char>(corrupt[20] ^ 0xff);
+    corrupt[21] = static_cast<char>(corrupt[21] ^ 0xff);
+    write_file(dir.file("corrupt.nii.gz"), corrupt);
+    require_error([&] { read_nifti(dir.file("corrupt.nii.gz")); }, {"corrupt.nii.gz", "gzip"});
+
+    h = {};
+    h.dim = {3, 100, 100, 100, 1, 1, 1, 1};
+    h.datatype = 2;
+    h.bitpix = 8;
+    write_file(dir.file("memory.nii"), h.bytes() + std::string(1000000, '\0'));
+    ReadOptions small;
+    small.max_bytes = 4096;
+    require_error([&] { read_nifti(dir.file("memory.nii"), small); }, {"memory.nii", "limit"});
+}
