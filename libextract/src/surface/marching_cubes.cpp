@@ -1,1 +1,397 @@
-// placeholder
+// Marching cubes (Lorensen & Cline 1987) on the topology of the trilinear interpolant: faces resolved
+// by the asymptotic decider, the cell interior by a plane-sweep tunnel test (ambiguity.hpp), the
+// triangles derived from the face contours (case_table.hpp). The sweep is organised as the passes of
+// Flying Edges (Schroeder, Maynard & Geveci 2015, see edge_rows.hpp), each parallel over rows or
+// z-slabs: (A) classify x-edges and trim rows, (B) count vertices and triangles per row, prefix
+// sums, (C) place vertices and their gradient normals, (D) write triangles. Every output element has
+// a place fixed by the prefix sums, so the bytes do not depend on the thread count or scheduling.
+#include "isokit/surface/marching_cubes.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "case_table.hpp"
+#include "cell_config.hpp"
+#include "cube_topology.hpp"
+#include "edge_rows.hpp"
+#include "iso_classifier.hpp"
+#include "isokit/error.hpp"
+#include "isokit/metrics/timer.hpp"
+
+namespace isokit {
+namespace {
+
+using namespace surface_detail;
+
+// A vertex is kept at least this fraction of its edge away from both grid points. Together with
+// "value == iso counts as inside" this is the documented perturbation: vertices of edges meeting at
+// a grid point whose value equals the iso value stay distinct, and no triangle has zero area.
+constexpr double kMinT = 1.0 / 256;
+
+struct EdgeCornerTable {
+    std::array<std::uint8_t, 12> a{}, b{};
+    constexpr EdgeCornerTable() {
+        for (int e = 0; e < 12; ++e) {
+            const EdgeEnds ee = edge_ends(e);
+            a[e] = std::uint8_t(ee.a);
+            b[e] = std::uint8_t(ee.b);
+        }
+    }
+};
+constexpr EdgeCornerTable kEdgeCorners{};
+
+inline Vec3f unit_or_zero(const Vec3& g) {
+    const double len = length(g);
+    if (!(len > 0) || !std::isfinite(len)) return {0.f, 0.f, 0.f};
+    return to_float((-1.0 / len) * g);
+}
+
+template <class T>
+class Extractor {
+public:
+    Extractor(const Volume& volume, const VolumeView<T>& view, double iso, const GradientField& field)
+        : volume_(volume), view_(view), cls_(view, iso), field_(field), table_(case_table()),
+          nx_(volume.dims[0]), ny_(volume.dims[1]), nz_(volume.dims[2]), rows_(ny_ * nz_) {}
+
+    TriangleMesh run(int threads, MarchingCubesStats& st) {
+        TriangleMesh mesh;
+        Timer timer;
+        // (A) x-edges of every row.
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny_ * nz_, 64), [&](const auto& r) {
+            for (std::size_t q = r.begin(); q != r.end(); ++q) scan_row(q % ny_, q / ny_);
+        });
+        // (B) counts per row, then their prefix sums.
+        std::atomic<std::size_t> tunnels{0};
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny_ * nz_, 16), [&](const auto& r) {
+            std::size_t local = 0;
+            for (std::size_t q = r.begin(); q != r.end(); ++q) local += count_row(q % ny_, q / ny_);
+            tunnels += local;
+        });
+        std::uint64_t nv = 0, nt = 0;
+        for (EdgeRow& row : rows_) {
+            row.first_vertex = nv;
+            row.first_triangle = nt;
+            nv += std::uint64_t(row.cx) + row.cy + row.cz + row.centres;
+            nt += row.triangles;
+        }
+        if (nv > std::numeric_limits<std::uint32_t>::max())
+            throw Error("marching cubes: the surface has " + std::to_string(nv) +
+                        " vertices, more than 32-bit indices can address");
+        st.classify_seconds = timer.seconds();
+        st.tunnels = tunnels;
+
+        timer.reset();
+        mesh.positions.resize(nv);
+        mesh.normals.resize(nv);
+        mesh.indices.resize(3 * nt);
+        st.allocate_seconds = timer.seconds();
+
+        // (C) vertices, in z-slabs so that each slab's gradient cache sweeps upwards and frees what
+        // it has passed. Slabs are a work split only: the output does not depend on them.
+        timer.reset();
+        const std::size_t slab = std::max<std::size_t>(8, (nz_ + 4 * threads - 1) / (4 * std::size_t(threads)));
+        const std::size_t nslabs = (nz_ + slab - 1) / slab;
+        std::atomic<std::size_t> grad_points{0}, flagged{0}, cache_bytes{0};
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nslabs, 1), [&](const auto& r) {
+            for (std::size_t s = r.begin(); s != r.end(); ++s) {
+                GradientCache cache(field_);
+                std::size_t bad = 0, peak = 0;
+                for (std::size_t k = s * slab; k < std::min(nz_, (s + 1) * slab); ++k) {
+                    for (std::size_t j = 0; j < ny_; ++j) bad += emit_vertices(j, k, cache, mesh);
+                    peak = std::max(peak, cache.bytes());
+                    cache.release_below(k + 1);
+                }
+                grad_points += cache.computed_points();
+                flagged += bad;
+                cache_bytes += peak;
+            }
+        });
+        st.normals_seconds = timer.seconds();
+        st.gradient_points = grad_points;
+        st.gradient_cache_bytes = cache_bytes;
+
+        // (D) triangles (and the few interior vertices).
+        timer.reset();
+        std::atomic<std::size_t> centre_flagged{0};
+        if (ny_ > 1 && nz_ > 1) {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (ny_ - 1) * (nz_ - 1), 16), [&](const auto& r) {
+                std::size_t bad = 0;
+                for (std::size_t q = r.begin(); q != r.end(); ++q) bad += emit_triangles(q % (ny_ - 1), q / (ny_ - 1), mesh);
+                centre_flagged += bad;
+            });
+        }
+        st.interior_vertices = 0;
+        for (const EdgeRow& row : rows_) st.interior_vertices += row.centres;
+        st.fallback_normals = flagged + centre_flagged;
+        if (st.fallback_normals > 0) area_weighted_fallback(mesh);
+        st.triangles_seconds = timer.seconds();
+        return mesh;
+    }
+
+private:
+    const T* row_ptr(std::size_t j, std::size_t k) const { return view_.data + j * view_.sy + k * view_.sz; }
+    EdgeRow& row(std::size_t j, std::size_t k) { return rows_[j + ny_ * k]; }
+
+    // (A) Where the row's x-edges cross, and its end values.
+    void scan_row(std::size_t j, std::size_t k) {
+        const T* p = row_ptr(j, k);
+        EdgeRow& r = row(j, k);
+        r.first_inside = cls_.inside(p[0]);
+        r.last_inside = cls_.inside(p[nx_ - 1]);
+        std::uint32_t n = 0;
+        if (cls_.identity) {
+            if (!cls_.none_inside) {
+                const T thr = cls_.threshold;
+                // Branch-free so that it vectorises: this loop reads the whole volume.
+                for (std::size_t i = 0; i + 1 < nx_; ++i) n += std::uint32_t((p[i] >= thr) != (p[i + 1] >= thr));
+            }
+        } else {
+            for (std::size_t i = 0; i + 1 < nx_; ++i) n += std::uint32_t(cls_.inside(p[i]) != cls_.inside(p[i + 1]));
+        }
+        r.cx = n;
+        r.lo = 0;
+        r.hi = -1;
+        if (n == 0) return;
+        std::size_t lo = 0, hi = nx_ - 2;
+        while (cls_.inside(p[lo]) == cls_.inside(p[lo + 1])) ++lo;
+        while (cls_.inside(p[hi]) == cls_.inside(p[hi + 1])) --hi;
+        r.lo = std::int32_t(lo);
+        r.hi = std::int32_t(hi);
+    }
+
+    std::uint32_t count_crossings(const T* a, const T* b, Span s) const {
+        std::uint32_t n = 0;
+        for (std::int64_t i = s.lo; i <= s.hi; ++i) n += std::uint32_t(cls_.inside(a[i]) != cls_.inside(b[i]));
+        return n;
+    }
+
+    // Calls fn(i, case, f) for every cell (i, j, k) the surface crosses, f = corner values - iso.
+    template <class Fn>
+    void for_cells(std::size_t j, std::size_t k, Fn&& fn) {
+        const Span s = span_of({&row(j, k), &row(j + 1, k), &row(j, k + 1), &row(j + 1, k + 1)}, std::int64_t(nx_));
+        if (s.lo >= s.hi) return;  // cells s.lo .. s.hi - 1
+        const T* p0 = row_ptr(j, k);
+        const T* p2 = row_ptr(j + 1, k);
+        const T* p4 = row_ptr(j, k + 1);
+        const T* p6 = row_ptr(j + 1, k + 1);
+        double f[8];
+        f[0] = cls_.f(p0[s.lo]);
+        f[2] = cls_.f(p2[s.lo]);
+        f[4] = cls_.f(p4[s.lo]);
+        f[6] = cls_.f(p6[s.lo]);
+        for (std::int64_t i = s.lo; i < s.hi; ++i) {
+            f[1] = cls_.f(p0[i + 1]);
+            f[3] = cls_.f(p2[i + 1]);
+            f[5] = cls_.f(p4[i + 1]);
+            f[7] = cls_.f(p6[i + 1]);
+            int cs = 0;
+            for (int c = 0; c < 8; ++c) cs |= int(f[c] >= 0) << c;
+            if (cs != 0 && cs != 255) fn(std::size_t(i), cs, f);
+            f[0] = f[1];
+            f[2] = f[3];
+            f[4] = f[5];
+            f[6] = f[7];
+        }
+    }
+
+    // (B) Returns the number of tunnels chosen in the cell row.
+    std::size_t count_row(std::size_t j, std::size_t k) {
+        EdgeRow& r = row(j, k);
+        r.cy = j + 1 < ny_ ? count_crossings(row_ptr(j, k), row_ptr(j + 1, k), span_of({&r, &row(j + 1, k)}, nx_)) : 0;
+        r.cz = k + 1 < nz_ ? count_crossings(row_ptr(j, k), row_ptr(j, k + 1), span_of({&r, &row(j, k + 1)}, nx_)) : 0;
+        r.triangles = 0;
+        r.centres = 0;
+        std::size_t tunnels = 0;
+        if (j + 1 < ny_ && k + 1 < nz_) {
+            for_cells(j, k, [&](std::size_t, int cs, const double* f) {
+                bool tunnel = false;
+                const CellTriangles& ct = cell_triangles(table_, cs, f, tunnel);
+                r.triangles += ct.count;
+                r.centres += ct.centres;
+                tunnels += tunnel;
+            });
+        }
+        return tunnels;
+    }
+
+    // One vertex on the edge from grid point (i, j, k) along `axis`; returns 1 if its gradient vanished.
+    std::size_t vertex(TriangleMesh& mesh, std::uint64_t id, int axis, std::size_t i, std::size_t j, std::size_t k,
+                       double fa, double fb, GradientCache& cache) {
+        double t = fa / (fa - fb);
+        t = std::isnan(t) ? 0.5 : std::clamp(t, kMinT, 1.0 - kMinT);
+        const std::size_t idx[3] = {i, j, k};
+        Vec3 pos;
+        for (int a = 0; a < 3; ++a)
+            pos[a] = volume_.origin[a] + (double(idx[a]) + (a == axis ? t : 0.0)) * volume_.spacing[a];
+        const Vec3 ga = cache.at_grid(i, j, k);
+        const Vec3 gb = cache.at_grid(i + (axis == 0), j + (axis == 1), k + (axis == 2));
+        // The trilinear interpolant of the grid gradients, restricted to the edge, is linear.
+        const Vec3 g = (1.0 - t) * ga + t * gb;
+        mesh.positions[id] = to_float(pos);
+        mesh.normals[id] = unit_or_zero(g);
+        return mesh.normals[id] == Vec3f{0.f, 0.f, 0.f};
+    }
+
+    // (C) The vertices row (j, k) owns, in the order of edge_rows.hpp.
+    std::size_t emit_vertices(std::size_t j, std::size_t k, GradientCache& cache, TriangleMesh& mesh) {
+        EdgeRow& r = row(j, k);
+        std::uint64_t id = r.first_vertex;
+        std::size_t bad = 0;
+        const T* p = row_ptr(j, k);
+        if (r.cx)
+            for (std::int64_t i = r.lo; i <= r.hi; ++i) {
+                const double fa = cls_.f(p[i]), fb = cls_.f(p[i + 1]);
+                if ((fa >= 0) != (fb >= 0)) bad += vertex(mesh, id++, 0, std::size_t(i), j, k, fa, fb, cache);
+            }
+        auto across = [&](const T* q, Span s, int axis) {
+            for (std::int64_t i = s.lo; i <= s.hi; ++i) {
+                const double fa = cls_.f(p[i]), fb = cls_.f(q[i]);
+                if ((fa >= 0) != (fb >= 0)) bad += vertex(mesh, id++, axis, std::size_t(i), j, k, fa, fb, cache);
+            }
+        };
+        if (r.cy) across(row_ptr(j + 1, k), span_of({&r, &row(j + 1, k)}, nx_), 1);
+        if (r.cz) across(row_ptr(j, k + 1), span_of({&r, &row(j, k + 1)}, nx_), 2);
+        return bad;
+    }
+
+    // (D) Triangles of cell row (j, k), with the vertex numbers of its edges followed along x by
+    // running counters (Flying Edges' trick: no per-edge index storage).
+    std::size_t emit_triangles(std::size_t j, std::size_t k, TriangleMesh& mesh) {
+        const EdgeRow &r00 = row(j, k), &r10 = row(j + 1, k), &r01 = row(j, k + 1), &r11 = row(j + 1, k + 1);
+        std::uint64_t x00 = r00.first_vertex, x10 = r10.first_vertex, x01 = r01.first_vertex, x11 = r11.first_vertex;
+        std::uint64_t y0 = r00.y_base(), y1 = r01.y_base(), z0 = r00.z_base(), z1 = r10.z_base();
+        std::uint64_t centre = r00.centre_base(), tri = r00.first_triangle;
+        std::uint32_t* out = mesh.indices.data();
+        std::size_t bad = 0;
+        for_cells(j, k, [&](std::size_t i, int cs, const double* f) {
+            unsigned cr = 0;  // bit e: edge e crosses
+            for (int e = 0; e < 12; ++e) cr |= unsigned(((cs >> kEdgeCorners.a[e]) ^ (cs >> kEdgeCorners.b[e])) & 1) << e;
+            auto bit = [&](int e) { return std::uint64_t((cr >> e) & 1); };
+            std::uint64_t id[16];
+            id[0] = x00;
+            id[1] = x10;
+            id[2] = x01;
+            id[3] = x11;
+            id[4] = y0;
+            id[5] = y0 + bit(4);
+            id[6] = y1;
+            id[7] = y1 + bit(6);
+            id[8] = z0;
+            id[9] = z0 + bit(8);
+            id[10] = z1;
+            id[11] = z1 + bit(10);
+            bool tunnel = false;
+            const CellTriangles& ct = cell_triangles(table_, cs, f, tunnel);
+            for (int q = 0; q < ct.centres; ++q) {
+                id[CellTriangles::kCentre + q] = centre;
+                bad += centre_vertex(mesh, centre++, ct.centre_edges[q], id);
+            }
+            for (int t = 0; t < ct.count; ++t) {
+                std::uint32_t* o = out + 3 * tri++;
+                o[0] = std::uint32_t(id[ct.tri[t][0]]);
+                o[1] = std::uint32_t(id[ct.tri[t][1]]);
+                o[2] = std::uint32_t(id[ct.tri[t][2]]);
+            }
+            (void)i;
+            x00 += bit(0);
+            x10 += bit(1);
+            x01 += bit(2);
+            x11 += bit(3);
+            y0 += bit(4);
+            y1 += bit(6);
+            z0 += bit(8);
+            z1 += bit(10);
+        });
+        return bad;
+    }
+
+    // An interior vertex (case_table.hpp) at the mean of its cycle's vertices; its normal from the
+    // interpolated gradient there. Returns 1 if that vanished.
+    std::size_t centre_vertex(TriangleMesh& mesh, std::uint64_t id, std::uint16_t edges, const std::uint64_t* ids) {
+        Vec3 sum{0, 0, 0};
+        int n = 0;
+        for (int e = 0; e < 12; ++e)
+            if ((edges >> e) & 1) sum = sum + to_double(mesh.positions[ids[e]]), ++n;
+        const Vec3 pos = (1.0 / n) * sum;
+        mesh.positions[id] = to_float(pos);
+        mesh.normals[id] = unit_or_zero(field_.interpolate(pos));
+        return mesh.normals[id] == Vec3f{0.f, 0.f, 0.f};
+    }
+
+    // Where the gradient vanished, the area-weighted normal of the vertex's triangles (serial, in
+    // triangle order: rare, and deterministic).
+    static void area_weighted_fallback(TriangleMesh& mesh) {
+        std::vector<std::uint32_t> ids;
+        for (std::size_t v = 0; v < mesh.normals.size(); ++v)
+            if (mesh.normals[v] == Vec3f{0.f, 0.f, 0.f}) ids.push_back(std::uint32_t(v));
+        std::vector<Vec3> acc(ids.size(), Vec3{0, 0, 0});
+        const std::size_t nt = mesh.triangle_count();
+        for (std::size_t t = 0; t < nt; ++t) {
+            const std::uint32_t* v = &mesh.indices[3 * t];
+            const Vec3 a = to_double(mesh.positions[v[0]]), b = to_double(mesh.positions[v[1]]),
+                       c = to_double(mesh.positions[v[2]]);
+            const Vec3 area_normal = cross(b - a, c - a);  // twice the area, along the face normal
+            for (int m = 0; m < 3; ++m) {
+                auto it = std::lower_bound(ids.begin(), ids.end(), v[m]);
+                if (it != ids.end() && *it == v[m]) {
+                    Vec3& s = acc[std::size_t(it - ids.begin())];
+                    s = s + area_normal;
+                }
+            }
+        }
+        for (std::size_t q = 0; q < ids.size(); ++q) {
+            // unit_or_zero flips the sign (it expects a gradient); the face normal already points
+            // toward lower values, so flip it first. A vertex with no usable face keeps +z.
+            Vec3f n = unit_or_zero(-1.0 * acc[q]);
+            if (n == Vec3f{0.f, 0.f, 0.f}) n = {0.f, 0.f, 1.f};
+            mesh.normals[ids[q]] = n;
+        }
+    }
+
+    const Volume& volume_;
+    VolumeView<T> view_;
+    IsoClassifier<T> cls_;
+    const GradientField& field_;
+    const CaseTable& table_;
+    std::size_t nx_, ny_, nz_;
+    std::vector<EdgeRow> rows_;
+};
+
+}  // namespace
+
+TriangleMesh marching_cubes(const Volume& volume, double iso, const GradientField& field,
+                            const MarchingCubesOptions& options, MarchingCubesStats* stats) {
+    Timer total;
+    if (!std::isfinite(iso)) throw Error("marching cubes: iso value " + std::to_string(iso) + " is not finite");
+    if (options.threads < 0)
+        throw Error("marching cubes: option 'threads' must be >= 0 (0: all cores), got " + std::to_string(options.threads));
+    if (field.volume().dims != volume.dims)
+        throw Error("marching cubes: the gradient field belongs to a volume of other dimensions");
+    if (volume.voxel_count() == 0) throw Error("marching cubes: " + volume.source + ": empty volume");
+    MarchingCubesStats st;
+    TriangleMesh mesh;
+    const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+        visit(volume, [&](const auto& view) {
+            using T = std::remove_cv_t<std::remove_pointer_t<decltype(view.data)>>;
+            Extractor<T> ex(volume, view, iso, field);
+            mesh = ex.run(threads, st);
+        });
+    });
+    st.vertices = mesh.vertex_count();
+    st.triangles = mesh.triangle_count();
+    st.total_seconds = total.seconds();
+    if (stats) *stats = st;
+    return mesh;
+}
+
+}  // namespace isokit

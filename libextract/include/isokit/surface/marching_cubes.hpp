@@ -12,16 +12,31 @@ struct MarchingCubesOptions {
     int threads = 0;  // 0: all cores. The output is the same bytes for every thread count.
 };
 
-// Timings of the stages, seconds (filled when `stats` is given).
+// Timings of the stages, seconds, and counts (filled when `stats` is given).
 struct MarchingCubesStats {
-    double classify_seconds = 0, triangles_seconds = 0, normals_seconds = 0, total_seconds = 0;
-    std::size_t gradient_points = 0;  // grid points whose gradient was computed
+    double classify_seconds = 0;   // edge classification, counting, prefix sums
+    double allocate_seconds = 0;   // allocation of the output arrays
+    double normals_seconds = 0;    // vertex positions and gradient normals
+    double triangles_seconds = 0;  // triangle indices (and any fallback normals)
+    double total_seconds = 0;
+    std::size_t gradient_points = 0;       // grid points whose gradient was computed
+    std::size_t gradient_cache_bytes = 0;  // sum over slabs of each slab's peak cache size
+    std::size_t vertices = 0, triangles = 0;
+    std::size_t interior_vertices = 0;     // MC33-style vertices inside a cell (not on an edge)
+    std::size_t tunnels = 0;               // cells whose interior test joined two contours by a tube
+    std::size_t fallback_normals = 0;      // vertices given the area-weighted face normal
 };
 
 // Extracts the iso-surface value == iso as a closed, crack-free indexed mesh (open only where it
-// leaves the volume). Vertices lie on grid edges, one per crossed edge, in physical coordinates;
-// the normal is -(interpolated gradient)/|..|, or the area-weighted face normal where that vanishes.
-// An iso outside the value range gives an empty mesh.
+// leaves the volume), on the topology of the trilinear interpolant (asymptotic decider on faces, a
+// tunnel test inside cells). Vertices lie on grid edges, one per crossed edge, in physical
+// coordinates, except for rare cell-interior vertices where a contour cannot be triangulated on edge
+// vertices alone (stats->interior_vertices). The normal is -(interpolated gradient)/|..|, or the
+// area-weighted face normal where that vanishes. Voxels equal to the iso value count as inside
+// (value >= iso), and a vertex stays at least 1/256 of its edge from either grid point, so there are
+// no duplicate vertices and no zero-area triangles. NaN voxels count as outside.
+// An iso outside the value range gives an empty mesh (no error). Throws Error for a non-finite iso,
+// negative threads, a field of another volume, or more vertices than 32-bit indices address.
 TriangleMesh marching_cubes(const Volume& volume, double iso, const GradientField& field,
                             const MarchingCubesOptions& options = {}, MarchingCubesStats* stats = nullptr);
 
