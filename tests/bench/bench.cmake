@@ -14,3 +14,5 @@ endfunction()
 isokit_benchmark(bench_gradient gradient_throughput.cpp isokit::gradient isokit::samples benchmark::benchmark)
 isokit_benchmark(bench_gradient_memory gradient_memory.cpp isokit::gradient isokit::samples)
 # --- other modules add their programs below, one block each ---
+# --- dividing cubes (samples) ---
+isokit_benchmark(bench_dividing_cubes dividing_cubes_torus.cpp isokit::surface isokit::samples)
