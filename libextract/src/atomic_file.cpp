@@ -67,6 +67,12 @@ void AtomicFile::write(const void* data, std::size_t size) {
         throw Error(path_ + ": write failed: " + describe_errno(errno));
 }
 
+void AtomicFile::sync() {
+    if (!file_) throw Error(path_ + ": sync after close");
+    if (std::fflush(file_) != 0) throw Error(path_ + ": write failed: " + describe_errno(errno));
+    if (!direct_ && ::fsync(fileno(file_)) != 0) throw Error(path_ + ": sync failed: " + describe_errno(errno));
+}
+
 void AtomicFile::commit() {
     if (!file_) throw Error(path_ + ": commit after close");
     const bool flushed = std::fflush(file_) == 0;

@@ -23,6 +23,10 @@ public:
     // Appends bytes; throws Error naming the path on any failure (disk full, file-size limit).
     void write(const void* data, std::size_t size);
     void write(std::string_view text) { write(text.data(), text.size()); }
+    // Flushes and syncs what was written so far without renaming; throws Error naming the path on
+    // failure. Lets a caller that commits several files together (a .gltf and its .bin) meet every
+    // write error before it renames any of them.
+    void sync();
     // Flushes, syncs and renames into place; throws Error naming the path on failure.
     void commit();
 

@@ -1,0 +1,42 @@
+#pragma once
+// The export module's entry points: write a mesh or point cloud in the format its name asks for,
+// read one back. Every write is atomic (isokit/atomic_file.hpp): on any failure the target keeps
+// its previous content and an isokit::Error names the path and the problem.
+#include <array>
+#include <string>
+
+#include "isokit/export/export_options.hpp"
+#include "isokit/mesh.hpp"
+
+namespace isokit {
+
+// Writes a triangle mesh: .ply (binary LE, or ASCII), .gltf (+ .bin beside it) or .glb (optionally
+// Draco or meshopt compressed), .obj, .off. Throws Error for a bad mesh (index out of range, sizes
+// that differ, NaN/Inf, more vertices than u32 indices can address), a size beyond a format's
+// limit (GLB 2 GiB), options that do not fit the format (Draco for PLY), or any I/O failure.
+void write_mesh(const std::string& path, const TriangleMesh& mesh, const ExportOptions& options = {});
+
+// Writes oriented points: PLY without faces, glTF/GLB with mode POINTS (meshopt allowed; Draco is
+// refused: KHR_draco_mesh_compression covers triangles only), OBJ/OFF vertices only.
+void write_points(const std::string& path, const PointCloud& points, const ExportOptions& options = {});
+
+// What a file held. positions/normals are in scene coordinates (glTF: the node transform applied;
+// for isokit's files with identity placement that is the written positions, bit for bit).
+struct MeshFile {
+    TriangleMesh mesh;       // indices empty for point clouds
+    bool points = false;     // PLY without a face element, glTF mode POINTS
+    std::string generator;   // glTF asset.generator or the PLY "generator" comment, if any
+};
+
+// Reads .ply (binary LE/BE, ASCII), .gltf/.glb (plain, Draco, meshopt); throws Error naming the file
+// for anything malformed, truncated or unsupported.
+MeshFile read_mesh_file(const std::string& path);
+// Same, insisting on triangles / points.
+TriangleMesh read_mesh(const std::string& path);
+PointCloud read_points(const std::string& path);
+
+// Resolves the format of `path` (extension, or options.format when given); throws Error naming the
+// path when it cannot.
+ExportFormat export_format_for(const std::string& path, ExportFormat requested = ExportFormat::automatic);
+
+}  // namespace isokit

@@ -1,0 +1,16 @@
+#pragma once
+// OBJ and OFF through OpenMesh's own writers and readers (positions and vertex normals). OpenMesh
+// stores a half-edge mesh, so a non-manifold triangle is refused with an Error rather than dropped.
+#include <string>
+
+#include "isokit/export/export_options.hpp"
+#include "isokit/export/geometry_view.hpp"
+#include "isokit/export/mesh_io.hpp"
+
+namespace isokit {
+
+// format: ExportFormat::obj or ExportFormat::off. Written atomically.
+void write_openmesh(const std::string& path, const GeometryView& geometry, ExportFormat format);
+MeshFile read_openmesh(const std::string& path);
+
+}  // namespace isokit

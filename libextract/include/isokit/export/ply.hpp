@@ -1,0 +1,17 @@
+#pragma once
+// Stanford PLY. Written: binary little-endian (default) or ASCII, vertex properties
+// `float x y z nx ny nz`, faces `list uchar uint vertex_indices`, point clouds without a face
+// element; provenance as `comment` lines. Read: ASCII and binary of either byte order, any scalar
+// property types, polygons fan-triangulated, unknown elements and properties skipped.
+#include <string>
+
+#include "isokit/export/export_options.hpp"
+#include "isokit/export/geometry_view.hpp"
+#include "isokit/export/mesh_io.hpp"
+
+namespace isokit {
+
+void write_ply(const std::string& path, const GeometryView& geometry, const ExportOptions& options);
+MeshFile read_ply(const std::string& path);
+
+}  // namespace isokit
