@@ -17,6 +17,10 @@ if(ISOKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Reliability (issue 9): libFuzzer harnesses; sets the fuzzing flags, then adds tests/fuzz/.
+if(ISOKIT_FUZZ)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/fuzz.cmake)
+endif()
 
 # Every dependency is a Debian 12 package (scripts/setup.sh installs them).
 find_package(TBB REQUIRED)

@@ -112,6 +112,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
         }
         return line.empty();
     }, "the blank line that ends it");
+    if (header.lines.empty()) throw Error(path + ": not a NRRD file: it is empty");  // found by fuzz_nrrd
     const std::string& magic = header.lines.at(0);
     if (magic.size() != 8 || magic.substr(0, 7) != "NRRD000" || magic[7] < '1' || magic[7] > '9')
         throw Error(path + ": not a NRRD file: bad magic '" + magic.substr(0, 20) + "'");
