@@ -108,7 +108,7 @@ TEST_CASE("the interior test opens a tunnel between opposite corners only when t
 TEST_CASE("random small volumes are crack-free; padded ones give closed oriented manifolds", "[marching_cubes]") {
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    std::size_t tunnels = 0, checked = 0;
+    std::size_t tunnels = 0, checked = 0, unresolved = 0;
     for (const std::size_t n : {3u, 4u, 5u}) {
         for (int trial = 0; trial < (n == 5 ? 60 : 200); ++trial) {
             std::vector<double> vals(n * n * n);
@@ -135,12 +135,14 @@ TEST_CASE("random small volumes are crack-free; padded ones give closed oriented
                     REQUIRE(r.euler() <= long(2 * r.components));
                 }
                 tunnels += st.tunnels;
+                unresolved += st.unresolved_tunnels;
                 ++checked;
             }
         }
     }
     CHECK(checked > 900);
     CHECK(tunnels > 0);
+    WARN("random volumes: " << tunnels << " tubes, " << unresolved << " tunnels left as disks");
 }
 
 TEST_CASE("iso values equal to voxel values give no duplicate vertices or zero-area triangles", "[marching_cubes]") {

@@ -20,8 +20,9 @@ struct FaceCorners {
 inline constexpr FaceCorners kFaceCorners{};
 
 // f: corner values minus iso; cs: the case index (bit c set when corner c is inside).
-// `tunnel` is set when a tube was chosen (for statistics).
-inline const CellTriangles& cell_triangles(const CaseTable& table, int cs, const double f[8], bool& tunnel) {
+// `tunnel` is set to 1 when a tube was chosen, to 2 when the interior test found a tunnel that the
+// table has no tube for (the cycles then stay disks), else 0 (for statistics).
+inline const CellTriangles& cell_triangles(const CaseTable& table, int cs, const double f[8], int& tunnel) {
     unsigned d = 0;
     const int n = table.ambiguous_face_count[cs];
     for (int q = 0; q < n; ++q) {
@@ -29,19 +30,20 @@ inline const CellTriangles& cell_triangles(const CaseTable& table, int cs, const
         if (face_inside_joined(f[p[0]], f[p[1]], f[p[2]], f[p[3]])) d |= 1u << q;
     }
     const CaseEntry& e = table.entries[table.first_entry[cs] + d];
-    tunnel = false;
+    tunnel = 0;
     if (e.may_tunnel) {
         const Tunnel t = interior_tunnel(f);
         if (t.found) {
             const int ca = e.corner_component[t.corner_a], cb = e.corner_component[t.corner_b];
             if (ca != cb) {
+                tunnel = 2;
                 const auto& cyc = t.inside ? e.inside_cycle : e.outside_cycle;
                 int ci = cyc[ca], cj = cyc[cb];
                 if (ci >= 0 && cj >= 0) {
                     if (ci > cj) std::swap(ci, cj);
                     const int idx = e.tube[ci * 4 + cj];
                     if (idx >= 0) {
-                        tunnel = true;
+                        tunnel = 1;
                         return table.tubes[idx];
                     }
                 }

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "isokit/error.hpp"
 #include "isokit/surface/dividing_cubes.hpp"
@@ -10,11 +11,12 @@ namespace isokit {
 
 int dividing_cubes_subdivisions(const Volume& volume, const DividingCubesOptions& options) {
     constexpr int kMaxSubdivisions = 4096;
+    const std::string who = "dividing cubes" + (volume.source.empty() ? std::string() : " on " + volume.source);
     if (options.spacing > 0 && options.image_size > 0)
-        throw Error("dividing cubes: give a point spacing or an image size, not both");
+        throw Error(who + ": give a point spacing or an image size, not both");
     if (!std::isfinite(options.spacing) || options.spacing < 0)
-        throw Error("dividing cubes: point spacing must be a finite number > 0");
-    if (options.image_size < 0) throw Error("dividing cubes: image size must be > 0");
+        throw Error(who + ": point spacing must be a finite number > 0");
+    if (options.image_size < 0) throw Error(who + ": image size must be > 0");
 
     double target = options.spacing;
     if (options.image_size > 0) {
@@ -31,7 +33,7 @@ int dividing_cubes_subdivisions(const Volume& volume, const DividingCubesOptions
     const double n = std::ceil(widest / target * (1 - 1e-12));
     if (!(n <= kMaxSubdivisions)) {
         std::ostringstream m;
-        m << "dividing cubes: point spacing " << target << " would split each cell into " << n
+        m << who << ": point spacing " << target << " would split each cell into " << n
           << "^3 subcells (at most " << kMaxSubdivisions << " per edge); ask for a coarser spacing";
         throw Error(m.str());
     }

@@ -12,6 +12,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -48,6 +52,23 @@ struct EdgeCornerTable {
 };
 constexpr EdgeCornerTable kEdgeCorners{};
 
+// Sizes an output array. Large arrays ask the kernel for huge pages first: first-touch page faults
+// are otherwise a large share of the run time on virtual machines (one fault per 4 KiB).
+template <class V>
+void allocate(V& v, std::size_t n) {
+    v.reserve(n);
+#ifdef __linux__
+    constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+    const std::size_t bytes = n * sizeof(typename V::value_type);
+    if (bytes >= 4 * kHuge) {
+        const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
+        const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(v.data()) + bytes) & ~(kHuge - 1);
+        if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+    }
+#endif
+    v.resize(n);
+}
+
 inline Vec3f unit_or_zero(const Vec3& g) {
     const double len = length(g);
     if (!(len > 0) || !std::isfinite(len)) return {0.f, 0.f, 0.f};
@@ -69,11 +90,12 @@ public:
             for (std::size_t q = r.begin(); q != r.end(); ++q) scan_row(q % ny_, q / ny_);
         });
         // (B) counts per row, then their prefix sums.
-        std::atomic<std::size_t> tunnels{0};
+        std::atomic<std::size_t> tunnels{0}, unresolved{0};
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny_ * nz_, 16), [&](const auto& r) {
-            std::size_t local = 0;
-            for (std::size_t q = r.begin(); q != r.end(); ++q) local += count_row(q % ny_, q / ny_);
-            tunnels += local;
+            TunnelCount local;
+            for (std::size_t q = r.begin(); q != r.end(); ++q) count_row(q % ny_, q / ny_, local);
+            tunnels += local.tubes;
+            unresolved += local.unresolved;
         });
         std::uint64_t nv = 0, nt = 0;
         for (EdgeRow& row : rows_) {
@@ -87,11 +109,12 @@ public:
                         " vertices, more than 32-bit indices can address");
         st.classify_seconds = timer.seconds();
         st.tunnels = tunnels;
+        st.unresolved_tunnels = unresolved;
 
         timer.reset();
-        mesh.positions.resize(nv);
-        mesh.normals.resize(nv);
-        mesh.indices.resize(3 * nt);
+        allocate(mesh.positions, nv);
+        allocate(mesh.normals, nv);
+        allocate(mesh.indices, 3 * nt);
         st.allocate_seconds = timer.seconds();
 
         // (C) vertices, in z-slabs so that each slab's gradient cache sweeps upwards and frees what
@@ -202,24 +225,27 @@ private:
         }
     }
 
-    // (B) Returns the number of tunnels chosen in the cell row.
-    std::size_t count_row(std::size_t j, std::size_t k) {
+    struct TunnelCount {
+        std::size_t tubes = 0, unresolved = 0;
+    };
+
+    // (B) Counts of row (j, k) and its cell row.
+    void count_row(std::size_t j, std::size_t k, TunnelCount& tc) {
         EdgeRow& r = row(j, k);
         r.cy = j + 1 < ny_ ? count_crossings(row_ptr(j, k), row_ptr(j + 1, k), span_of({&r, &row(j + 1, k)}, nx_)) : 0;
         r.cz = k + 1 < nz_ ? count_crossings(row_ptr(j, k), row_ptr(j, k + 1), span_of({&r, &row(j, k + 1)}, nx_)) : 0;
         r.triangles = 0;
         r.centres = 0;
-        std::size_t tunnels = 0;
         if (j + 1 < ny_ && k + 1 < nz_) {
             for_cells(j, k, [&](std::size_t, int cs, const double* f) {
-                bool tunnel = false;
+                int tunnel = 0;
                 const CellTriangles& ct = cell_triangles(table_, cs, f, tunnel);
                 r.triangles += ct.count;
                 r.centres += ct.centres;
-                tunnels += tunnel;
+                tc.tubes += tunnel == 1;
+                tc.unresolved += tunnel == 2;
             });
         }
-        return tunnels;
     }
 
     // One vertex on the edge from grid point (i, j, k) along `axis`; returns 1 if its gradient vanished.
@@ -288,7 +314,7 @@ private:
             id[9] = z0 + bit(8);
             id[10] = z1;
             id[11] = z1 + bit(10);
-            bool tunnel = false;
+            int tunnel = 0;
             const CellTriangles& ct = cell_triangles(table_, cs, f, tunnel);
             for (int q = 0; q < ct.centres; ++q) {
                 id[CellTriangles::kCentre + q] = centre;

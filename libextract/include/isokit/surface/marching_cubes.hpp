@@ -24,6 +24,7 @@ struct MarchingCubesStats {
     std::size_t vertices = 0, triangles = 0;
     std::size_t interior_vertices = 0;     // MC33-style vertices inside a cell (not on an edge)
     std::size_t tunnels = 0;               // cells whose interior test joined two contours by a tube
+    std::size_t unresolved_tunnels = 0;    // cells with an interior tunnel left as two disks (no tube)
     std::size_t fallback_normals = 0;      // vertices given the area-weighted face normal
 };
 
