@@ -16,5 +16,7 @@ isokit_benchmark(bench_gradient_memory gradient_memory.cpp isokit::gradient isok
 # --- other modules add their programs below, one block each ---
 # --- dividing cubes (samples) ---
 isokit_benchmark(bench_dividing_cubes dividing_cubes_torus.cpp isokit::surface isokit::samples)
+# --- marching cubes (mc) ---
+isokit_benchmark(bench_marching_cubes marching_cubes_bench.cpp isokit::surface isokit::samples)
 # --- export (export) ---
 isokit_benchmark(bench_export export_formats.cpp isokit::export isokit::surface isokit::samples)
