@@ -32,7 +32,9 @@ Format by_content(const std::string& path) {
     const std::size_t got = file.read_some(head, sizeof head);
     if (got >= 4 && std::memcmp(head, "NRRD", 4) == 0) return Format::nrrd;
     if (io::starts_with_gzip_magic(file)) return Format::nifti;  // the one gzip-wrapped format read here
-    if (got >= 348 && std::memcmp(head + 344, "n+1", 4) == 0) return Format::nifti;
+    // "n+1": a single-file NIfTI-1; "ni1": a .hdr of a pair, which read_nifti refuses by name.
+    if (got >= 348 && (std::memcmp(head + 344, "n+1", 4) == 0 || std::memcmp(head + 344, "ni1", 4) == 0))
+        return Format::nifti;
     const std::string text(reinterpret_cast<const char*>(head), got);
     for (const char* key : {"ObjectType", "NDims"})
         if (text.rfind(key, 0) == 0) return Format::metaimage;

@@ -55,8 +55,9 @@ SlicePattern parse_slice_pattern(const std::string& pattern) {
 }
 
 std::string slice_file_name(const SlicePattern& pattern, int number) {
-    char buffer[64];
-    // The conversion is one validated integer conversion of bounded width: nothing else can run.
+    // The conversion is one validated integer conversion of at most 999 characters: nothing else
+    // can run, and the buffer always holds it.
+    char buffer[1024];
     std::snprintf(buffer, sizeof buffer, pattern.conversion.c_str(), number);
     return pattern.prefix + buffer + pattern.suffix;
 }
