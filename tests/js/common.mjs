@@ -1,0 +1,128 @@
+// Shared by the export checks: the manifest export_fixtures writes, the expected data, and
+// comparisons that tolerate the documented quantisation.
+import fs from 'node:fs';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+
+export const here = path.dirname(new URL(import.meta.url).pathname);
+
+// Exit 77 (ctest: skipped) when the npm packages are not installed, saying how to install them.
+export async function need(...modules) {
+  const require = createRequire(path.join(here, 'package.json'));
+  for (const m of modules) {
+    try {
+      require.resolve(m);
+    } catch {
+      console.error(`missing npm package '${m}': run scripts/setup.sh --test (npm ci in tests/js)`);
+      process.exit(77);
+    }
+  }
+}
+
+export function manifest(dir) {
+  if (!dir) {
+    console.error('usage: node <script>.mjs FIXTURE_DIR');
+    process.exit(2);
+  }
+  return JSON.parse(fs.readFileSync(path.join(dir, 'manifest.json'), 'utf8'));
+}
+
+// Written positions and normals (float32 little-endian, positions then normals).
+export function expected(dir, entry) {
+  const buf = fs.readFileSync(path.join(dir, entry.expected));
+  const all = new Float32Array(buf.buffer, buf.byteOffset, buf.byteLength / 4);
+  const n = entry.written_vertices;
+  return { positions: all.subarray(0, 3 * n), normals: all.subarray(3 * n, 6 * n) };
+}
+
+export function angleDeg(a, i, b, j) {
+  const ax = a[3 * i], ay = a[3 * i + 1], az = a[3 * i + 2];
+  const bx = b[3 * j], by = b[3 * j + 1], bz = b[3 * j + 2];
+  const c = (ax * bx + ay * by + az * bz) / (Math.hypot(ax, ay, az) * Math.hypot(bx, by, bz));
+  return (Math.acos(Math.min(1, Math.max(-1, c))) * 180) / Math.PI;
+}
+
+// For each decoded vertex, the written vertex it stands for: the same index when the codec keeps
+// the order, else the nearest written position (Draco's Edgebreaker renumbers vertices).
+export function correspondence(written, decoded, sameOrder, cell) {
+  const n = decoded.length / 3;
+  const match = new Int32Array(n);
+  if (sameOrder) {
+    for (let i = 0; i < n; ++i) match[i] = i;
+    return match;
+  }
+  const key = (x, y, z) => `${Math.floor(x / cell)},${Math.floor(y / cell)},${Math.floor(z / cell)}`;
+  const grid = new Map();
+  for (let j = 0; j < written.length / 3; ++j) {
+    const k = key(written[3 * j], written[3 * j + 1], written[3 * j + 2]);
+    if (!grid.has(k)) grid.set(k, []);
+    grid.get(k).push(j);
+  }
+  for (let i = 0; i < n; ++i) {
+    const x = decoded[3 * i], y = decoded[3 * i + 1], z = decoded[3 * i + 2];
+    let best = Infinity, bestJ = -1;
+    for (let dz = -1; dz <= 1; ++dz)
+      for (let dy = -1; dy <= 1; ++dy)
+        for (let dx = -1; dx <= 1; ++dx) {
+          const list = grid.get(key(x + dx * cell, y + dy * cell, z + dz * cell));
+          if (!list) continue;
+          for (const j of list) {
+            const d = Math.hypot(written[3 * j] - x, written[3 * j + 1] - y, written[3 * j + 2] - z);
+            if (d < best) (best = d), (bestJ = j);
+          }
+        }
+    match[i] = bestJ;
+  }
+  return match;
+}
+
+// Compares what a decoder/loader produced with what isokit wrote; returns a list of problems.
+export function compare(entry, exp, positions, normals) {
+  const problems = [];
+  const n = positions.length / 3;
+  if (n !== entry.vertices) problems.push(`${n} vertices, expected ${entry.vertices}`);
+  if (normals.length !== positions.length) problems.push('NORMAL and POSITION counts differ');
+  if (problems.length || n === 0) return problems;
+  const cell = Math.max(entry.position_tolerance * 4, 1e-4);
+  const match = correspondence(exp.positions, positions, entry.same_order, cell);
+  let worstPos = 0, worstAngle = 0;
+  for (let i = 0; i < n; ++i) {
+    const j = match[i];
+    if (j < 0) {
+      problems.push(`vertex ${i} has no written vertex near it`);
+      break;
+    }
+    worstPos = Math.max(worstPos, Math.hypot(exp.positions[3 * j] - positions[3 * i],
+      exp.positions[3 * j + 1] - positions[3 * i + 1], exp.positions[3 * j + 2] - positions[3 * i + 2]));
+    worstAngle = Math.max(worstAngle, angleDeg(exp.normals, j, normals, i));
+  }
+  if (worstPos > entry.position_tolerance)
+    problems.push(`position off by ${worstPos} (tolerance ${entry.position_tolerance})`);
+  if (worstAngle > entry.normal_tolerance_deg)
+    problems.push(`normal off by ${worstAngle.toFixed(4)} deg (tolerance ${entry.normal_tolerance_deg})`);
+  return problems;
+}
+
+// A glTF or GLB file as {json, buffers}: just enough container parsing to reach bufferView bytes.
+export function loadGltf(dir, file) {
+  const bytes = fs.readFileSync(path.join(dir, file));
+  let json, bin = null;
+  if (bytes.subarray(0, 4).toString('latin1') === 'glTF') {
+    const jsonLength = bytes.readUInt32LE(12);
+    json = JSON.parse(bytes.subarray(20, 20 + jsonLength).toString('utf8'));
+    const at = 20 + jsonLength;
+    if (at + 8 <= bytes.length) bin = bytes.subarray(at + 8, at + 8 + bytes.readUInt32LE(at));
+  } else {
+    json = JSON.parse(bytes.toString('utf8'));
+  }
+  const buffers = (json.buffers ?? []).map((b, i) => {
+    if (b.uri === undefined) return i === 0 ? bin : null;
+    if (b.uri.startsWith('data:')) return Buffer.from(b.uri.split(',')[1], 'base64');
+    return fs.readFileSync(path.join(dir, decodeURIComponent(b.uri)));
+  });
+  const view = (i) => {
+    const v = json.bufferViews[i];
+    return buffers[v.buffer].subarray(v.byteOffset ?? 0, (v.byteOffset ?? 0) + v.byteLength);
+  };
+  return { json, buffers, view };
+}

@@ -1,0 +1,30 @@
+// Every file isokit writes must pass the Khronos glTF-Validator with zero errors and zero warnings
+// (infos and hints are printed, not failed).
+import fs from 'node:fs';
+import path from 'node:path';
+import { need, manifest } from './common.mjs';
+
+await need('gltf-validator');
+const validator = (await import('gltf-validator')).default;
+
+const dir = process.argv[2];
+let failed = 0;
+for (const entry of manifest(dir)) {
+  const file = path.join(dir, entry.file);
+  const report = await validator.validateBytes(new Uint8Array(fs.readFileSync(file)), {
+    uri: entry.file,
+    maxIssues: 100,
+    externalResourceFunction: (uri) =>
+      Promise.resolve(new Uint8Array(fs.readFileSync(path.join(dir, decodeURIComponent(uri))))),
+  });
+  const i = report.issues;
+  const ok = i.numErrors === 0 && i.numWarnings === 0;
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${entry.file}: ${i.numErrors} errors, ${i.numWarnings} warnings, ` +
+    `${i.numInfos} infos, ${i.numHints} hints`);
+  for (const m of i.messages) console.log(`       ${['error', 'warning', 'info', 'hint'][m.severity]} ${m.code} ${m.pointer ?? ''}: ${m.message}`);
+  if (!ok) ++failed;
+}
+if (failed) {
+  console.error(`${failed} file(s) with validator errors or warnings`);
+  process.exit(1);
+}

@@ -1,0 +1,32 @@
+# Scripted tests (shell, Node.js, Python) run by ctest. Included by tests/CMakeLists.txt.
+# One block per module, each clearly marked; add new blocks below the existing ones.
+
+# --- export (export): files checked by the ecosystem's own tools ---
+# export_fixtures writes every kind of file isokit exports (plus what each should contain); the
+# Node scripts in tests/js check them with the Khronos glTF-Validator, Google's draco3d decoder and
+# three.js in headless Chromium. The npm packages come from tests/js/package-lock.json, installed
+# by `scripts/setup.sh --test` (npm ci); nothing is fetched at run time. Without them the scripts
+# exit 77 and ctest reports the tests as skipped.
+add_executable(export_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/export/tools/export_fixtures.cpp)
+target_link_libraries(export_fixtures PRIVATE isokit::export isokit::surface isokit::samples nlohmann_json::nlohmann_json)
+target_compile_definitions(export_fixtures PRIVATE ISOKIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+set(ISOKIT_EXPORT_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/export-fixtures)
+add_test(NAME "export: write fixtures" COMMAND export_fixtures ${ISOKIT_EXPORT_FIXTURES})
+set_tests_properties("export: write fixtures" PROPERTIES FIXTURES_SETUP isokit_export_files TIMEOUT 300)
+
+find_program(ISOKIT_NODE node)
+set(ISOKIT_JS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/js)
+if(ISOKIT_NODE)
+  foreach(_check IN ITEMS validate draco_decode three_load)
+    add_test(NAME "export: ${_check}" COMMAND ${ISOKIT_NODE} ${ISOKIT_JS_DIR}/${_check}.mjs ${ISOKIT_EXPORT_FIXTURES})
+    set_tests_properties("export: ${_check}" PROPERTIES FIXTURES_REQUIRED isokit_export_files
+      SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()
+
+# Exactly one tinygltf implementation in a binary that links isokit::export (see
+# libextract/export_deps.cmake): no libdraco.so / libtinygltf.so, one definition of a tinygltf function.
+add_test(NAME "export: one tinygltf" COMMAND sh -c
+  "! readelf -d \"$0\" | grep -E 'libdraco|libtinygltf' && test \"$(nm -C \"$0\" | grep -c ' T tinygltf::TinyGLTF::LoadBinaryFromMemory')\" = 1"
+  $<TARGET_FILE:test_export>)
+# --- end export ---
