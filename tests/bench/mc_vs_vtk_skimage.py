@@ -58,13 +58,13 @@ def run_vtk(path, dims, iso, threads, repeat):
         fe.ComputeNormalsOn()
         fe.ComputeGradientsOff()
         fe.ComputeScalarsOff()
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fe.Update()
-        dt = time.perf_counter() - t
+        dt, dc = time.perf_counter() - t, time.process_time() - c
         out = fe.GetOutput()
         tris = out.GetNumberOfCells()
         if best is None or dt < best["total_s"]:
-            best = {"total_s": dt, "triangles": tris, "vertices": out.GetNumberOfPoints()}
+            best = {"total_s": dt, "cpu_s": dc, "triangles": tris, "vertices": out.GetNumberOfPoints()}
         del fe, out
     best["peak_bytes"] = peak_bytes() - base
     best["backend"] = smp.GetBackend()
@@ -77,11 +77,11 @@ def run_skimage(path, dims, iso, repeat):
     base = rss_bytes()
     best = None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         verts, faces, normals, values = measure.marching_cubes(vol, level=iso)
-        dt = time.perf_counter() - t
+        dt, dc = time.perf_counter() - t, time.process_time() - c
         if best is None or dt < best["total_s"]:
-            best = {"total_s": dt, "triangles": len(faces), "vertices": len(verts)}
+            best = {"total_s": dt, "cpu_s": dc, "triangles": len(faces), "vertices": len(verts)}
         del verts, faces, normals, values
     best["peak_bytes"] = peak_bytes() - base
     return best
@@ -153,17 +153,18 @@ def main():
         rows.append((f"vtkFlyingEdges3D ({vtk['backend']})", vtk))
         if ski:
             rows.append(("skimage (1 thread)", ski))
-        print(f"{'tool':28s} {'total s':>8s} {'classify':>8s} {'normals':>8s} {'triangles':>9s} "
+        print(f"{'tool':28s} {'total s':>8s} {'cpu s':>8s} {'classify':>8s} {'normals':>8s} {'triangles':>9s} "
               f"{'Mtri/s':>7s} {'triangles':>10s} {'peak MiB':>9s} {'peak/(vol+mesh)':>15s}")
         for name, r in rows:
             mesh = r.get("mesh_bytes", r["vertices"] * 24 + r["triangles"] * 12)
             st = lambda k: f"{r[k]:8.3f}" if k in r else f"{'-':>8s}"
-            print(f"{name:28s} {r['total_s']:8.3f} {st('classify_s')} {st('normals_s')} {st('triangles_s'):>9s} "
+            print(f"{name:28s} {r['total_s']:8.3f} {r['cpu_s']:8.3f} {st('classify_s')} {st('normals_s')} {st('triangles_s'):>9s} "
                   f"{r['triangles'] / r['total_s'] / 1e6:7.2f} {r['triangles']:10d} {mib(r['peak_bytes']):9.1f} "
                   f"{(vol_bytes + r['peak_bytes']) / (vol_bytes + mesh):15.2f}")  # peak is beyond the volume
         c, g = results.get("central"), results.get("goss:4:7")
         for flt, r in results.items():
-            print(f"ratio isokit {flt} / vtkFlyingEdges3D time: {r['total_s'] / vtk['total_s']:.2f}"
+            print(f"ratio isokit {flt} / vtkFlyingEdges3D wall time: {r['total_s'] / vtk['total_s']:.2f}, "
+                  f"cpu time: {r['cpu_s'] / vtk['cpu_s']:.2f}"
                   + (f"; / skimage: {r['total_s'] / ski['total_s']:.3f}" if ski else ""))
         if c and g:
             print(f"ratio goss:4:7 / central total time: {g['total_s'] / c['total_s']:.2f}, "

@@ -80,7 +80,10 @@ class Extractor {
 public:
     Extractor(const Volume& volume, const VolumeView<T>& view, double iso, const GradientField& field)
         : volume_(volume), view_(view), cls_(view, iso), field_(field), table_(case_table()),
-          nx_(volume.dims[0]), ny_(volume.dims[1]), nz_(volume.dims[2]), rows_(ny_ * nz_) {}
+          nx_(volume.dims[0]), ny_(volume.dims[1]), nz_(volume.dims[2]), rows_(ny_ * nz_) {
+        for (int cs = 0; cs < 256; ++cs)
+            needs_values_[cs] = table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].may_tunnel;
+    }
 
     TriangleMesh run(int threads, MarchingCubesStats& st) {
         TriangleMesh mesh;
@@ -93,7 +96,8 @@ public:
         std::atomic<std::size_t> tunnels{0}, unresolved{0};
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny_ * nz_, 16), [&](const auto& r) {
             TunnelCount local;
-            for (std::size_t q = r.begin(); q != r.end(); ++q) count_row(q % ny_, q / ny_, local);
+            std::vector<std::uint8_t> scratch(nx_);
+            for (std::size_t q = r.begin(); q != r.end(); ++q) count_row(q % ny_, q / ny_, local, scratch);
             tunnels += local.tubes;
             unresolved += local.unresolved;
         });
@@ -147,7 +151,9 @@ public:
         if (ny_ > 1 && nz_ > 1) {
             tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (ny_ - 1) * (nz_ - 1), 16), [&](const auto& r) {
                 std::size_t bad = 0;
-                for (std::size_t q = r.begin(); q != r.end(); ++q) bad += emit_triangles(q % (ny_ - 1), q / (ny_ - 1), mesh);
+                std::vector<std::uint8_t> scratch(nx_);
+                for (std::size_t q = r.begin(); q != r.end(); ++q)
+                    bad += emit_triangles(q % (ny_ - 1), q / (ny_ - 1), mesh, scratch);
                 centre_flagged += bad;
             });
         }
@@ -196,33 +202,50 @@ private:
         return n;
     }
 
-    // Calls fn(i, case, f) for every cell (i, j, k) the surface crosses, f = corner values - iso.
+    // Calls fn(i, case, f) for every cell (i, j, k) the surface crosses. f holds the corner values
+    // minus iso, or is null when the case needs no values (no ambiguous face, no possible tunnel).
+    // `scratch` (nx bytes, owned by the calling task) receives the inside bits of the four rows.
     template <class Fn>
-    void for_cells(std::size_t j, std::size_t k, Fn&& fn) {
+    void for_cells(std::size_t j, std::size_t k, std::vector<std::uint8_t>& scratch, Fn&& fn) {
         const Span s = span_of({&row(j, k), &row(j + 1, k), &row(j, k + 1), &row(j + 1, k + 1)}, std::int64_t(nx_));
         if (s.lo >= s.hi) return;  // cells s.lo .. s.hi - 1
-        const T* p0 = row_ptr(j, k);
-        const T* p2 = row_ptr(j + 1, k);
-        const T* p4 = row_ptr(j, k + 1);
-        const T* p6 = row_ptr(j + 1, k + 1);
-        double f[8];
-        f[0] = cls_.f(p0[s.lo]);
-        f[2] = cls_.f(p2[s.lo]);
-        f[4] = cls_.f(p4[s.lo]);
-        f[6] = cls_.f(p6[s.lo]);
-        for (std::int64_t i = s.lo; i < s.hi; ++i) {
-            f[1] = cls_.f(p0[i + 1]);
-            f[3] = cls_.f(p2[i + 1]);
-            f[5] = cls_.f(p4[i + 1]);
-            f[7] = cls_.f(p6[i + 1]);
-            int cs = 0;
-            for (int c = 0; c < 8; ++c) cs |= int(f[c] >= 0) << c;
-            if (cs != 0 && cs != 255) fn(std::size_t(i), cs, f);
-            f[0] = f[1];
-            f[2] = f[3];
-            f[4] = f[5];
-            f[6] = f[7];
+        const T* p[4] = {row_ptr(j, k), row_ptr(j + 1, k), row_ptr(j, k + 1), row_ptr(j + 1, k + 1)};
+        // Bits 0, 2, 4, 6 of e[i]: the four rows at point i; a cell's case is e[i] | e[i + 1] << 1.
+        std::uint8_t* e = scratch.data();
+        if (cls_.identity) {
+            const T thr = cls_.threshold;
+            const bool none = cls_.none_inside;
+            for (std::int64_t i = s.lo; i <= s.hi; ++i)
+                e[i] = none ? 0
+                            : std::uint8_t((p[0][i] >= thr) | ((p[1][i] >= thr) << 2) | ((p[2][i] >= thr) << 4) |
+                                           ((p[3][i] >= thr) << 6));
+        } else {
+            for (std::int64_t i = s.lo; i <= s.hi; ++i)
+                e[i] = std::uint8_t(cls_.inside(p[0][i]) | (cls_.inside(p[1][i]) << 2) | (cls_.inside(p[2][i]) << 4) |
+                                    (cls_.inside(p[3][i]) << 6));
         }
+        for (std::int64_t i = s.lo; i < s.hi; ++i) {
+            const int cs = e[i] | (e[i + 1] << 1);
+            if (cs == 0 || cs == 255) continue;
+            if (!needs_values_[cs]) {
+                fn(std::size_t(i), cs, static_cast<const double*>(nullptr));
+                continue;
+            }
+            double f[8];
+            for (int q = 0; q < 4; ++q) {
+                f[2 * q] = cls_.f(p[q][i]);
+                f[2 * q + 1] = cls_.f(p[q][i + 1]);
+            }
+            fn(std::size_t(i), cs, static_cast<const double*>(f));
+        }
+    }
+
+    const CellTriangles& triangles_of(int cs, const double* f, int& tunnel) const {
+        if (!f) {
+            tunnel = 0;
+            return table_.entries[table_.first_entry[cs]].disks;
+        }
+        return cell_triangles(table_, cs, f, tunnel);
     }
 
     struct TunnelCount {
@@ -230,16 +253,16 @@ private:
     };
 
     // (B) Counts of row (j, k) and its cell row.
-    void count_row(std::size_t j, std::size_t k, TunnelCount& tc) {
+    void count_row(std::size_t j, std::size_t k, TunnelCount& tc, std::vector<std::uint8_t>& scratch) {
         EdgeRow& r = row(j, k);
         r.cy = j + 1 < ny_ ? count_crossings(row_ptr(j, k), row_ptr(j + 1, k), span_of({&r, &row(j + 1, k)}, nx_)) : 0;
         r.cz = k + 1 < nz_ ? count_crossings(row_ptr(j, k), row_ptr(j, k + 1), span_of({&r, &row(j, k + 1)}, nx_)) : 0;
         r.triangles = 0;
         r.centres = 0;
         if (j + 1 < ny_ && k + 1 < nz_) {
-            for_cells(j, k, [&](std::size_t, int cs, const double* f) {
+            for_cells(j, k, scratch, [&](std::size_t, int cs, const double* f) {
                 int tunnel = 0;
-                const CellTriangles& ct = cell_triangles(table_, cs, f, tunnel);
+                const CellTriangles& ct = triangles_of(cs, f, tunnel);
                 r.triangles += ct.count;
                 r.centres += ct.centres;
                 tc.tubes += tunnel == 1;
@@ -273,15 +296,13 @@ private:
         std::size_t bad = 0;
         const T* p = row_ptr(j, k);
         if (r.cx)
-            for (std::int64_t i = r.lo; i <= r.hi; ++i) {
-                const double fa = cls_.f(p[i]), fb = cls_.f(p[i + 1]);
-                if ((fa >= 0) != (fb >= 0)) bad += vertex(mesh, id++, 0, std::size_t(i), j, k, fa, fb, cache);
-            }
+            for (std::int64_t i = r.lo; i <= r.hi; ++i)
+                if (cls_.inside(p[i]) != cls_.inside(p[i + 1]))
+                    bad += vertex(mesh, id++, 0, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(p[i + 1]), cache);
         auto across = [&](const T* q, Span s, int axis) {
-            for (std::int64_t i = s.lo; i <= s.hi; ++i) {
-                const double fa = cls_.f(p[i]), fb = cls_.f(q[i]);
-                if ((fa >= 0) != (fb >= 0)) bad += vertex(mesh, id++, axis, std::size_t(i), j, k, fa, fb, cache);
-            }
+            for (std::int64_t i = s.lo; i <= s.hi; ++i)
+                if (cls_.inside(p[i]) != cls_.inside(q[i]))
+                    bad += vertex(mesh, id++, axis, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(q[i]), cache);
         };
         if (r.cy) across(row_ptr(j + 1, k), span_of({&r, &row(j + 1, k)}, nx_), 1);
         if (r.cz) across(row_ptr(j, k + 1), span_of({&r, &row(j, k + 1)}, nx_), 2);
@@ -290,14 +311,14 @@ private:
 
     // (D) Triangles of cell row (j, k), with the vertex numbers of its edges followed along x by
     // running counters (Flying Edges' trick: no per-edge index storage).
-    std::size_t emit_triangles(std::size_t j, std::size_t k, TriangleMesh& mesh) {
+    std::size_t emit_triangles(std::size_t j, std::size_t k, TriangleMesh& mesh, std::vector<std::uint8_t>& scratch) {
         const EdgeRow &r00 = row(j, k), &r10 = row(j + 1, k), &r01 = row(j, k + 1), &r11 = row(j + 1, k + 1);
         std::uint64_t x00 = r00.first_vertex, x10 = r10.first_vertex, x01 = r01.first_vertex, x11 = r11.first_vertex;
         std::uint64_t y0 = r00.y_base(), y1 = r01.y_base(), z0 = r00.z_base(), z1 = r10.z_base();
         std::uint64_t centre = r00.centre_base(), tri = r00.first_triangle;
         std::uint32_t* out = mesh.indices.data();
         std::size_t bad = 0;
-        for_cells(j, k, [&](std::size_t i, int cs, const double* f) {
+        for_cells(j, k, scratch, [&](std::size_t i, int cs, const double* f) {
             unsigned cr = 0;  // bit e: edge e crosses
             for (int e = 0; e < 12; ++e) cr |= unsigned(((cs >> kEdgeCorners.a[e]) ^ (cs >> kEdgeCorners.b[e])) & 1) << e;
             auto bit = [&](int e) { return std::uint64_t((cr >> e) & 1); };
@@ -315,7 +336,7 @@ private:
             id[10] = z1;
             id[11] = z1 + bit(10);
             int tunnel = 0;
-            const CellTriangles& ct = cell_triangles(table_, cs, f, tunnel);
+            const CellTriangles& ct = triangles_of(cs, f, tunnel);
             for (int q = 0; q < ct.centres; ++q) {
                 id[CellTriangles::kCentre + q] = centre;
                 bad += centre_vertex(mesh, centre++, ct.centre_edges[q], id);
@@ -389,6 +410,7 @@ private:
     const CaseTable& table_;
     std::size_t nx_, ny_, nz_;
     std::vector<EdgeRow> rows_;
+    std::array<bool, 256> needs_values_{};
 };
 
 }  // namespace
