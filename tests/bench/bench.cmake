@@ -14,6 +14,8 @@ endfunction()
 isokit_benchmark(bench_gradient gradient_throughput.cpp isokit::gradient isokit::samples benchmark::benchmark)
 isokit_benchmark(bench_gradient_memory gradient_memory.cpp isokit::gradient isokit::samples)
 # --- other modules add their programs below, one block each ---
+# --- filter benchmark and `--gradient auto` calibration (bench) ---
+isokit_benchmark(calibrate_auto_filter calibrate_auto_filter.cpp isokit::extract isokit::samples)
 # --- dividing cubes (samples) ---
 isokit_benchmark(bench_dividing_cubes dividing_cubes_torus.cpp isokit::surface isokit::samples)
 # --- marching cubes (mc) ---
