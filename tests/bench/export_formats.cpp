@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <functional>
 #include <filesystem>
 #include <unordered_map>
 
@@ -51,15 +53,26 @@ std::vector<std::size_t> match(const TriangleMesh& written, const TriangleMesh& 
     return out;
 }
 
-double median_seconds(const std::function<void()>& f, int runs = 5) {
-    std::vector<double> t;
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+// Median wall and CPU seconds of `runs` calls. On a shared machine CPU time is the figure to trust;
+// wall time also holds the fsync of each atomic write.
+std::pair<double, double> median_seconds(const std::function<void()>& f, int runs = 5) {
+    std::vector<double> wall, cpu;
     for (int r = 0; r < runs; ++r) {
         Timer timer;
+        const double c0 = cpu_seconds();
         f();
-        t.push_back(timer.seconds());
+        cpu.push_back(cpu_seconds() - c0);
+        wall.push_back(timer.seconds());
     }
-    std::sort(t.begin(), t.end());
-    return t[t.size() / 2];
+    std::sort(wall.begin(), wall.end());
+    std::sort(cpu.begin(), cpu.end());
+    return {wall[runs / 2], cpu[runs / 2]};
 }
 
 }  // namespace
@@ -114,13 +127,14 @@ int main(int argc, char** argv) {
                               {"GLB", "t.glb", {}},              {".gltf + .bin", "t.gltf", {}},
                               {"GLB Draco (defaults)", "td.glb", draco}, {"GLB meshopt (defaults)", "tm.glb", meshopt},
                               {"OBJ (OpenMesh)", "t.obj", {}},   {"OFF (OpenMesh)", "t.off", {}}};
-    std::printf("\n| format | bytes | bytes/triangle | write ms (median of 5) |\n|---|---|---|---|\n");
+    std::printf("\n| format | bytes | bytes/triangle | write CPU ms | write wall ms |\n|---|---|---|---|---|\n");
     for (const Format& f : formats) {
         const std::string path = dir + "/" + f.file;
-        const double sec = median_seconds([&] { write_mesh(path, goss, f.options); });
+        const auto [wall, cpu] = median_seconds([&] { write_mesh(path, goss, f.options); });
         std::uintmax_t bytes = std::filesystem::file_size(path);
         if (std::string(f.file) == "t.gltf") bytes += std::filesystem::file_size(dir + "/t.bin");
-        std::printf("| %s | %ju | %.2f | %.1f |\n", f.name, bytes, double(bytes) / goss.triangle_count(), sec * 1e3);
+        std::printf("| %s | %ju | %.2f | %.0f | %.0f |\n", f.name, bytes, double(bytes) / goss.triangle_count(), cpu * 1e3,
+                    wall * 1e3);
     }
     return 0;
 }

@@ -250,6 +250,11 @@ void put_u32(std::string& out, std::uint32_t v) {
 
 void write_gltf(const std::string& path, const GeometryView& g, const ExportOptions& o, bool binary) {
     check_geometry(path, g);
+    if (binary && !o.draco.enabled && !o.meshopt.enabled) {
+        // Refuse before building a buffer of that size: the plain layout's size is known.
+        const std::uint64_t n = g.vertex_count(), idx = g.points() ? 0 : g.indices->size();
+        check_glb_size(path, 28 + 24 * n + (n <= 0xFFFF ? 2 : 4) * idx);
+    }
     Document d;
     json& doc = d.doc;
     doc["asset"] = {{"version", "2.0"}, {"generator", o.generator.empty() ? "isokit" : o.generator}};

@@ -103,7 +103,9 @@ MeshFile read_mesh_file(const std::string& path) {
     const std::string ext = lower_extension(path);
     if (ext == ".ply") return read_ply(path);
     if (ext == ".gltf" || ext == ".glb") return read_gltf(path);
-    if (ext == ".obj" || ext == ".off") return read_openmesh(path);
+    if (ext == ".obj" || ext == ".off")
+        throw Error(path + ": isokit writes OBJ/OFF but reads only PLY and glTF/GLB (OpenMesh's OBJ reader is not "
+                           "safe on damaged files)");
     // No telling extension: look at the first bytes.
     std::ifstream in(path, std::ios::binary);
     char magic[4] = {0, 0, 0, 0};

@@ -4,13 +4,10 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
-#include <filesystem>
 #include <sstream>
 
 #include "isokit/atomic_file.hpp"
 #include "isokit/error.hpp"
-#include "read_whole_file.hpp"
-#include "vertex_normals.hpp"
 
 namespace isokit {
 
@@ -63,42 +60,6 @@ void write_openmesh(const std::string& path, const GeometryView& g, ExportFormat
     if (!OpenMesh::IO::write_mesh(m, out, ext, OpenMesh::IO::Options::VertexNormal, 9))
         throw Error(path + ": OpenMesh could not write the " + ext + " data");
     write_file_atomically(path, out.str());
-}
-
-MeshFile read_openmesh(const std::string& path) {
-    read_whole_file(path);  // a clear Error for a missing or unreadable file
-    std::string ext = std::filesystem::path(path).extension().string();
-    if (!ext.empty()) ext = ext.substr(1);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    OMesh m;
-    m.request_vertex_normals();
-    OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal;
-    const QuietOpenMesh quiet;
-    // By file name: OpenMesh's stream reader for OFF ignores the normals of an NOFF header.
-    if (!OpenMesh::IO::read_mesh(m, path, opt)) throw Error(path + ": OpenMesh cannot read it as " + ext);
-    MeshFile f;
-    f.mesh.positions.reserve(m.n_vertices());
-    for (auto v : m.vertices()) {
-        const auto& q = m.point(v);
-        f.mesh.positions.push_back({q[0], q[1], q[2]});
-    }
-    for (auto face : m.faces())
-        for (auto v : m.fv_range(face)) f.mesh.indices.push_back(static_cast<std::uint32_t>(v.idx()));
-    f.points = m.n_faces() == 0;
-    if (opt.check(OpenMesh::IO::Options::VertexNormal)) {
-        for (auto v : m.vertices()) {
-            const auto& q = m.normal(v);
-            f.mesh.normals.push_back({q[0], q[1], q[2]});
-        }
-    } else {
-        if (f.points && !f.mesh.positions.empty()) throw Error(path + ": a point cloud without normals");
-        f.mesh.normals = area_weighted_normals(f.mesh.positions, f.mesh.indices);
-    }
-    for (std::size_t i = 0; i < f.mesh.positions.size(); ++i)
-        for (int a = 0; a < 3; ++a)
-            if (!std::isfinite(f.mesh.positions[i][a]) || !std::isfinite(f.mesh.normals[i][a]))
-                throw Error(path + ": vertex " + std::to_string(i) + " is not finite");
-    return f;
 }
 
 }  // namespace isokit

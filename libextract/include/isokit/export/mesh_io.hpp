@@ -29,7 +29,7 @@ struct MeshFile {
 };
 
 // Reads .ply (binary LE/BE, ASCII), .gltf/.glb (plain, Draco, meshopt); throws Error naming the file
-// for anything malformed, truncated or unsupported.
+// for anything malformed, truncated or unsupported (OBJ/OFF included: they are write-only).
 MeshFile read_mesh_file(const std::string& path);
 // Same, insisting on triangles / points.
 TriangleMesh read_mesh(const std::string& path);

@@ -1,6 +1,8 @@
 #pragma once
-// OBJ and OFF through OpenMesh's own writers and readers (positions and vertex normals). OpenMesh
-// stores a half-edge mesh, so a non-manifold triangle is refused with an Error rather than dropped.
+// OBJ and OFF through OpenMesh's own writers (positions and vertex normals). OpenMesh stores a
+// half-edge mesh, so a non-manifold triangle is refused with an Error rather than dropped.
+// Write-only: OpenMesh 9.0's OBJ reader corrupts the heap on damaged input (found by
+// tests/export/test_corruption.cpp), so isokit does not read OBJ/OFF.
 #include <string>
 
 #include "isokit/export/export_options.hpp"
@@ -11,6 +13,5 @@ namespace isokit {
 
 // format: ExportFormat::obj or ExportFormat::off. Written atomically.
 void write_openmesh(const std::string& path, const GeometryView& geometry, ExportFormat format);
-MeshFile read_openmesh(const std::string& path);
 
 }  // namespace isokit
