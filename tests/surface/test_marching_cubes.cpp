@@ -137,6 +137,11 @@ TEST_CASE("an iso value outside the value range gives a valid empty mesh", "[mar
     }
     const Volume one = volume_from<std::uint16_t>({1, 1, 1}, [](auto, auto, auto) { return 7; });
     CHECK(extract(one, 7.0).vertex_count() == 0);
+    // A single slice has crossed edges but no cells: no surface, and no stray vertices.
+    const Volume slice = volume_from<float>({6, 5, 1}, [](double i, double j, auto) { return i + j; });
+    const TriangleMesh flat = extract(slice, 4.5);
+    CHECK(flat.vertex_count() == 0);
+    CHECK(flat.triangle_count() == 0);
 }
 
 TEST_CASE("integer voxels, value scaling and spacing are honoured", "[marching_cubes]") {

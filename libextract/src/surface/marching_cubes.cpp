@@ -426,8 +426,17 @@ TriangleMesh marching_cubes(const Volume& volume, double iso, const GradientFiel
     if (volume.voxel_count() == 0) throw Error("marching cubes: " + volume.source + ": empty volume");
     MarchingCubesStats st;
     TriangleMesh mesh;
-    const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-    tbb::task_arena arena(threads);
+    if (volume.dims[0] < 2 || volume.dims[1] < 2 || volume.dims[2] < 2) {
+        // No cells, so no surface (and no vertices that no triangle would use).
+        st.total_seconds = total.seconds();
+        if (stats) *stats = st;
+        return mesh;
+    }
+    const int cores = std::max(1, tbb::info::default_concurrency());
+    const int threads = options.threads > 0 ? options.threads : cores;
+    // More workers than cores would only oversubscribe (and make TBB print a warning); the work
+    // split still follows `threads`, which the output does not depend on.
+    tbb::task_arena arena(std::min(threads, cores));
     arena.execute([&] {
         visit(volume, [&](const auto& view) {
             using T = std::remove_cv_t<std::remove_pointer_t<decltype(view.data)>>;

@@ -9,7 +9,7 @@
 namespace isokit {
 
 struct MarchingCubesOptions {
-    int threads = 0;  // 0: all cores. The output is the same bytes for every thread count.
+    int threads = 0;  // 0: all cores (more than the cores are not started). Same bytes for every count.
 };
 
 // Timings of the stages, seconds, and counts (filled when `stats` is given).
