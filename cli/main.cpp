@@ -1,2 +1,69 @@
+// The isokit command: wires readers, gradient filters, extraction and export together; it holds no
+// algorithm. Exit codes: 0 success, 1 bad data or failure (isokit::Error or anything else), 2 bad
+// usage (CLI11's message). It never lets an exception escape.
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
-int main() { std::puts("isokit: under construction"); return 0; }
+#include <exception>
+#include <iostream>
+#include <new>
+
+#include "commands.hpp"
+#include "isokit/error.hpp"
+
+#ifndef ISOKIT_VERSION
+#define ISOKIT_VERSION "unknown"
+#endif
+
+namespace {
+
+int fail(const char* message) {
+    std::cout.flush();
+    std::cerr << "isokit: error: " << message << '\n';
+    return 1;
+}
+
+int run(int argc, char** argv) {
+    using namespace isokit::cli;
+    CLI::App app{"isokit: iso-surfaces from volume data, with normals from Goss's adjustable gradient filter",
+                 "isokit"};
+    app.set_version_flag("--version", ISOKIT_VERSION);
+    app.require_subcommand(1);
+
+    // One line per subcommand (see commands.hpp).
+    register_info(app);
+    register_filter(app);
+    register_extract(app);
+    register_points(app);
+    register_render(app);
+    register_compare(app);
+    register_bench(app);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::RuntimeError& e) {
+        // Thrown by a command that has already reported its failure and only sets the exit code.
+        return e.get_exit_code();
+    } catch (const CLI::ParseError& e) {
+        // Help and --version exit 0; every other parse or validation error is bad usage.
+        const int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const isokit::Error& e) {
+        return fail(e.what());
+    } catch (const std::bad_alloc&) {
+        return fail("out of memory (try a smaller volume or --max-memory to be told before allocating)");
+    } catch (const std::exception& e) {
+        return fail(e.what());
+    } catch (...) {
+        return fail("unexpected failure");
+    }
+}

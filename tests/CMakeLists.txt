@@ -26,6 +26,9 @@ isokit_test(surface isokit::surface isokit::samples isokit::export)
 isokit_test(export isokit::export isokit::samples isokit::surface)
 isokit_test(render isokit::render isokit::export isokit::samples isokit::surface)
 isokit_test(cli isokit::core)
+if(TARGET test_cli)
+  add_dependencies(test_cli isokit)
+endif()
 
 # Scripted tests (validators, browsers, CLI end to end) live in tests/scripts.cmake.
 include(${CMAKE_CURRENT_SOURCE_DIR}/scripts.cmake OPTIONAL)

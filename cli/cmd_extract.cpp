@@ -1,0 +1,114 @@
+// isokit extract VOLUME --iso V -o OUT: marching cubes with normals from the chosen gradient
+// filter, exported as PLY or glTF/GLB.
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+#include "isokit/export/mesh_io.hpp"
+#include "isokit/gradient/gradient_field.hpp"
+#include "isokit/metrics/timer.hpp"
+#include "isokit/surface/marching_cubes.hpp"
+#include "options.hpp"
+#include "progress.hpp"
+#include "report.hpp"
+
+namespace isokit::cli {
+
+namespace {
+
+struct ExtractOptions {
+    VolumeOptions volume;
+    GradientOptions gradient;
+    ExportCliOptions output;
+    OutputOptions report;
+    std::optional<double> iso;
+    int threads = 0;
+};
+
+void run_extract(const ExtractOptions& o) {
+    // Every usage check first, so that a typo never costs a volume read.
+    require_iso_for_files(o.iso, o.volume);
+    const FilterSpec spec = resolve_filter(o.gradient);
+    const GradientFilter filter = build_filter(o.gradient);
+    ExportOptions exp = resolve_export(o.output, false);
+
+    const Timer total;
+    Progress progress(o.report);
+    progress.stage("reading " + o.volume.spec);
+    Timer t;
+    LoadedVolume loaded = load_volume(o.volume);
+    const Volume& v = loaded.volume;
+    const double iso = resolve_iso(o.iso, loaded);
+    const auto range = value_range(v, v.source);  // also refuses NaN/Inf (check_finite)
+    const double read_seconds = t.seconds();
+    progress.end_stage();
+    if (iso < range[0] || iso > range[1])
+        warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
+             format_number(range[1]) + " of " + v.source + "; the surface is empty");
+
+    progress.stage("marching cubes, " + filter.name);
+    t.reset();
+    const GradientField field(v, filter);
+    MarchingCubesOptions mc;
+    mc.threads = o.threads;
+    MarchingCubesStats stats;
+    const TriangleMesh mesh = marching_cubes(v, iso, field, mc, &stats);
+    const double extract_seconds = t.seconds();
+
+    progress.stage("writing " + o.output.output);
+    t.reset();
+    exp.metadata.volume = v.source;
+    exp.metadata.iso = iso;
+    exp.metadata.filter = filter.name;
+    if (spec.kind == FilterKind::goss) {
+        exp.metadata.alpha = spec.alpha;
+        exp.metadata.taps = spec.taps;
+    }
+    write_mesh(o.output.output, mesh, exp);
+    const double write_seconds = t.seconds();
+    progress.finish();
+
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(o.output.output, ec);
+    if (o.report.json) {
+        nlohmann::json j;
+        j["vertices"] = mesh.vertex_count();
+        j["triangles"] = mesh.triangle_count();
+        j["seconds"] = extract_seconds;
+        j["output"] = o.output.output;
+        j["volume"] = v.source;
+        j["iso"] = iso;
+        j["filter"] = filter.name;
+        j["read_seconds"] = read_seconds;
+        j["normals_seconds"] = stats.normals_seconds;
+        j["write_seconds"] = write_seconds;
+        j["total_seconds"] = total.seconds();
+        j["gradient_points"] = stats.gradient_points;
+        j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
+        print_json(j);
+        return;
+    }
+    print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
+    print_field("surface", std::to_string(mesh.vertex_count()) + " vertices, " +
+                               std::to_string(mesh.triangle_count()) + " triangles at iso " + format_number(iso));
+    print_field("filter", filter.name);
+    print_field("seconds", format_number(extract_seconds) + " extract (" + format_number(stats.normals_seconds) +
+                               " normals), " + format_number(read_seconds) + " read, " +
+                               format_number(write_seconds) + " write");
+}
+
+}  // namespace
+
+void register_extract(CLI::App& app) {
+    auto o = std::make_shared<ExtractOptions>();
+    auto* cmd = app.add_subcommand("extract", "triangle mesh of an iso-surface (marching cubes) to PLY or glTF");
+    add_volume_options(*cmd, o->volume);
+    add_iso_option(*cmd, o->iso);
+    add_gradient_options(*cmd, o->gradient);
+    add_export_options(*cmd, o->output, false);
+    add_threads_option(*cmd, o->threads);
+    add_output_options(*cmd, o->report);
+    cmd->callback([o] { run_extract(*o); });
+}
+
+}  // namespace isokit::cli

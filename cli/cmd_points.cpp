@@ -1,0 +1,129 @@
+// isokit points VOLUME --iso V -o OUT: dividing cubes, oriented points on the iso-surface with
+// normals from the chosen gradient filter, exported as PLY or glTF/GLB (mode POINTS).
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+#include "isokit/export/mesh_io.hpp"
+#include "isokit/gradient/gradient_field.hpp"
+#include "isokit/metrics/timer.hpp"
+#include "isokit/surface/dividing_cubes.hpp"
+#include "options.hpp"
+#include "progress.hpp"
+#include "report.hpp"
+
+namespace isokit::cli {
+
+namespace {
+
+struct PointsOptions {
+    VolumeOptions volume;
+    GradientOptions gradient;
+    ExportCliOptions output;
+    OutputOptions report;
+    std::optional<double> iso;
+    double spacing = 0;
+    int image_size = 0;
+    bool project = false;
+    int threads = 0;
+};
+
+void run_points(const PointsOptions& o) {
+    require_iso_for_files(o.iso, o.volume);
+    const FilterSpec spec = resolve_filter(o.gradient);
+    const GradientFilter filter = build_filter(o.gradient);
+    ExportOptions exp = resolve_export(o.output, true);
+
+    const Timer total;
+    Progress progress(o.report);
+    progress.stage("reading " + o.volume.spec);
+    Timer t;
+    LoadedVolume loaded = load_volume(o.volume);
+    const Volume& v = loaded.volume;
+    const double iso = resolve_iso(o.iso, loaded);
+    const auto range = value_range(v, v.source);
+    const double read_seconds = t.seconds();
+    progress.end_stage();
+    if (iso < range[0] || iso > range[1])
+        warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
+             format_number(range[1]) + " of " + v.source + "; the point set is empty");
+
+    progress.stage("dividing cubes, " + filter.name);
+    t.reset();
+    const GradientField field(v, filter);
+    DividingCubesOptions dc;
+    dc.spacing = o.spacing;
+    dc.image_size = o.image_size;
+    dc.project = o.project;
+    dc.threads = o.threads;
+    dc.max_bytes = o.volume.max_memory;
+    DividingCubesStats stats;
+    const PointCloud points = dividing_cubes(v, iso, field, dc, &stats);
+    const double extract_seconds = t.seconds();
+
+    progress.stage("writing " + o.output.output);
+    t.reset();
+    exp.metadata.volume = v.source;
+    exp.metadata.iso = iso;
+    exp.metadata.filter = filter.name;
+    if (spec.kind == FilterKind::goss) {
+        exp.metadata.alpha = spec.alpha;
+        exp.metadata.taps = spec.taps;
+    }
+    write_points(o.output.output, points, exp);
+    const double write_seconds = t.seconds();
+    progress.finish();
+
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(o.output.output, ec);
+    if (o.report.json) {
+        nlohmann::json j;
+        j["points"] = points.size();
+        j["triangles"] = 0;
+        j["seconds"] = extract_seconds;
+        j["output"] = o.output.output;
+        j["volume"] = v.source;
+        j["iso"] = iso;
+        j["filter"] = filter.name;
+        j["spacing"] = points.spacing;
+        j["subdivisions"] = stats.subdivisions;
+        j["crossed_cells"] = stats.crossed_cells;
+        j["read_seconds"] = read_seconds;
+        j["write_seconds"] = write_seconds;
+        j["total_seconds"] = total.seconds();
+        j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
+        print_json(j);
+        return;
+    }
+    print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
+    print_field("points", std::to_string(points.size()) + " at iso " + format_number(iso) + ", spacing " +
+                              format_number(points.spacing) + " (" + std::to_string(stats.subdivisions) +
+                              " subdivisions per cell edge)");
+    print_field("filter", filter.name);
+    print_field("seconds", format_number(extract_seconds) + " extract, " + format_number(read_seconds) + " read, " +
+                               format_number(write_seconds) + " write");
+}
+
+}  // namespace
+
+void register_points(CLI::App& app) {
+    auto o = std::make_shared<PointsOptions>();
+    auto* cmd = app.add_subcommand("points", "oriented points on an iso-surface (dividing cubes) to PLY or glTF");
+    add_volume_options(*cmd, o->volume, "--voxel-spacing");
+    add_iso_option(*cmd, o->iso);
+    add_gradient_options(*cmd, o->gradient);
+    auto* spacing = cmd->add_option("--spacing", o->spacing, "wanted distance between points, physical units")
+                        ->check(finite_positive());
+    auto* image = cmd->add_option("--image-size", o->image_size,
+                                  "dense enough for an image of N pixels across the whole volume")
+                      ->check(CLI::Range(1, 1 << 16));
+    spacing->excludes(image);
+    cmd->add_flag("--project", o->project, "move each point onto the trilinear iso-surface (Newton steps)");
+    add_export_options(*cmd, o->output, true);
+    add_threads_option(*cmd, o->threads);
+    add_output_options(*cmd, o->report);
+    cmd->callback([o] { run_points(*o); });
+}
+
+}  // namespace isokit::cli
