@@ -174,3 +174,18 @@ TEST_CASE("integer voxels, value scaling and spacing are honoured", "[marching_c
     CHECK_THROWS_AS(marching_cubes(v, 1.5, field, bad), Error);
     CHECK_THROWS_AS(marching_cubes(v, std::nan(""), field), Error);
 }
+
+TEST_CASE("on the paper's torus Goss normals beat center-difference normals", "[marching_cubes]") {
+    const Sample s = make_sample(parse_sample_spec("sample:torus:96x96x48"));
+    double mean[2] = {0, 0};
+    const char* filters[2] = {"central", "goss:4"};
+    for (int q = 0; q < 2; ++q) {
+        const TriangleMesh m = extract(s.volume, s.iso, 0, filters[q]);
+        for (std::size_t v = 0; v < m.vertex_count(); ++v)
+            mean[q] += angle_deg(to_double(m.normals[v]), -1.0 * s.truth.gradient(to_double(m.positions[v])));
+        mean[q] /= double(m.vertex_count());
+    }
+    INFO("mean angle central " << mean[0] << ", goss:4 " << mean[1]);
+    CHECK(mean[1] < 0.9 * mean[0]);
+    CHECK(mean[1] < 15.0);
+}
