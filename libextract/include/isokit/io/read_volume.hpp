@@ -54,7 +54,8 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options = {});
 // MetaImage (.mha, .mhd): NDims 2 or 3, DimSize, ElementType (MET_UCHAR ... MET_DOUBLE; MET_LONG and
 // MET_ULONG are 32-bit as in MetaIO), ElementSpacing (ElementSize when absent), Offset / Position /
 // Origin, ElementDataFile LOCAL or a file relative to the header, BinaryDataByteOrderMSB /
-// ElementByteOrderMSB, CompressedData (zlib or gzip stream), HeaderSize (-1: data at the end).
+// ElementByteOrderMSB, CompressedData (zlib or gzip stream), HeaderSize (bytes skipped before the
+// data, after the header for LOCAL; -1: the data are the last bytes of the file).
 // Unknown keys are ignored, as MetaIO does (ITK writes its metadata dictionary as extra keys).
 Volume read_metaimage(const std::string& path, const ReadOptions& options = {});
 // NIfTI-1 (.nii, .nii.gz; compression detected from the gzip magic), either byte order (from
