@@ -30,7 +30,7 @@ void run_extract(const ExtractOptions& o) {
     require_iso_for_files(o.iso, o.volume);
     const FilterSpec spec = resolve_filter(o.gradient);
     const GradientFilter filter = build_filter(o.gradient);
-    ExportOptions exp = resolve_export(o.output, false);
+    ExportOptions exp = resolve_export(o.output, false, o.report.json);
 
     const Timer total;
     Progress progress(o.report);
@@ -88,6 +88,7 @@ void run_extract(const ExtractOptions& o) {
         print_json(j);
         return;
     }
+    if (is_stdout_path(o.output.output)) return;  // the file itself is on stdout
     print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
     print_field("surface", std::to_string(mesh.vertex_count()) + " vertices, " +
                                std::to_string(mesh.triangle_count()) + " triangles at iso " + format_number(iso));

@@ -33,7 +33,7 @@ void run_points(const PointsOptions& o) {
     require_iso_for_files(o.iso, o.volume);
     const FilterSpec spec = resolve_filter(o.gradient);
     const GradientFilter filter = build_filter(o.gradient);
-    ExportOptions exp = resolve_export(o.output, true);
+    ExportOptions exp = resolve_export(o.output, true, o.report.json);
 
     const Timer total;
     Progress progress(o.report);
@@ -96,6 +96,7 @@ void run_points(const PointsOptions& o) {
         print_json(j);
         return;
     }
+    if (is_stdout_path(o.output.output)) return;  // the file itself is on stdout
     print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
     print_field("points", std::to_string(points.size()) + " at iso " + format_number(iso) + ", spacing " +
                               format_number(points.spacing) + " (" + std::to_string(stats.subdivisions) +

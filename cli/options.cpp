@@ -322,7 +322,7 @@ void add_export_options(CLI::App& cmd, ExportCliOptions& o, bool points) {
     if (!points) meshopt->excludes(cmd.get_option("--draco"));
 }
 
-ExportOptions resolve_export(const ExportCliOptions& o, bool points) {
+ExportOptions resolve_export(const ExportCliOptions& o, bool points, bool json) {
     ExportOptions e;
     ExportFormat requested = ExportFormat::automatic;
     if (o.format == "ply") requested = ExportFormat::ply;
@@ -340,6 +340,8 @@ ExportOptions resolve_export(const ExportCliOptions& o, bool points) {
     if ((o.draco || o.meshopt) && !gltf)
         throw CLI::ValidationError(o.draco ? "--draco" : "--meshopt", "applies to .glb/.gltf output only");
     if (o.draco && points) throw CLI::ValidationError("--draco", "compresses triangle meshes only, not points");
+    if (is_stdout_path(o.output) && json)
+        throw CLI::ValidationError("--json", "cannot share stdout with -o " + o.output);
     e.ascii = o.ascii;
     e.draco.enabled = o.draco;
     e.draco.position_bits = o.draco_position_bits;
@@ -350,6 +352,10 @@ ExportOptions resolve_export(const ExportCliOptions& o, bool points) {
     e.meshopt.normal_bits = o.meshopt_normal_bits;
     e.generator = std::string("isokit ") + ISOKIT_VERSION;
     return e;
+}
+
+bool is_stdout_path(const std::string& path) {
+    return path == "/dev/stdout" || path == "/dev/fd/1" || path == "/proc/self/fd/1";
 }
 
 void add_iso_option(CLI::App& cmd, std::optional<double>& iso) {

@@ -89,8 +89,13 @@ struct ExportCliOptions {
 void add_export_options(CLI::App& cmd, ExportCliOptions& o, bool points);
 
 // The ExportOptions for -o, checked against its format before any work is done: throws
-// CLI::ValidationError for an unknown format or options the format cannot take.
-ExportOptions resolve_export(const ExportCliOptions& o, bool points);
+// CLI::ValidationError for an unknown format, options the format cannot take, or --json (`json`)
+// together with an output on stdout.
+ExportOptions resolve_export(const ExportCliOptions& o, bool points, bool json = false);
+
+// True when `path` names this process's stdout (/dev/stdout, /dev/fd/1, /proc/self/fd/1): the
+// command's own report must then stay off stdout.
+bool is_stdout_path(const std::string& path);
 
 // --iso V (finite).
 void add_iso_option(CLI::App& cmd, std::optional<double>& iso);

@@ -39,8 +39,10 @@ void Progress::end_stage() {
     if (!enabled_) return;
     const double s = stage_timer_.seconds();
     if (terminal_) {
-        // Keep the finished stage visible only as part of the next redraw; a terminal shows one line.
-        std::string line = "isokit: " + stage_ + " done (" + std::to_string(s).substr(0, 5) + " s)";
+        // A terminal shows one line: the finished stage stays until the next one overwrites it.
+        char seconds[32];
+        std::snprintf(seconds, sizeof seconds, "%.2f", s);
+        const std::string line = "isokit: " + stage_ + " done (" + seconds + " s)";
         std::fprintf(stream_, "\r%-*s", static_cast<int>(drawn_width_), line.c_str());
         drawn_width_ = std::max(drawn_width_, line.size());
     } else {
