@@ -75,10 +75,12 @@ Scene::Impl::~Impl() {
     if (scene) rtcReleaseScene(scene);
 }
 
-Scene::Scene(const Device& device) : impl_(std::make_unique<Impl>()) {
+Scene::Scene(const Device& device, BuildQuality quality) : impl_(std::make_unique<Impl>()) {
     impl_->device = &device;
+    impl_->quality = quality == BuildQuality::fast ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM;
     impl_->scene = rtcNewScene(device.handle());
     device.check("creating a scene");
+    rtcSetSceneBuildQuality(impl_->scene, static_cast<RTCBuildQuality>(impl_->quality));
     // Robust traversal: no cracks between neighbouring triangles of a fine mesh.
     rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
 }
@@ -124,6 +126,7 @@ void Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> scalars) {
 
     RTCDevice device = impl_->device->handle();
     g->geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetGeometryBuildQuality(g->geometry, static_cast<RTCBuildQuality>(impl_->quality));
     const unsigned nt = static_cast<unsigned>(mesh.triangle_count());
     rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g->vertices.data(), 0,
                                3 * sizeof(float), nv);
@@ -178,6 +181,7 @@ void Scene::add_points(const PointCloud& points, std::span<const float> scalars,
 
     RTCDevice device = impl_->device->handle();
     g->geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
+    rtcSetGeometryBuildQuality(g->geometry, static_cast<RTCBuildQuality>(impl_->quality));
     rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g->vertices.data(), 0,
                                4 * sizeof(float), np);
     rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, g->normals.data(), 0,

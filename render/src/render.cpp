@@ -205,7 +205,8 @@ Image render_image(const Scene& scene, const Camera& camera, const RenderOptions
     scene.impl().device->check("tracing rays");
 
     if (options.legend && scene.has_scalars())
-        draw_legend(image, Font::load_default(), options.colormap, lo, hi, options.legend_title);
+        image = add_legend(image, Font::load_default(), options.colormap, lo, hi, options.legend_title,
+                           options.background);
 
     if (stats) {
         stats->seconds = timer.seconds();

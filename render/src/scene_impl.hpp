@@ -31,7 +31,8 @@ struct Scene::Impl {
     double build_seconds = 0;
     float scalar_max = 0;
     std::size_t primitives = 0;
-    double extent = 1;  // bounding-sphere diameter, for ray offsets
+    double extent = 1;
+    int quality = RTC_BUILD_QUALITY_LOW;  // bounding-sphere diameter, for ray offsets
 
     ~Impl();
 };

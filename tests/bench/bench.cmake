@@ -22,3 +22,6 @@ isokit_benchmark(bench_dividing_cubes dividing_cubes_torus.cpp isokit::surface i
 isokit_benchmark(bench_marching_cubes marching_cubes_bench.cpp isokit::surface isokit::samples)
 # --- export (export) ---
 isokit_benchmark(bench_export export_formats.cpp isokit::export isokit::surface isokit::samples)
+# --- renderer: BVH build and rays per second (render) ---
+isokit_benchmark(bench_render render_throughput.cpp isokit::render isokit::surface isokit::samples)
+# --- end renderer ---

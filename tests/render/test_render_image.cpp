@@ -12,7 +12,6 @@
 #include "isokit/render/grid.hpp"
 #include "isokit/render/image.hpp"
 #include "isokit/render/legend.hpp"
-#include "isokit/render/plot.hpp"
 #include "isokit/render/report.hpp"
 #include "isokit/render/text.hpp"
 
@@ -122,17 +121,20 @@ TEST_CASE("text, legends and grids draw where they should") {
     CHECK(inked > 50);
     CHECK(outside == 0);
 
-    Image bar = make_image(400, 400, {0, 0, 0});
-    draw_legend(bar, font, ColorMap::viridis, 0, 10, "angular error (deg)");
-    // The bar shows the top of the map above its bottom, right of the centre.
-    bool top = false, bottom = false;
+    const Image picture = make_image(400, 400, {0, 0, 0});
+    const Image bar = add_legend(picture, font, ColorMap::viridis, 0, 10, "angular error (deg)", {0, 0, 0});
+    REQUIRE(bar.height == 400);
+    REQUIRE(bar.width > 400 + font.measure("angular error (deg)", 10));
+    // The picture is untouched; the panel shows the top of the map above its bottom.
+    int top_y = -1, bottom_y = -1;
     for (int y = 0; y < 400; ++y)
-        for (int x = 200; x < 400; ++x) {
-            top = top || pixel(bar, x, y) == colormap(ColorMap::viridis, 1.0);
-            bottom = bottom || pixel(bar, x, y) == colormap(ColorMap::viridis, 0.0);
+        for (int x = 0; x < bar.width; ++x) {
+            if (x < 400) REQUIRE(pixel(bar, x, y) == Rgb8{0, 0, 0});
+            if (pixel(bar, x, y) == colormap(ColorMap::viridis, 1.0) && top_y < 0) top_y = y;
+            if (pixel(bar, x, y) == colormap(ColorMap::viridis, 0.0)) bottom_y = y;
         }
-    CHECK(top);
-    CHECK(bottom);
+    CHECK(top_y > 0);
+    CHECK(bottom_y > top_y + 150);
 
     std::vector<GridCell> cells;
     for (int i = 0; i < 3; ++i) cells.push_back({make_image(50, 40, {200, 0, 0}), {"filter " + std::to_string(i), "mean 1.0"}});
@@ -147,17 +149,7 @@ TEST_CASE("text, legends and grids draw where they should") {
     CHECK_THROWS_AS(make_grid(std::vector<GridCell>{}, font), Error);
 }
 
-TEST_CASE("the plot is standalone SVG with a natural size; the report escapes text") {
-    std::vector<PlotSeries> s{{"central", {0, 0.25, 0.5}, {0, 1, 0}, false}, {"ideal <2πf>", {0, 0.5}, {0, 3.14}, true}};
-    const std::string svg = line_plot_svg(s, {"response", "cycles/sample", "|H|"});
-    CHECK(svg.find("<svg") != std::string::npos);
-    CHECK(svg.find("width=\"720\"") != std::string::npos);
-    CHECK(svg.find("ideal &lt;2πf&gt;") != std::string::npos);
-    CHECK(svg.find("http://www.w3.org/2000/svg") != std::string::npos);  // the namespace, not a fetch
-    CHECK(svg.find("href") == std::string::npos);
-    s[0].y.pop_back();
-    CHECK_THROWS_WITH(line_plot_svg(s), Catch::Contains("central"));
-
+TEST_CASE("the report is plain HTML with its text escaped") {
     Report r;
     r.title = "a <b> & c";
     r.sections.push_back({"grid", {"text"}, {{"grid.png", "the \"grid\"", 0}}, {{{"filter", "mean"}, {{"goss", "1.5"}}}}, {}});

@@ -338,3 +338,34 @@ TEST_CASE("an empty scene renders the background") {
     for (int y = 0; y < 16; ++y)
         for (int x = 0; x < 32; ++x) REQUIRE(pixel(im, x, y) == o.background);
 }
+
+TEST_CASE("false colour follows the scalars, with the legend beside the picture") {
+    Device device;
+    const TriangleMesh mesh = test::icosphere(3);
+    RenderOptions o;
+    o.width = o.height = 160;
+    o.scalar_min = 0;
+    o.scalar_max = 10;
+    auto render_with = [&](float value, bool legend) {
+        Scene scene(device);
+        std::vector<float> s(mesh.vertex_count(), value);
+        scene.add_mesh(mesh, s);
+        scene.commit();
+        o.legend = legend;
+        CameraOptions co;
+        co.azimuth = 0;
+        co.elevation = 0;
+        return render_image(scene, fit_camera(scene.bounds(), co, o.width, o.height), o);
+    };
+    const Image low = render_with(0, false), high = render_with(10, false), with_legend = render_with(10, true);
+    CHECK(low.width == 160);
+    // viridis: purple (blue above green) at the bottom, yellow (red, green above blue) at the top.
+    const Rgb8 a = pixel(low, 80, 80), b = pixel(high, 80, 80);
+    CHECK(a.b > a.g);
+    CHECK(b.r > b.b);
+    CHECK(b.g > b.b);
+    REQUIRE(with_legend.width > 160);
+    CHECK(with_legend.height == 160);
+    for (int y = 0; y < 160; ++y)
+        for (int x = 0; x < 160; ++x) REQUIRE(pixel(with_legend, x, y) == pixel(high, x, y));
+}

@@ -12,10 +12,14 @@
 
 namespace isokit::render {
 
+// How much time the BVH builder spends: `fast` (Embree's low quality, a Morton-code build) suits
+// previews, where the build costs more than the rays; `balanced` (medium, binned SAH) traces faster.
+enum class BuildQuality { fast, balanced };
+
 class Scene {
 public:
     // The device must outlive the scene.
-    explicit Scene(const Device& device);
+    explicit Scene(const Device& device, BuildQuality quality = BuildQuality::fast);
     ~Scene();
     Scene(Scene&&) noexcept;
     Scene& operator=(Scene&&) noexcept;

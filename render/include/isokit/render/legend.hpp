@@ -8,8 +8,10 @@
 
 namespace isokit::render {
 
-// Draws a vertical colour bar for lo..hi near the right edge of the image, with tick labels and a
-// title, over a translucent panel. Does nothing on images too small to hold it.
-void draw_legend(Image& image, const Font& font, ColorMap map, double lo, double hi, std::string_view title);
+// The image widened by a panel on its right, filled with `background`, holding a vertical colour
+// bar for lo..hi (high at the top) with tick labels and a title. The picture itself is unchanged
+// and uncovered. Text is light on dark backgrounds and dark on light ones.
+Image add_legend(const Image& image, const Font& font, ColorMap map, double lo, double hi, std::string_view title,
+                 Rgb8 background);
 
 }  // namespace isokit::render

@@ -32,7 +32,7 @@ struct RenderOptions {
     // scalar_max <= scalar_min means 0 .. the scene's largest scalar.
     ColorMap colormap = ColorMap::viridis;
     double scalar_min = 0, scalar_max = 0;
-    bool legend = true;
+    bool legend = true;               // a colour-bar panel added to the right of the image
     std::string legend_title = "angular error (deg)";
 };
 
@@ -41,7 +41,8 @@ struct RenderStats {
     std::size_t primary_rays = 0, shadow_rays = 0;
 };
 
-// Renders the committed scene. Throws Error for an uncommitted scene or bad options (the message
+// Renders the committed scene: width x height pixels, plus the legend's panel on the right when
+// the scene carries scalars and options.legend is set. Throws Error for an uncommitted scene or bad options (the message
 // names the option).
 Image render_image(const Scene& scene, const Camera& camera, const RenderOptions& options,
                    RenderStats* stats = nullptr);
