@@ -85,7 +85,7 @@ TEST_CASE("NIfTI-1 in both byte orders, plain and gzip", "[nifti]") {
     }
 }
 
-TEST_CASE("NIfTI-1 scl_slope and scl_inter apply through Volume::value; slope 0 means none", "[nifti]") {
+TEST_CASE("NIfTI-1 scl_slope and scl_inter apply through Volume::value, slope 0 means none", "[nifti]") {
     TempDir dir;
     NiftiHeader h;
     h.scl_slope = 0.5f;
