@@ -30,3 +30,24 @@ add_test(NAME "export: one tinygltf" COMMAND sh -c
   "! readelf -d \"$0\" | grep -E 'libdraco|libtinygltf' && test \"$(nm -C \"$0\" | grep -c ' T tinygltf::TinyGLTF::LoadBinaryFromMemory')\" = 1"
   $<TARGET_FILE:test_export>)
 # --- end export ---
+
+# --- renderer (render): isokit render / compare end to end, the report in headless Chromium ---
+# cli_render.sh renders volumes, mesh and point files and checks the usage and data errors.
+# "render: compare report" writes a small torus comparison that compare_report.mjs opens in
+# headless Chromium (playwright-core from tests/js, file:// only, any network request fails the
+# test): a screenshot is taken and every <img> must have loaded (naturalWidth > 0).
+add_test(NAME "render: cli" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/render/cli_render.sh $<TARGET_FILE:isokit>
+  ${CMAKE_CURRENT_BINARY_DIR}/render-cli)
+set_tests_properties("render: cli" PROPERTIES TIMEOUT 300)
+set(ISOKIT_COMPARE_DIR ${CMAKE_CURRENT_BINARY_DIR}/compare-report)
+add_test(NAME "render: compare report" COMMAND $<TARGET_FILE:isokit> compare sample:torus:64x64x32
+  --filters central,goss:4,goss:8 --size 240x240 -o ${ISOKIT_COMPARE_DIR} --quiet)
+set_tests_properties("render: compare report" PROPERTIES FIXTURES_SETUP isokit_compare_report TIMEOUT 300)
+find_program(ISOKIT_NODE node)
+if(ISOKIT_NODE)
+  add_test(NAME "render: report in chromium" COMMAND ${ISOKIT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/js/compare_report.mjs
+    ${ISOKIT_COMPARE_DIR})
+  set_tests_properties("render: report in chromium" PROPERTIES FIXTURES_REQUIRED isokit_compare_report
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+# --- end renderer ---

@@ -107,9 +107,14 @@ Hit trace(Context& c, const Ray& ray, std::size_t& shadow_rays) {
     if (length(n) == 0) n = ng;        // vertices whose normals were zero
 
     Rgb albedo;
-    if (dot(ng, to_eye) < 0) {  // the back side: show it, lit from the side we see
+    const bool back = dot(ng, to_eye) < 0;
+    if (back) {  // shade the side we see
         n = -1.0 * n;
         ng = -1.0 * ng;
+    }
+    // A mesh's back faces show where it is open; a disc seen from behind near the outline is
+    // just the edge of a point sample, coloured like the front.
+    if (back && g.kind == SceneGeometry::Kind::mesh) {
         albedo = c.back;
     } else if (g.has_scalars()) {
         albedo = to_linear(colormap(c.options->colormap, (scalar - c.scalar_lo) * c.scalar_scale));

@@ -30,8 +30,9 @@ public:
 
     // Adds points as discs facing their normals, of radius radius_scale * points.spacing (the
     // spacing must be > 0). `scalars` is empty or one per point. Throws Error like add_mesh.
-    // radius_scale 0.75 closes the gaps of points on a lattice of that spacing seen at any angle.
-    void add_points(const PointCloud& points, std::span<const float> scalars = {}, double radius_scale = 0.75);
+    // radius_scale 0.9 (above sqrt(3)/2, half the diagonal of a lattice cell) leaves no gap between
+    // the discs of points on a cubic lattice of that spacing (dividing cubes) at any orientation.
+    void add_points(const PointCloud& points, std::span<const float> scalars = {}, double radius_scale = 0.9);
 
     // Builds the BVH. threads = 0: all cores; the result does not depend on the count.
     // Must be called after the last add and before rendering.

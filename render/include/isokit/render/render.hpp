@@ -19,7 +19,7 @@ struct RenderOptions {
     int width = 800, height = 800;
     Rgb8 background{38, 40, 46};
     Rgb8 front_color{214, 210, 200};  // albedo of front faces (sRGB)
-    Rgb8 back_color{196, 96, 72};     // albedo of back faces: insides show where a surface is open
+    Rgb8 back_color{196, 96, 72};     // albedo of mesh back faces: insides show where a surface is open
     Material material;
     double headlight = 0.55;          // intensity of the light at the eye
     // Key light direction in camera space (x right, y up, z toward the viewer) and intensity.

@@ -1,0 +1,36 @@
+#!/bin/sh
+# isokit render end to end: volumes (mesh and points, false colour), mesh and point files, and the
+# usage and data errors. Usage: cli_render.sh ISOKIT WORK_DIR
+set -u
+isokit="$1"
+dir="$2"
+rm -rf "$dir" && mkdir -p "$dir" || exit 1
+fail=0
+check() { if ! eval "$2"; then echo "FAILED: $1" >&2; fail=1; fi; }
+# Width and height from a PNG's IHDR chunk.
+png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{ printf "%dx%d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8 }'; }
+
+vol=sample:sphere:40x40x40
+"$isokit" render "$vol" -o "$dir/vol.png" --size 320x240 --json > "$dir/vol.json"
+check "render a volume" '[ $? -eq 0 ] && [ "$(png_size "$dir/vol.png")" = 320x240 ] && grep -q "\"triangles\"" "$dir/vol.json"'
+"$isokit" render "$vol" -o "$dir/err.png" --size 200x200 --color-by error --json > "$dir/err.json"
+check "false colour by error, legend beside" '[ $? -eq 0 ] && grep -q "\"p95\"" "$dir/err.json" && [ "$(png_size "$dir/err.png" | cut -dx -f1)" -gt 200 ]'
+"$isokit" render "$vol" -o "$dir/pts.png" --size 200x200 --points --shadows --quiet > /dev/null
+check "points of a volume" '[ $? -eq 0 ] && [ "$(png_size "$dir/pts.png")" = 200x200 ]'
+"$isokit" extract "$vol" -o "$dir/s.ply" --quiet > /dev/null && "$isokit" render "$dir/s.ply" -o "$dir/ply.png" --size 160x120 --quiet > /dev/null
+check "render a PLY mesh" '[ $? -eq 0 ] && [ "$(png_size "$dir/ply.png")" = 160x120 ]'
+"$isokit" extract "$vol" -o "$dir/s.glb" --quiet > /dev/null && "$isokit" render "$dir/s.glb" -o "$dir/glb.png" --size 160x120 --quiet > /dev/null
+check "render a GLB mesh" '[ $? -eq 0 ] && [ "$(png_size "$dir/glb.png")" = 160x120 ]'
+"$isokit" points "$vol" -o "$dir/p.ply" --quiet > /dev/null && "$isokit" render "$dir/p.ply" -o "$dir/pply.png" --size 160x120 --quiet > /dev/null
+check "render a PLY point file" '[ $? -eq 0 ] && [ "$(png_size "$dir/pply.png")" = 160x120 ]'
+
+"$isokit" render "$vol" -o "$dir/bad.png" --size 0x5 2> "$dir/bad.err"
+check "bad --size is a usage error" '[ $? -eq 2 ] && grep -q -- "--size" "$dir/bad.err" && [ ! -e "$dir/bad.png" ]'
+"$isokit" render "$dir/s.ply" -o "$dir/bad.png" --color-by error 2> "$dir/bad.err"
+check "--color-by error on a mesh file is a usage error" '[ $? -eq 2 ] && [ ! -e "$dir/bad.png" ]'
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n' > "$dir/broken.ply"
+"$isokit" render "$dir/broken.ply" -o "$dir/bad.png" 2> "$dir/bad.err"
+check "a broken file is a data error naming it" '[ $? -eq 1 ] && grep -q "broken.ply" "$dir/bad.err" && [ ! -e "$dir/bad.png" ]'
+"$isokit" render "$vol" -o "$dir/missing/x.png" --quiet 2> "$dir/bad.err"
+check "an unwritable output is a data error" '[ $? -eq 1 ] && grep -q "missing" "$dir/bad.err"'
+exit $fail

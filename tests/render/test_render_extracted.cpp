@@ -1,0 +1,76 @@
+// The renderer on what isokit extracts: marching-cubes meshes and dividing-cubes points of the same
+// sample must show the same outline.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+#include "isokit/gradient/gradient_field.hpp"
+#include "isokit/render/render.hpp"
+#include "isokit/samples/sample.hpp"
+#include "isokit/surface/dividing_cubes.hpp"
+#include "isokit/surface/marching_cubes.hpp"
+
+using namespace isokit;
+using namespace isokit::render;
+
+TEST_CASE("silhouettes of a marching-cubes mesh and of its dividing-cubes points match within a few pixels") {
+    const Sample s = make_sample(parse_sample_spec("sample:sphere:48x48x48"));
+    const GradientField field(s.volume, make_filter(parse_filter("goss:4")));
+    const TriangleMesh mesh = marching_cubes(s.volume, s.iso, field);
+    DividingCubesOptions dc;
+    dc.image_size = 300;
+    const PointCloud points = dividing_cubes(s.volume, s.iso, field, dc);
+    REQUIRE(mesh.triangle_count() > 1000);
+    REQUIRE(points.size() > 1000);
+
+    Device device;
+    Scene ms(device), ps(device);
+    ms.add_mesh(mesh);
+    ms.commit();
+    ps.add_points(points);
+    ps.commit();
+    RenderOptions o;
+    o.width = o.height = 300;
+    CameraOptions co;
+    co.azimuth = 20;
+    co.elevation = 35;
+    const Camera cam = fit_camera(ms.bounds(), co, o.width, o.height);
+    const Image a = render_image(ms, cam, o), b = render_image(ps, cam, o);
+
+    std::size_t area_a = 0, area_b = 0;
+    int worst = 0, lonely_rows = 0;
+    for (int y = 0; y < a.height; ++y) {
+        int a0 = -1, a1 = -1, b0 = -1, b1 = -1;
+        for (int x = 0; x < a.width; ++x) {
+            const bool ha = pixel(a, x, y) != o.background, hb = pixel(b, x, y) != o.background;
+            area_a += ha;
+            area_b += hb;
+            if (ha) a1 = x, a0 = a0 < 0 ? x : a0;
+            if (hb) b1 = x, b0 = b0 < 0 ? x : b0;
+        }
+        lonely_rows += (a0 < 0) != (b0 < 0);
+        if (a0 >= 0 && b0 >= 0) worst = std::max({worst, std::abs(a0 - b0), std::abs(a1 - b1)});
+    }
+    // Every pixel covered by one and not the other lies within 3 pixels of the mesh's outline.
+    std::size_t area = 0, mismatched = 0, far = 0;
+    auto covered = [&](const Image& im, int x, int y) { return pixel(im, x, y) != o.background; };
+    for (int y = 0; y < a.height; ++y) {
+        for (int x = 0; x < a.width; ++x) {
+            area += covered(a, x, y);
+            if (covered(a, x, y) == covered(b, x, y)) continue;
+            ++mismatched;
+            bool near_outline = false;
+            for (int dy = -3; dy <= 3 && !near_outline; ++dy)
+                for (int dx = -3; dx <= 3 && !near_outline; ++dx) {
+                    const int xx = std::clamp(x + dx, 0, a.width - 1), yy = std::clamp(y + dy, 0, a.height - 1);
+                    near_outline = covered(a, xx, yy) != covered(a, x, y);
+                }
+            far += !near_outline;
+        }
+    }
+    REQUIRE(area > 10000);
+    CHECK(far == 0);
+    CHECK(mismatched < area / 50);
+}
