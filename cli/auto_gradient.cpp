@@ -1,0 +1,67 @@
+#include "auto_gradient.hpp"
+
+#include <cstdio>
+
+#include "isokit/otsu_threshold.hpp"
+#include "report.hpp"
+
+namespace isokit::cli {
+
+bool is_auto_gradient(const GradientOptions& o) { return o.name == "auto"; }
+
+double auto_iso(const std::optional<double>& iso, const LoadedVolume& loaded) {
+    if (iso) return *iso;
+    if (loaded.natural_iso) return *loaded.natural_iso;
+    return otsu_threshold(loaded.volume, 256, loaded.volume.source);
+}
+
+AutoFilterChoice choose_auto_filter(const LoadedVolume& loaded, double iso) {
+    return choose_filter(loaded.volume, iso);
+}
+
+nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
+    nlohmann::json j;
+    j["name"] = c.name;
+    j["spec"] = {{"taps", c.spec.taps}, {"alpha", c.spec.alpha}, {"cross_sigma", c.spec.cross_sigma}};
+    j["predicted_error"] = c.predicted_error;
+    const NoiseEstimate& e = c.estimate;
+    j["estimate"] = {{"iso", iso},
+                     {"sigma", e.sigma},
+                     {"sigma_fraction", e.sigma_fraction},
+                     {"surface_slope", e.surface_slope},
+                     {"relative_noise", e.relative_noise},
+                     {"detail", e.detail},
+                     {"detail_raw", e.detail_raw},
+                     {"residual_samples", e.residual_samples},
+                     {"crossings", e.crossings}};
+    nlohmann::json ranking = nlohmann::json::array();
+    for (std::size_t i = 0; i < c.ranking.size() && i < 10; ++i)
+        ranking.push_back({{"name", c.ranking[i].name}, {"predicted_error", c.ranking[i].predicted_error}});
+    j["ranking"] = ranking;
+    j["reason"] = c.reason;
+    return j;
+}
+
+void print_auto_choice(const AutoFilterChoice& c, double iso) {
+    const NoiseEstimate& e = c.estimate;
+    print_field("iso", format_number(iso));
+    print_field("noise sigma", format_number(e.sigma) + " (" + format_number(100 * e.sigma_fraction) +
+                                   " % of the value range; 3-D Immerkaer residual, MAD)");
+    print_field("surface slope", format_number(e.surface_slope) + " per voxel at " + std::to_string(e.crossings) +
+                                     " points next to the surface");
+    print_field("relative noise", format_number(e.relative_noise) + " voxels");
+    print_field("detail", format_number(e.detail) + " rad");
+    print_field("choice", c.name + "  (predicted mean normal error " + format_number(c.predicted_error) + " deg)");
+    std::string next;
+    for (std::size_t i = 1; i < c.ranking.size() && i < 5; ++i) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "%s%s %.2f", i > 1 ? ", " : "", c.ranking[i].name.c_str(),
+                      c.ranking[i].predicted_error);
+        next += buf;
+    }
+    print_field("runners-up", next);
+    print_field("why", c.reason);
+    std::fflush(stdout);
+}
+
+}  // namespace isokit::cli

@@ -1,0 +1,29 @@
+#pragma once
+// `--gradient auto` for the commands: the choice for a loaded volume, and how `isokit filter
+// --gradient auto VOLUME` reports it. Kept apart from options.cpp so the commands that take a
+// gradient can call it once the volume is read (the choice depends on the voxels).
+#include <nlohmann/json.hpp>
+
+#include <optional>
+
+#include "isokit/gradient/auto_filter.hpp"
+#include "options.hpp"
+
+namespace isokit::cli {
+
+// True when --gradient names "auto".
+bool is_auto_gradient(const GradientOptions& o);
+
+// The iso value the choice is made for: --iso, else the sample's own, else Otsu's suggestion
+// (the one `isokit info` prints).
+double auto_iso(const std::optional<double>& iso, const LoadedVolume& loaded);
+
+// Estimates noise and detail of the volume at that iso value and chooses the filter.
+AutoFilterChoice choose_auto_filter(const LoadedVolume& loaded, double iso);
+
+// The estimate, the choice and why, as JSON (keys: name, spec {taps, alpha, cross_sigma},
+// predicted_error, estimate {...}, ranking [first 10], reason) or as text on stdout.
+nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso);
+void print_auto_choice(const AutoFilterChoice& c, double iso);
+
+}  // namespace isokit::cli
