@@ -125,10 +125,12 @@ NoiseEstimate estimate_noise(const Volume& volume, double iso, std::size_t max_c
     e.crossings = pts.size();
 
     // Slope from a strongly smoothing filter (low noise gain); detail from the center difference
-    // against Goss alpha 4, 7 taps (the paper's filter), both unsmoothed across so that their difference is one 1-D kernel.
+    // against Goss alpha 4, 7 taps (the paper's filter), both with the same Gaussian (sigma 1) across
+    // the axis: their difference is then one 1-D kernel along the axis, and the smoothing across cuts
+    // the noise's share of the difference twelvefold, so detail stays measurable on noisy data.
     const GradientFilter smooth = make_filter(spec_of("sobel+s1"));
-    const GradientFilter sharp = make_filter(spec_of("goss:4:7"));
-    const GradientFilter central = make_filter(spec_of("central"));
+    const GradientFilter sharp = make_filter(spec_of("goss:4:7+s1"));
+    const GradientFilter central = make_filter(spec_of("central+s1"));
     const GradientField fs(volume, smooth), fa(volume, sharp), fb(volume, central);
     const Dims& d = volume.dims;
     double slope2 = 0, angle2 = 0;
@@ -161,7 +163,8 @@ NoiseEstimate estimate_noise(const Volume& volume, double iso, std::size_t max_c
     std::vector<double> diff = sharp.derivative.taps;
     const int ra = sharp.derivative.radius(), rb = central.derivative.radius();
     for (int n = -rb; n <= rb; ++n) diff[static_cast<std::size_t>(n + ra)] -= central.derivative.at(n);
-    const double noise_angle2 = 2.0 * e.relative_noise * e.relative_noise * sum_squares(diff);
+    const double cross = sum_squares(sharp.smoothing.taps);  // the same smoothing across for both
+    const double noise_angle2 = 2.0 * e.relative_noise * e.relative_noise * sum_squares(diff) * cross * cross;
     e.detail_raw = angles ? std::sqrt(angle2 / double(angles)) : 0.0;
     e.detail = std::sqrt(std::max(0.0, e.detail_raw * e.detail_raw - noise_angle2));
     return e;
