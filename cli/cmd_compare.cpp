@@ -270,11 +270,11 @@ void run_compare(const CompareOptions& o) {
 
     // stats.csv
     std::string csv =
-        "filter,label,alpha,taps,vertices,triangles,extract_seconds,normals_seconds,bvh_seconds,render_seconds,"
+        "filter,kind,alpha,taps,vertices,triangles,extract_seconds,normals_seconds,bvh_seconds,render_seconds,"
         "error_against,error_mean,error_rms,error_p95,error_max\n";
     for (const FilterResult& r : results) {
         const bool goss = r.spec.kind == FilterKind::goss;
-        csv += r.filter.name + ",\"" + (goss ? "Goss" : r.label) + "\"," + (goss ? format_number(r.spec.alpha) : "") + "," +
+        csv += r.filter.name + "," + std::string(kind_name(r.spec.kind)) + "," + (goss ? format_number(r.spec.alpha) : "") + "," +
                std::to_string(r.filter.derivative.taps.size()) + "," + std::to_string(r.vertices) + "," +
                std::to_string(r.triangles) + "," + format_number(r.mc.total_seconds) + "," +
                format_number(r.mc.normals_seconds) + "," + format_number(r.bvh_seconds) + "," +

@@ -24,6 +24,16 @@ check "render a GLB mesh" '[ $? -eq 0 ] && [ "$(png_size "$dir/glb.png")" = 160x
 "$isokit" points "$vol" -o "$dir/p.ply" --quiet > /dev/null && "$isokit" render "$dir/p.ply" -o "$dir/pply.png" --size 160x120 --quiet > /dev/null
 check "render a PLY point file" '[ $? -eq 0 ] && [ "$(png_size "$dir/pply.png")" = 160x120 ]'
 
+# compare: one row per filter in stats.csv, and Goss's filter beats the center difference on the
+# torus (the paper's claim, measured against the analytic gradient).
+"$isokit" compare sample:torus:64x64x32 --filters central,goss:4 --size 120x120 -o "$dir/cmp" --json > "$dir/cmp.json"
+check "compare writes its report" '[ $? -eq 0 ] && [ -s "$dir/cmp/index.html" ] && [ -s "$dir/cmp/grid.png" ] && [ -s "$dir/cmp/response.svg" ] && [ -s "$dir/cmp/difference_central_vs_goss_4_7.png" ] && grep -q "\"report\"" "$dir/cmp.json"'
+check "stats.csv: a header and one row per filter" '[ "$(wc -l < "$dir/cmp/stats.csv")" -eq 3 ]'
+check "goss:4 has a smaller mean angular error than central on the torus" \
+  'awk -F, "NR==2 { c = \$12 } NR==3 { g = \$12 } END { exit !(g > 0 && g < c) }" "$dir/cmp/stats.csv"'
+"$isokit" compare sample:torus:64x64x32 --filters central,nonsense -o "$dir/cmp2" 2> "$dir/bad.err"
+check "an unknown filter is a usage error" '[ $? -eq 2 ] && grep -q nonsense "$dir/bad.err"'
+
 "$isokit" render "$vol" -o "$dir/bad.png" --size 0x5 2> "$dir/bad.err"
 check "bad --size is a usage error" '[ $? -eq 2 ] && grep -q -- "--size" "$dir/bad.err" && [ ! -e "$dir/bad.png" ]'
 "$isokit" render "$dir/s.ply" -o "$dir/bad.png" --color-by error 2> "$dir/bad.err"
