@@ -11,10 +11,10 @@ out=${COMPARE_OUT:-out/compare}
 mkdir -p "$out"
 filters=central,goss:4,goss:8,goss:16
 
-"$isokit" compare sample:torus --filters "$filters" --difference central,goss:4 -o "$out/torus" \
+"$isokit" compare sample:torus --filters "$filters" --difference central,goss:4 --zoom 1.3 --samples 2 -o "$out/torus" \
   --title "Torus with two sine waves (Goss, figure 5)"
 "$isokit" compare samples/data/MRbrain.nhdr --iso 1600 --filters "$filters" --difference central,goss:4 \
-  --azimuth 90 --elevation 20 -o "$out/mrbrain" --title "MRbrain, iso 1600 (Goss, figures 6-7)"
+  --azimuth 90 --elevation 20 --samples 2 -o "$out/mrbrain" --title "MRbrain, iso 1600 (Goss, figures 6-7)"
 
 echo
 echo "Reports: $out/torus/index.html and $out/mrbrain/index.html"
