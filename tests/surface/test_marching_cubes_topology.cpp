@@ -2,9 +2,11 @@
 // with the iso value, tunnels, surfaces cut by the volume border.
 #include <catch2/catch.hpp>
 
+#include <map>
 #include <random>
 
 #include "../../libextract/src/surface/case_table.hpp"
+#include "../../libextract/src/surface/cube_topology.hpp"
 #include "isokit/gradient/filter.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/surface/marching_cubes.hpp"
@@ -38,9 +40,31 @@ std::size_t crossed_edges(const Volume& v, double iso) {
 
 }  // namespace
 
+// Within one cell: contour segments (vertex pairs on one face) in exactly one triangle, every other
+// edge in exactly two, each direction once.
+bool cell_manifold(const surface_detail::CellTriangles& ct) {
+    std::map<std::pair<int, int>, int> undirected, directed;
+    for (int i = 0; i < ct.count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            const int a = ct.tri[i][k], b = ct.tri[i][(k + 1) % 3];
+            ++undirected[{std::min(a, b), std::max(a, b)}];
+            if (++directed[{a, b}] > 1) return false;
+        }
+    for (const auto& [e, n] : undirected) {
+        const bool segment = e.first < 12 && e.second < 12 && surface_detail::edges_share_face(e.first, e.second);
+        if (n != (segment ? 1 : 2)) return false;
+    }
+    return true;
+}
+
 TEST_CASE("derived case table needs no triangle diagonal inside a cube face", "[marching_cubes]") {
     const auto& t = surface_detail::case_table();
     CHECK(t.forced_face_diagonals == 0);
+    CHECK(t.dropped_tubes == 0);
+    std::size_t bad = 0;
+    for (const auto& e : t.entries) bad += !cell_manifold(e.disks);
+    for (const auto& tube : t.tubes) bad += !cell_manifold(tube);
+    CHECK(bad == 0);
     CHECK(t.entries.size() > 256);  // ambiguous faces add entries
     // Case 0 and 255 have nothing; a single corner gives one triangle.
     CHECK(t.entries[t.first_entry[0]].disks.count == 0);
@@ -194,4 +218,85 @@ TEST_CASE("a sphere cut by the volume border is open exactly along the border", 
         CHECK(r.components == 1);
         CHECK(r.euler() == 1);  // a disk
     }
+}
+
+namespace {
+
+// Components of {F >= 0} and {F < 0} for the trilinear interpolant of one cell, sampled on an
+// n^3 lattice (6-connected flood fill).
+std::size_t trilinear_regions(const double f[8], int n) {
+    std::vector<int> label(std::size_t(n) * n * n, -1);
+    std::vector<char> in(label.size());
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const double u = double(x) / (n - 1), v = double(y) / (n - 1), w = double(z) / (n - 1);
+                double val = 0;
+                for (int c = 0; c < 8; ++c)
+                    val += f[c] * ((c & 1) ? u : 1 - u) * ((c & 2) ? v : 1 - v) * ((c & 4) ? w : 1 - w);
+                in[std::size_t(x + n * (y + n * z))] = val >= 0;
+            }
+    std::size_t regions = 0;
+    std::vector<int> stack;
+    for (std::size_t s = 0; s < label.size(); ++s) {
+        if (label[s] >= 0) continue;
+        label[s] = int(regions);
+        stack.assign(1, int(s));
+        while (!stack.empty()) {
+            const int p = stack.back();
+            stack.pop_back();
+            const int x = p % n, y = (p / n) % n, z = p / (n * n);
+            const int nb[6][3] = {{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z}, {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}};
+            for (const auto& q : nb) {
+                if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= n || q[1] >= n || q[2] >= n) continue;
+                const int id = q[0] + n * (q[1] + n * q[2]);
+                if (label[id] < 0 && in[id] == in[p]) {
+                    label[id] = int(regions);
+                    stack.push_back(id);
+                }
+            }
+        }
+        ++regions;
+    }
+    return regions;
+}
+
+}  // namespace
+
+TEST_CASE("cell topology matches the trilinear interpolant (sampled)", "[marching_cubes]") {
+    // k surface pieces (disks, tubes) in a cell split it into k + 1 regions of the two signs.
+    // Counted on a 17^3 lattice, and on 97^3 where they disagree (thin features).
+    std::mt19937 rng(2024);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int cells = 0, mismatches = 0, with_tunnel = 0, tunnel_mismatch = 0;
+    std::size_t unresolved = 0, mismatch_unresolved = 0;
+    for (int trial = 0; trial < 1500; ++trial) {
+        double f[8];
+        for (double& x : f) x = u(rng);
+        // Bias towards the ambiguous: flip signs into a checkerboard now and then.
+        if (trial % 3 == 0)
+            for (int c = 0; c < 8; ++c) f[c] = std::abs(f[c]) * (((c & 1) ^ ((c >> 1) & 1) ^ ((c >> 2) & 1)) ? 1 : -1);
+        const Volume v = volume_from<double>({2, 2, 2}, [&](auto i, auto j, auto k) { return f[i + 2 * j + 4 * k]; });
+        MarchingCubesStats st;
+        const TriangleMesh m = extract(v, 0.0, &st);
+        if (m.triangle_count() == 0) continue;
+        const auto r = check_mesh(m, v);
+        // A coarse lattice first; only disagreements are sampled finely.
+        const bool ok = trilinear_regions(f, 17) == r.components + 1 || trilinear_regions(f, 97) == r.components + 1;
+        ++cells;
+        unresolved += st.unresolved_tunnels;
+        mismatch_unresolved += !ok && st.unresolved_tunnels > 0;
+        mismatches += !ok;
+        with_tunnel += st.tunnels > 0;
+        tunnel_mismatch += st.tunnels > 0 && !ok;
+    }
+    INFO(cells << " cells, " << mismatches << " disagree; " << with_tunnel << " with a tunnel, " << tunnel_mismatch
+                << " of those disagree; " << unresolved << " tunnels left as disks, " << mismatch_unresolved
+                << " disagreements among them");
+    CHECK(cells > 1200);
+    CHECK(with_tunnel > 0);
+    // The only disagreements are the counted tunnels into a region bounded by several contours
+    // (some MC case 13 configurations), which stay separate disks.
+    CHECK(std::size_t(mismatches) == mismatch_unresolved);
+    CHECK(unresolved <= std::size_t(cells) / 100);
 }

@@ -36,14 +36,17 @@ inline void clip_sign(double g0, double g1, bool want_inside, double& lo, double
 // of that sign joined across its centre: A(t) C(t) - B(t) D(t) > 0 with A, C of that sign and B, D
 // of the other (the same saddle criterion as on a face). That is a quadratic in t, maximised on the
 // interval where the signs hold. f: the 8 corner values (corner numbering of cube_topology.hpp).
-// On success sets the two corners (each at the end of its z-edge that has the joined sign).
+// Writes every joined section diagonal found (at most four: two diagonals, two signs) as the two
+// corners at the ends of its z-edges that carry the joined sign, and returns how many. Whether they
+// join different surface regions is the caller's question (the regions depend on the face
+// decisions).
 struct Tunnel {
-    bool found = false;
     bool inside = false;
     int corner_a = 0, corner_b = 0;
 };
 
-inline Tunnel interior_tunnel(const double f[8]) {
+inline int interior_tunnels(const double f[8], Tunnel out[4]) {
+    int found = 0;
     // z-edges in the cyclic order of a section: (x, y) = (0,0), (1,0), (1,1), (0,1).
     static constexpr int bottom[4] = {0, 1, 3, 2};
     for (int diag = 0; diag < 2; ++diag) {
@@ -67,11 +70,11 @@ inline Tunnel interior_tunnel(const double f[8]) {
             }
             if (best > 0) {
                 auto end_of_sign = [&](int c0i) { return ((f[c0i] >= 0) == inside) ? c0i : c0i + 4; };
-                return {true, inside, end_of_sign(p), end_of_sign(r)};
+                out[found++] = {inside, end_of_sign(p), end_of_sign(r)};
             }
         }
     }
-    return {};
+    return found;
 }
 
 }  // namespace isokit::surface_detail

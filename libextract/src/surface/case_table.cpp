@@ -57,11 +57,12 @@ struct Builder {
     std::array<int, 12> next{}, prev{};
     bool adjacent(int a, int b) const { return next[a] == b || prev[a] == b; }
 
-    // Minimum-weight triangulation of one cycle (polygon), by the classical O(n^3) recursion.
-    void disk(const std::vector<int>& v, CellTriangles& out) {
+    // Minimum-weight triangulation of a polygon, by the classical O(n^3) recursion; returns its
+    // cost and fills split (the apex of each sub-polygon's triangle).
+    static double polygon_dp(const std::vector<int>& v, std::vector<int>& split) {
         const int n = int(v.size());
         std::vector<double> cost(n * n, 0.0);
-        std::vector<int> split(n * n, -1);
+        split.assign(n * n, -1);
         for (int len = 2; len < n; ++len) {
             for (int i = 0; i + len < n; ++i) {
                 const int j = i + len;
@@ -75,18 +76,89 @@ struct Builder {
                 cost[i * n + j] = best;
             }
         }
-        if (cost[n - 1] >= kFaceDiagonal) {
-            if (out.centres >= out.centre_edges.size()) throw Error("marching cubes case table: too many interior vertices");
-            const int c = CellTriangles::kCentre + out.centres;
+        return n >= 3 ? cost[n - 1] : 0.0;
+    }
+
+    int new_centre(CellTriangles& out, std::uint16_t mask) {
+        if (out.centres >= out.centre_edges.size()) throw Error("marching cubes case table: too many interior vertices");
+        out.centre_edges[out.centres] = mask;
+        ++table.centre_cycles;
+        return CellTriangles::kCentre + out.centres++;
+    }
+
+    // One cycle closed by a disk: triangulated on its own vertices if that needs no face diagonal,
+    // else fanned around an interior vertex.
+    void disk(const std::vector<int>& v, CellTriangles& out) {
+        const int n = int(v.size());
+        std::vector<int> split;
+        if (polygon_dp(v, split) >= kFaceDiagonal) {
             std::uint16_t mask = 0;
             for (int e : v) mask = std::uint16_t(mask | (1u << e));
-            out.centre_edges[out.centres++] = mask;
+            const int c = new_centre(out, mask);
             for (int i = 0; i < n; ++i) add(out, c, v[i], v[(i + 1) % n]);
-            ++table.centre_cycles;
             return;
         }
         emit_disk(v, split, 0, n - 1, out);
     }
+
+    // A tube through an interior vertex c, for tunnels whose band would need a face diagonal (the
+    // configurations where MC33 also uses its 13th vertex). c's link runs forward along a from a_p
+    // to a_q, across to b_y, forward along b to b_x and back to a_p; what remains of the annulus is
+    // one polygon a_q .. a_p, b_x .. b_y, triangulated as a disk. The cheapest choice wins.
+    bool tube_with_centre(const std::vector<int>& a, const std::vector<int>& b, CellTriangles& out) {
+        const int n = int(a.size()), m = int(b.size());
+        P3 cpos{0, 0, 0};
+        for (int e : a) for (int q = 0; q < 3; ++q) cpos[q] += edge_mid(e)[q] / double(n + m);
+        for (int e : b) for (int q = 0; q < 3; ++q) cpos[q] += edge_mid(e)[q] / double(n + m);
+        auto to_c = [&](int e) {
+            const P3 p = edge_mid(e);
+            return std::sqrt((p[0] - cpos[0]) * (p[0] - cpos[0]) + (p[1] - cpos[1]) * (p[1] - cpos[1]) +
+                             (p[2] - cpos[2]) * (p[2] - cpos[2]));
+        };
+        double best = std::numeric_limits<double>::infinity();
+        int bp = 0, bla = 0, by = 0, blb = 0;
+        std::vector<int> poly, split;
+        auto build_poly = [&](int p, int la, int y, int lb) {
+            poly.clear();
+            for (int i = la; i <= n; ++i) poly.push_back(a[(p + i) % n]);  // a_q .. a_p
+            for (int j = lb; j <= m; ++j) poly.push_back(b[(y + j) % m]);  // b_x .. b_y
+        };
+        for (int p = 0; p < n; ++p)
+            for (int la = 1; la < n; ++la)  // c's link must be a simple cycle: neither part closes
+                for (int y = 0; y < m; ++y)
+                    for (int lb = 1; lb < m; ++lb) {
+                        const int aq = a[(p + la) % n], ap = a[p], by_ = b[y], bx = b[(y + lb) % m];
+                        if (edges_share_face(aq, by_) || edges_share_face(bx, ap)) continue;
+                        build_poly(p, la, y, lb);
+                        if (poly.size() < 3) continue;
+                        // A remainder that needs a face diagonal is fanned around a second
+                        // interior vertex instead (costed as a fixed detour).
+                        // (Its vertex must not sit where c does: the remainder may not hold all the
+                        // vertices c averages.)
+                        double rest = polygon_dp(poly, split);
+                        if (rest >= kFaceDiagonal) {
+                            if (int(poly.size()) == n + m) continue;
+                            rest = kFaceDiagonal / 2;
+                        }
+                        double c = rest + dist(aq, by_) + dist(bx, ap);
+                        for (int i = 0; i <= la; ++i) c += to_c(a[(p + i) % n]);
+                        for (int j = 0; j <= lb; ++j) c += to_c(b[(y + j) % m]);
+                        if (c < best) best = c, bp = p, bla = la, by = y, blb = lb;
+                    }
+        if (best >= kFaceDiagonal) return false;
+        std::uint16_t mask = 0;
+        for (int e : a) mask = std::uint16_t(mask | (1u << e));
+        for (int e : b) mask = std::uint16_t(mask | (1u << e));
+        const int c = new_centre(out, mask);
+        for (int i = 0; i < bla; ++i) add(out, c, a[(bp + i) % n], a[(bp + i + 1) % n]);
+        add(out, c, a[(bp + bla) % n], b[by]);
+        for (int j = 0; j < blb; ++j) add(out, c, b[(by + j) % m], b[(by + j + 1) % m]);
+        add(out, c, b[(by + blb) % m], a[bp]);
+        build_poly(bp, bla, by, blb);
+        disk(poly, out);
+        return true;
+    }
+
     void emit_disk(const std::vector<int>& v, const std::vector<int>& split, int i, int j, CellTriangles& out) {
         if (j - i < 2) return;
         const int n = int(v.size());
@@ -101,11 +173,12 @@ struct Builder {
     // The band is a lattice path from diagonal (a_0, b_s) around to itself; it starts with a step
     // along a and ends with a step along b, which keeps it from meeting any diagonal twice (the
     // states (0, k) and (n, k), (i, 0) and (i, m) name the same diagonals). Both roles of the two
-    // cycles are tried. Returns false if every band would need a face diagonal.
+    // cycles are tried. If every band would need a face diagonal, the tube goes through an interior
+    // vertex; returns false if even that fails.
     bool tube(const std::vector<int>& a, const std::vector<int>& b, CellTriangles& out) {
         CellTriangles t1, t2;
         const double c1 = band(a, b, t1, false), c2 = band(b, a, t2, false);
-        if (std::min(c1, c2) >= kFaceDiagonal) return false;
+        if (std::min(c1, c2) >= kFaceDiagonal) return tube_with_centre(a, b, out);
         band(c1 <= c2 ? a : b, c1 <= c2 ? b : a, out, true);
         return true;
     }

@@ -31,23 +31,24 @@ inline const CellTriangles& cell_triangles(const CaseTable& table, int cs, const
     }
     const CaseEntry& e = table.entries[table.first_entry[cs] + d];
     tunnel = 0;
-    if (e.may_tunnel) {
-        const Tunnel t = interior_tunnel(f);
-        if (t.found) {
+    // Cells with one cycle cannot change topology inside; with several, the test also runs where
+    // the table has no tube (to count those cases).
+    if (e.cycle_count >= 2) {
+        Tunnel found[4];
+        const int n_found = interior_tunnels(f, found);
+        for (int q = 0; q < n_found; ++q) {
+            const Tunnel& t = found[q];
             const int ca = e.corner_component[t.corner_a], cb = e.corner_component[t.corner_b];
-            if (ca != cb) {
-                tunnel = 2;
-                const auto& cyc = t.inside ? e.inside_cycle : e.outside_cycle;
-                int ci = cyc[ca], cj = cyc[cb];
-                if (ci >= 0 && cj >= 0) {
-                    if (ci > cj) std::swap(ci, cj);
-                    const int idx = e.tube[ci * 4 + cj];
-                    if (idx >= 0) {
-                        tunnel = 1;
-                        return table.tubes[idx];
-                    }
-                }
-            }
+            if (ca == cb) continue;  // joined on the surface already: no change of topology
+            tunnel = 2;
+            const auto& cyc = t.inside ? e.inside_cycle : e.outside_cycle;
+            int ci = cyc[ca], cj = cyc[cb];
+            if (ci < 0 || cj < 0) continue;
+            if (ci > cj) std::swap(ci, cj);
+            const int idx = e.tube[ci * 4 + cj];
+            if (idx < 0) continue;
+            tunnel = 1;
+            return table.tubes[idx];
         }
     }
     return e.disks;

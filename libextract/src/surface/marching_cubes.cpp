@@ -82,7 +82,7 @@ public:
         : volume_(volume), view_(view), cls_(view, iso), field_(field), table_(case_table()),
           nx_(volume.dims[0]), ny_(volume.dims[1]), nz_(volume.dims[2]), rows_(ny_ * nz_) {
         for (int cs = 0; cs < 256; ++cs)
-            needs_values_[cs] = table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].may_tunnel;
+            needs_values_[cs] = table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].cycle_count >= 2;
     }
 
     TriangleMesh run(int threads, MarchingCubesStats& st) {
