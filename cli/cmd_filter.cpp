@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "auto_gradient.hpp"
 #include "commands.hpp"
 #include "isokit/atomic_file.hpp"
 #include "isokit/gradient/frequency_response.hpp"
@@ -17,6 +18,8 @@ namespace {
 
 struct FilterOptions {
     GradientOptions gradient;
+    VolumeOptions volume;         // only for --gradient auto: the volume the filter is chosen for
+    std::optional<double> iso;
     bool json = false;
     std::string response;      // FILE.csv | FILE.svg
     std::string response_set;  // "paper" or a list of compact filter names
@@ -113,7 +116,20 @@ void write_response(const FilterOptions& o, const GradientFilter& chosen) {
     write_file_atomically(o.response, svg ? response_svg(curves, title) : response_csv(curves));
 }
 
+// --gradient auto VOLUME: the estimate, the choice and why (the choice depends on the voxels).
+void run_auto(const FilterOptions& o) {
+    if (o.volume.spec.empty())
+        throw CLI::ValidationError("--gradient", "auto chooses from the data: give a VOLUME (isokit filter --gradient auto VOLUME)");
+    const LoadedVolume loaded = load_volume(o.volume);
+    const double iso = auto_iso(o.iso, loaded);
+    const AutoFilterChoice c = choose_auto_filter(loaded, iso);
+    if (o.json) print_json(auto_choice_json(c, iso));
+    else print_auto_choice(c, iso);
+}
+
 void run_filter(const FilterOptions& o) {
+    if (is_auto_gradient(o.gradient)) return run_auto(o);
+    if (!o.volume.spec.empty()) throw CLI::ValidationError("VOLUME", "only --gradient auto reads a volume");
     const GradientFilter f = build_filter(o.gradient);
     const FilterSpec spec = resolve_filter(o.gradient);
     const Kernel d = derivative_kernel(f);
@@ -161,6 +177,11 @@ void register_filter(CLI::App& app) {
     auto o = std::make_shared<FilterOptions>();
     auto* cmd = app.add_subcommand("filter", "print a gradient filter's taps and write its frequency response");
     add_gradient_options(*cmd, o->gradient);
+    cmd->add_option("VOLUME", o->volume.spec, "--gradient auto: the volume (file or sample:NAME) to choose for");
+    cmd->add_option("--noise", o->volume.noise, "--gradient auto with a sample: Gaussian noise sigma (fraction of range)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--seed", o->volume.seed, "--gradient auto with a sample: noise seed");
+    add_iso_option(*cmd, o->iso);
     cmd->add_flag("--json", o->json, "print one JSON object on stdout");
     auto* response = cmd->add_option("--response", o->response, "write the frequency response to FILE.csv or FILE.svg")
                          ->check(CLI::Validator(

@@ -41,6 +41,7 @@ CLI::Validator odd_taps() {
 CLI::Validator filter_name_validator() {
     return CLI::Validator(
         [](std::string& s) -> std::string {
+            if (s == "auto") return {};  // chosen from the volume: auto_gradient.hpp (commands that read one)
             try {
                 (void)parse_filter(s);
             } catch (const Error& e) {

@@ -48,7 +48,7 @@ AutoFilterChoice choose_filter(const NoiseEstimate& estimate) {
                       " % of the value range), surface slope " + fixed(estimate.surface_slope, 4) +
                       " per voxel: noise moves the surface by " + fixed(estimate.relative_noise, 3) +
                       " voxels; detail " + fixed(estimate.detail, 3) + " rad (normals differ by that between the " +
-                      "center difference and goss:4:7 beyond what noise explains). ";
+                      "center difference and goss:4:7, both smoothed across with sigma 1, beyond what noise explains). ";
     if (estimate.crossings == 0) why += "The iso value crosses no grid edge, so the choice rests on the noise alone. ";
     why += "Predicted mean normal error: " + c.name + " " + fixed(c.predicted_error, 2) + " deg";
     for (const char* ref : {"goss:4:7", "goss:16:7", "goss:4:7+s1.2"}) {

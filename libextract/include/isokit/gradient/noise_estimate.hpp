@@ -13,7 +13,8 @@
 //    strongly smoothing filter, with the noise's own contribution (sigma^2 times the filter's noise
 //    gain) subtracted. relative_noise = sigma / surface_slope is how far, in voxels, noise moves the
 //    surface: the quantity normal error from noise scales with.
-//  - detail: how much the normals change between the center difference and Goss alpha 4 (7 taps) at
+//  - detail: how much the normals change between the center difference and Goss alpha 4 (7 taps),
+//    both with a Gaussian of sigma 1 voxel across the axis, at
 //    those points (RMS angle, radians), minus what noise alone explains: the energy of the data in
 //    the high frequencies a filter may keep or lose (true detail or aliasing alike).
 #include <cstddef>

@@ -1,0 +1,125 @@
+// `isokit bench` end to end: the JSON contract of DESIGN.md, the CSV and SVG outputs, usage errors.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <algorithm>
+
+namespace {
+
+struct Run {
+    int code = -1;
+    std::string out;
+};
+
+Run run(const std::string& args) {
+    const std::string cmd = std::string(ISOKIT_CLI) + " " + args + " 2>/dev/null";
+    Run r;
+    FILE* p = popen(cmd.c_str(), "r");
+    REQUIRE(p);
+    char buf[4096];
+    std::size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    const int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::filesystem::path temp_dir() {
+    auto d = std::filesystem::temp_directory_path() / ("isokit_bench_cli_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+}  // namespace
+
+TEST_CASE("bench --json follows the contract and measures the sample's error", "[cli][bench]") {
+    const auto dir = temp_dir();
+    const auto csv = dir / "bench.csv", svg = dir / "bench.svg";
+    const Run r = run("bench sample:torus:64x64x32 --filters central,goss:4,sobel,goss:8:9+s0.8 --repeat 2 --json --csv " +
+                      csv.string() + " --plot " + svg.string());
+    REQUIRE(r.code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    REQUIRE(j["filters"].is_array());
+    REQUIRE(j["filters"].size() == 4);
+    CHECK(j["filters"][1]["name"] == "goss:4:7");
+    CHECK(j["filters"][3]["name"] == "goss:8:9+s0.8");
+    std::size_t vertices = 0;
+    int front = 0;
+    for (const auto& f : j["filters"]) {
+        CHECK(f["seconds"].get<double>() > 0);
+        CHECK(f["normals_seconds"].get<double>() >= 0);
+        CHECK(f["normals_seconds"].get<double>() <= f["seconds"].get<double>());
+        CHECK(f["vertices"].get<std::size_t>() > 1000);
+        if (vertices) CHECK(f["vertices"].get<std::size_t>() == vertices);  // same surface, other normals
+        vertices = f["vertices"].get<std::size_t>();
+        REQUIRE(f["error"].is_object());
+        const double mean = f["error"]["mean"], rms = f["error"]["rms"], p95 = f["error"]["p95"], mx = f["error"]["max"];
+        CHECK(0 < mean);
+        CHECK(mean <= rms);
+        CHECK(rms <= mx);
+        CHECK(p95 <= mx);
+        front += f["pareto"].get<bool>();
+    }
+    CHECK(front >= 1);
+    // The clean torus: Goss alpha 4 beats the center difference (the measured order, not timing).
+    CHECK(j["filters"][1]["error"]["mean"].get<double>() < j["filters"][0]["error"]["mean"].get<double>());
+
+    const std::string table = slurp(csv);
+    CHECK(table.rfind("filter,seconds,normals_seconds,vertices", 0) == 0);
+    CHECK(std::count(table.begin(), table.end(), '\n') == 5);
+    const std::string plot = slurp(svg);
+    CHECK(plot.rfind("<svg", 0) == 0);
+    CHECK(plot.find("Pareto front") != std::string::npos);
+    CHECK(plot.find("goss:4:7") != std::string::npos);
+    std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("bench on a file without truth reports null errors", "[cli][bench]") {
+    const std::string file = std::string(ISOKIT_SOURCE_DIR) + "/samples/data/nucleon.nrrd";
+    REQUIRE(std::filesystem::exists(file));
+    const Run r = run("bench " + file + " --iso 100 --filters central,goss:4 --repeat 1 --json");
+    REQUIRE(r.code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    REQUIRE(j["filters"].size() == 2);
+    for (const auto& f : j["filters"]) {
+        CHECK(f["error"].is_null());
+        CHECK_FALSE(f["pareto"].get<bool>());
+    }
+}
+
+TEST_CASE("bench usage errors exit 2", "[cli][bench]") {
+    CHECK(run("bench sample:sphere:32x32x32 --filters central,nonsense").code == 2);
+    CHECK(run("bench sample:sphere:32x32x32 --filters goss:0:5").code == 2);  // not normalisable
+    CHECK(run("bench sample:sphere:32x32x32 --repeat 0").code == 2);
+    const std::string file = std::string(ISOKIT_SOURCE_DIR) + "/samples/data/nucleon.nrrd";
+    CHECK(run("bench " + file + " --filters central").code == 2);  // a file needs --iso
+    CHECK(run("bench " + file + " --iso 100 --plot /tmp/x.svg").code == 2);  // no truth to plot
+}
+
+TEST_CASE("filter --gradient auto prints the estimate and smooths more for a noisier sample", "[cli][auto]") {
+    const Run clean = run("filter --gradient auto sample:torus:96x96x48 --json");
+    const Run noisy = run("filter --gradient auto sample:torus:96x96x48 --noise 0.05 --json");
+    REQUIRE(clean.code == 0);
+    REQUIRE(noisy.code == 0);
+    const auto a = nlohmann::json::parse(clean.out), b = nlohmann::json::parse(noisy.out);
+    CHECK(a["estimate"]["sigma"].get<double>() < 1e-3);
+    CHECK(b["estimate"]["relative_noise"].get<double>() > 0.3);
+    CHECK(b["spec"]["cross_sigma"].get<double>() > a["spec"]["cross_sigma"].get<double>());
+    CHECK_FALSE(b["reason"].get<std::string>().empty());
+    CHECK(run("filter --gradient auto").code == 2);                     // needs a VOLUME
+    CHECK(run("filter --gradient central sample:torus").code == 2);     // only auto reads one
+}
