@@ -29,10 +29,18 @@ done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}" >&2
   SUDO=""
-  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  if [ "$(id -u)" -ne 0 ]; then
+    if ! command -v sudo >/dev/null; then
+      echo "setup: need root or sudo to install: ${missing[*]}" >&2
+      exit 1
+    fi
+    SUDO="sudo -n"
+  fi
   export DEBIAN_FRONTEND=noninteractive
-  $SUDO apt-get update -q
-  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+  # Another install may hold the dpkg lock: wait for it rather than fail.
+  apt_opts=(-q -o DPkg::Lock::Timeout=600)
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get "${apt_opts[@]}" update
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get "${apt_opts[@]}" install -y --no-install-recommends "${missing[@]}"
 fi
 
 # JavaScript test tools (glTF-Validator, draco3d, three.js, playwright-core), pinned by the lock file.
