@@ -1,5 +1,6 @@
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include "isokit/error.hpp"
@@ -43,8 +44,11 @@ Kernel goss(int M, double alpha, bool normalized) {
     if (M < 2 || M % 2 != 0)
         throw Error("--taps: Goss filter needs an odd tap count of at least 3 (M = taps - 1 even), got " +
                     std::to_string(M + 1));
-    if (!(alpha >= 0) || !std::isfinite(alpha))
-        throw Error("--alpha: must be finite and >= 0, got " + std::to_string(alpha));
+    if (!(alpha >= 0) || !std::isfinite(alpha)) {
+        std::ostringstream m;
+        m << "--alpha: must be finite and >= 0, got " << alpha;
+        throw Error(m.str());
+    }
     const int r = M / 2;
     Kernel k;
     k.taps.assign(static_cast<std::size_t>(M + 1), 0.0);
@@ -64,12 +68,14 @@ Kernel goss(int M, double alpha, bool normalized) {
     double weight = 0;
     for (double t : k.taps) weight += std::abs(t);
     const double slope = ramp_slope(k);
-    if (!(std::abs(slope) > 1e-3 * weight))
-        throw Error("--alpha/--taps: the Goss filter with " + std::to_string(M + 1) + " taps and alpha " +
-                    std::to_string(alpha) +
-                    " has (almost) no response to a linear ramp, so it cannot be normalised: with (taps - 1) / 2 "
-                    "even the truncated ideal derivative cancels itself; use a larger alpha, " +
-                    std::to_string(M + 3) + " taps, or --raw");
+    if (!(std::abs(slope) > 1e-3 * weight)) {
+        std::ostringstream m;
+        m << "--alpha/--taps: the Goss filter with " << M + 1 << " taps and alpha " << alpha
+          << " has (almost) no response to a linear ramp, so it cannot be normalised: with (taps - 1) / 2 "
+             "even the truncated ideal derivative cancels itself; use a larger alpha, "
+          << M + 3 << " taps, or --raw";
+        throw Error(m.str());
+    }
     return normalized_derivative(std::move(k));
 }
 
