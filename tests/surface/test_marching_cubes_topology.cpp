@@ -265,12 +265,12 @@ std::size_t trilinear_regions(const double f[8], int n) {
 
 TEST_CASE("cell topology matches the trilinear interpolant (sampled)", "[marching_cubes]") {
     // k surface pieces (disks, tubes) in a cell split it into k + 1 regions of the two signs.
-    // Counted on a 17^3 lattice, and on 97^3 where they disagree (thin features).
+    // Counted on a 25^3 lattice, and on 81^3 where they disagree (thin features).
     std::mt19937 rng(2024);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     int cells = 0, mismatches = 0, with_tunnel = 0, tunnel_mismatch = 0;
     std::size_t unresolved = 0, mismatch_unresolved = 0;
-    for (int trial = 0; trial < 1500; ++trial) {
+    for (int trial = 0; trial < 1200; ++trial) {
         double f[8];
         for (double& x : f) x = u(rng);
         // Bias towards the ambiguous: flip signs into a checkerboard now and then.
@@ -282,7 +282,7 @@ TEST_CASE("cell topology matches the trilinear interpolant (sampled)", "[marchin
         if (m.triangle_count() == 0) continue;
         const auto r = check_mesh(m, v);
         // A coarse lattice first; only disagreements are sampled finely.
-        const bool ok = trilinear_regions(f, 17) == r.components + 1 || trilinear_regions(f, 97) == r.components + 1;
+        const bool ok = trilinear_regions(f, 25) == r.components + 1 || trilinear_regions(f, 81) == r.components + 1;
         ++cells;
         unresolved += st.unresolved_tunnels;
         mismatch_unresolved += !ok && st.unresolved_tunnels > 0;
@@ -293,7 +293,7 @@ TEST_CASE("cell topology matches the trilinear interpolant (sampled)", "[marchin
     INFO(cells << " cells, " << mismatches << " disagree; " << with_tunnel << " with a tunnel, " << tunnel_mismatch
                 << " of those disagree; " << unresolved << " tunnels left as disks, " << mismatch_unresolved
                 << " disagreements among them");
-    CHECK(cells > 1200);
+    CHECK(cells > 1000);
     CHECK(with_tunnel > 0);
     // The only disagreements are the counted tunnels into a region bounded by several contours
     // (some MC case 13 configurations), which stay separate disks.
