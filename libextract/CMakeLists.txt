@@ -14,11 +14,6 @@ function(isokit_module name dir)
 endfunction()
 
 isokit_module(core "*.cpp")
-file(GLOB _metrics CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/metrics/*.cpp)
-target_sources(isokit_core PRIVATE ${_metrics})
-# metrics/filter_benchmark.cpp runs gradient filters through marching cubes: a deliberate cycle of
-# static libraries (core -> surface -> gradient -> core), which CMake resolves by repeating them.
-target_link_libraries(isokit_core INTERFACE isokit_surface)
 
 isokit_module(io "io/*.cpp")
 target_link_libraries(isokit_io PUBLIC isokit::core PRIVATE ZLIB::ZLIB)
@@ -29,10 +24,14 @@ target_link_libraries(isokit_gradient PUBLIC isokit::core)
 isokit_module(surface "surface/*.cpp")
 target_link_libraries(isokit_surface PUBLIC isokit::gradient TBB::tbb)
 
+# Measurements that run whole extractions (the filter benchmark): above surface, so no cycle.
+isokit_module(metrics "metrics/*.cpp")
+target_link_libraries(isokit_metrics PUBLIC isokit::surface)
+
 isokit_module(export "export/*.cpp")
 target_link_libraries(isokit_export PUBLIC isokit::core)
 include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake OPTIONAL)
 
 add_library(isokit_extract INTERFACE)
 add_library(isokit::extract ALIAS isokit_extract)
-target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::export)
+target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export)

@@ -21,7 +21,7 @@ endfunction()
 
 isokit_test(io isokit::io isokit::samples)
 isokit_test(samples isokit::samples isokit::gradient)
-isokit_test(gradient isokit::gradient isokit::samples isokit::surface)
+isokit_test(gradient isokit::gradient isokit::samples isokit::surface isokit::metrics)
 isokit_test(surface isokit::surface isokit::samples isokit::export)
 isokit_test(export isokit::export isokit::samples isokit::surface)
 isokit_test(render isokit::render isokit::export isokit::samples isokit::surface)
