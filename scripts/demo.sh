@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start 1: set up, build, and run the main job on built-in samples and the shipped volumes:
 # describe the volumes, print and plot the gradient filters, extract the paper's torus with several
-# filters and export it (PLY, GLB, Draco GLB), and oriented points by dividing cubes.
+# filters and export it (PLY, GLB, Draco GLB), oriented points by dividing cubes, and the
+# per-filter comparison reports (renders, error maps, stats) of the torus and MRbrain.
 # Idempotent and non-interactive; outputs go to out/demo/ (DEMO_OUT overrides).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,5 +39,9 @@ iso=$("$isokit" info samples/data/nucleon.nrrd --json | sed -n 's/.*"suggested_i
 step "Dividing cubes: oriented points on the sphere"
 "$isokit" points sample:sphere --gradient goss -o "$out/sphere-points.ply"
 
+step "Comparison reports: the paper's torus and MRbrain, center difference vs Goss alpha 4, 8, 16"
+COMPARE_OUT="$out/compare" scripts/compare.sh "$isokit"
+
 step "Done: outputs in $out/"
 ls -l "$out"
+echo "Open $out/compare/torus/index.html and $out/compare/mrbrain/index.html to compare the filters."
