@@ -16,8 +16,8 @@
 // same cube face: such a diagonal would lie in the face, where the neighbour cell may use it too and
 // make a non-manifold edge. A cycle that cannot be triangulated otherwise (the configurations for
 // which Chernyaev's MC33 adds its "13th vertex", e.g. 6.2, 7.2, 10.2, 12.2) gets one vertex inside the
-// cell, at the mean of the cycle's vertices, and is fanned around it. A tube that would need a face
-// diagonal is not offered: those cycles stay separate disks (still a closed, crack-free manifold).
+// cell, at the mean of the cycle's vertices, and is fanned around it; a tube whose band would need a
+// face diagonal runs through such a vertex too (tube_with_centre in case_table.cpp).
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -53,7 +53,7 @@ struct CaseTable {
     std::vector<CellTriangles> tubes;
     int forced_face_diagonals = 0;   // face diagonals left in a triangulation (0: checked by tests)
     int centre_cycles = 0;           // entries' cycles fanned around an interior vertex
-    int dropped_tubes = 0;           // tubes not offered because they would need a face diagonal
+    int dropped_tubes = 0;           // tubes that could not be triangulated at all (0: checked by tests)
 };
 
 // Builds the table (a few milliseconds). Immutable afterwards.
