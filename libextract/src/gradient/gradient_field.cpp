@@ -367,16 +367,22 @@ GradientCache::~GradientCache() = default;
 GradientCache::GradientCache(GradientCache&&) noexcept = default;
 
 Vec3 GradientCache::at_grid(std::size_t i, std::size_t j, std::size_t k) {
-    auto& slot = bricks_[brick_key(i / kBrick, j / kBrick, k / kBrick)];
-    if (!slot) slot = std::make_unique<Brick>();
+    const std::uint64_t key = brick_key(i / kBrick, j / kBrick, k / kBrick);
+    if (key != last_key_) {
+        auto& slot = bricks_[key];
+        if (!slot) slot = std::make_unique<Brick>();
+        last_key_ = key;
+        last_brick_ = slot.get();
+    }
+    Brick* const brick = last_brick_;
     const std::size_t local = (i % kBrick) + kBrick * ((j % kBrick) + kBrick * (k % kBrick));
     const std::uint64_t bit = std::uint64_t(1) << local;
-    if (!(slot->known & bit)) {
-        slot->g[local] = field_->at_grid(i, j, k);
-        slot->known |= bit;
+    if (!(brick->known & bit)) {
+        brick->g[local] = field_->at_grid(i, j, k);
+        brick->known |= bit;
         ++computed_;
     }
-    return slot->g[local];
+    return brick->g[local];
 }
 
 Vec3 GradientCache::interpolate(const Vec3& position) {
@@ -385,6 +391,8 @@ Vec3 GradientCache::interpolate(const Vec3& position) {
 }
 
 void GradientCache::release_below(std::size_t z) {
+    last_key_ = ~std::uint64_t(0);
+    last_brick_ = nullptr;
     for (auto it = bricks_.begin(); it != bricks_.end();) {
         const std::size_t bk = static_cast<std::size_t>(it->first >> 42);
         if ((bk + 1) * kBrick <= z) it = bricks_.erase(it);

@@ -63,6 +63,9 @@ private:
     struct Brick;
     const GradientField* field_;
     std::unordered_map<std::uint64_t, std::unique_ptr<Brick>> bricks_;
+    // Extraction visits neighbouring points in turn, so most look-ups hit the brick of the last one.
+    std::uint64_t last_key_ = ~std::uint64_t(0);
+    Brick* last_brick_ = nullptr;
     std::size_t computed_ = 0;
 };
 
