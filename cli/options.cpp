@@ -193,7 +193,8 @@ void add_volume_options(CLI::App& cmd, VolumeOptions& o, const std::string& spac
             [](std::string& s) -> std::string {
                 return parse_byte_size(s) ? std::string() : "'" + s + "' is not a size such as 512M or 4G";
             },
-            "SIZE", "size"))
+            "", "size"))
+        ->type_name("SIZE")
         ->each([&o](const std::string& s) { o.max_memory = parse_byte_size(s).value_or(0); });
 }
 
