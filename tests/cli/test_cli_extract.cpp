@@ -49,7 +49,7 @@ TEST_CASE("extract writes PLY and GLB and reports them in JSON") {
     CHECK(text.err.empty());  // not a terminal: no progress
 }
 
-TEST_CASE("extract on a real file with an explicit iso; the same bytes for any thread count") {
+TEST_CASE("extract on a real file with an explicit iso gives the same bytes for any thread count") {
     TempDir dir;
     const std::string nucleon = source_path("samples/data/nucleon.nrrd");
     const json one = run_json("extract '" + nucleon + "' --iso 100 --threads 1 -o '" + (dir / "t1.ply") + "' --json");
