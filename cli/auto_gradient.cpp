@@ -19,6 +19,15 @@ AutoFilterChoice choose_auto_filter(const LoadedVolume& loaded, double iso) {
     return choose_filter(loaded.volume, iso);
 }
 
+ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loaded, double iso, bool quiet) {
+    if (!is_auto_gradient(o)) return {resolve_filter(o), build_filter(o)};
+    const AutoFilterChoice c = choose_auto_filter(loaded, iso);
+    if (!quiet)
+        std::fprintf(stderr, "isokit: --gradient auto chose %s (predicted mean normal error %.1f deg)\n",
+                     c.name.c_str(), c.predicted_error);
+    return {c.spec, make_filter(c.spec)};
+}
+
 nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
     nlohmann::json j;
     j["name"] = c.name;

@@ -21,6 +21,14 @@ double auto_iso(const std::optional<double>& iso, const LoadedVolume& loaded);
 // Estimates noise and detail of the volume at that iso value and chooses the filter.
 AutoFilterChoice choose_auto_filter(const LoadedVolume& loaded, double iso);
 
+// The filter of a command that has read its volume: for --gradient auto the choice for these voxels
+// at `iso` (named on stderr unless quiet), otherwise exactly resolve_filter / build_filter.
+struct ChosenFilter {
+    FilterSpec spec;
+    GradientFilter filter;
+};
+ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loaded, double iso, bool quiet);
+
 // The estimate, the choice and why, as JSON (keys: name, spec {taps, alpha, cross_sigma},
 // predicted_error, estimate {...}, ranking [first 10], reason) or as text on stdout.
 nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso);

@@ -8,6 +8,7 @@
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/marching_cubes.hpp"
+#include "auto_gradient.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -28,8 +29,7 @@ struct ExtractOptions {
 void run_extract(const ExtractOptions& o) {
     // Every usage check first, so that a typo never costs a volume read.
     require_iso_for_files(o.iso, o.volume);
-    const FilterSpec spec = resolve_filter(o.gradient);
-    const GradientFilter filter = build_filter(o.gradient);
+    if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);  // usage errors before any read
     ExportOptions exp = resolve_export(o.output, false, o.report.json);
 
     const Timer total;
@@ -45,6 +45,9 @@ void run_extract(const ExtractOptions& o) {
     if (iso < range[0] || iso > range[1])
         warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
              format_number(range[1]) + " of " + v.source + "; the surface is empty");
+    const ChosenFilter chosen = filter_for_volume(o.gradient, loaded, iso, o.report.quiet);
+    const FilterSpec& spec = chosen.spec;
+    const GradientFilter& filter = chosen.filter;
 
     progress.stage("marching cubes, " + filter.name);
     t.reset();

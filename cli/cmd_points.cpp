@@ -9,6 +9,7 @@
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/dividing_cubes.hpp"
+#include "auto_gradient.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -31,8 +32,7 @@ struct PointsOptions {
 
 void run_points(const PointsOptions& o) {
     require_iso_for_files(o.iso, o.volume);
-    const FilterSpec spec = resolve_filter(o.gradient);
-    const GradientFilter filter = build_filter(o.gradient);
+    if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);  // usage errors before any read
     ExportOptions exp = resolve_export(o.output, true, o.report.json);
 
     const Timer total;
@@ -48,6 +48,9 @@ void run_points(const PointsOptions& o) {
     if (iso < range[0] || iso > range[1])
         warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
              format_number(range[1]) + " of " + v.source + "; the point set is empty");
+    const ChosenFilter chosen = filter_for_volume(o.gradient, loaded, iso, o.report.quiet);
+    const FilterSpec& spec = chosen.spec;
+    const GradientFilter& filter = chosen.filter;
 
     progress.stage("dividing cubes, " + filter.name);
     t.reset();

@@ -1,0 +1,43 @@
+// `--gradient auto` in the commands that extract: the filter is chosen from the voxels, named on
+// stderr and in the JSON, and smooths more when the same volume is noisier.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+using isokit::test::run_cli;
+using isokit::test::TempDir;
+using json = nlohmann::json;
+
+namespace {
+json extract_auto(const std::string& volume, const TempDir& dir, const std::string& name) {
+    const auto r = run_cli("extract " + volume + " --gradient auto --json -o '" + (dir / name) + "'");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(r.err.find("--gradient auto chose") != std::string::npos);
+    return json::parse(r.out);
+}
+}  // namespace
+
+TEST_CASE("extract --gradient auto chooses a real filter, smoother for noisier data") {
+    TempDir dir;
+    const json clean = extract_auto("sample:torus:128x128x64", dir, "clean.ply");
+    const json noisy = extract_auto("sample:torus:128x128x64 --noise 0.05 --seed 3", dir, "noisy.ply");
+    const std::string a = clean["filter"], b = noisy["filter"];
+    CHECK(a.rfind("goss:", 0) == 0);
+    CHECK(b.rfind("goss:", 0) == 0);
+    // The noisy choice carries cross smoothing (+s...) the clean one does not need as much of.
+    CHECK(a != b);
+    CHECK(b.find("+s") != std::string::npos);
+    CHECK(clean["vertices"].get<long>() > 0);
+}
+
+TEST_CASE("points --gradient auto works and usage errors still come first") {
+    TempDir dir;
+    const auto r = run_cli("points sample:sphere:48x48x48 --gradient auto --quiet -o '" + (dir / "p.ply") + "'");
+    INFO(r.err);
+    CHECK(r.code == 0);
+    CHECK(r.err.find("--gradient auto chose") == std::string::npos);  // --quiet
+    CHECK(run_cli("extract sample:sphere --gradient goss --taps 8 -o '" + (dir / "x.ply") + "'").code == 2);
+}
