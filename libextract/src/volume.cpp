@@ -85,12 +85,14 @@ Volume make_volume(Dims dims, VoxelType type, std::string_view what, std::size_t
     validate_geometry(dims, {1, 1, 1}, what);
     const std::size_t count = dims[0] * dims[1] * dims[2];
     const std::size_t size = type_size(type);
-    if (max_bytes == 0) max_bytes = physical_memory_bytes();
+    const bool machine_limit = max_bytes == 0;
+    if (machine_limit) max_bytes = physical_memory_bytes();
     if (count > max_bytes / size) {
         std::ostringstream m;
         m << what << ": " << dims[0] << " x " << dims[1] << " x " << dims[2] << " " << type_name(type)
           << " voxels need " << (static_cast<double>(count) * size / (1 << 20)) << " MiB, more than the limit of "
-          << (static_cast<double>(max_bytes) / (1 << 20)) << " MiB";
+          << (static_cast<double>(max_bytes) / (1 << 20)) << " MiB"
+          << (machine_limit ? " (this machine's memory; --max-memory sets the limit)" : " (--max-memory)");
         throw Error(m.str());
     }
     Volume v;
