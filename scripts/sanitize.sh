@@ -23,8 +23,9 @@ fuzz=OFF
 
 cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DISOKIT_SANITIZE=ON -DISOKIT_FUZZ="$fuzz" -DISOKIT_BUILD_TESTS=ON >/dev/null
-# The test executables (one per module with sources) and the CLI they drive; not benchmarks.
-mapfile -t targets < <(cmake --build "$build" --target help | sed -n 's/^\.\.\. \(test_[a-z_]*\)$/\1/p')
+# The test executables (one per module with sources), the fixture writers that scripted tests run
+# (export_fixtures), and the CLI they drive; not benchmarks.
+mapfile -t targets < <(cmake --build "$build" --target help | sed -n 's/^\.\.\. \(test_[a-z_]*\|[a-z_]*_fixtures\)$/\1/p')
 cmake --build "$build" -j "$jobs" --target isokit "${targets[@]}"
 
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
