@@ -28,6 +28,16 @@ ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loa
     return {c.spec, make_filter(c.spec)};
 }
 
+void record_extraction(ExportOptions& exp, const std::string& volume, double iso, const ChosenFilter& chosen) {
+    exp.metadata.volume = volume;
+    exp.metadata.iso = iso;
+    exp.metadata.filter = chosen.filter.name;
+    if (chosen.spec.kind == FilterKind::goss) {
+        exp.metadata.alpha = chosen.spec.alpha;
+        exp.metadata.taps = chosen.spec.taps;
+    }
+}
+
 nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
     nlohmann::json j;
     j["name"] = c.name;

@@ -29,6 +29,10 @@ struct ChosenFilter {
 };
 ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loaded, double iso, bool quiet);
 
+// Writes how a surface was made (volume, iso, filter, and Goss's alpha and taps) into the export
+// metadata, so the file says it (glTF extras).
+void record_extraction(ExportOptions& exp, const std::string& volume, double iso, const ChosenFilter& chosen);
+
 // The estimate, the choice and why, as JSON (keys: name, spec {taps, alpha, cross_sigma},
 // predicted_error, estimate {...}, ranking [first 10], reason) or as text on stdout.
 nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso);

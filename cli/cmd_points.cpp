@@ -49,7 +49,6 @@ void run_points(const PointsOptions& o) {
         warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
              format_number(range[1]) + " of " + v.source + "; the point set is empty");
     const ChosenFilter chosen = filter_for_volume(o.gradient, loaded, iso, o.report.quiet);
-    const FilterSpec& spec = chosen.spec;
     const GradientFilter& filter = chosen.filter;
 
     progress.stage("dividing cubes, " + filter.name);
@@ -67,13 +66,7 @@ void run_points(const PointsOptions& o) {
 
     progress.stage("writing " + o.output.output);
     t.reset();
-    exp.metadata.volume = v.source;
-    exp.metadata.iso = iso;
-    exp.metadata.filter = filter.name;
-    if (spec.kind == FilterKind::goss) {
-        exp.metadata.alpha = spec.alpha;
-        exp.metadata.taps = spec.taps;
-    }
+    record_extraction(exp, v.source, iso, chosen);
     write_points(o.output.output, points, exp);
     const double write_seconds = t.seconds();
     progress.finish();
