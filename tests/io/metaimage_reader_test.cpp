@@ -113,7 +113,10 @@ TEST_CASE("MetaImage malformed headers are refused naming the file and field", "
     expect("origin.mha", head + "Offset = 0 inf 0\n" + local, {"origin.mha", "Offset", "not finite"});
     expect("short.mha", head + local, {"short.mha", "short", "1 missing"}, data.substr(0, data.size() - 1));
     expect("list.mha", head + "ElementDataFile = LIST\n", {"list.mha", "ElementDataFile", "not supported"});
-    expect("gone.mhd", head + "ElementDataFile = gone.raw\n", {"gone.raw", "cannot open"});
+    expect("gone.mhd", head + "ElementDataFile = gone.raw\n", {"gone.mhd", "data file", "gone.raw", "cannot open"});
+    // An absolute data file outside the header's folder: the message still names the header.
+    expect("absolute.mhd", head + "ElementDataFile = /nonexistent isokit dir/data.raw\n",
+           {"absolute.mhd", "/nonexistent isokit dir/data.raw", "cannot open"});
     expect("badzip.mha", head + "CompressedData = True\n" + local, {"badzip.mha", "gzip"},
            "definitely not a zlib stream");
     expect("csize.mha", head + "CompressedData = True\nCompressedDataSize = 9999\n" + local,

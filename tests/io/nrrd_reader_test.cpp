@@ -91,7 +91,7 @@ TEST_CASE("NRRD detached headers: data file / datafile relative to the header's 
     }
     write_file(dir.file("gone.nhdr"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 3 2 2\nencoding: raw\n"
                                       "data file: nowhere.raw\n");
-    require_error([&] { read_nrrd(dir.file("gone.nhdr")); }, {"nowhere.raw", "cannot open"});
+    require_error([&] { read_nrrd(dir.file("gone.nhdr")); }, {"gone.nhdr", "data file", "nowhere.raw", "cannot open"});
     write_file(dir.file("list.nhdr"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 3 2 2\nencoding: raw\n"
                                       "data file: LIST\nx.raw\n");
     require_error([&] { read_nrrd(dir.file("list.nhdr")); }, {"list.nhdr", "data file", "not supported"});

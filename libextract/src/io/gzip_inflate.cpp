@@ -33,7 +33,7 @@ GzipReader::GzipReader(InputFile& file, std::uint64_t start, std::uint64_t lengt
     : file_(file), remaining_(length), in_(1 << 18), z_(std::make_unique<State>()) {
     file_.seek(start);
     // 15 + 32: the largest window, with automatic detection of a gzip or zlib header.
-    if (inflateInit2(&z_->z, 15 + 32) != Z_OK) throw Error(file_.path() + ": cannot start zlib");
+    if (inflateInit2(&z_->z, 15 + 32) != Z_OK) throw Error(file_.where() + ": cannot start zlib");
 }
 
 GzipReader::~GzipReader() { inflateEnd(&z_->z); }
@@ -71,13 +71,13 @@ std::size_t GzipReader::inflate_into(unsigned char* out, std::size_t n) {
             }
         } else if (ret == Z_BUF_ERROR) {
             if (z.avail_in == 0 && remaining_ == 0)
-                throw Error(file_.path() + ": gzip data is cut short: the stream ends after " +
+                throw Error(file_.where() + ": gzip data is cut short: the stream ends after " +
                             std::to_string(inflated_ + produced) + " inflated bytes, before its end marker");
         } else if (ret == Z_DATA_ERROR || ret == Z_NEED_DICT || ret == Z_STREAM_ERROR) {
-            throw Error(file_.path() + ": corrupt gzip data (zlib: " + (z.msg ? z.msg : "invalid stream") +
+            throw Error(file_.where() + ": corrupt gzip data (zlib: " + (z.msg ? z.msg : "invalid stream") +
                         ") after " + std::to_string(inflated_ + produced) + " inflated bytes");
         } else if (ret == Z_MEM_ERROR) {
-            throw Error(file_.path() + ": out of memory while inflating gzip data");
+            throw Error(file_.where() + ": out of memory while inflating gzip data");
         }
     }
     inflated_ += produced;
@@ -88,7 +88,7 @@ void GzipReader::read_exact(void* out, std::size_t n, const char* what) {
     const std::uint64_t before = inflated_;
     const std::size_t got = inflate_into(static_cast<unsigned char*>(out), n);
     if (got != n)
-        throw Error(file_.path() + ": " + what + ": gzip data ends after " + std::to_string(before + got) +
+        throw Error(file_.where() + ": " + what + ": gzip data ends after " + std::to_string(before + got) +
                     " inflated bytes, " + std::to_string(n - got) + " short of what the header promises");
 }
 

@@ -12,11 +12,16 @@ class InputFile {
 public:
     // Throws Error "<path>: cannot open: <reason>" (missing, unreadable, a folder, ...).
     explicit InputFile(std::string path);
+    // For a file another one names (a detached data file): every message starts with `where`
+    // instead of the path, e.g. "scan.mhd: data file 'scan.raw'", so the user sees both.
+    InputFile(std::string path, std::string where);
     ~InputFile();
     InputFile(const InputFile&) = delete;
     InputFile& operator=(const InputFile&) = delete;
 
     const std::string& path() const { return path_; }
+    // The name error messages use: the path, or the `where` given at construction.
+    const std::string& where() const { return where_; }
     std::uint64_t size() const { return size_; }
 
     void seek(std::uint64_t offset);
@@ -27,6 +32,7 @@ public:
 
 private:
     std::string path_;
+    std::string where_;  // how messages name the file
     std::FILE* file_ = nullptr;
     std::uint64_t size_ = 0;
 };

@@ -159,7 +159,7 @@ Volume read_metaimage(const std::string& path, const ReadOptions& options) {
     data.offset = start;
     if (compressed && has("compresseddatasize")) {
         const std::uint64_t csize = io::parse_count(entries.at("compresseddatasize").value, context("compresseddatasize"));
-        io::InputFile df(data.file);
+        io::InputFile df(data.file, path + ": data file '" + data.file + "'");
         const std::uint64_t available = df.size() > start ? df.size() - start : 0;
         if (csize > available)
             throw Error(context("compresseddatasize") + ": data is short: " + std::to_string(csize) +

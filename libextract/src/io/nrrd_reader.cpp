@@ -318,7 +318,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
         data.file = path;
     }
     if (line_skip > 0) {
-        io::InputFile data_file(data.file);
+        io::InputFile data_file(data.file, data.file == path ? path : path + ": data file '" + data.file + "'");
         data_file.seek(start);
         std::uint64_t lines = 0, position = start;
         char buffer[1 << 14];

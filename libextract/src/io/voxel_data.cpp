@@ -29,7 +29,7 @@ Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
     const std::string where =
         data.file == data.header ? data.header : data.header + ": data file '" + data.file + "'";
 
-    InputFile file(data.file);
+    InputFile file(data.file, where);
     const std::uint64_t size = file.size();
     std::uint64_t offset = data.offset;
     if (data.encoding == Encoding::raw) {
