@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <cstring>
+#include <deque>
 
+#include "isokit/error.hpp"
 #include "isokit/gradient/filter.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/samples/sample.hpp"
@@ -123,6 +125,72 @@ TEST_CASE("output bytes are identical for 1, 2 and N threads", "[marching_cubes]
         CHECK(std::memcmp(m.normals.data(), ref.normals.data(), ref.normals.size() * sizeof(Vec3f)) == 0);
         CHECK(std::memcmp(m.indices.data(), ref.indices.data(), ref.indices.size() * sizeof(std::uint32_t)) == 0);
     }
+}
+
+namespace {
+
+bool same_bytes(const std::vector<Vec3f>& a, const std::vector<Vec3f>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3f)) == 0;
+}
+
+// marching_cubes_multi against one marching_cubes run per filter: same bytes, summed statistics.
+void check_multi_matches_single(const Volume& v, double iso, const std::vector<const char*>& names, int threads) {
+    std::deque<GradientField> fields;  // emplace_back never moves them
+    for (const char* name : names) fields.emplace_back(v, make_filter(parse_filter(name)));
+    std::vector<const GradientField*> pointers;
+    for (const GradientField& f : fields) pointers.push_back(&f);
+    MarchingCubesOptions opt;
+    opt.threads = threads;
+    MarchingCubesStats multi_stats;
+    const MultiNormalMesh multi = marching_cubes_multi(v, iso, pointers, opt, &multi_stats);
+    REQUIRE(multi.normals.size() == names.size());
+    std::size_t fallback = 0, points = 0;
+    for (std::size_t f = 0; f < names.size(); ++f) {
+        INFO("filter " << names[f] << ", threads " << threads);
+        MarchingCubesStats st;
+        const TriangleMesh single = marching_cubes(v, iso, fields[f], opt, &st);
+        fallback += st.fallback_normals;
+        points += st.gradient_points;
+        CHECK(same_bytes(multi.positions, single.positions));
+        CHECK(same_bytes(multi.normals[f], single.normals));
+        CHECK(multi.indices == single.indices);
+        const TriangleMesh copy = multi.mesh(f);
+        CHECK(same_bytes(copy.normals, single.normals));
+        CHECK(multi_stats.triangles == st.triangles);
+        CHECK(multi_stats.interior_vertices == st.interior_vertices);
+    }
+    CHECK(multi_stats.fallback_normals == fallback);
+    CHECK(multi_stats.gradient_points == points);
+}
+
+}  // namespace
+
+TEST_CASE("several filters at once give each filter's marching cubes byte for byte", "[marching_cubes]") {
+    const Sample torus = make_sample(parse_sample_spec("sample:torus:64x64x32"));
+    for (const int threads : {1, 2})
+        check_multi_matches_single(torus.volume, torus.iso, {"central", "goss:4", "goss:16:9", "sobel", "farid5"}, threads);
+    // Alternating slices along x: the central difference vanishes at every grid point, so its
+    // normals all come from the area-weighted fallback while the 3x3x3 and Goss kernels differ.
+    const Volume stripes = mc_test::volume_from<float>({8, 5, 5}, [](auto i, auto, auto) { return double(i % 2); });
+    check_multi_matches_single(stripes, 0.5, {"central", "goss:8", "sobel"}, 2);
+    MarchingCubesStats st;
+    const GradientField central(stripes, make_filter(parse_filter("central")));
+    (void)marching_cubes(stripes, 0.5, central, {}, &st);
+    CHECK(st.fallback_normals > 0);
+}
+
+TEST_CASE("marching_cubes_multi refuses an empty or mismatched field list", "[marching_cubes]") {
+    const Sample s = make_sample(parse_sample_spec("sample:sphere:12x12x12"));
+    const Sample other = make_sample(parse_sample_spec("sample:sphere:10x12x12"));
+    const GradientField wrong(other.volume, make_filter(parse_filter("central")));
+    const GradientField right(s.volume, make_filter(parse_filter("central")));
+    CHECK_THROWS_AS(marching_cubes_multi(s.volume, s.iso, std::span<const GradientField* const>{}), Error);
+    const GradientField* mixed[2] = {&right, &wrong};
+    CHECK_THROWS_AS(marching_cubes_multi(s.volume, s.iso, mixed), Error);
+    const GradientField* null_field[1] = {nullptr};
+    CHECK_THROWS_AS(marching_cubes_multi(s.volume, s.iso, null_field), Error);
+    const MultiNormalMesh m = marching_cubes_multi(s.volume, s.iso, std::span<const GradientField* const>(mixed, 1));
+    CHECK_THROWS_AS(m.mesh(1), Error);
 }
 
 TEST_CASE("an iso value outside the value range gives a valid empty mesh", "[marching_cubes]") {

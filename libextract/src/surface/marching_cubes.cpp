@@ -78,15 +78,15 @@ inline Vec3f unit_or_zero(const Vec3& g) {
 template <class T>
 class Extractor {
 public:
-    Extractor(const Volume& volume, const VolumeView<T>& view, double iso, const GradientField& field)
-        : volume_(volume), view_(view), cls_(view, iso), field_(field), table_(case_table()),
+    Extractor(const Volume& volume, const VolumeView<T>& view, double iso, std::span<const GradientField* const> fields)
+        : volume_(volume), view_(view), cls_(view, iso), fields_(fields), table_(case_table()),
           nx_(volume.dims[0]), ny_(volume.dims[1]), nz_(volume.dims[2]), rows_(ny_ * nz_) {
         for (int cs = 0; cs < 256; ++cs)
             needs_values_[cs] = table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].cycle_count >= 2;
     }
 
-    TriangleMesh run(int threads, MarchingCubesStats& st) {
-        TriangleMesh mesh;
+    MultiNormalMesh run(int threads, MarchingCubesStats& st) {
+        MultiNormalMesh mesh;
         Timer timer;
         // (A) x-edges of every row.
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny_ * nz_, 64), [&](const auto& r) {
@@ -117,7 +117,8 @@ public:
 
         timer.reset();
         allocate(mesh.positions, nv);
-        allocate(mesh.normals, nv);
+        mesh.normals.resize(fields_.size());
+        for (auto& normals : mesh.normals) allocate(normals, nv);
         allocate(mesh.indices, 3 * nt);
         st.allocate_seconds = timer.seconds();
 
@@ -129,14 +130,20 @@ public:
         std::atomic<std::size_t> grad_points{0}, flagged{0}, cache_bytes{0};
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nslabs, 1), [&](const auto& r) {
             for (std::size_t s = r.begin(); s != r.end(); ++s) {
-                GradientCache cache(field_);
+                std::vector<GradientCache> caches;
+                caches.reserve(fields_.size());
+                for (const GradientField* f : fields_) caches.emplace_back(*f);
                 std::size_t bad = 0, peak = 0;
                 for (std::size_t k = s * slab; k < std::min(nz_, (s + 1) * slab); ++k) {
-                    for (std::size_t j = 0; j < ny_; ++j) bad += emit_vertices(j, k, cache, mesh);
-                    peak = std::max(peak, cache.bytes());
-                    cache.release_below(k + 1);
+                    for (std::size_t j = 0; j < ny_; ++j) bad += emit_vertices(j, k, caches, mesh);
+                    std::size_t bytes = 0;
+                    for (GradientCache& c : caches) {
+                        bytes += c.bytes();
+                        c.release_below(k + 1);
+                    }
+                    peak = std::max(peak, bytes);
                 }
-                grad_points += cache.computed_points();
+                for (const GradientCache& c : caches) grad_points += c.computed_points();
                 flagged += bad;
                 cache_bytes += peak;
             }
@@ -160,7 +167,8 @@ public:
         st.interior_vertices = 0;
         for (const EdgeRow& row : rows_) st.interior_vertices += row.centres;
         st.fallback_normals = flagged + centre_flagged;
-        if (st.fallback_normals > 0) area_weighted_fallback(mesh);
+        if (st.fallback_normals > 0)
+            for (auto& normals : mesh.normals) area_weighted_fallback(mesh.positions, mesh.indices, normals);
         st.triangles_seconds = timer.seconds();
         return mesh;
     }
@@ -271,26 +279,32 @@ private:
         }
     }
 
-    // One vertex on the edge from grid point (i, j, k) along `axis`; returns 1 if its gradient vanished.
-    std::size_t vertex(TriangleMesh& mesh, std::uint64_t id, int axis, std::size_t i, std::size_t j, std::size_t k,
-                       double fa, double fb, GradientCache& cache) {
+    // One vertex on the edge from grid point (i, j, k) along `axis`; returns the number of fields
+    // whose gradient vanished there.
+    std::size_t vertex(MultiNormalMesh& mesh, std::uint64_t id, int axis, std::size_t i, std::size_t j, std::size_t k,
+                       double fa, double fb, std::vector<GradientCache>& caches) {
         double t = fa / (fa - fb);
         t = std::isnan(t) ? 0.5 : std::clamp(t, kMinT, 1.0 - kMinT);
         const std::size_t idx[3] = {i, j, k};
         Vec3 pos;
         for (int a = 0; a < 3; ++a)
             pos[a] = volume_.origin[a] + (double(idx[a]) + (a == axis ? t : 0.0)) * volume_.spacing[a];
-        const Vec3 ga = cache.at_grid(i, j, k);
-        const Vec3 gb = cache.at_grid(i + (axis == 0), j + (axis == 1), k + (axis == 2));
-        // The trilinear interpolant of the grid gradients, restricted to the edge, is linear.
-        const Vec3 g = (1.0 - t) * ga + t * gb;
         mesh.positions[id] = to_float(pos);
-        mesh.normals[id] = unit_or_zero(g);
-        return mesh.normals[id] == Vec3f{0.f, 0.f, 0.f};
+        std::size_t bad = 0;
+        for (std::size_t f = 0; f < caches.size(); ++f) {
+            const Vec3 ga = caches[f].at_grid(i, j, k);
+            const Vec3 gb = caches[f].at_grid(i + (axis == 0), j + (axis == 1), k + (axis == 2));
+            // The trilinear interpolant of the grid gradients, restricted to the edge, is linear.
+            const Vec3 g = (1.0 - t) * ga + t * gb;
+            const Vec3f n = unit_or_zero(g);
+            mesh.normals[f][id] = n;
+            bad += n == Vec3f{0.f, 0.f, 0.f};
+        }
+        return bad;
     }
 
     // (C) The vertices row (j, k) owns, in the order of edge_rows.hpp.
-    std::size_t emit_vertices(std::size_t j, std::size_t k, GradientCache& cache, TriangleMesh& mesh) {
+    std::size_t emit_vertices(std::size_t j, std::size_t k, std::vector<GradientCache>& caches, MultiNormalMesh& mesh) {
         EdgeRow& r = row(j, k);
         std::uint64_t id = r.first_vertex;
         std::size_t bad = 0;
@@ -298,11 +312,11 @@ private:
         if (r.cx)
             for (std::int64_t i = r.lo; i <= r.hi; ++i)
                 if (cls_.inside(p[i]) != cls_.inside(p[i + 1]))
-                    bad += vertex(mesh, id++, 0, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(p[i + 1]), cache);
+                    bad += vertex(mesh, id++, 0, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(p[i + 1]), caches);
         auto across = [&](const T* q, Span s, int axis) {
             for (std::int64_t i = s.lo; i <= s.hi; ++i)
                 if (cls_.inside(p[i]) != cls_.inside(q[i]))
-                    bad += vertex(mesh, id++, axis, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(q[i]), cache);
+                    bad += vertex(mesh, id++, axis, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(q[i]), caches);
         };
         if (r.cy) across(row_ptr(j + 1, k), span_of({&r, &row(j + 1, k)}, nx_), 1);
         if (r.cz) across(row_ptr(j, k + 1), span_of({&r, &row(j, k + 1)}, nx_), 2);
@@ -311,7 +325,7 @@ private:
 
     // (D) Triangles of cell row (j, k), with the vertex numbers of its edges followed along x by
     // running counters (Flying Edges' trick: no per-edge index storage).
-    std::size_t emit_triangles(std::size_t j, std::size_t k, TriangleMesh& mesh, std::vector<std::uint8_t>& scratch) {
+    std::size_t emit_triangles(std::size_t j, std::size_t k, MultiNormalMesh& mesh, std::vector<std::uint8_t>& scratch) {
         const EdgeRow &r00 = row(j, k), &r10 = row(j + 1, k), &r01 = row(j, k + 1), &r11 = row(j + 1, k + 1);
         std::uint64_t x00 = r00.first_vertex, x10 = r10.first_vertex, x01 = r01.first_vertex, x11 = r11.first_vertex;
         std::uint64_t y0 = r00.y_base(), y1 = r01.y_base(), z0 = r00.z_base(), z1 = r10.z_base();
@@ -361,30 +375,36 @@ private:
     }
 
     // An interior vertex (case_table.hpp) at the mean of its cycle's vertices; its normal from the
-    // interpolated gradient there. Returns 1 if that vanished.
-    std::size_t centre_vertex(TriangleMesh& mesh, std::uint64_t id, std::uint16_t edges, const std::uint64_t* ids) {
+    // interpolated gradient there. Returns the number of fields whose gradient vanished.
+    std::size_t centre_vertex(MultiNormalMesh& mesh, std::uint64_t id, std::uint16_t edges, const std::uint64_t* ids) {
         Vec3 sum{0, 0, 0};
         int n = 0;
         for (int e = 0; e < 12; ++e)
             if ((edges >> e) & 1) sum = sum + to_double(mesh.positions[ids[e]]), ++n;
         const Vec3 pos = (1.0 / n) * sum;
         mesh.positions[id] = to_float(pos);
-        mesh.normals[id] = unit_or_zero(field_.interpolate(pos));
-        return mesh.normals[id] == Vec3f{0.f, 0.f, 0.f};
+        std::size_t bad = 0;
+        for (std::size_t f = 0; f < fields_.size(); ++f) {
+            const Vec3f n = unit_or_zero(fields_[f]->interpolate(pos));
+            mesh.normals[f][id] = n;
+            bad += n == Vec3f{0.f, 0.f, 0.f};
+        }
+        return bad;
     }
 
     // Where the gradient vanished, the area-weighted normal of the vertex's triangles (serial, in
     // triangle order: rare, and deterministic).
-    static void area_weighted_fallback(TriangleMesh& mesh) {
+    static void area_weighted_fallback(const std::vector<Vec3f>& positions, const std::vector<std::uint32_t>& indices,
+                                       std::vector<Vec3f>& normals) {
         std::vector<std::uint32_t> ids;
-        for (std::size_t v = 0; v < mesh.normals.size(); ++v)
-            if (mesh.normals[v] == Vec3f{0.f, 0.f, 0.f}) ids.push_back(std::uint32_t(v));
+        for (std::size_t v = 0; v < normals.size(); ++v)
+            if (normals[v] == Vec3f{0.f, 0.f, 0.f}) ids.push_back(std::uint32_t(v));
+        if (ids.empty()) return;
         std::vector<Vec3> acc(ids.size(), Vec3{0, 0, 0});
-        const std::size_t nt = mesh.triangle_count();
+        const std::size_t nt = indices.size() / 3;
         for (std::size_t t = 0; t < nt; ++t) {
-            const std::uint32_t* v = &mesh.indices[3 * t];
-            const Vec3 a = to_double(mesh.positions[v[0]]), b = to_double(mesh.positions[v[1]]),
-                       c = to_double(mesh.positions[v[2]]);
+            const std::uint32_t* v = &indices[3 * t];
+            const Vec3 a = to_double(positions[v[0]]), b = to_double(positions[v[1]]), c = to_double(positions[v[2]]);
             const Vec3 area_normal = cross(b - a, c - a);  // twice the area, along the face normal
             for (int m = 0; m < 3; ++m) {
                 auto it = std::lower_bound(ids.begin(), ids.end(), v[m]);
@@ -399,14 +419,14 @@ private:
             // toward lower values, so flip it first. A vertex with no usable face keeps +z.
             Vec3f n = unit_or_zero(-1.0 * acc[q]);
             if (n == Vec3f{0.f, 0.f, 0.f}) n = {0.f, 0.f, 1.f};
-            mesh.normals[ids[q]] = n;
+            normals[ids[q]] = n;
         }
     }
 
     const Volume& volume_;
     VolumeView<T> view_;
     IsoClassifier<T> cls_;
-    const GradientField& field_;
+    std::span<const GradientField* const> fields_;
     const CaseTable& table_;
     std::size_t nx_, ny_, nz_;
     std::vector<EdgeRow> rows_;
@@ -415,17 +435,28 @@ private:
 
 }  // namespace
 
-TriangleMesh marching_cubes(const Volume& volume, double iso, const GradientField& field,
-                            const MarchingCubesOptions& options, MarchingCubesStats* stats) {
+TriangleMesh MultiNormalMesh::mesh(std::size_t f) const {
+    if (f >= normals.size())
+        throw Error("marching cubes: normal field " + std::to_string(f) + " of " + std::to_string(normals.size()));
+    return TriangleMesh{positions, normals[f], indices};
+}
+
+MultiNormalMesh marching_cubes_multi(const Volume& volume, double iso, std::span<const GradientField* const> fields,
+                                     const MarchingCubesOptions& options, MarchingCubesStats* stats) {
     Timer total;
     if (!std::isfinite(iso)) throw Error("marching cubes: iso value " + std::to_string(iso) + " is not finite");
     if (options.threads < 0)
         throw Error("marching cubes: option 'threads' must be >= 0 (0: all cores), got " + std::to_string(options.threads));
-    if (field.volume().dims != volume.dims)
-        throw Error("marching cubes: the gradient field belongs to a volume of other dimensions");
+    if (fields.empty()) throw Error("marching cubes: no gradient field given");
+    for (const GradientField* field : fields) {
+        if (!field) throw Error("marching cubes: a gradient field is missing (null)");
+        if (field->volume().dims != volume.dims)
+            throw Error("marching cubes: the gradient field belongs to a volume of other dimensions");
+    }
     if (volume.voxel_count() == 0) throw Error("marching cubes: " + volume.source + ": empty volume");
     MarchingCubesStats st;
-    TriangleMesh mesh;
+    MultiNormalMesh mesh;
+    mesh.normals.resize(fields.size());
     if (volume.dims[0] < 2 || volume.dims[1] < 2 || volume.dims[2] < 2) {
         // No cells, so no surface (and no vertices that no triangle would use).
         st.total_seconds = total.seconds();
@@ -440,7 +471,7 @@ TriangleMesh marching_cubes(const Volume& volume, double iso, const GradientFiel
     arena.execute([&] {
         visit(volume, [&](const auto& view) {
             using T = std::remove_cv_t<std::remove_pointer_t<decltype(view.data)>>;
-            Extractor<T> ex(volume, view, iso, field);
+            Extractor<T> ex(volume, view, iso, fields);
             mesh = ex.run(threads, st);
         });
     });
@@ -449,6 +480,13 @@ TriangleMesh marching_cubes(const Volume& volume, double iso, const GradientFiel
     st.total_seconds = total.seconds();
     if (stats) *stats = st;
     return mesh;
+}
+
+TriangleMesh marching_cubes(const Volume& volume, double iso, const GradientField& field,
+                            const MarchingCubesOptions& options, MarchingCubesStats* stats) {
+    const GradientField* fields[1] = {&field};
+    MultiNormalMesh multi = marching_cubes_multi(volume, iso, fields, options, stats);
+    return TriangleMesh{std::move(multi.positions), std::move(multi.normals[0]), std::move(multi.indices)};
 }
 
 }  // namespace isokit

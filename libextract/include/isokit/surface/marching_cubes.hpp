@@ -1,6 +1,9 @@
 #pragma once
 // Marching cubes with normals from the trilinearly interpolated gradient of a chosen filter.
 #include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
 
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/mesh.hpp"
@@ -40,5 +43,26 @@ struct MarchingCubesStats {
 // negative threads, a field of another volume, or more vertices than 32-bit indices address.
 TriangleMesh marching_cubes(const Volume& volume, double iso, const GradientField& field,
                             const MarchingCubesOptions& options = {}, MarchingCubesStats* stats = nullptr);
+
+// One iso-surface with one normal array per gradient field. The surface itself (classification,
+// vertex positions, triangles) does not depend on the filter, so comparing filters needs it once.
+struct MultiNormalMesh {
+    std::vector<Vec3f> positions;
+    std::vector<std::uint32_t> indices;
+    std::vector<std::vector<Vec3f>> normals;  // normals[f][v]: vertex v's normal from fields[f]
+
+    std::size_t vertex_count() const { return positions.size(); }
+    std::size_t triangle_count() const { return indices.size() / 3; }
+    // A copy of the surface with the normals of field f.
+    TriangleMesh mesh(std::size_t f) const;
+};
+
+// marching_cubes for several gradient fields of the same volume at once: the volume is classified
+// and the vertices placed once; each vertex's normal is then taken from every field. normals[f]
+// equals marching_cubes(volume, iso, *fields[f]).normals byte for byte, as do positions and
+// indices. stats->gradient_points and gradient_cache_bytes sum over the fields, fallback_normals
+// too. Throws Error as marching_cubes does, and for an empty or null field list.
+MultiNormalMesh marching_cubes_multi(const Volume& volume, double iso, std::span<const GradientField* const> fields,
+                                     const MarchingCubesOptions& options = {}, MarchingCubesStats* stats = nullptr);
 
 }  // namespace isokit
