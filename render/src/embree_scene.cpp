@@ -89,13 +89,13 @@ Scene::~Scene() = default;
 Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 
-void Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> scalars) {
+std::size_t Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> scalars) {
     if (mesh.indices.size() % 3 != 0)
         throw Error("render: mesh: " + std::to_string(mesh.indices.size()) + " indices is not a whole number of triangles");
     if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
         throw Error("render: mesh: " + std::to_string(mesh.normals.size()) + " normals for " +
                     std::to_string(mesh.positions.size()) + " vertices");
-    if (mesh.triangle_count() == 0) return;
+    if (mesh.triangle_count() == 0) return no_geometry;
     const std::size_t nv = mesh.positions.size();
     for (std::uint32_t i : mesh.indices)
         if (i >= nv) throw Error("render: mesh: vertex index " + std::to_string(i) + " out of range (" +
@@ -132,13 +132,8 @@ void Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> scalars) {
                                3 * sizeof(float), nv);
     rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g->indices.data(), 0,
                                3 * sizeof(std::uint32_t), nt);
-    // Slot 0: the normals (interpolated at each hit); slot 1: the false-colour scalar.
-    rtcSetGeometryVertexAttributeCount(g->geometry, g->has_scalars() ? 2 : 1);
-    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE, 0, RTC_FORMAT_FLOAT3, g->normals.data(),
-                               0, 3 * sizeof(float), nv);
-    if (g->has_scalars())
-        rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE, 1, RTC_FORMAT_FLOAT,
-                                   g->scalars.data(), 0, sizeof(float), nv);
+    // The normals and scalars stay ours (the tracer interpolates them at the hit): Embree sees
+    // only what its BVH needs, and set_shading can swap them without a rebuild.
     rtcCommitGeometry(g->geometry);
     rtcAttachGeometryByID(impl_->scene, g->geometry, static_cast<unsigned>(impl_->geometries.size()));
     impl_->device->check("adding a mesh");
@@ -147,6 +142,37 @@ void Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> scalars) {
     impl_->primitives += nt;
     impl_->geometries.push_back(std::move(g));
     impl_->committed = false;
+    return impl_->geometries.size() - 1;
+}
+
+void Scene::set_shading(std::size_t id, std::span<const Vec3f> normals, std::span<const float> scalars) {
+    if (id == no_geometry) {
+        if (!normals.empty() || !scalars.empty())
+            throw Error("render: set_shading: " + std::to_string(normals.size()) +
+                        " normals for a mesh that added no geometry (it has no triangles)");
+        return;
+    }
+    if (id >= impl_->geometries.size())
+        throw Error("render: set_shading: no geometry " + std::to_string(id) + " (the scene has " +
+                    std::to_string(impl_->geometries.size()) + ")");
+    SceneGeometry& g = *impl_->geometries[id];
+    if (g.kind != SceneGeometry::Kind::mesh)
+        throw Error("render: set_shading: geometry " + std::to_string(id) +
+                    " is a point cloud, whose normals orient its discs; add the points again instead");
+    const std::size_t nv = (g.vertices.size() - padding_floats) / 3;
+    if (normals.size() != nv)
+        throw Error("render: set_shading: " + std::to_string(normals.size()) + " normals for " + std::to_string(nv) +
+                    " vertices");
+    g.normals.clear();
+    for (const Vec3f& n : normals) push_normal(g.normals, n);
+    g.normals.resize(g.normals.size() + padding_floats, 0.0f);
+    float unused = 0;
+    g.scalars = copy_scalars(scalars, nv, "mesh", unused);
+    impl_->scalar_max = 0;
+    for (const auto& other : impl_->geometries)
+        if (other->has_scalars())
+            for (std::size_t i = 0; i + padding_floats < other->scalars.size(); ++i)
+                impl_->scalar_max = std::max(impl_->scalar_max, other->scalars[i]);
 }
 
 void Scene::add_points(const PointCloud& points, std::span<const float> scalars, double radius_scale) {

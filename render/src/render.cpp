@@ -89,12 +89,13 @@ Hit trace(Context& c, const Ray& ray, std::size_t& shadow_rays) {
         const Vec3 p0 = vertex(idx[0]);
         // Counter-clockwise seen from the front: this decides front and back, nothing else.
         ng = normalized(cross(vertex(idx[1]) - p0, vertex(idx[2]) - p0));
-        // The shading normal: the per-vertex normals interpolated at the hit.
-        float interpolated[3];
-        rtcInterpolate0(g.geometry, prim, rh.hit.u, rh.hit.v, RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE, 0, interpolated, 3);
-        n = normalized(Vec3{interpolated[0], interpolated[1], interpolated[2]});
+        // The shading normal: the per-vertex normals interpolated at the hit, with Embree's
+        // barycentrics (u weighs the second vertex, v the third).
+        const double u = rh.hit.u, w = rh.hit.v, w0 = 1.0 - u - w;
+        auto normal = [&](std::uint32_t i) { return Vec3{g.normals[3 * i], g.normals[3 * i + 1], g.normals[3 * i + 2]}; };
+        n = normalized(w0 * normal(idx[0]) + u * normal(idx[1]) + w * normal(idx[2]));
         if (g.has_scalars())
-            rtcInterpolate0(g.geometry, prim, rh.hit.u, rh.hit.v, RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE, 1, &scalar, 1);
+            scalar = static_cast<float>(w0 * g.scalars[idx[0]] + u * g.scalars[idx[1]] + w * g.scalars[idx[2]]);
     } else {
         const float* pn = &g.normals[3 * static_cast<std::size_t>(prim)];
         n = Vec3{pn[0], pn[1], pn[2]};

@@ -2,7 +2,9 @@
 // that smooth shading uses the per-vertex normals, that points and mesh agree, thread counts.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "isokit/error.hpp"
 #include "isokit/render/render.hpp"
@@ -368,4 +370,53 @@ TEST_CASE("false colour follows the scalars, with the legend beside the picture"
     CHECK(with_legend.height == 160);
     for (int y = 0; y < 160; ++y)
         for (int x = 0; x < 160; ++x) REQUIRE(pixel(with_legend, x, y) == pixel(high, x, y));
+}
+
+TEST_CASE("set_shading swaps normals and scalars without a rebuild, as if the scene were new") {
+    Device device;
+    const TriangleMesh exact = test::icosphere(4);
+    TriangleMesh bent = exact;
+    for (Vec3f& n : bent.normals) n = test::unit({n[0], n[1], n[2] + 0.8f});
+    std::vector<float> errors(exact.vertex_count());
+    for (std::size_t v = 0; v < errors.size(); ++v) errors[v] = 10.0f * (exact.positions[v][0] + 1.0f) / 2.0f;
+    RenderOptions o;
+    o.width = o.height = 160;
+    o.scalar_min = 0;
+    o.scalar_max = 10;
+
+    Scene shared(device);
+    const std::size_t id = shared.add_mesh(exact);
+    REQUIRE(id != Scene::no_geometry);
+    shared.commit();
+    const Camera cam = front_camera(shared, o.width);
+    const Image first = render_image(shared, cam, o);
+    shared.set_shading(id, bent.normals);
+    CHECK(shared.committed());  // no rebuild asked for or needed
+    const Image swapped = render_image(shared, cam, o);
+    const Image fresh = render_image(make_scene(device, bent), cam, o);
+    CHECK(swapped.rgb == fresh.rgb);
+    CHECK(swapped.rgb != first.rgb);
+
+    shared.set_shading(id, exact.normals, errors);
+    CHECK(shared.has_scalars());
+    CHECK(shared.scalar_max() == Approx(*std::max_element(errors.begin(), errors.end())));
+    Scene coloured(device);
+    coloured.add_mesh(exact, errors);
+    coloured.commit();
+    CHECK(render_image(shared, cam, o).rgb == render_image(coloured, cam, o).rgb);
+    shared.set_shading(id, exact.normals);  // and back: no scalars
+    CHECK_FALSE(shared.has_scalars());
+    CHECK(render_image(shared, cam, o).rgb == first.rgb);
+
+    // What it refuses: sizes that do not match, unknown ids, point clouds.
+    CHECK_THROWS_AS(shared.set_shading(id, std::span<const Vec3f>(exact.normals.data(), 3)), Error);
+    CHECK_THROWS_AS(shared.set_shading(id, exact.normals, std::span<const float>(errors.data(), 2)), Error);
+    CHECK_THROWS_AS(shared.set_shading(7, exact.normals), Error);
+    CHECK_NOTHROW(shared.set_shading(Scene::no_geometry, {}));
+    CHECK_THROWS_AS(shared.set_shading(Scene::no_geometry, exact.normals), Error);
+    PointCloud pts{exact.positions, exact.normals, 0.05};
+    Scene with_points(device);
+    with_points.add_points(pts);
+    CHECK_THROWS_AS(with_points.set_shading(0, exact.normals), Error);
+    CHECK(Scene(device).add_mesh(TriangleMesh{}) == Scene::no_geometry);
 }

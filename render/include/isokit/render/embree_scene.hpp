@@ -24,9 +24,20 @@ public:
     Scene(Scene&&) noexcept;
     Scene& operator=(Scene&&) noexcept;
 
-    // Adds a triangle mesh. `scalars` is empty or holds one value per vertex. Throws Error for
-    // mismatched sizes, indices out of range or non-finite positions. An empty mesh adds nothing.
-    void add_mesh(const TriangleMesh& mesh, std::span<const float> scalars = {});
+    // What add_mesh returns for a mesh without triangles, which adds nothing.
+    static constexpr std::size_t no_geometry = static_cast<std::size_t>(-1);
+
+    // Adds a triangle mesh and returns its id for set_shading. `scalars` is empty or holds one
+    // value per vertex. A mesh without normals gets area-weighted ones. Throws Error for mismatched
+    // sizes, indices out of range or non-finite positions. An empty mesh adds nothing (no_geometry).
+    std::size_t add_mesh(const TriangleMesh& mesh, std::span<const float> scalars = {});
+
+    // Replaces the per-vertex normals and false-colour scalars (empty: none) of mesh `id`. The
+    // positions, and so the BVH, stay as they are: one surface shaded by several gradient filters
+    // is built once. For no_geometry, empty spans are accepted and change nothing. Throws Error for
+    // an unknown id, a point cloud (its normals orient the discs: they are geometry) or sizes that
+    // do not match the mesh's vertex count.
+    void set_shading(std::size_t id, std::span<const Vec3f> normals, std::span<const float> scalars = {});
 
     // Adds points as discs facing their normals, of radius radius_scale * points.spacing (the
     // spacing must be > 0). `scalars` is empty or one per point. Throws Error like add_mesh.
