@@ -1,14 +1,18 @@
 // isokit compare VOLUME --iso V --filters central,goss:4,goss:8,goss:16 -o DIR: extracts the
-// iso-surface once per gradient filter, renders every mesh from the same camera and writes a
+// iso-surface once with every filter's normals (the surface does not depend on the filter: one
+// classification, one set of vertices and triangles, one BVH), renders each filter's shading of it
+// from the same camera and writes a
 // report folder: per-filter images, a labelled side-by-side grid, error maps where the true
 // gradient is known (samples) or against --reference, a difference image of two filters,
 // stats.csv, the filters' frequency responses and index.html tying it together.
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <sstream>
 
+#include "auto_gradient.hpp"
 #include "commands.hpp"
 #include "isokit/atomic_file.hpp"
 #include "isokit/error.hpp"
@@ -89,16 +93,16 @@ double nice_ceiling(double v) {
 
 struct FilterResult {
     std::string text;          // as given on the command line
+    bool is_auto = false;      // "auto": chosen for the volume once it is read
+    std::string auto_reason;
     FilterSpec spec;
     GradientFilter filter;
     std::string label, file, error_file;
-    std::size_t vertices = 0, triangles = 0;
-    MarchingCubesStats mc;
-    double bvh_seconds = 0, render_seconds = 0;
+    double render_seconds = 0;
     std::optional<AngularErrorStats> error;
     render::Image image, error_image;
-    std::vector<float> errors;  // kept until the error map is rendered
-    TriangleMesh mesh;          // kept until the error map is rendered
+    std::vector<float> errors;   // kept until the error map is rendered
+    std::vector<Vec3f> normals;  // this filter's normals of the shared surface, kept as long
 };
 
 void run_compare(const CompareOptions& o) {
@@ -109,6 +113,13 @@ void run_compare(const CompareOptions& o) {
     for (const std::string& text : split(o.filters, ',')) {
         FilterResult r;
         r.text = text;
+        if (text == "auto") {
+            for (const FilterResult& other : results)
+                if (other.is_auto) throw CLI::ValidationError("--filters", "'auto' is listed twice");
+            r.is_auto = true;
+            results.push_back(std::move(r));
+            continue;
+        }
         try {
             r.spec = parse_filter(text);
             r.filter = make_filter(r.spec);
@@ -118,7 +129,7 @@ void run_compare(const CompareOptions& o) {
         r.label = describe(r.spec, r.filter);
         r.file = slug(r.filter.name) + ".png";
         for (const FilterResult& other : results)
-            if (other.filter.name == r.filter.name)
+            if (!other.is_auto && other.filter.name == r.filter.name)
                 throw CLI::ValidationError("--filters", "'" + r.filter.name + "' is listed twice");
         results.push_back(std::move(r));
     }
@@ -128,6 +139,11 @@ void run_compare(const CompareOptions& o) {
         const auto pair = split(o.difference, ',');
         if (pair.size() != 2) throw CLI::ValidationError("--difference", "expected two filters A,B from --filters");
         auto find = [&](const std::string& name) {
+            if (name == "auto") {
+                for (std::size_t i = 0; i < results.size(); ++i)
+                    if (results[i].is_auto) return i;
+                throw CLI::ValidationError("--difference", "'auto' is not one of --filters");
+            }
             std::string canonical;
             try {
                 canonical = make_filter(parse_filter(name)).name;
@@ -135,7 +151,7 @@ void run_compare(const CompareOptions& o) {
                 throw CLI::ValidationError("--difference", e.what());
             }
             for (std::size_t i = 0; i < results.size(); ++i)
-                if (results[i].filter.name == canonical) return i;
+                if (!results[i].is_auto && results[i].filter.name == canonical) return i;
             throw CLI::ValidationError("--difference", "'" + name + "' is not one of --filters");
         };
         diff_a = find(pair[0]);
@@ -166,38 +182,62 @@ void run_compare(const CompareOptions& o) {
     if (iso < range[0] || iso > range[1])
         warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
              format_number(range[1]) + " of " + v.source + "; every surface is empty");
+    // "auto" becomes the filter chosen for these voxels (isokit filter --gradient auto VOLUME explains
+    // the choice); it is then compared like any other, under its own name.
+    for (FilterResult& r : results) {
+        if (!r.is_auto) continue;
+        progress.stage("choosing the auto filter");
+        const AutoFilterChoice c = choose_auto_filter(loaded, iso);
+        r.spec = c.spec;
+        r.filter = make_filter(c.spec);
+        r.auto_reason = c.reason;
+        r.label = "auto: " + describe(r.spec, r.filter);
+        r.file = "auto_" + slug(r.filter.name) + ".png";
+    }
     const bool has_errors = loaded.truth.has_value() || reference.has_value();
     const std::string error_against =
         reference ? "the " + reference->name + " filter" : loaded.truth ? "the analytic gradient" : "";
     std::optional<GradientField> reference_field;
     if (reference) reference_field.emplace(v, *reference);
 
-    const render::Device device;
-    std::optional<render::Camera> camera;
-    for (FilterResult& r : results) {
-        progress.stage("marching cubes, " + r.filter.name);
-        const GradientField field(v, r.filter);
-        MarchingCubesOptions mc;
-        mc.threads = o.threads;
-        r.mesh = marching_cubes(v, iso, field, mc, &r.mc);
-        r.vertices = r.mesh.vertex_count();
-        r.triangles = r.mesh.triangle_count();
-        if (has_errors) {
+    // One extraction for every filter: the classification, vertex positions and triangles do not
+    // depend on the filter, only the normals do.
+    progress.stage("marching cubes, " + std::to_string(results.size()) + (results.size() == 1 ? " filter" : " filters"));
+    std::deque<GradientField> fields;  // emplace_back never moves them
+    std::vector<const GradientField*> field_list;
+    for (const FilterResult& r : results) field_list.push_back(&fields.emplace_back(v, r.filter));
+    MarchingCubesOptions mc;
+    mc.threads = o.threads;
+    MarchingCubesStats mc_stats;
+    MultiNormalMesh surface = marching_cubes_multi(v, iso, field_list, mc, &mc_stats);
+    fields.clear();
+    for (std::size_t f = 0; f < results.size(); ++f) results[f].normals = std::move(surface.normals[f]);
+    const std::size_t vertices = surface.vertex_count(), triangles = surface.triangle_count();
+    if (has_errors) {
+        for (FilterResult& r : results) {
             progress.stage("angular error, " + r.filter.name);
             r.errors = reference_field
-                           ? errors_against_field(r.mesh.positions, r.mesh.normals, *reference_field, o.threads)
-                           : errors_against_truth(r.mesh.positions, r.mesh.normals, *loaded.truth, o.threads);
+                           ? errors_against_field(surface.positions, r.normals, *reference_field, o.threads)
+                           : errors_against_truth(surface.positions, r.normals, *loaded.truth, o.threads);
             r.error = summarize(std::vector<double>(r.errors.begin(), r.errors.end()));
         }
+    }
+
+    // One scene, one BVH: each filter only swaps the normals (and, for its error map, the scalars).
+    progress.stage("building the BVH");
+    const render::Device device;
+    render::Scene scene(device);
+    const std::size_t mesh_id = scene.add_mesh(TriangleMesh{std::move(surface.positions), results.front().normals,
+                                                            std::move(surface.indices)});
+    surface = MultiNormalMesh{};  // the scene holds its own copy
+    scene.commit(o.threads);
+    const double bvh_seconds = scene.build_seconds();
+    const render::Camera camera = render::fit_camera(scene.bounds(), view.camera, view.render.width, view.render.height);
+    for (FilterResult& r : results) {
         progress.stage("rendering, " + r.filter.name);
-        render::Scene scene(device);
-        scene.add_mesh(r.mesh);
-        scene.commit(o.threads);
-        r.bvh_seconds = scene.build_seconds();
-        // One camera for all: fitted to the first surface (they share their vertices).
-        if (!camera) camera = render::fit_camera(scene.bounds(), view.camera, view.render.width, view.render.height);
+        scene.set_shading(mesh_id, r.normals);
         render::RenderStats stats;
-        r.image = render::render_image(scene, *camera, view.render, &stats);
+        r.image = render::render_image(scene, camera, view.render, &stats);
         r.render_seconds = stats.seconds;
         render::write_png(r.image, (dir / r.file).string());
     }
@@ -216,16 +256,14 @@ void run_compare(const CompareOptions& o) {
         eo.legend_title = "angular error (\xC2\xB0)";
         for (FilterResult& r : results) {
             progress.stage("error map, " + r.filter.name);
-            render::Scene scene(device);
-            scene.add_mesh(r.mesh, r.errors);
-            scene.commit(o.threads);
-            r.error_image = render::render_image(scene, *camera, eo);
-            r.error_file = slug(r.filter.name) + "_error.png";
+            scene.set_shading(mesh_id, r.normals, r.errors);
+            r.error_image = render::render_image(scene, camera, eo);
+            r.error_file = r.file.substr(0, r.file.size() - 4) + "_error.png";
             render::write_png(r.error_image, (dir / r.error_file).string());
         }
     }
     for (FilterResult& r : results) {
-        r.mesh = TriangleMesh{};
+        r.normals = {};
         r.errors = {};
     }
 
@@ -235,7 +273,7 @@ void run_compare(const CompareOptions& o) {
         std::vector<std::string> lines{r.label};
         if (r.error)
             lines.push_back("mean " + fixed(r.error->mean, 2) + "\xC2\xB0  p95 " + fixed(r.error->p95, 2) + "\xC2\xB0");
-        lines.push_back(r.filter.name + ", " + std::to_string(r.triangles) + " triangles");
+        lines.push_back(r.filter.name + ", " + std::to_string(triangles) + " triangles");
         return lines;
     };
     const std::string title = o.title.empty() ? v.source + ", iso " + format_number(iso) : o.title;
@@ -269,16 +307,16 @@ void run_compare(const CompareOptions& o) {
         write_file_atomically((dir / "response.svg").string(), response_svg(curves, "Frequency response of the derivative kernels"));
 
     // stats.csv
+    // The extraction and the BVH are shared, so their times repeat on every row.
     std::string csv =
-        "filter,kind,alpha,taps,vertices,triangles,extract_seconds,normals_seconds,bvh_seconds,render_seconds,"
+        "filter,kind,alpha,taps,vertices,triangles,shared_extract_seconds,shared_bvh_seconds,render_seconds,"
         "error_against,error_mean,error_rms,error_p95,error_max\n";
     for (const FilterResult& r : results) {
         const bool goss = r.spec.kind == FilterKind::goss;
         csv += r.filter.name + "," + std::string(kind_name(r.spec.kind)) + "," + (goss ? format_number(r.spec.alpha) : "") + "," +
-               std::to_string(r.filter.derivative.taps.size()) + "," + std::to_string(r.vertices) + "," +
-               std::to_string(r.triangles) + "," + format_number(r.mc.total_seconds) + "," +
-               format_number(r.mc.normals_seconds) + "," + format_number(r.bvh_seconds) + "," +
-               format_number(r.render_seconds) + ",";
+               std::to_string(r.filter.derivative.taps.size()) + "," + std::to_string(vertices) + "," +
+               std::to_string(triangles) + "," + format_number(mc_stats.total_seconds) + "," +
+               format_number(bvh_seconds) + "," + format_number(r.render_seconds) + ",";
         if (r.error)
             csv += "\"" + error_against + "\"," + format_number(r.error->mean) + "," + format_number(r.error->rms) + "," +
                    format_number(r.error->p95) + "," + format_number(r.error->max);
@@ -299,7 +337,10 @@ void run_compare(const CompareOptions& o) {
     render::ReportSection grid{"Side by side", {}, {{"grid.png", "the filters from the same camera", 0}}, {}, {}};
     rep.sections.push_back(grid);
     render::ReportSection per{"Per filter", {}, {}, {}, {}};
-    for (const FilterResult& r : results) per.figures.push_back({r.file, r.label + " (" + r.filter.name + ")", 360});
+    for (const FilterResult& r : results) {
+        per.figures.push_back({r.file, r.label + " (" + r.filter.name + ")", 360});
+        if (r.is_auto) per.paragraphs.push_back("Why auto chose " + r.filter.name + ": " + r.auto_reason);
+    }
     rep.sections.push_back(per);
     if (has_errors) {
         render::ReportSection err{"Angular error", {}, {}, {}, {}};
@@ -342,10 +383,9 @@ void run_compare(const CompareOptions& o) {
             nlohmann::json f;
             f["name"] = r.filter.name;
             f["label"] = r.label;
-            f["vertices"] = r.vertices;
-            f["triangles"] = r.triangles;
-            f["seconds"] = r.mc.total_seconds;
-            f["normals_seconds"] = r.mc.normals_seconds;
+            f["auto"] = r.is_auto;
+            f["vertices"] = vertices;
+            f["triangles"] = triangles;
             f["render_seconds"] = r.render_seconds;
             f["image"] = r.file;
             f["error_image"] = r.error_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error_file);
@@ -356,14 +396,17 @@ void run_compare(const CompareOptions& o) {
         }
         j["difference"] = {{"a", A.filter.name}, {"b", B.filter.name}, {"image", diff_file},
                            {"differing_pixels", ds.differing_pixels}, {"max_delta", ds.max_delta}};
+        j["extract"] = {{"vertices", vertices}, {"triangles", triangles}, {"seconds", mc_stats.total_seconds},
+                        {"normals_seconds", mc_stats.normals_seconds}, {"gradient_points", mc_stats.gradient_points},
+                        {"fallback_normals", mc_stats.fallback_normals}, {"bvh_seconds", bvh_seconds}};
         j["seconds"] = total.seconds();
         print_json(j);
         return;
     }
     print_field("report", (dir / "index.html").string());
     for (const FilterResult& r : results)
-        print_field(r.filter.name, r.error ? "mean " + fixed(r.error->mean, 3) + ", p95 " + fixed(r.error->p95, 3) + " degrees"
-                                           : std::to_string(r.triangles) + " triangles");
+        print_field(r.is_auto ? "auto: " + r.filter.name : r.filter.name, r.error ? "mean " + fixed(r.error->mean, 3) + ", p95 " + fixed(r.error->p95, 3) + " degrees"
+                                           : std::to_string(triangles) + " triangles");
     print_field("seconds", format_number(total.seconds()));
 }
 
@@ -371,10 +414,11 @@ void run_compare(const CompareOptions& o) {
 
 void register_compare(CLI::App& app) {
     auto o = std::make_shared<CompareOptions>();
-    auto* cmd = app.add_subcommand("compare", "renders the iso-surface once per gradient filter; writes an HTML report");
+    auto* cmd = app.add_subcommand("compare", "the iso-surface shaded by each gradient filter, side by side; writes an HTML report");
     add_volume_options(*cmd, o->volume);
     add_iso_option(*cmd, o->iso);
-    cmd->add_option("--filters", o->filters, "comma-separated filters, compact form (central, goss:4, goss:4:9, ...)")
+    cmd->add_option("--filters", o->filters, "comma-separated filters, compact form (central, goss:4, goss:4:9, sobel, ...; auto: the one "
+                   "isokit picks for this volume)")
         ->capture_default_str();
     cmd->add_option("-o,--output", o->output, "output folder (created if missing)")->required();
     cmd->add_option("--difference", o->difference, "two filters A,B whose renders to difference (default: first, last)");

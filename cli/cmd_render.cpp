@@ -3,6 +3,7 @@
 // --points), optionally in false colour by the normals' angular error.
 #include <memory>
 
+#include "auto_gradient.hpp"
 #include "commands.hpp"
 #include "isokit/error.hpp"
 #include "isokit/export/mesh_io.hpp"
@@ -73,12 +74,14 @@ Geometry from_file(const RenderCliOptions& o) {
 }
 
 Geometry from_volume(const RenderCliOptions& o, Progress& progress) {
-    const GradientFilter filter = build_filter(o.gradient);
+    // A filter that cannot be built is a usage error, found before the volume is read.
+    if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);
     progress.stage("reading " + o.volume.spec);
     LoadedVolume loaded = load_volume(o.volume);
     const Volume& v = loaded.volume;
     Geometry g;
     g.iso = resolve_iso(o.iso, loaded);
+    const GradientFilter filter = filter_for_volume(o.gradient, loaded, g.iso, o.report.quiet).filter;
     const auto range = value_range(v, v.source);
     if (g.iso < range[0] || g.iso > range[1])
         warn("iso " + format_number(g.iso) + " is outside the value range " + format_number(range[0]) + " .. " +
@@ -134,7 +137,7 @@ void run_render(const RenderCliOptions& o) {
         if (o.points) throw CLI::ValidationError("--points", "applies to volumes; point files render as points anyway");
     } else {
         require_iso_for_files(o.iso, o.volume);
-        (void)resolve_filter(o.gradient);
+        if (!is_auto_gradient(o.gradient)) (void)resolve_filter(o.gradient);
         if (!o.reference.empty()) (void)parse_filter(o.reference);
     }
     if (!o.reference.empty() && o.color_by != "error")

@@ -30,7 +30,21 @@ check "render a PLY point file" '[ $? -eq 0 ] && [ "$(png_size "$dir/pply.png")"
 check "compare writes its report" '[ $? -eq 0 ] && [ -s "$dir/cmp/index.html" ] && [ -s "$dir/cmp/grid.png" ] && [ -s "$dir/cmp/response.svg" ] && [ -s "$dir/cmp/difference_central_vs_goss_4_7.png" ] && grep -q "\"report\"" "$dir/cmp.json"'
 check "stats.csv: a header and one row per filter" '[ "$(wc -l < "$dir/cmp/stats.csv")" -eq 3 ]'
 check "goss:4 has a smaller mean angular error than central on the torus" \
-  'awk -F, "NR==2 { c = \$12 } NR==3 { g = \$12 } END { exit !(g > 0 && g < c) }" "$dir/cmp/stats.csv"'
+  'awk -F, "NR==2 { c = \$11 } NR==3 { g = \$11 } END { exit !(g > 0 && g < c) }" "$dir/cmp/stats.csv"'
+# The filters share one extraction and one BVH, and each image is still exactly what isokit render
+# draws of that filter's surface on its own (same default camera and lights).
+"$isokit" render sample:torus:64x64x32 --gradient goss:4 --size 120x120 -o "$dir/goss4.png" --quiet > /dev/null
+"$isokit" render sample:torus:64x64x32 --gradient central --size 120x120 -o "$dir/central.png" --quiet > /dev/null
+check "compare's goss:4 image is byte for byte isokit render's" 'cmp -s "$dir/goss4.png" "$dir/cmp/goss_4_7.png"'
+check "compare's central image is byte for byte isokit render's" 'cmp -s "$dir/central.png" "$dir/cmp/central.png"'
+check "compare reports one shared extraction" 'grep -q "\"extract\"" "$dir/cmp.json" && awk -F, "NR>1 { t[\$7] = 1 } END { exit length(t) != 1 }" "$dir/cmp/stats.csv"'
+# auto in the list: resolved once the volume is read, compared under its own name.
+"$isokit" compare sample:torus:56x56x30 --noise 0.05 --filters auto,central --difference auto,central --size 64x64 -o "$dir/cmpa" --json > "$dir/cmpa.json"
+check "compare resolves auto to a named filter" '[ $? -eq 0 ] && ls "$dir/cmpa"/auto_goss_*.png > /dev/null && grep -q "\"auto\": *true" "$dir/cmpa.json" && grep -q "Why auto chose" "$dir/cmpa/index.html"'
+"$isokit" compare sample:torus:56x56x30 --filters auto,auto -o "$dir/cmpb" 2> /dev/null
+check "auto listed twice is a usage error" '[ $? -eq 2 ]'
+"$isokit" render sample:torus:56x56x30 --noise 0.05 -g auto --size 64x64 -o "$dir/auto.png" --json > "$dir/auto.json" 2> "$dir/auto.err"
+check "render --gradient auto names the chosen filter" '[ $? -eq 0 ] && grep -q "\"filter\": *\"goss" "$dir/auto.json" && grep -q "auto chose" "$dir/auto.err"'
 "$isokit" compare sample:torus:64x64x32 --filters central,nonsense -o "$dir/cmp2" 2> "$dir/bad.err"
 check "an unknown filter is a usage error" '[ $? -eq 2 ] && grep -q nonsense "$dir/bad.err"'
 
