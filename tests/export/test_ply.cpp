@@ -131,6 +131,31 @@ TEST_CASE("PLY from other tools: big-endian doubles, quads, extra properties and
     CHECK(m.indices == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
     // No normals in the file: area-weighted from the counter-clockwise quad, +z.
     for (const auto& n : m.normals) CHECK(n == Vec3f{0, 0, 1});
+
+    // The same with the index list as the face's only property (the reader's direct path), a
+    // pentagon among the quads, and then a binary face of two vertices, which is refused.
+    std::string t = "ply\nformat binary_big_endian 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 2\nproperty list uchar uint vertex_indices\nend_header\n";
+    s.swap(t);
+    const float xyz5[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 0.5f, 0}};
+    for (auto& v : xyz5)
+        for (float c : v) be(&c, 4);
+    s += char(4);
+    for (std::uint32_t i : {0u, 1u, 2u, 3u}) be(&i, 4);
+    s += char(5);
+    for (std::uint32_t i : {4u, 0u, 1u, 2u, 3u}) be(&i, 4);
+    spit(dir + "/direct.ply", s);
+    const TriangleMesh d = read_mesh(dir + "/direct.ply");
+    CHECK(d.positions[4] == Vec3f{-1, 0.5f, 0});
+    CHECK(d.indices == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 4, 0, 1, 4, 1, 2, 4, 2, 3});
+    spit(dir + "/cut.ply", s.substr(0, s.size() - 3));
+    CHECK_THROWS_WITH(read_mesh(dir + "/cut.ply"), Catch::Contains("cut.ply") && Catch::Contains("ends early"));
+    s.resize(s.size() - 2 - 9 * 4);  // drop both faces
+    s.replace(s.find("element face 2"), 14, "element face 1");
+    s += char(2);
+    for (std::uint32_t i : {0u, 1u}) be(&i, 4);
+    spit(dir + "/two.ply", s);
+    CHECK_THROWS_WITH(read_mesh(dir + "/two.ply"), Catch::Contains("two.ply") && Catch::Contains("face 0 has 2 vertices"));
 }
 
 TEST_CASE("PLY malformed files throw Error naming the file", "[ply][robust]") {

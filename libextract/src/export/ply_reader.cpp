@@ -57,6 +57,26 @@ struct Element {
 
 enum class Encoding { ascii, little, big };
 
+// One binary scalar at `p`, byte-swapped when the file's order is not the machine's.
+double decode(const char* p, Scalar s, bool swap) {
+    const std::size_t n = size_of(s);
+    unsigned char b[8];
+    std::memcpy(b, p, n);
+    if (swap)
+        for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
+    switch (s) {
+        case Scalar::i8: return static_cast<std::int8_t>(b[0]);
+        case Scalar::u8: return b[0];
+        case Scalar::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
+        case Scalar::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
+        case Scalar::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
+        case Scalar::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+        case Scalar::f32: { float v; std::memcpy(&v, b, 4); return v; }
+        case Scalar::f64: { double v; std::memcpy(&v, b, 8); return v; }
+    }
+    return 0;
+}
+
 // Reads values one at a time from the body, whatever the encoding.
 class Body {
 public:
@@ -67,24 +87,20 @@ public:
         if (enc_ == Encoding::ascii) return next_text(s);
         const std::size_t n = size_of(s);
         if (data_.size() - pos_ < n) fail("the file ends early (truncated data)");
-        unsigned char b[8];
-        std::memcpy(b, data_.data() + pos_, n);
+        const double v = decode(data_.data() + pos_, s, swap());
         pos_ += n;
-        if ((enc_ == Encoding::big) != (std::endian::native == std::endian::big))
-            for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
-        switch (s) {
-            case Scalar::i8: return static_cast<std::int8_t>(b[0]);
-            case Scalar::u8: return b[0];
-            case Scalar::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-            case Scalar::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-            case Scalar::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-            case Scalar::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-            case Scalar::f32: { float v; std::memcpy(&v, b, 4); return v; }
-            case Scalar::f64: { double v; std::memcpy(&v, b, 8); return v; }
-        }
-        return 0;
+        return v;
     }
 
+    bool binary() const { return enc_ != Encoding::ascii; }
+    bool swap() const { return (enc_ == Encoding::big) != (std::endian::native == std::endian::big); }
+    // Binary only: the next `n` bytes, which the caller decodes itself; Error if the file is shorter.
+    const char* take(std::size_t n) {
+        if (data_.size() - pos_ < n) fail("the file ends early (truncated data)");
+        const char* p = data_.data() + pos_;
+        pos_ += n;
+        return p;
+    }
     std::size_t remaining() const { return data_.size() - pos_; }
     [[noreturn]] void fail(const std::string& what) const { throw Error(path_ + ": PLY: " + what); }
 
@@ -218,6 +234,33 @@ MeshFile read_ply(const std::string& path) {
             if (e.count > 0xFFFFFFFFull) fail("more vertices than u32 indices can address");
             out.mesh.positions.resize(e.count);
             out.mesh.normals.assign(have_normals ? e.count : 0, Vec3f{0, 0, 0});
+            const bool fixed_records = body.binary() && std::none_of(e.properties.begin(), e.properties.end(),
+                                                                     [](const Property& p) { return p.list; });
+            if (fixed_records) {
+                // Binary vertices without lists have one record size: decode the wanted fields at
+                // their offsets (a 1M-vertex file must not cost a call per property).
+                std::size_t record = 0, offset[6] = {0, 0, 0, 0, 0, 0};
+                Scalar type[6] = {};
+                for (std::size_t k = 0; k < e.properties.size(); ++k) {
+                    for (int s = 0; s < 6; ++s)
+                        if (slot[s] == static_cast<int>(k)) offset[s] = record, type[s] = e.properties[k].type;
+                    record += size_of(e.properties[k].type);
+                }
+                const int fields = have_normals ? 6 : 3;
+                const bool swap = body.swap();
+                const char* base = body.take(record * e.count);  // the count check above bounds this
+                for (std::uint64_t i = 0; i < e.count; ++i) {
+                    const char* rec = base + i * record;
+                    float v[6] = {0, 0, 0, 0, 0, 0};
+                    for (int s = 0; s < fields; ++s) {
+                        v[s] = static_cast<float>(decode(rec + offset[s], type[s], swap));
+                        if (!std::isfinite(v[s])) fail("vertex " + std::to_string(i) + " is not finite");
+                    }
+                    out.mesh.positions[i] = {v[0], v[1], v[2]};
+                    if (have_normals) out.mesh.normals[i] = {v[3], v[4], v[5]};
+                }
+                continue;
+            }
             for (std::uint64_t i = 0; i < e.count; ++i) {
                 double v[6] = {0, 0, 0, 0, 0, 0};
                 for (std::size_t k = 0; k < e.properties.size(); ++k) {
@@ -249,6 +292,33 @@ MeshFile read_ply(const std::string& path) {
             const Scalar it = e.properties[slot].type;
             if (it == Scalar::f32 || it == Scalar::f64) fail("vertex_indices must be integers");
             out.mesh.indices.reserve(std::min<std::uint64_t>(e.count, 1u << 26) * 3);
+            const std::uint64_t nv = out.mesh.positions.size();
+            if (body.binary() && e.properties.size() == 1) {
+                // Only the index list (what isokit and most tools write): decode it directly.
+                const Property& p = e.properties[0];
+                const std::size_t cs = size_of(p.count_type), is = size_of(p.type);
+                const bool swap = body.swap();
+                for (std::uint64_t f = 0; f < e.count; ++f) {
+                    const double c = decode(body.take(cs), p.count_type, swap);
+                    if (c < 3) fail("face " + std::to_string(f) + " has " + std::to_string(static_cast<long long>(c)) + " vertices");
+                    const auto n = static_cast<std::uint64_t>(c);
+                    if (n > body.remaining() / is) fail("the file ends early (truncated data)");
+                    const char* q = body.take(n * is);
+                    std::uint32_t first = 0, prev = 0;
+                    for (std::uint64_t j = 0; j < n; ++j) {
+                        const double v = decode(q + j * is, p.type, swap);
+                        if (!(v >= 0 && v < static_cast<double>(nv)))
+                            fail("face " + std::to_string(f) + " refers to vertex " +
+                                 std::to_string(static_cast<long long>(v)) + " of " + std::to_string(nv));
+                        const auto id = static_cast<std::uint32_t>(v);
+                        // Fan triangulation keeps a convex polygon's orientation.
+                        if (j == 0) first = id;
+                        else if (j >= 2) out.mesh.indices.insert(out.mesh.indices.end(), {first, prev, id});
+                        prev = id;
+                    }
+                }
+                continue;
+            }
             std::vector<std::uint32_t> poly;
             for (std::uint64_t f = 0; f < e.count; ++f) {
                 for (std::size_t k = 0; k < e.properties.size(); ++k) {

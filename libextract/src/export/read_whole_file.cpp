@@ -18,7 +18,9 @@ std::vector<char> read_whole_file(const std::string& path) {
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
     if (!f) throw Error(path + ": cannot open: " + std::strerror(errno));
     std::vector<char> data;
-    // Read in blocks rather than trusting st_size, so FIFOs and growing files also work.
+    // Read in blocks rather than trusting st_size, so FIFOs and growing files also work; the size
+    // of a regular file only saves the reallocations.
+    if (S_ISREG(st.st_mode) && st.st_size > 0) data.reserve(static_cast<std::size_t>(st.st_size));
     char block[1 << 16];
     for (;;) {
         const std::size_t n = std::fread(block, 1, sizeof block, f.get());
