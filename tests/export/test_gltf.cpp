@@ -289,4 +289,20 @@ TEST_CASE("glTF malformed files throw Error naming the file", "[gltf][robust]") 
     }
     std::filesystem::remove(dir + "/plain.bin");
     CHECK_THROWS_WITH(read_mesh(dir + "/plain.gltf"), Catch::Contains("plain.bin"));
+
+    // Indices must be unsigned and not normalized (found by fuzz_gltf: signed shorts turned
+    // negative on the way to u32).
+    auto indexed = [](const std::string& accessor_extra) {
+        return R"({"asset":{"version":"2.0"},"buffers":[{"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAAAA","byteLength":18}],
+            "bufferViews":[{"buffer":0,"byteLength":12},{"buffer":0,"byteOffset":12,"byteLength":6}],
+            "accessors":[{"bufferView":0,"componentType":5126,"count":1,"type":"VEC3"},{"bufferView":1,"count":3,"type":"SCALAR",)" +
+               accessor_extra + R"(}],
+            "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}]})";
+    };
+    spit(dir + "/unsigned.gltf", indexed(R"("componentType":5123)"));
+    CHECK(read_mesh(dir + "/unsigned.gltf").indices == std::vector<std::uint32_t>{0, 0, 0});
+    spit(dir + "/signed.gltf", indexed(R"("componentType":5122)"));
+    CHECK_THROWS_WITH(read_mesh(dir + "/signed.gltf"), Catch::Contains("signed.gltf") && Catch::Contains("componentType 5122"));
+    spit(dir + "/normalized.gltf", indexed(R"("componentType":5123,"normalized":true)"));
+    CHECK_THROWS_WITH(read_mesh(dir + "/normalized.gltf"), Catch::Contains("normalized.gltf") && Catch::Contains("normalized"));
 }

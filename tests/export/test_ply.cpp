@@ -183,6 +183,14 @@ TEST_CASE("PLY malformed files throw Error naming the file", "[ply][robust]") {
                           "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n1 2 x 0 0 1\n"},
         {"ascii nan", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                       "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n1 2 nan 0 0 1\n"},
+        // List lengths that must not drive a loop (fuzz_ply: 2.2e49 in an extra element).
+        {"huge list length", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                             "element edge 1\nproperty list uchar int v\nend_header\n0 0 0\n2.2e49 1\n"},
+        {"fractional list length", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement edge 1\nproperty list uchar int v\nend_header\n0 0 0\n1.5 1\n"},
+        {"nan index", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "element face 1\nproperty uchar flag\nproperty list uchar int vertex_indices\nend_header\n"
+                      "0 0 0\n1 0 0\n0 1 0\n0 3 0 1 nan\n"},
         {"two-vertex face", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
                             "element face 1\nproperty list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n2 0 1\n"},
     };

@@ -326,7 +326,14 @@ private:
             if (!points) {
                 if (prim.contains("indices")) {
                     const std::size_t ia = index_of(prim, "indices");
-                    if (component_type(ia) == 5126) fail("float indices");
+                    // The spec allows unsigned bytes, shorts and ints only: signed or float indices
+                    // would turn negative or fractional on the way to u32.
+                    const int ct = component_type(ia);
+                    if (ct != 5121 && ct != 5123 && ct != 5125)
+                        fail("accessor " + std::to_string(ia) + ": indices of componentType " + std::to_string(ct) +
+                             " (expected 5121, 5123 or 5125: unsigned byte, short or int)");
+                    if (array_item("accessors", ia).value("normalized", false))
+                        fail("accessor " + std::to_string(ia) + ": indices must not be normalized");
                     const auto idx = accessor(ia, "SCALAR", 1);
                     part.indices.assign(idx.begin(), idx.end());
                 } else {

@@ -131,6 +131,14 @@ private:
     Encoding enc_;
 };
 
+// A list length read from the file, checked before it drives a loop: whole, not negative, and
+// no more items than the bytes left could hold (ASCII lengths are parsed as numbers of any size).
+std::uint64_t list_length(double c, const Body& body, const std::string& where) {
+    if (!(c >= 0) || std::floor(c) != c || c > static_cast<double>(body.remaining()))
+        body.fail("bad list length " + std::to_string(c) + " in " + where);
+    return static_cast<std::uint64_t>(c);
+}
+
 std::size_t min_item_bytes(const Element& e, Encoding enc) {
     std::size_t n = 0;
     for (const auto& p : e.properties) n += enc == Encoding::ascii ? 2 : size_of(p.list ? p.count_type : p.type);
@@ -267,9 +275,8 @@ MeshFile read_ply(const std::string& path) {
                     const Property& p = e.properties[k];
                     double value = 0;
                     if (p.list) {
-                        const double c = body.next(p.count_type);
-                        if (c < 0) fail("negative list length in vertex " + std::to_string(i));
-                        for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(c); ++j) body.next(p.type);
+                        const std::uint64_t n = list_length(body.next(p.count_type), body, "vertex " + std::to_string(i));
+                        for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
                         continue;
                     }
                     value = body.next(p.type);
@@ -299,9 +306,8 @@ MeshFile read_ply(const std::string& path) {
                 const std::size_t cs = size_of(p.count_type), is = size_of(p.type);
                 const bool swap = body.swap();
                 for (std::uint64_t f = 0; f < e.count; ++f) {
-                    const double c = decode(body.take(cs), p.count_type, swap);
-                    if (c < 3) fail("face " + std::to_string(f) + " has " + std::to_string(static_cast<long long>(c)) + " vertices");
-                    const auto n = static_cast<std::uint64_t>(c);
+                    const std::uint64_t n = list_length(decode(body.take(cs), p.count_type, swap), body, "face " + std::to_string(f));
+                    if (n < 3) fail("face " + std::to_string(f) + " has " + std::to_string(n) + " vertices");
                     if (n > body.remaining() / is) fail("the file ends early (truncated data)");
                     const char* q = body.take(n * is);
                     std::uint32_t first = 0, prev = 0;
@@ -324,9 +330,7 @@ MeshFile read_ply(const std::string& path) {
                 for (std::size_t k = 0; k < e.properties.size(); ++k) {
                     const Property& p = e.properties[k];
                     if (!p.list) { body.next(p.type); continue; }
-                    const double c = body.next(p.count_type);
-                    if (c < 0) fail("negative list length in face " + std::to_string(f));
-                    const auto n = static_cast<std::uint64_t>(c);
+                    const std::uint64_t n = list_length(body.next(p.count_type), body, "face " + std::to_string(f));
                     if (static_cast<int>(k) != slot) {
                         for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
                         continue;
@@ -335,7 +339,7 @@ MeshFile read_ply(const std::string& path) {
                     poly.clear();
                     for (std::uint64_t j = 0; j < n; ++j) {
                         const double v = body.next(p.type);
-                        if (v < 0 || v >= static_cast<double>(out.mesh.positions.size()))
+                        if (!(v >= 0 && v < static_cast<double>(out.mesh.positions.size())))
                             fail("face " + std::to_string(f) + " refers to vertex " + std::to_string(static_cast<long long>(v)) +
                                  " of " + std::to_string(out.mesh.positions.size()));
                         poly.push_back(static_cast<std::uint32_t>(v));
@@ -349,9 +353,8 @@ MeshFile read_ply(const std::string& path) {
             for (std::uint64_t i = 0; i < e.count; ++i)
                 for (const Property& p : e.properties) {
                     if (!p.list) { body.next(p.type); continue; }
-                    const double c = body.next(p.count_type);
-                    if (c < 0) fail("negative list length in element '" + e.name + "'");
-                    for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(c); ++j) body.next(p.type);
+                    const std::uint64_t n = list_length(body.next(p.count_type), body, "element '" + e.name + "'");
+                    for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
                 }
         }
     }
