@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "xml_escape.hpp"
+
 namespace isokit::cli {
 
 namespace {
@@ -13,20 +15,6 @@ std::string printf_string(const char* fmt, auto... args) {
     char buf[512];
     std::snprintf(buf, sizeof buf, fmt, args...);
     return buf;
-}
-
-std::string xml_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
 }
 
 // "Nice" tick values covering [lo, hi] for a linear axis.

@@ -178,10 +178,7 @@ void run_compare(const CompareOptions& o) {
     LoadedVolume loaded = load_volume(o.volume);
     const Volume& v = loaded.volume;
     const double iso = resolve_iso(o.iso, loaded);
-    const auto range = value_range(v, v.source);
-    if (iso < range[0] || iso > range[1])
-        warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
-             format_number(range[1]) + " of " + v.source + "; every surface is empty");
+    check_iso_in_range(v, iso, "every surface is empty");
     // "auto" becomes the filter chosen for these voxels (isokit filter --gradient auto VOLUME explains
     // the choice); it is then compared like any other, under its own name.
     for (FilterResult& r : results) {

@@ -42,12 +42,9 @@ void run_points(const PointsOptions& o) {
     LoadedVolume loaded = load_volume(o.volume);
     const Volume& v = loaded.volume;
     const double iso = resolve_iso(o.iso, loaded);
-    const auto range = value_range(v, v.source);
-    const double read_seconds = t.seconds();
     progress.end_stage();
-    if (iso < range[0] || iso > range[1])
-        warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
-             format_number(range[1]) + " of " + v.source + "; the point set is empty");
+    check_iso_in_range(v, iso, "the point set is empty");  // also refuses NaN/Inf voxels
+    const double read_seconds = t.seconds();
     const ChosenFilter chosen = filter_for_volume(o.gradient, loaded, iso, o.report.quiet);
     const GradientFilter& filter = chosen.filter;
 

@@ -81,11 +81,8 @@ Geometry from_volume(const RenderCliOptions& o, Progress& progress) {
     const Volume& v = loaded.volume;
     Geometry g;
     g.iso = resolve_iso(o.iso, loaded);
+    check_iso_in_range(v, g.iso, "the image shows only the background");
     const GradientFilter filter = filter_for_volume(o.gradient, loaded, g.iso, o.report.quiet).filter;
-    const auto range = value_range(v, v.source);
-    if (g.iso < range[0] || g.iso > range[1])
-        warn("iso " + format_number(g.iso) + " is outside the value range " + format_number(range[0]) + " .. " +
-             format_number(range[1]) + " of " + v.source + "; the image shows only the background");
     g.source = v.source;
     g.filter = filter.name;
     const GradientField field(v, filter);

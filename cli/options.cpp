@@ -377,6 +377,14 @@ double resolve_iso(const std::optional<double>& iso, const LoadedVolume& loaded)
     throw CLI::ValidationError("--iso", "required for a volume file (only samples carry an iso value)");
 }
 
+std::array<double, 2> check_iso_in_range(const Volume& volume, double iso, const std::string& consequence) {
+    const auto range = value_range(volume, volume.source);
+    if (iso < range[0] || iso > range[1])
+        warn("iso " + format_number(iso) + " is outside the value range " + format_number(range[0]) + " .. " +
+             format_number(range[1]) + " of " + volume.source + "; " + consequence);
+    return range;
+}
+
 std::optional<std::size_t> parse_byte_size(const std::string& text) {
     std::size_t pos = 0;
     while (pos < text.size() && (std::isdigit(static_cast<unsigned char>(text[pos])) || text[pos] == '.')) ++pos;

@@ -6,6 +6,7 @@
 // data are isokit::Error (exit 1).
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -102,6 +103,9 @@ void add_iso_option(CLI::App& cmd, std::optional<double>& iso);
 // The iso value: --iso if given, else the sample's own; throws CLI::ValidationError when a file has
 // none. `spec` is the VOLUME argument (so this can run before the volume is read).
 double resolve_iso(const std::optional<double>& iso, const LoadedVolume& loaded);
+// The value range of the loaded voxels (Error for NaN/Inf ones), warning when `iso` lies outside
+// it; `consequence` says what the user then gets, e.g. "the surface is empty".
+std::array<double, 2> check_iso_in_range(const Volume& volume, double iso, const std::string& consequence);
 // Usage check that needs no data: a file VOLUME without --iso.
 void require_iso_for_files(const std::optional<double>& iso, const VolumeOptions& volume);
 

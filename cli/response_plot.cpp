@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "xml_escape.hpp"
+
 namespace isokit::cli {
 
 namespace {
@@ -18,20 +20,6 @@ std::string csv_field(const std::string& s) {
         out += c;
     }
     return out + "\"";
-}
-
-std::string xml_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
 }
 
 std::string num(double v) {

@@ -1,5 +1,5 @@
-// NRRD reader (attached and detached headers, raw and gzip data). A detached header may name the
-// scratch folder's data.raw / data.gz (see harness_support.cpp).
+// NRRD reader (attached and detached headers; raw, gzip, ascii and hex data). A detached header
+// may name the scratch folder's data.raw / data.gz (see harness_support.cpp).
 #include "harness_support.hpp"
 #include "isokit/io/read_volume.hpp"
 

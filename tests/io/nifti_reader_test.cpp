@@ -85,6 +85,59 @@ TEST_CASE("NIfTI-1 in both byte orders, plain and gzip", "[nifti]") {
     }
 }
 
+TEST_CASE("NIfTI-1 .hdr/.img pairs: either name, both byte orders, gzip, vox_offset in the image", "[nifti]") {
+    TempDir dir;
+    auto check_values = [&](const std::string& path, const std::string& header) {
+        INFO(path);
+        const Volume v = read_volume(path);
+        CHECK(v.type() == VoxelType::i16);
+        CHECK(v.dims == Dims{3, 2, 2});
+        CHECK(v.spacing == Vec3{1.5, 2, 2.5});
+        CHECK(v.value(0, 0, 0) == -500);
+        CHECK(v.value(2, 1, 1) == 600);
+        CHECK(v.source == header);
+    };
+    for (Endian e : {Endian::little, Endian::big}) {
+        NiftiHeader h;
+        h.endian = e;
+        h.magic = std::string("ni1\0", 4);
+        h.vox_offset = 0;
+        const std::string tag = e == Endian::little ? "le" : "be";
+        const std::string header = h.bytes().substr(0, 348);  // a pair's header is exactly 348 bytes
+        write_file(dir.file(tag + ".hdr"), header);
+        write_file(dir.file(tag + ".img"), voxels(e));
+        check_values(dir.file(tag + ".hdr"), dir.file(tag + ".hdr"));
+        check_values(dir.file(tag + ".img"), dir.file(tag + ".hdr"));
+        write_file(dir.file(tag + ".hdr.gz"), test::gzip_of(header, dir.file("scratch.nrrd")));
+        write_file(dir.file(tag + ".img.gz"), test::gzip_of(voxels(e), dir.file("scratch.nrrd")));
+        check_values(dir.file(tag + ".hdr.gz"), dir.file(tag + ".hdr.gz"));
+        check_values(dir.file(tag + ".img.gz"), dir.file(tag + ".hdr.gz"));
+    }
+    NiftiHeader h;
+    h.magic = std::string("ni1\0", 4);
+    h.vox_offset = 4;  // bytes of the .img before the voxels
+    write_file(dir.file("SKIP.HDR"), h.bytes());
+    write_file(dir.file("SKIP.IMG"), "abcd" + voxels(Endian::little));
+    check_values(dir.file("SKIP.HDR"), dir.file("SKIP.HDR"));
+
+    // What is refused, naming both files where both are involved.
+    write_file(dir.file("lonely.hdr"), h.bytes());
+    require_error([&] { read_nifti(dir.file("lonely.hdr")); }, {"lonely.hdr", "lonely.img", "cannot open"});
+    write_file(dir.file("short.hdr"), h.bytes());
+    write_file(dir.file("short.img"), "abcd" + voxels(Endian::little).substr(3));
+    require_error([&] { read_nifti(dir.file("short.img")); }, {"short.hdr", "short.img", "short", "3 missing"});
+    write_file(dir.file("misnamed.nii"), h.bytes());
+    require_error([&] { read_nifti(dir.file("misnamed.nii")); }, {"misnamed.nii", "ni1", "not named .hdr"});
+    NiftiHeader single;
+    write_file(dir.file("single.hdr"), single.bytes() + voxels(Endian::little));
+    write_file(dir.file("single.img"), voxels(Endian::little));
+    require_error([&] { read_nifti(dir.file("single.img")); }, {"single.hdr", "n+1", "single.img"});
+    h.vox_offset = -4;
+    write_file(dir.file("negative.hdr"), h.bytes());
+    write_file(dir.file("negative.img"), voxels(Endian::little));
+    require_error([&] { read_nifti(dir.file("negative.hdr")); }, {"negative.hdr", "vox_offset", "at least 0"});
+}
+
 TEST_CASE("NIfTI-1 scl_slope and scl_inter apply through Volume::value, slope 0 means none", "[nifti]") {
     TempDir dir;
     NiftiHeader h;
@@ -160,7 +213,7 @@ TEST_CASE("NIfTI-1 malformed headers are refused naming the file and field", "[n
     expect("two.nii", h, {"two.nii", "NIfTI-2"});
     h = {};
     h.magic = std::string("ni1\0", 4);
-    expect("pair.nii", h, {"pair.nii", "magic", "ni1"});
+    expect("pair.nii", h, {"pair.nii", "magic", "ni1", "not named .hdr"});
     h.magic = std::string("\0\0\0\0", 4);
     expect("analyze.nii", h, {"analyze.nii", "magic"});
     for (int code : {0, 1, 32, 128, 1024, 1280, 1536, 1792, 2048, 2304, 77}) {

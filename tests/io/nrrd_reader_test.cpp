@@ -121,6 +121,64 @@ TEST_CASE("NRRD gzip encoding, byte skip and line skip", "[nrrd]") {
     require_error([&] { read_nrrd(dir.file("lines.nhdr")); }, {"lines.nhdr", "line skip", "lines"});
 }
 
+TEST_CASE("NRRD ascii and hex encodings", "[nrrd]") {
+    TempDir dir;
+    // The voxels of voxels_u16 as text: i + 1 + 256 i, with every separator NRRD files use.
+    std::string text;
+    for (int i = 0; i < 12; ++i) text += std::to_string(i + 1 + 256 * i) + (i % 3 == 2 ? "\n" : i % 2 ? ", " : "\t ");
+    const std::string ascii = "type: ushort\ndimension: 3\nsizes: 3 2 2\nencoding: ascii\n";  // no endian needed
+    write_file(dir.file("a.nrrd"), header(ascii) + text + "\n\n");
+    const Volume a = read_nrrd(dir.file("a.nrrd"));
+    CHECK(a.value(0, 0, 0) == 1);
+    CHECK(a.value(2, 1, 1) == 12 + 256 * 11);
+    // Detached, with line skip and floats in several spellings.
+    write_file(dir.file("f.txt"), "# a comment line\n-1.5 +2 3e2 .25\n-0 1e-3\n");
+    write_file(dir.file("f.nhdr"), "NRRD0004\ntype: float\ndimension: 3\nsizes: 3 2 1\nencoding: text\n"
+                                   "line skip: 1\ndata file: f.txt\n");
+    const Volume f = read_nrrd(dir.file("f.nhdr"));
+    CHECK(f.value(0, 0, 0) == -1.5);
+    CHECK(f.value(1, 0, 0) == 2);
+    CHECK(f.value(2, 0, 0) == 300);
+    CHECK(f.value(0, 1, 0) == 0.25);
+    CHECK(f.value(2, 1, 0) == Approx(1e-3));
+    // hex: two digits per byte in the header's byte order, white space between pairs allowed.
+    std::string hex;
+    const char* digits = "0123456789aBcDeF";
+    for (unsigned char c : voxels_u16(Endian::big)) hex += std::string{digits[c >> 4], digits[c & 15]} + (c % 5 ? "" : "\n ");
+    write_file(dir.file("h.nrrd"), header("type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: big\nencoding: hex\n") + hex);
+    const Volume h = read_nrrd(dir.file("h.nrrd"));
+    CHECK(h.value(0, 0, 0) == 1);
+    CHECK(h.value(2, 1, 1) == 12 + 256 * 11);
+    CHECK(read_volume(dir.file("h.nrrd")).dims == Dims{3, 2, 2});
+
+    // Refused, naming the file: too few values, a word, a fraction or an overflow for an integer
+    // type, too few or bad hex digits, and missing endian for hex.
+    auto expect = [&](const std::string& name, const std::string& fields, const std::string& body,
+                      std::initializer_list<std::string> words) {
+        INFO(name);
+        write_file(dir.file(name), header(fields) + body);
+        require_error([&] { read_nrrd(dir.file(name)); }, words);
+    };
+    expect("few.nrrd", ascii, "1 2 3 4 5 6 7 8 9 10 11\n", {"few.nrrd", "short"});
+    expect("word.nrrd", ascii, "1 2 3 4 5 x 7 8 9 10 11 12\n", {"word.nrrd", "value 5", "'x'", "whole number"});
+    expect("frac.nrrd", ascii, "1 2 3 4 5 6.5 7 8 9 10 11 12\n", {"frac.nrrd", "value 5", "whole number"});
+    expect("big.nrrd", ascii, "1 2 3 4 5 65536 7 8 9 10 11 12\n", {"big.nrrd", "65536", "outside the range"});
+    expect("long.nrrd", ascii, std::string(100, '1') + " 2 3 4 5 6 7 8 9 10 11 12\n", {"long.nrrd"});
+    const std::string hexf = "type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: big\nencoding: hex\n";
+    expect("hexfew.nrrd", hexf, hex.substr(0, hex.size() - 4), {"hexfew.nrrd", "short"});
+    expect("hexbad.nrrd", hexf, "zz" + hex, {"hexbad.nrrd", "'z'", "not a hex digit"});
+    expect("hexend.nrrd", "type: ushort\ndimension: 3\nsizes: 3 2 2\nencoding: hex\n", hex, {"hexend.nrrd", "endian", "missing"});
+    expect("gzlines.nrrd", "type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\nencoding: gzip\nline skip: 1\n", "",
+           {"gzlines.nrrd", "line skip", "not supported"});
+    // A long ascii file streams through the reader's blocks: 200,000 values across many 64 KiB reads.
+    std::string many;
+    for (int i = 0; i < 200000; ++i) many += std::to_string(i % 65536) + (i % 17 ? " " : "\n");
+    write_file(dir.file("many.nrrd"), header("type: ushort\ndimension: 3\nsizes: 100 100 20\nencoding: ascii\n") + many);
+    const Volume m = read_nrrd(dir.file("many.nrrd"));
+    CHECK(m.value(99, 99, 19) == 199999 % 65536);
+    CHECK(m.value(37, 12, 5) == (37 + 100 * 12 + 10000 * 5) % 65536);
+}
+
 TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2", "[nrrd]") {
     TempDir dir;
     const std::string data = voxels_u16(Endian::little);
@@ -207,8 +265,8 @@ TEST_CASE("NRRD malformed headers are refused naming the file and field", "[nrrd
            {"negative.nrrd", "sizes", "not a whole number"});
     expect("zero.nrrd", "type: ushort\ndimension: 3\nsizes: 3 0 2\nendian: little\nencoding: raw\n",
            {"zero.nrrd", "sizes", "is 0"});
-    expect("ascii.nrrd", "type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\nencoding: ascii\n",
-           {"ascii.nrrd", "encoding", "not supported"});
+    expect("bzip2.nrrd", "type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\nencoding: bzip2\n",
+           {"bzip2.nrrd", "encoding", "not supported", "gzip"});
     expect("kinds.nrrd", std::string(basic) + "kinds: RGB-color domain domain\n", {"kinds.nrrd", "kinds", "RGB-color"});
     expect("space.nrrd", std::string(basic) + "space: sideways\n", {"space.nrrd", "space", "unknown space"});
     expect("time.nrrd", std::string(basic) + "space: RAST\n", {"time.nrrd", "space", "not supported"});

@@ -27,7 +27,14 @@ TEST_CASE("read_volume dispatches by extension, then by content", "[dispatch]") 
     std::string pair = nii;
     std::memcpy(pair.data() + 344, "ni1", 4);
     write_file(dir.file("pair.hdr"), pair.substr(0, 348));
-    require_error([&] { read_volume(dir.file("pair.hdr")); }, {"pair.hdr", "ni1"});
+    require_error([&] { read_volume(dir.file("pair.hdr")); }, {"pair.hdr", "pair.img", "cannot open"});
+    // The whole .nii as the .img of a pair: vox_offset 352 then skips its header bytes.
+    write_file(dir.file("pair.img"), nii);
+    const Volume single = read_volume(dir.file("anatomical.img")), paired = read_volume(dir.file("pair.img"));
+    CHECK(paired.dims == Dims{33, 41, 25});
+    CHECK(paired.source == dir.file("pair.hdr"));
+    CHECK(paired.voxels == single.voxels);
+    CHECK(paired.spacing == single.spacing);
     write_file(dir.file("mystery.bin"), "no format at all");
     require_error([&] { read_volume(dir.file("mystery.bin")); }, {"mystery.bin", "unknown volume format"});
     require_error([&] { read_volume(dir.file("missing.nrrd")); }, {"missing.nrrd", "cannot open"});

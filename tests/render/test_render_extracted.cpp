@@ -53,6 +53,12 @@ TEST_CASE("silhouettes of a marching-cubes mesh and of its dividing-cubes points
         lonely_rows += (a0 < 0) != (b0 < 0);
         if (a0 >= 0 && b0 >= 0) worst = std::max({worst, std::abs(a0 - b0), std::abs(a1 - b1)});
     }
+    // Row by row: the outlines start and end within 3 pixels, the same rows are covered (give or
+    // take the extreme top and bottom rows), and the covered areas agree within 2 %.
+    INFO("areas " << area_a << " and " << area_b << ", worst row " << worst << ", rows covered by one only " << lonely_rows);
+    CHECK(worst <= 3);
+    CHECK(lonely_rows <= 2);
+    CHECK(std::abs(double(area_a) - double(area_b)) < double(area_a) / 50);
     // Every pixel covered by one and not the other lies within 3 pixels of the mesh's outline.
     std::size_t area = 0, mismatched = 0, far = 0;
     auto covered = [&](const Image& im, int x, int y) { return pixel(im, x, y) != o.background; };

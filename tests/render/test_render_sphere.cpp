@@ -253,7 +253,7 @@ TEST_CASE("shadows: occlusion rays only when asked, and they darken what lies be
     // Camera space key (-0.55, 0.6, 0.58) at azimuth 0, elevation 0 is world (-0.55, -0.58, 0.6).
     const Vec3 key = (1.0 / std::sqrt(0.55 * 0.55 + 0.58 * 0.58 + 0.36)) * Vec3{-0.55, -0.58, 0.6};
     const Vec3 at = 1.6 * key;
-    scene.add_mesh(test::icosphere(3, 0.25f, to_float(at)));
+    scene.add_mesh(test::icosphere(3, 0.25, at));
     scene.commit();
     CameraOptions co;
     co.azimuth = 0;

@@ -30,7 +30,11 @@ struct GzipReader::State {
 };
 
 GzipReader::GzipReader(InputFile& file, std::uint64_t start, std::uint64_t length)
-    : file_(file), remaining_(length), in_(1 << 18), z_(std::make_unique<State>()) {
+    // The input buffer need not exceed the compressed bytes: a small file (a header, a fuzz input)
+    // then costs no 256 KiB allocation and clearing.
+    : file_(file), remaining_(length),
+      in_(static_cast<std::size_t>(std::clamp<std::uint64_t>(length, 64, std::uint64_t{1} << 18))),
+      z_(std::make_unique<State>()) {
     file_.seek(start);
     // 15 + 32: the largest window, with automatic detection of a gzip or zlib header.
     if (inflateInit2(&z_->z, 15 + 32) != Z_OK) throw Error(file_.where() + ": cannot start zlib");

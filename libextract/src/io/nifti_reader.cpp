@@ -1,7 +1,11 @@
-// NIfTI-1 reader (the 348-byte header of the NIfTI-1 standard, nifti1.h), single-file "n+1"
-// images, plain or gzip-compressed. The byte order of the whole file follows from sizeof_hdr.
+// NIfTI-1 reader (the 348-byte header of the NIfTI-1 standard, nifti1.h): single-file "n+1"
+// images and "ni1" .hdr/.img pairs, each file plain or gzip-compressed. The byte order of the
+// whole image follows from sizeof_hdr.
+#include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "axis_frame.hpp"
@@ -67,9 +71,36 @@ std::string refused_type_name(int code) {
     }
 }
 
+// `path` with its suffix `from` (any case) replaced by `to` in the same case, or nothing if it
+// does not end with `from`: a pair's header and image share their name (x.hdr + x.img, or
+// x.hdr.gz + x.img.gz).
+std::optional<std::string> swap_suffix(const std::string& path, std::string_view from, std::string_view to) {
+    if (path.size() <= from.size() || io::lower(path.substr(path.size() - from.size())) != from) return std::nullopt;
+    const bool upper = std::isupper(static_cast<unsigned char>(path[path.size() - from.size() + 1])) != 0;
+    std::string out = path.substr(0, path.size() - from.size());
+    for (char c : to) out += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
+    return out;
+}
+
+std::optional<std::string> pair_image(const std::string& header) {
+    if (auto p = swap_suffix(header, ".hdr.gz", ".img.gz")) return p;
+    return swap_suffix(header, ".hdr", ".img");
+}
+
+std::optional<std::string> pair_header(const std::string& image) {
+    if (auto p = swap_suffix(image, ".img.gz", ".hdr.gz")) return p;
+    return swap_suffix(image, ".img", ".hdr");
+}
+
 }  // namespace
 
-Volume read_nifti(const std::string& path, const ReadOptions& options) {
+Volume read_nifti(const std::string& given, const ReadOptions& options) {
+    // Given the .img of a pair, read its .hdr (which names nothing: the pair shares its name). An
+    // .img without a .hdr beside it may be a single-file image under another name.
+    std::optional<std::string> header_of_image = pair_header(given);
+    std::error_code ec;
+    if (header_of_image && !std::filesystem::is_regular_file(*header_of_image, ec)) header_of_image.reset();
+    const std::string path = header_of_image.value_or(given);
     io::InputFile file(path);
     const bool gz = io::starts_with_gzip_magic(file);
     RawHeader h;
@@ -96,15 +127,25 @@ Volume read_nifti(const std::string& path, const ReadOptions& options) {
                         " in either byte order, expected 348: not a NIfTI-1 file");
     }
     const std::string magic(reinterpret_cast<const char*>(h.bytes + 344), 3);
-    if (magic == "ni1" && h.bytes[347] == 0)
-        throw Error(io::field_context(path, "magic") + ": 'ni1' is a .hdr/.img pair; isokit reads single-file "
-                    ".nii images (magic 'n+1')");
-    if (magic != "n+1" || h.bytes[347] != 0)
-        throw Error(io::field_context(path, "magic") + ": not 'n+1' (an Analyze 7.5 file or not NIfTI-1)");
+    const bool pair = magic == "ni1" && h.bytes[347] == 0;
+    if (!pair && (magic != "n+1" || h.bytes[347] != 0))
+        throw Error(io::field_context(path, "magic") + ": neither 'n+1' (one .nii file) nor 'ni1' (a .hdr/.img "
+                    "pair): an Analyze 7.5 file or not NIfTI-1");
+    std::string image = path;
+    if (pair) {
+        const std::optional<std::string> img = pair_image(path);
+        if (!img)
+            throw Error(io::field_context(path, "magic") + ": 'ni1' is the header of a .hdr/.img pair, but the file "
+                        "is not named .hdr (or .hdr.gz), so its image cannot be found");
+        image = *img;
+    } else if (header_of_image) {
+        throw Error(path + ": holds a single-file image (magic 'n+1'), not the header of " + given +
+                    "; read the .nii image itself");
+    }
 
     io::VoxelData data;
     data.header = path;
-    data.file = path;
+    data.file = image;
     data.endian = h.endian;
     const int ndim = h.dim(0);
     if (ndim < 1 || ndim > 7)
@@ -140,15 +181,22 @@ Volume read_nifti(const std::string& path, const ReadOptions& options) {
         data.spacing[a] = s;
     }
 
+    // In a pair, vox_offset is where the voxels start in the .img (usually 0).
     const float vox_offset = h.at<float>(108);
-    if (!std::isfinite(vox_offset) || vox_offset < static_cast<float>(header_size) || vox_offset > 9.0e15f ||
+    const float min_offset = pair ? 0.0f : static_cast<float>(header_size);
+    if (!std::isfinite(vox_offset) || vox_offset < min_offset || vox_offset > 9.0e15f ||
         std::floor(vox_offset) != vox_offset) {
         std::ostringstream m;
-        m << io::field_context(path, "vox_offset") << ": " << vox_offset
-          << " is not a whole byte offset of at least 348 (bad vox_offset)";
+        m << io::field_context(path, "vox_offset") << ": " << vox_offset << " is not a whole byte offset of at least "
+          << min_offset << " (bad vox_offset)";
         throw Error(m.str());
     }
-    if (gz) {
+    bool data_gz = gz;
+    if (pair) {
+        io::InputFile img(image, path + ": image file '" + image + "'");
+        data_gz = io::starts_with_gzip_magic(img);
+    }
+    if (data_gz) {
         data.encoding = io::Encoding::gzip;
         data.offset = 0;
         data.inflated_skip = static_cast<std::uint64_t>(vox_offset);

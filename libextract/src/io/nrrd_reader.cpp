@@ -190,9 +190,13 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
         data.encoding = io::Encoding::raw;
     } else if (encoding == "gzip" || encoding == "gz") {
         data.encoding = io::Encoding::gzip;
-    } else if (encoding == "ascii" || encoding == "text" || encoding == "txt" || encoding == "hex" ||
-               encoding == "bzip2" || encoding == "bz2") {
-        throw Error(context("encoding") + ": encoding '" + encoding + "' is not supported (raw or gzip)");
+    } else if (encoding == "ascii" || encoding == "text" || encoding == "txt") {
+        data.encoding = io::Encoding::ascii;
+    } else if (encoding == "hex") {
+        data.encoding = io::Encoding::hex;
+    } else if (encoding == "bzip2" || encoding == "bz2") {
+        throw Error(context("encoding") + ": encoding '" + encoding + "' is not supported (raw, gzip, ascii or hex); "
+                    "unu save -e gzip converts it");
     } else {
         throw Error(context("encoding") + ": unknown encoding '" + encoding + "'");
     }
@@ -201,7 +205,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
         if (endian == "little") data.endian = Endian::little;
         else if (endian == "big") data.endian = Endian::big;
         else throw Error(context("endian") + ": '" + endian + "' is not little or big");
-    } else if (type_size(data.type) > 1) {
+    } else if (type_size(data.type) > 1 && data.encoding != io::Encoding::ascii) {  // text has no byte order
         throw Error(field_context(path, "endian") + ": missing (required for " +
                     std::string(io::nrrd_type_name(data.type)) + " voxels)");
     }
@@ -298,7 +302,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
     }
     if (has("lineskip")) {
         line_skip = io::parse_count(fields.at("lineskip").value, context("lineskip"));
-        if (line_skip > 0 && data.encoding != io::Encoding::raw)
+        if (line_skip > 0 && data.encoding == io::Encoding::gzip)
             throw Error(context("lineskip") + ": line skip with " + encoding + " encoding is not supported");
     }
     std::uint64_t start = header.data_offset;
@@ -334,7 +338,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
     }
     if (byte_skip == -1) {
         data.from_end = true;
-    } else if (data.encoding == io::Encoding::raw) {
+    } else if (data.encoding != io::Encoding::gzip) {
         data.offset = start + static_cast<std::uint64_t>(byte_skip);
     } else {
         data.offset = start;  // for compressed data the skip counts inflated bytes

@@ -22,7 +22,8 @@ Format by_extension(const std::string& path) {
     const std::string p = io::lower(path);
     if (ends_with(p, ".nrrd") || ends_with(p, ".nhdr")) return Format::nrrd;
     if (ends_with(p, ".mha") || ends_with(p, ".mhd")) return Format::metaimage;
-    if (ends_with(p, ".nii") || ends_with(p, ".nii.gz")) return Format::nifti;
+    for (const char* ext : {".nii", ".nii.gz", ".hdr", ".hdr.gz", ".img", ".img.gz"})
+        if (ends_with(p, ext)) return Format::nifti;
     return Format::unknown;
 }
 
@@ -32,7 +33,7 @@ Format by_content(const std::string& path) {
     const std::size_t got = file.read_some(head, sizeof head);
     if (got >= 4 && std::memcmp(head, "NRRD", 4) == 0) return Format::nrrd;
     if (io::starts_with_gzip_magic(file)) return Format::nifti;  // the one gzip-wrapped format read here
-    // "n+1": a single-file NIfTI-1; "ni1": a .hdr of a pair, which read_nifti refuses by name.
+    // "n+1": a single-file NIfTI-1; "ni1": the header of a .hdr/.img pair.
     if (got >= 348 && (std::memcmp(head + 344, "n+1", 4) == 0 || std::memcmp(head + 344, "ni1", 4) == 0))
         return Format::nifti;
     const std::string text(reinterpret_cast<const char*>(head), got);
@@ -53,7 +54,8 @@ Volume read_volume(const std::string& path, const std::optional<RawOptions>& raw
         case Format::nifti: return read_nifti(path, options);
         case Format::unknown: break;
     }
-    throw Error(path + ": unknown volume format (expected .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz; a headerless "
+    throw Error(path + ": unknown volume format (expected .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz or a NIfTI "
+                ".hdr/.img pair; a headerless "
                 "raw file needs its dims and type given)");
 }
 

@@ -4,6 +4,7 @@
 #include "gzip_inflate.hpp"
 #include "input_file.hpp"
 #include "isokit/error.hpp"
+#include "text_voxels.hpp"
 
 namespace isokit::io {
 
@@ -46,6 +47,17 @@ Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
             throw Error(where + ": file holds " + std::to_string(available - bytes) + " bytes more than the " +
                         std::to_string(offset) + " header bytes + " + std::to_string(bytes) +
                         " bytes of voxels; check the dimensions, type and header bytes");
+    } else if (data.encoding == Encoding::ascii || data.encoding == Encoding::hex) {
+        // Before allocating: text needs at least 2 bytes a value (a digit and a separator), hex 2
+        // digits a byte.
+        const std::uint64_t available = offset <= size ? size - offset : 0;
+        const std::uint64_t count = bytes / type_size(data.type);
+        const bool ascii = data.encoding == Encoding::ascii;
+        const std::uint64_t needed = ascii ? (count > 0 ? 2 * count - 1 : 0) : 2 * bytes;
+        if (available < needed)
+            throw Error(where + ": data is short: " + std::to_string(count) + " voxels as " +
+                        (ascii ? "text need at least " : "hex need ") + std::to_string(needed) + " bytes from byte " +
+                        std::to_string(offset) + ", the file holds " + std::to_string(available));
     } else {
         if (offset >= size)
             throw Error(where + ": data is short: the gzip data should start at byte " + std::to_string(offset) +
@@ -63,6 +75,11 @@ Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
     if (data.encoding == Encoding::raw) {
         file.seek(offset);
         file.read_exact(out, bytes, "voxel data");
+    } else if (data.encoding == Encoding::ascii) {
+        read_ascii_voxels(file, offset, data.type, volume.voxel_count(), out, where);
+        return volume;  // parsed into native values: no byte order to fix
+    } else if (data.encoding == Encoding::hex) {
+        read_hex_bytes(file, offset, bytes, out, where);
     } else {
         GzipReader gz(file, offset, size - offset);
         gz.skip(data.inflated_skip, "bytes before the voxels");

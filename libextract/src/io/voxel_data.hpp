@@ -11,7 +11,9 @@
 
 namespace isokit::io {
 
-enum class Encoding { raw, gzip };
+// raw: the bytes as they are; gzip: a gzip or zlib stream; ascii: numbers as text; hex: two hex
+// digits per byte (NRRD's text encodings).
+enum class Encoding { raw, gzip, ascii, hex };
 
 struct VoxelData {
     std::string header;          // the file the user named (messages, Volume::source)

@@ -44,8 +44,9 @@ struct ReadOptions {
 };
 
 // NRRD (.nrrd, .nhdr; NRRD0001..NRRD0005): attached or detached data (`data file:` / `datafile:`,
-// relative to the header's folder, or LIST / format-string forms are refused), raw or gzip
-// encoding, little or big endian, `byte skip` (-1 for raw: data at the end) and `line skip`,
+// relative to the header's folder, or LIST / format-string forms are refused), raw, gzip, ascii
+// (numbers separated by white space or commas) or hex encoding (bzip2 is refused), little or big
+// endian, `byte skip` (-1 for raw: data at the end) and `line skip` (not with gzip),
 // `dimension` 3 (2 reads as nz = 1), `sizes`, `spacings` or `space directions`, `space origin`
 // (or `axis mins` without a space). Fields NRRD defines but isokit does not need (kinds, units,
 // labels, ...) are accepted; an unknown field is an error. Key/value pairs `isokit_value_scale:=`
@@ -59,7 +60,8 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options = {});
 // Unknown keys are ignored, as MetaIO does (ITK writes its metadata dictionary as extra keys).
 Volume read_metaimage(const std::string& path, const ReadOptions& options = {});
 // NIfTI-1 (.nii, .nii.gz; compression detected from the gzip magic), either byte order (from
-// sizeof_hdr). scl_slope/scl_inter become Volume::scale/offset (slope 0 or non-finite: none).
+// sizeof_hdr), and .hdr/.img pairs (magic "ni1"; `path` names either file, the other has the same
+// name; either may be gzipped as .hdr.gz/.img.gz). scl_slope/scl_inter become Volume::scale/offset (slope 0 or non-finite: none).
 // Spacing = pixdim[1..3]; origin = the sform translation when sform_code > 0, else qoffset when
 // qform_code > 0, else 0. 4-D files with more than one volume are refused.
 Volume read_nifti(const std::string& path, const ReadOptions& options = {});
