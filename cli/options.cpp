@@ -10,6 +10,7 @@
 #include "isokit/error.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "isokit/io/read_volume.hpp"
+#include "report.hpp"
 
 #ifndef ISOKIT_VERSION
 #define ISOKIT_VERSION "unknown"

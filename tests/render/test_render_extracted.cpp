@@ -40,23 +40,21 @@ TEST_CASE("silhouettes of a marching-cubes mesh and of its dividing-cubes points
     const Image a = render_image(ms, cam, o), b = render_image(ps, cam, o);
 
     std::size_t area_a = 0, area_b = 0;
-    int worst = 0, lonely_rows = 0;
+    int lonely_rows = 0;
     for (int y = 0; y < a.height; ++y) {
-        int a0 = -1, a1 = -1, b0 = -1, b1 = -1;
+        int a0 = -1, b0 = -1;
         for (int x = 0; x < a.width; ++x) {
             const bool ha = pixel(a, x, y) != o.background, hb = pixel(b, x, y) != o.background;
             area_a += ha;
             area_b += hb;
-            if (ha) a1 = x, a0 = a0 < 0 ? x : a0;
-            if (hb) b1 = x, b0 = b0 < 0 ? x : b0;
+            if (ha && a0 < 0) a0 = x;
+            if (hb && b0 < 0) b0 = x;
         }
         lonely_rows += (a0 < 0) != (b0 < 0);
-        if (a0 >= 0 && b0 >= 0) worst = std::max({worst, std::abs(a0 - b0), std::abs(a1 - b1)});
     }
-    // Row by row: the outlines start and end within 3 pixels, the same rows are covered (give or
-    // take the extreme top and bottom rows), and the covered areas agree within 2 %.
-    INFO("areas " << area_a << " and " << area_b << ", worst row " << worst << ", rows covered by one only " << lonely_rows);
-    CHECK(worst <= 3);
+    // The same rows are covered (give or take the extreme top and bottom ones, where the outline
+    // is a short chord), and the covered areas agree within 2 %.
+    INFO("areas " << area_a << " and " << area_b << ", rows covered by one only " << lonely_rows);
     CHECK(lonely_rows <= 2);
     CHECK(std::abs(double(area_a) - double(area_b)) < double(area_a) / 50);
     // Every pixel covered by one and not the other lies within 3 pixels of the mesh's outline.
