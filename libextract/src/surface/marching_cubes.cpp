@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -52,20 +53,28 @@ struct EdgeCornerTable {
 };
 constexpr EdgeCornerTable kEdgeCorners{};
 
-// Sizes an output array. Large arrays ask the kernel for huge pages first: first-touch page faults
-// are otherwise a large share of the run time on virtual machines (one fault per 4 KiB).
+// Sizes an output array. First-touch page faults are a large share of the run time on virtual
+// machines (about 10 us per 4 KiB page here), so the array asks for huge pages where it spans
+// one, and its pages are touched by all workers at once before the (then cheap) value-initialising
+// resize. Touching the reserved bytes early is fine: no object lives there yet.
 template <class V>
 void allocate(V& v, std::size_t n) {
     v.reserve(n);
+    const std::size_t bytes = n * sizeof(typename V::value_type);
 #ifdef __linux__
     constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-    const std::size_t bytes = n * sizeof(typename V::value_type);
-    if (bytes >= 4 * kHuge) {
-        const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
-        const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(v.data()) + bytes) & ~(kHuge - 1);
-        if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
-    }
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(v.data()) + bytes) & ~(kHuge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
 #endif
+    constexpr std::size_t kChunk = std::size_t(1) << 20;
+    if (bytes >= 2 * kChunk) {
+        auto* raw = reinterpret_cast<unsigned char*>(v.data());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (bytes + kChunk - 1) / kChunk, 1), [&](const auto& r) {
+            for (std::size_t c = r.begin(); c != r.end(); ++c)
+                std::memset(raw + c * kChunk, 0, std::min(kChunk, bytes - c * kChunk));
+        });
+    }
     v.resize(n);
 }
 
