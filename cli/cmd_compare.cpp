@@ -216,7 +216,8 @@ void run_compare(const CompareOptions& o) {
             r.errors = reference_field
                            ? errors_against_field(surface.positions, r.normals, *reference_field, o.threads)
                            : errors_against_truth(surface.positions, r.normals, *loaded.truth, o.threads);
-            r.error = summarize(std::vector<double>(r.errors.begin(), r.errors.end()));
+            // An empty surface has no error to report (not an error of 0).
+            if (!r.errors.empty()) r.error = summarize(std::vector<double>(r.errors.begin(), r.errors.end()));
         }
     }
 
@@ -243,7 +244,8 @@ void run_compare(const CompareOptions& o) {
     double error_top = o.view.error_max;
     if (has_errors && !(error_top > 0)) {
         double worst = 0;
-        for (const FilterResult& r : results) worst = std::max(worst, r.error->p95);
+        for (const FilterResult& r : results)
+            if (r.error) worst = std::max(worst, r.error->p95);
         error_top = nice_ceiling(worst);
     }
     if (has_errors) {
@@ -347,8 +349,11 @@ void run_compare(const CompareOptions& o) {
         render::ReportTable t{{"filter", "mean", "rms", "p95", "max"}, {}};
         err.figures.push_back({"grid_error.png", "error maps side by side", 0});
         for (const FilterResult& r : results) {
-            t.rows.push_back({r.label, fixed(r.error->mean, 3), fixed(r.error->rms, 3), fixed(r.error->p95, 3),
-                              fixed(r.error->max, 3)});
+            if (r.error)
+                t.rows.push_back({r.label, fixed(r.error->mean, 3), fixed(r.error->rms, 3), fixed(r.error->p95, 3),
+                                  fixed(r.error->max, 3)});
+            else
+                t.rows.push_back({r.label, "-", "-", "-", "-"});
             err.figures.push_back({r.error_file, "error map, " + r.label, 360});
         }
         err.tables.push_back(t);

@@ -38,6 +38,9 @@ check "goss:4 has a smaller mean angular error than central on the torus" \
 check "compare's goss:4 image is byte for byte isokit render's" 'cmp -s "$dir/goss4.png" "$dir/cmp/goss_4_7.png"'
 check "compare's central image is byte for byte isokit render's" 'cmp -s "$dir/central.png" "$dir/cmp/central.png"'
 check "compare reports one shared extraction" 'grep -q "\"extract\"" "$dir/cmp.json" && awk -F, "NR>1 { t[\$7] = 1 } END { exit length(t) != 1 }" "$dir/cmp/stats.csv"'
+# An empty surface (iso outside the range) has no error to report: not a mean of 0.
+"$isokit" compare sample:sphere:20x20x20 --iso 5 --filters central,goss:4 --size 32x32 -o "$dir/cmpe" --json > "$dir/cmpe.json" 2> "$dir/cmpe.err"
+check "compare of an empty surface warns and reports no error values" '[ $? -eq 0 ] && grep -q "outside the value range" "$dir/cmpe.err" && grep -q "\"error\": null" "$dir/cmpe.json" && awk -F, "NR>1 && \$11 != \"\" { bad = 1 } END { exit bad }" "$dir/cmpe/stats.csv"'
 # auto in the list: resolved once the volume is read, compared under its own name.
 "$isokit" compare sample:torus:56x56x30 --noise 0.05 --filters auto,central --difference auto,central --size 64x64 -o "$dir/cmpa" --json > "$dir/cmpa.json"
 check "compare resolves auto to a named filter" '[ $? -eq 0 ] && ls "$dir/cmpa"/auto_goss_*.png > /dev/null && grep -q "\"auto\": *true" "$dir/cmpa.json" && grep -q "Why auto chose" "$dir/cmpa/index.html"'
