@@ -62,7 +62,7 @@ void run_bench(const BenchOptions& o) {
     LoadedVolume loaded = load_volume(o.volume);
     const Volume& v = loaded.volume;
     const double iso = resolve_iso(o.iso, loaded);
-    value_range(v, v.source);  // refuses NaN/Inf before any filter runs
+    check_iso_in_range(v, iso, "every surface is empty");  // also refuses NaN/Inf before any filter runs
 
     FilterBenchmarkOptions opt;
     opt.repeat = o.repeat;

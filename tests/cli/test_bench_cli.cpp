@@ -123,3 +123,15 @@ TEST_CASE("filter --gradient auto prints the estimate and smooths more for a noi
     CHECK(run("filter --gradient auto").code == 2);                     // needs a VOLUME
     CHECK(run("filter --gradient central sample:torus").code == 2);     // only auto reads one
 }
+
+TEST_CASE("bench of an empty surface reports no error values, not zeros", "[cli][bench]") {
+    const Run r = run("bench sample:sphere:20x20x20 --iso 5 --filters central,goss:4 --repeat 1 --json");
+    REQUIRE(r.code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    REQUIRE(j["filters"].size() == 2);
+    for (const auto& f : j["filters"]) {
+        CHECK(f["vertices"] == 0);
+        CHECK(f["error"].is_null());
+        CHECK(f["pareto"] == false);
+    }
+}

@@ -121,7 +121,7 @@ FilterBenchmark benchmark_filters(const Volume& volume, double iso, const std::v
         row.vertices = mesh.vertex_count();
         row.triangles = mesh.triangle_count();
         row.vertices_per_second = row.seconds > 0 ? double(row.vertices) / row.seconds : 0.0;
-        if (truth) row.error = normal_error(mesh, truth);
+        if (truth && mesh.vertex_count() > 0) row.error = normal_error(mesh, truth);  // none for an empty surface
         out.rows.push_back(std::move(row));
     }
     mark_pareto_front(out.rows);
