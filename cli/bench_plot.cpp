@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "xml_escape.hpp"
+#include "isokit/render/report.hpp"
 
 namespace isokit::cli {
 
@@ -90,7 +90,7 @@ std::string bench_svg(const FilterBenchmark& b, const std::string& title) {
         "fill=\"white\"/>\n",
         W, H, W, H);
     s += printf_string("<text x=\"%d\" y=\"24\" font-size=\"15\" text-anchor=\"middle\">%s</text>\n", L + int(pw / 2),
-                       xml_escape(title).c_str());
+                       render::escape_markup(title).c_str());
     s += printf_string("<rect x=\"%d\" y=\"%d\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"#444\"/>\n", L, T, pw,
                        ph);
     for (double e : linear_ticks(0, ey1)) {
@@ -129,11 +129,11 @@ std::string bench_svg(const FilterBenchmark& b, const std::string& title) {
         const char* colour = r->pareto ? "#c0392b" : r->spec.kind == FilterKind::goss ? "#2e86c1" : "#555";
         s += printf_string("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\"><title>%s: %.4f s, %.2f deg</title>"
                            "</circle>\n",
-                           X(r->seconds), Y(r->error->mean), r->pareto ? 5 : 3, colour, xml_escape(r->name).c_str(),
+                           X(r->seconds), Y(r->error->mean), r->pareto ? 5 : 3, colour, render::escape_markup(r->name).c_str(),
                            r->seconds, r->error->mean);
         if (r->pareto || r->spec.kind != FilterKind::goss)
             s += printf_string("<text x=\"%.1f\" y=\"%.1f\" fill=\"%s\">%s</text>\n", X(r->seconds) + 7,
-                               Y(r->error->mean) + 4, colour, xml_escape(r->name).c_str());
+                               Y(r->error->mean) + 4, colour, render::escape_markup(r->name).c_str());
     }
     // Legend.
     const int lx = L + int(pw) + 16;
@@ -147,7 +147,7 @@ std::string bench_svg(const FilterBenchmark& b, const std::string& title) {
     s += printf_string("<text x=\"%d\" y=\"%d\" font-weight=\"bold\">front</text>\n", lx, ly);
     for (const auto* r : front) {
         ly += 15;
-        s += printf_string("<text x=\"%d\" y=\"%d\">%s  %.2f deg</text>\n", lx, ly, xml_escape(r->name).c_str(),
+        s += printf_string("<text x=\"%d\" y=\"%d\">%s  %.2f deg</text>\n", lx, ly, render::escape_markup(r->name).c_str(),
                            r->error->mean);
     }
     s += "</svg>\n";

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "xml_escape.hpp"
+#include "isokit/render/report.hpp"
 
 namespace isokit::cli {
 
@@ -75,9 +75,9 @@ void axes(std::ostringstream& s, const Frame& f, double xstep, double ystep, con
           << tick_label(v) << "</text>\n";
     }
     s << "<text x='" << num(f.left + f.width / 2) << "' y='" << num(f.top + f.height + 34)
-      << "' text-anchor='middle'>" << xml_escape(xlabel) << "</text>\n";
+      << "' text-anchor='middle'>" << render::escape_markup(xlabel) << "</text>\n";
     s << "<text transform='translate(" << num(f.left - 42) << "," << num(f.top + f.height / 2)
-      << ") rotate(-90)' text-anchor='middle'>" << xml_escape(ylabel) << "</text>\n";
+      << ") rotate(-90)' text-anchor='middle'>" << render::escape_markup(ylabel) << "</text>\n";
 }
 
 }  // namespace
@@ -117,7 +117,7 @@ std::string response_svg(const std::vector<ResponseCurve>& curves, const std::st
       << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' viewBox='0 0 " << W << ' '
       << H << "' font-family='DejaVu Sans, Arial, sans-serif' font-size='12'>\n"
       << "<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << W / 2 << "' y='24' text-anchor='middle' font-size='15'>" << xml_escape(title) << "</text>\n";
+      << "<text x='" << W / 2 << "' y='24' text-anchor='middle' font-size='15'>" << render::escape_markup(title) << "</text>\n";
 
     // Frequency response.
     const Frame fr{70, 44, W - 100, 380, 0, 0.5, 0, ymax};
@@ -139,7 +139,7 @@ std::string response_svg(const std::vector<ResponseCurve>& curves, const std::st
         s << "<line x1='" << num(fr.left + 12) << "' x2='" << num(fr.left + 40) << "' y1='" << num(ly - 4) << "' y2='"
           << num(ly - 4) << "' stroke='" << stroke << "' stroke-width='2'"
           << (dashed ? " stroke-dasharray='6 4'" : "") << "/>\n";
-        s << "<text x='" << num(fr.left + 46) << "' y='" << num(ly) << "'>" << xml_escape(label) << "</text>\n";
+        s << "<text x='" << num(fr.left + 46) << "' y='" << num(ly) << "'>" << render::escape_markup(label) << "</text>\n";
         ly += 17;
     };
     legend("ideal derivative (2 pi f)", "#000", true);

@@ -1,9 +1,24 @@
 #include "isokit/render/report.hpp"
 
 #include "isokit/atomic_file.hpp"
-#include "markup.hpp"
 
 namespace isokit::render {
+
+std::string escape_markup(std::string_view text) {
+    std::string out;
+    out.reserve(text.size());
+    for (char ch : text) {
+        switch (ch) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            case '\'': out += "&#39;"; break;
+            default: out += ch;
+        }
+    }
+    return out;
+}
 
 std::string report_html(const Report& r) {
     std::string h;

@@ -150,6 +150,8 @@ TEST_CASE("text, legends and grids draw where they should") {
 }
 
 TEST_CASE("the report is plain HTML with its text escaped") {
+    CHECK(escape_markup("a<b & 'c' \"d\">") == "a&lt;b &amp; &#39;c&#39; &quot;d&quot;&gt;");
+    CHECK(escape_markup("plain") == "plain");
     Report r;
     r.title = "a <b> & c";
     r.sections.push_back({"grid", {"text"}, {{"grid.png", "the \"grid\"", 0}}, {{{"filter", "mean"}, {{"goss", "1.5"}}}}, {}});

@@ -2,6 +2,7 @@
 // The comparison report: one plain HTML page (inline CSS, no scripts, no network resources) that
 // shows images and tables written beside it.
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace isokit::render {
@@ -30,6 +31,10 @@ struct Report {
     std::vector<std::string> intro;
     std::vector<ReportSection> sections;
 };
+
+// `text` with & < > " ' replaced by entities: safe as HTML/SVG/XML text and inside attributes
+// quoted either way. The report and the command's SVG plots use it for every piece of text.
+std::string escape_markup(std::string_view text);
 
 // The HTML text; every piece of text is escaped.
 std::string report_html(const Report& report);
