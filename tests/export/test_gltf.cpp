@@ -303,6 +303,19 @@ TEST_CASE("glTF malformed files throw Error naming the file", "[gltf][robust]") 
     CHECK(read_mesh(dir + "/unsigned.gltf").indices == std::vector<std::uint32_t>{0, 0, 0});
     spit(dir + "/signed.gltf", indexed(R"("componentType":5122)"));
     CHECK_THROWS_WITH(read_mesh(dir + "/signed.gltf"), Catch::Contains("signed.gltf") && Catch::Contains("componentType 5122"));
+    // Integer fields written as huge floats (fuzz_gltf: componentType 5.1e68) are refused, not
+    // converted.
+    spit(dir + "/floaty.gltf", indexed(R"("componentType":5.12622e68)"));
+    CHECK_THROWS_WITH(read_mesh(dir + "/floaty.gltf"), Catch::Contains("floaty.gltf") && Catch::Contains("componentType"));
+    std::string mode = indexed(R"("componentType":5123)");
+    mode.replace(mode.find(R"("indices":1)"), 11, R"("indices":1,"mode":1e300)");
+    spit(dir + "/mode.gltf", mode);
+    CHECK_THROWS_WITH(read_mesh(dir + "/mode.gltf"), Catch::Contains("mode.gltf") && Catch::Contains("'mode'"));
+    std::string child = indexed(R"("componentType":5123)");
+    const std::string nodes = R"("nodes":[{"mesh":0}])";
+    child.replace(child.find(nodes), nodes.size(), R"("nodes":[{"mesh":0,"children":[1e40]}])");
+    spit(dir + "/child.gltf", child);
+    CHECK_THROWS_WITH(read_mesh(dir + "/child.gltf"), Catch::Contains("child.gltf") && Catch::Contains("children"));
     spit(dir + "/normalized.gltf", indexed(R"("componentType":5123,"normalized":true)"));
     CHECK_THROWS_WITH(read_mesh(dir + "/normalized.gltf"), Catch::Contains("normalized.gltf") && Catch::Contains("normalized"));
 }

@@ -188,6 +188,9 @@ TEST_CASE("PLY malformed files throw Error naming the file", "[ply][robust]") {
                              "element edge 1\nproperty list uchar int v\nend_header\n0 0 0\n2.2e49 1\n"},
         {"fractional list length", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                                    "property float z\nelement edge 1\nproperty list uchar int v\nend_header\n0 0 0\n1.5 1\n"},
+        {"huge index", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                       "element face 1\nproperty uchar flag\nproperty list uchar int vertex_indices\nend_header\n"
+                       "0 0 0\n1 0 0\n0 1 0\n0 3 0 1 1e124\n"},
         {"nan index", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                       "element face 1\nproperty uchar flag\nproperty list uchar int vertex_indices\nend_header\n"
                       "0 0 0\n1 0 0\n0 1 0\n0 3 0 1 nan\n"},

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -122,10 +123,33 @@ private:
         return doc_[name][i];
     }
 
-    std::size_t index_of(const json& j, const char* key) const {
-        const json& v = j.at(key);
-        if (!v.is_number_unsigned()) fail(std::string("'") + key + "' is not a non-negative integer");
+    // Integers are read through these three only: nlohmann's get<int>() of a float such as 5e68
+    // is an out-of-range conversion (undefined behaviour), so the type is checked first.
+    std::size_t index_value(const json& v, const std::string& what) const {
+        if (!v.is_number_unsigned()) fail("'" + what + "' is not a non-negative integer");
         return v.get<std::size_t>();
+    }
+    std::size_t index_of(const json& j, const char* key) const { return index_value(j.at(key), key); }
+    // A small integer (componentType, mode, attribute ids), `fallback` when `key` is absent.
+    int int_of(const json& j, const char* key, std::optional<int> fallback = std::nullopt) const {
+        if (!j.contains(key)) {
+            if (fallback) return *fallback;
+            fail(std::string("'") + key + "' is missing");
+        }
+        const json& v = j.at(key);
+        constexpr std::int64_t limit = 1 << 24;
+        std::int64_t x = 0;
+        bool ok = false;
+        if (v.is_number_unsigned()) {
+            const auto u = v.get<std::uint64_t>();
+            ok = u <= static_cast<std::uint64_t>(limit);
+            x = ok ? static_cast<std::int64_t>(u) : 0;
+        } else if (v.is_number_integer()) {
+            x = v.get<std::int64_t>();
+            ok = x >= -limit && x <= limit;
+        }
+        if (!ok) fail(std::string("'") + key + "' is not an integer of a sensible size");
+        return static_cast<int>(x);
     }
 
     void load_buffers() {
@@ -217,7 +241,7 @@ private:
         if (a.at("type").get<std::string>() != type) fail("accessor " + std::to_string(i) + " is not " + type);
         if (a.contains("sparse")) fail("accessor " + std::to_string(i) + ": sparse accessors are not supported");
         const std::size_t count = index_of(a, "count");
-        const int ct = a.at("componentType").get<int>();
+        const int ct = int_of(a, "componentType");
         const bool normalized = a.value("normalized", false);
         std::size_t csize = 0;
         switch (ct) {
@@ -254,7 +278,7 @@ private:
         return out;
     }
 
-    int component_type(std::size_t accessor) const { return array_item("accessors", accessor).at("componentType").get<int>(); }
+    int component_type(std::size_t accessor) const { return int_of(array_item("accessors", accessor), "componentType"); }
 
     Matrix local(const json& node) const {
         if (node.contains("matrix")) {
@@ -289,11 +313,11 @@ private:
             for (const json& prim : mesh.at("primitives")) add_primitive(prim, world, out);
         }
         if (node.contains("children"))
-            for (const json& c : node["children"]) visit(c.get<std::size_t>(), world, depth + 1, out);
+            for (const json& c : node["children"]) visit(index_value(c, "children"), world, depth + 1, out);
     }
 
     void add_primitive(const json& prim, const Matrix& world, MeshFile& out) {
-        const int mode = prim.value("mode", 4);
+        const int mode = int_of(prim, "mode", 4);
         if (mode != 0 && mode != 4) fail("primitive mode " + std::to_string(mode) + " (only POINTS and TRIANGLES are read)");
         const bool points = mode == 0;
         if (seen_primitive_ && points != out.points) fail("the file mixes points and triangles");
@@ -306,8 +330,8 @@ private:
             const json& e = prim["extensions"]["KHR_draco_mesh_compression"];
             const View v = view(index_of(e, "bufferView"));
             const json& ids = e.at("attributes");
-            const int normal_id = ids.contains("NORMAL") ? ids["NORMAL"].get<int>() : -1;
-            part = decode_draco(path_, v.data, v.size, ids.at("POSITION").get<int>(), normal_id);
+            const int normal_id = int_of(ids, "NORMAL", -1);
+            part = decode_draco(path_, v.data, v.size, int_of(ids, "POSITION"), normal_id);
             if (points) part.indices.clear();
         } else {
             const auto p = accessor(index_of(attrs, "POSITION"), "VEC3", 3);
@@ -417,12 +441,12 @@ private:
             const std::size_t s = doc_.contains("scene") ? index_of(doc_, "scene") : 0;
             const json& scene = array_item("scenes", s);
             if (scene.contains("nodes"))
-                for (const json& n : scene["nodes"]) roots.push_back(n.get<std::size_t>());
+                for (const json& n : scene["nodes"]) roots.push_back(index_value(n, "nodes"));
         } else if (doc_.contains("nodes")) {
             std::set<std::size_t> children;
             for (const json& n : doc_["nodes"])
                 if (n.contains("children"))
-                    for (const json& c : n["children"]) children.insert(c.get<std::size_t>());
+                    for (const json& c : n["children"]) children.insert(index_value(c, "children"));
             for (std::size_t k = 0; k < doc_["nodes"].size(); ++k)
                 if (!children.count(k)) roots.push_back(k);
         }

@@ -4,6 +4,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -130,6 +131,13 @@ private:
     std::size_t pos_;
     Encoding enc_;
 };
+
+// A value from the file as text for a message, whatever its size (1e124 or NaN included).
+std::string number_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
 
 // A list length read from the file, checked before it drives a loop: whole, not negative, and
 // no more items than the bytes left could hold (ASCII lengths are parsed as numbers of any size).
@@ -315,7 +323,7 @@ MeshFile read_ply(const std::string& path) {
                         const double v = decode(q + j * is, p.type, swap);
                         if (!(v >= 0 && v < static_cast<double>(nv)))
                             fail("face " + std::to_string(f) + " refers to vertex " +
-                                 std::to_string(static_cast<long long>(v)) + " of " + std::to_string(nv));
+                                 number_text(v) + " of " + std::to_string(nv));
                         const auto id = static_cast<std::uint32_t>(v);
                         // Fan triangulation keeps a convex polygon's orientation.
                         if (j == 0) first = id;
@@ -340,7 +348,7 @@ MeshFile read_ply(const std::string& path) {
                     for (std::uint64_t j = 0; j < n; ++j) {
                         const double v = body.next(p.type);
                         if (!(v >= 0 && v < static_cast<double>(out.mesh.positions.size())))
-                            fail("face " + std::to_string(f) + " refers to vertex " + std::to_string(static_cast<long long>(v)) +
+                            fail("face " + std::to_string(f) + " refers to vertex " + number_text(v) +
                                  " of " + std::to_string(out.mesh.positions.size()));
                         poly.push_back(static_cast<std::uint32_t>(v));
                     }
