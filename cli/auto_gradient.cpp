@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "isokit/metrics/timer.hpp"
 #include "isokit/otsu_threshold.hpp"
 #include "report.hpp"
 
@@ -26,6 +27,20 @@ ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loa
         std::fprintf(stderr, "isokit: --gradient auto chose %s (predicted mean normal error %.1f deg)\n",
                      c.name.c_str(), c.predicted_error);
     return {c.spec, make_filter(c.spec)};
+}
+
+ExtractionInput read_extraction_input(const VolumeOptions& volume, const std::optional<double>& iso,
+                                      const GradientOptions& gradient, bool quiet, Progress& progress,
+                                      const std::string& if_empty) {
+    progress.stage("reading " + volume.spec);
+    const Timer t;
+    ExtractionInput in{load_volume(volume), 0, {}, 0};
+    in.iso = resolve_iso(iso, in.loaded);
+    progress.end_stage();
+    check_iso_in_range(in.loaded.volume, in.iso, if_empty);  // also refuses NaN/Inf voxels
+    in.read_seconds = t.seconds();
+    in.chosen = filter_for_volume(gradient, in.loaded, in.iso, quiet);
+    return in;
 }
 
 void record_extraction(ExportOptions& exp, const std::string& volume, double iso, const ChosenFilter& chosen) {

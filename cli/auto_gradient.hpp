@@ -8,6 +8,7 @@
 
 #include "isokit/gradient/auto_filter.hpp"
 #include "options.hpp"
+#include "progress.hpp"
 
 namespace isokit::cli {
 
@@ -28,6 +29,19 @@ struct ChosenFilter {
     GradientFilter filter;
 };
 ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loaded, double iso, bool quiet);
+
+// What extract and points do before extracting: read the volume (a "reading" progress stage,
+// timed), resolve the iso value and check it against the value range (warning with `if_empty`,
+// "the surface is empty"), then choose the filter (--gradient auto included).
+struct ExtractionInput {
+    LoadedVolume loaded;
+    double iso = 0;
+    ChosenFilter chosen;
+    double read_seconds = 0;  // reading and the range check
+};
+ExtractionInput read_extraction_input(const VolumeOptions& volume, const std::optional<double>& iso,
+                                      const GradientOptions& gradient, bool quiet, Progress& progress,
+                                      const std::string& if_empty);
 
 // Writes how a surface was made (volume, iso, filter, and Goss's alpha and taps) into the export
 // metadata, so the file says it (glTF extras).

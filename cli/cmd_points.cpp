@@ -37,19 +37,15 @@ void run_points(const PointsOptions& o) {
 
     const Timer total;
     Progress progress(o.report);
-    progress.stage("reading " + o.volume.spec);
-    Timer t;
-    LoadedVolume loaded = load_volume(o.volume);
-    const Volume& v = loaded.volume;
-    const double iso = resolve_iso(o.iso, loaded);
-    progress.end_stage();
-    check_iso_in_range(v, iso, "the point set is empty");  // also refuses NaN/Inf voxels
-    const double read_seconds = t.seconds();
-    const ChosenFilter chosen = filter_for_volume(o.gradient, loaded, iso, o.report.quiet);
+    const ExtractionInput in =
+        read_extraction_input(o.volume, o.iso, o.gradient, o.report.quiet, progress, "the point set is empty");
+    const Volume& v = in.loaded.volume;
+    const double iso = in.iso, read_seconds = in.read_seconds;
+    const ChosenFilter& chosen = in.chosen;
     const GradientFilter& filter = chosen.filter;
 
     progress.stage("dividing cubes, " + filter.name);
-    t.reset();
+    Timer t;
     const GradientField field(v, filter);
     DividingCubesOptions dc;
     dc.spacing = o.spacing;

@@ -8,6 +8,7 @@
 
 #include "../common/icosphere.hpp"
 #include "isokit/mesh.hpp"
+#include "isokit/render/image.hpp"
 
 namespace isokit::test {
 
@@ -47,6 +48,30 @@ inline TriangleMesh faceted(const TriangleMesh& m) {
         }
     }
     return out;
+}
+
+// How two renders' silhouettes (pixels not of the background colour) compare, row by row.
+struct SilhouetteMatch {
+    std::size_t area_a = 0, area_b = 0;  // covered pixels
+    int worst_row = 0;    // largest shift of a row's first or last covered pixel
+    int lonely_rows = 0;  // rows covered in one image and not the other
+};
+
+inline SilhouetteMatch compare_silhouettes(const render::Image& a, const render::Image& b, render::Rgb8 background) {
+    SilhouetteMatch m;
+    for (int y = 0; y < a.height; ++y) {
+        int a0 = -1, a1 = -1, b0 = -1, b1 = -1;
+        for (int x = 0; x < a.width; ++x) {
+            const bool ha = render::pixel(a, x, y) != background, hb = render::pixel(b, x, y) != background;
+            m.area_a += ha;
+            m.area_b += hb;
+            if (ha) a1 = x, a0 = a0 < 0 ? x : a0;
+            if (hb) b1 = x, b0 = b0 < 0 ? x : b0;
+        }
+        m.lonely_rows += (a0 < 0) != (b0 < 0);
+        if (a0 >= 0 && b0 >= 0) m.worst_row = std::max({m.worst_row, std::abs(a0 - b0), std::abs(a1 - b1)});
+    }
+    return m;
 }
 
 }  // namespace isokit::test

@@ -11,6 +11,7 @@
 #include "isokit/samples/sample.hpp"
 #include "isokit/surface/dividing_cubes.hpp"
 #include "isokit/surface/marching_cubes.hpp"
+#include "test_geometry.hpp"
 
 using namespace isokit;
 using namespace isokit::render;
@@ -39,24 +40,12 @@ TEST_CASE("silhouettes of a marching-cubes mesh and of its dividing-cubes points
     const Camera cam = fit_camera(ms.bounds(), co, o.width, o.height);
     const Image a = render_image(ms, cam, o), b = render_image(ps, cam, o);
 
-    std::size_t area_a = 0, area_b = 0;
-    int lonely_rows = 0;
-    for (int y = 0; y < a.height; ++y) {
-        int a0 = -1, b0 = -1;
-        for (int x = 0; x < a.width; ++x) {
-            const bool ha = pixel(a, x, y) != o.background, hb = pixel(b, x, y) != o.background;
-            area_a += ha;
-            area_b += hb;
-            if (ha && a0 < 0) a0 = x;
-            if (hb && b0 < 0) b0 = x;
-        }
-        lonely_rows += (a0 < 0) != (b0 < 0);
-    }
     // The same rows are covered (give or take the extreme top and bottom ones, where the outline
     // is a short chord), and the covered areas agree within 2 %.
-    INFO("areas " << area_a << " and " << area_b << ", rows covered by one only " << lonely_rows);
-    CHECK(lonely_rows <= 2);
-    CHECK(std::abs(double(area_a) - double(area_b)) < double(area_a) / 50);
+    const test::SilhouetteMatch m = test::compare_silhouettes(a, b, o.background);
+    INFO("areas " << m.area_a << " and " << m.area_b << ", rows covered by one only " << m.lonely_rows);
+    CHECK(m.lonely_rows <= 2);
+    CHECK(std::abs(double(m.area_a) - double(m.area_b)) < double(m.area_a) / 50);
     // Every pixel covered by one and not the other lies within 3 pixels of the mesh's outline.
     std::size_t area = 0, mismatched = 0, far = 0;
     auto covered = [&](const Image& im, int x, int y) { return pixel(im, x, y) != o.background; };

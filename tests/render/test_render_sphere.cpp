@@ -186,23 +186,10 @@ TEST_CASE("the silhouettes of a mesh and of points on the same sphere match with
     const Camera cam = fit_camera(ms.bounds(), co, o.width, o.height);
     const Image a = render_image(ms, cam, o), b = render_image(ps, cam, o);
 
-    std::size_t area_a = 0, area_b = 0;
-    int worst = 0, lonely_rows = 0;
-    for (int y = 0; y < a.height; ++y) {
-        int a0 = -1, a1 = -1, b0 = -1, b1 = -1;
-        for (int x = 0; x < a.width; ++x) {
-            const bool ha = pixel(a, x, y) != o.background, hb = pixel(b, x, y) != o.background;
-            area_a += ha;
-            area_b += hb;
-            if (ha) a1 = x, a0 = a0 < 0 ? x : a0;
-            if (hb) b1 = x, b0 = b0 < 0 ? x : b0;
-        }
-        lonely_rows += (a0 < 0) != (b0 < 0);
-        if (a0 >= 0 && b0 >= 0) worst = std::max({worst, std::abs(a0 - b0), std::abs(a1 - b1)});
-    }
-    CHECK(worst <= 2);
-    CHECK(lonely_rows <= 4);  // rows covered by one and not the other: only at the top and bottom
-    CHECK(std::abs(double(area_a) - double(area_b)) < 0.01 * area_a);
+    const test::SilhouetteMatch m = test::compare_silhouettes(a, b, o.background);
+    CHECK(m.worst_row <= 2);
+    CHECK(m.lonely_rows <= 4);  // rows covered by one and not the other: only at the top and bottom
+    CHECK(std::abs(double(m.area_a) - double(m.area_b)) < 0.01 * m.area_a);
     // No holes: every pixel more than 3 pixels inside the mesh's outline is covered by discs.
     std::size_t holes = 0;
     for (int y = 3; y < a.height - 3; ++y)

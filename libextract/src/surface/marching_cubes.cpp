@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 
@@ -55,8 +54,8 @@ constexpr EdgeCornerTable kEdgeCorners{};
 
 // Sizes an output array. First-touch page faults are a large share of the run time on virtual
 // machines (about 10 us per 4 KiB page here), so the array asks for huge pages where it spans
-// one, and its pages are touched by all workers at once before the (then cheap) value-initialising
-// resize. Touching the reserved bytes early is fine: no object lives there yet.
+// one, and all workers fault its pages in (one byte a page) before the value-initialising resize,
+// which then only writes. Touching the reserved bytes early is fine: no object lives there yet.
 template <class V>
 void allocate(V& v, std::size_t n) {
     v.reserve(n);
@@ -70,9 +69,10 @@ void allocate(V& v, std::size_t n) {
     constexpr std::size_t kChunk = std::size_t(1) << 20;
     if (bytes >= 2 * kChunk) {
         auto* raw = reinterpret_cast<unsigned char*>(v.data());
+        constexpr std::size_t kPage = 4096;
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (bytes + kChunk - 1) / kChunk, 1), [&](const auto& r) {
             for (std::size_t c = r.begin(); c != r.end(); ++c)
-                std::memset(raw + c * kChunk, 0, std::min(kChunk, bytes - c * kChunk));
+                for (std::size_t b = c * kChunk; b < std::min(bytes, (c + 1) * kChunk); b += kPage) raw[b] = 0;
         });
     }
     v.resize(n);
