@@ -1,6 +1,8 @@
 #pragma once
 // A volume: a regular grid of voxels kept in their native type. Index x fastest, then y, then z.
-// Physical position of voxel (i, j, k) = origin + (i * sx, j * sy, k * sz).
+// Index-frame position of voxel (i, j, k) = origin + (i * sx, j * sy, k * sz) (position()); its world
+// position is origin + directions * (i * sx, j * sy, k * sz) (world()). The two agree when the file
+// declares no orientation (directions = identity).
 //
 // Stored values may carry a linear map (NIfTI's scl_slope/scl_inter): value = scale * stored + offset.
 // It is applied when values are read, never by converting the volume.
@@ -48,6 +50,13 @@ struct Volume {
     Vec3 origin{0, 0, 0};
     double scale = 1.0;   // value = scale * stored + offset
     double offset = 0.0;
+    // Orientation: column c is the unit world direction of index axis c, as the file declares it
+    // (NRRD space directions, NIfTI sform/qform, MetaImage TransformMatrix). Identity otherwise.
+    Mat3 directions = identity3();
+    // The world frame the file names: "LPS" (NRRD/ITK/DICOM), "RAS" (NIfTI, NRRD RAS), "" unknown.
+    std::string space;
+    // Length unit of spacing and origin as the file declares it ("mm", "m", "um"); "" unknown.
+    std::string unit;
     Storage voxels;
     std::string source;   // file path or sample spec, for messages and export metadata
 
@@ -61,6 +70,9 @@ struct Volume {
     double value(std::size_t i, std::size_t j, std::size_t k) const;
     Vec3 position(double i, double j, double k) const {
         return {origin[0] + i * spacing[0], origin[1] + j * spacing[1], origin[2] + k * spacing[2]};
+    }
+    Vec3 world(double i, double j, double k) const {
+        return origin + directions * Vec3{i * spacing[0], j * spacing[1], k * spacing[2]};
     }
     // Raw bytes of the voxel array (native endianness).
     const void* data() const;
