@@ -32,5 +32,3 @@ endif()
 
 # Scripted tests (validators, browsers, CLI end to end) live in tests/scripts.cmake.
 include(${CMAKE_CURRENT_SOURCE_DIR}/scripts.cmake OPTIONAL)
-# Google Benchmark programs (not run by ctest).
-include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake OPTIONAL)
