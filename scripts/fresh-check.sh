@@ -89,7 +89,7 @@ export FRESH_NPM_GLOBAL
 mirrors=()
 while IFS= read -r line; do mirrors+=("$line"); done < <(
   { cat /etc/apt/sources.list /etc/apt/sources.list.d/*.list 2>/dev/null | sed 's/\[[^]]*\]//' |
-      awk '$1 == "deb" { printf "%s %s", $2, $3; for (i = 4; i <= NF; ++i) printf " %s", $i; print "" }'
+      awk '$1 == "deb" { printf "%s %s", $2, $3; for (i = 4; i <= NF; ++i) printf " %s", $i; print "" }' || true
     for f in /etc/apt/sources.list.d/*.sources; do
       [ -f "$f" ] || continue
       awk 'BEGIN { RS = ""; FS = "\n" }
