@@ -10,10 +10,14 @@ endif()
 
 option(ISOKIT_BUILD_TESTS "Build the Catch2 and scripted tests (ctest)" ON)
 option(ISOKIT_BUILD_BENCHMARKS "Configure the benchmark programs (needs Google Benchmark)" OFF)
+option(ISOKIT_WERROR "Treat compiler warnings as errors (CI builds with it)" OFF)
 option(ISOKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISOKIT_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -Wshadow)
+if(ISOKIT_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(ISOKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -23,26 +27,26 @@ if(ISOKIT_FUZZ)
   include(${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/fuzz.cmake)
 endif()
 
-# Every dependency is a Debian 12 package (scripts/setup.sh installs them).
-find_package(TBB REQUIRED)
-find_package(ZLIB REQUIRED)
-find_package(OpenMesh REQUIRED)
-find_package(TinyGLTF REQUIRED)
-find_package(draco REQUIRED)
-find_package(embree 3 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(meshoptimizer REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
-
+# Every dependency is a Debian 12 package (scripts/setup.sh installs them), found by the module
+# that uses it.
+include(GNUInstallDirs)
 add_subdirectory(libextract)
 add_subdirectory(samples)
 add_subdirectory(render)
 add_subdirectory(cli)
 
+# cmake --install: the program, headers, static libraries and the package (find_package(isokit)).
+include(CMakePackageConfigHelpers)
+set(ISOKIT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/isokit)
+install(EXPORT isokitTargets NAMESPACE isokit:: DESTINATION ${ISOKIT_CMAKE_DIR})
+configure_package_config_file(cmake/isokitConfig.cmake.in ${PROJECT_BINARY_DIR}/isokitConfig.cmake
+  INSTALL_DESTINATION ${ISOKIT_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/isokitConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/isokitConfig.cmake ${PROJECT_BINARY_DIR}/isokitConfigVersion.cmake
+  DESTINATION ${ISOKIT_CMAKE_DIR})
+
 if(ISOKIT_BUILD_TESTS)
   enable_testing()
-  find_package(Catch2 2 REQUIRED)
   add_subdirectory(tests)
 endif()
 if(ISOKIT_BUILD_BENCHMARKS)

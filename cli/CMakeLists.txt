@@ -1,5 +1,24 @@
 # The isokit command: wires the pieces, holds no algorithm.
-file(GLOB ISOKIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(isokit ${ISOKIT_CLI_SOURCES})
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(TBB REQUIRED)
+add_executable(isokit
+  auto_gradient.cpp
+  bench_plot.cpp
+  cmd_bench.cpp
+  cmd_compare.cpp
+  cmd_extract.cpp
+  cmd_filter.cpp
+  cmd_info.cpp
+  cmd_points.cpp
+  cmd_render.cpp
+  main.cpp
+  normal_error.cpp
+  options.cpp
+  progress.cpp
+  report.cpp
+  response_plot.cpp
+  view_options.cpp)
 target_link_libraries(isokit PRIVATE isokit::extract isokit::samples isokit::render CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
-target_compile_definitions(isokit PRIVATE ISOKIT_VERSION="${PROJECT_VERSION}")
+
+install(TARGETS isokit EXPORT isokitTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

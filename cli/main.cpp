@@ -10,10 +10,7 @@
 
 #include "commands.hpp"
 #include "isokit/error.hpp"
-
-#ifndef ISOKIT_VERSION
-#define ISOKIT_VERSION "unknown"
-#endif
+#include "isokit/version.hpp"
 
 namespace {
 
@@ -27,7 +24,7 @@ int run(int argc, char** argv) {
     using namespace isokit::cli;
     CLI::App app{"isokit: iso-surfaces from volume data, with normals from Goss's adjustable gradient filter",
                  "isokit"};
-    app.set_version_flag("--version", ISOKIT_VERSION);
+    app.set_version_flag("--version", isokit::version);
     app.require_subcommand(1);
 
     // One line per subcommand (see commands.hpp).

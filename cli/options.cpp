@@ -12,10 +12,6 @@
 #include "isokit/io/read_volume.hpp"
 #include "report.hpp"
 
-#ifndef ISOKIT_VERSION
-#define ISOKIT_VERSION "unknown"
-#endif
-
 namespace isokit::cli {
 
 namespace {
@@ -353,7 +349,6 @@ ExportOptions resolve_export(const ExportCliOptions& o, bool points, bool json) 
     e.meshopt.enabled = o.meshopt;
     e.meshopt.position_bits = o.meshopt_position_bits;
     e.meshopt.normal_bits = o.meshopt_normal_bits;
-    e.generator = std::string("isokit ") + ISOKIT_VERSION;
     return e;
 }
 

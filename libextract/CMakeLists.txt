@@ -1,37 +1,97 @@
 # The library: volumes, readers, gradient filters, marching/dividing cubes, export, metrics.
 # One static library per module so that a module builds and tests on its own; isokit::extract is
-# all of them together.
-function(isokit_module name dir)
-  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${dir})
-  if(NOT _src)  # a module still being written: keep the target so the rest configures
-    set(_src ${CMAKE_CURRENT_BINARY_DIR}/empty_${name}.cpp)
-    file(WRITE ${_src} "")
-  endif()
-  add_library(isokit_${name} STATIC ${_src})
+# all of them together. Each module lists its sources and finds the packages it uses itself.
+function(isokit_module name)
+  add_library(isokit_${name} STATIC ${ARGN})
   add_library(isokit::${name} ALIAS isokit_${name})
-  target_include_directories(isokit_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  set_target_properties(isokit_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(isokit_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(isokit_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
 endfunction()
 
-isokit_module(core "*.cpp")
+# Volumes, meshes, errors, atomic files, histograms: what every module shares. isokit/version.hpp
+# is generated from project(VERSION).
+isokit_module(core
+  src/angular_error.cpp
+  src/atomic_file.cpp
+  src/histogram.cpp
+  src/mesh.cpp
+  src/otsu_threshold.cpp
+  src/volume.cpp)
+configure_file(include/isokit/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/isokit/version.hpp @ONLY)
+target_include_directories(isokit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 
-isokit_module(io "io/*.cpp")
+find_package(ZLIB REQUIRED)
+isokit_module(io
+  src/io/axis_frame.cpp
+  src/io/byte_swap.cpp
+  src/io/data_file_path.cpp
+  src/io/gzip_inflate.cpp
+  src/io/header_lines.cpp
+  src/io/input_file.cpp
+  src/io/metaimage_reader.cpp
+  src/io/nifti_reader.cpp
+  src/io/nrrd_reader.cpp
+  src/io/nrrd_type.cpp
+  src/io/nrrd_writer.cpp
+  src/io/raw_reader.cpp
+  src/io/read_volume.cpp
+  src/io/slice_pattern.cpp
+  src/io/slice_stack_reader.cpp
+  src/io/text_fields.cpp
+  src/io/text_voxels.cpp
+  src/io/voxel_data.cpp)
 target_link_libraries(isokit_io PUBLIC isokit::core PRIVATE ZLIB::ZLIB)
 
-isokit_module(gradient "gradient/*.cpp")
+isokit_module(gradient
+  src/gradient/auto_filter.cpp
+  src/gradient/auto_filter_model.cpp
+  src/gradient/bessel_i0.cpp
+  src/gradient/filter.cpp
+  src/gradient/frequency_response.cpp
+  src/gradient/gradient_field.cpp
+  src/gradient/kaiser_window.cpp
+  src/gradient/kernel_designs.cpp
+  src/gradient/noise_estimate.cpp)
 target_link_libraries(isokit_gradient PUBLIC isokit::core)
 
-isokit_module(surface "surface/*.cpp")
-target_link_libraries(isokit_surface PUBLIC isokit::gradient TBB::tbb)
+find_package(TBB REQUIRED)
+isokit_module(surface
+  src/surface/case_table.cpp
+  src/surface/dividing_cubes.cpp
+  src/surface/dividing_cubes_subdivisions.cpp
+  src/surface/marching_cubes.cpp)
+target_link_libraries(isokit_surface PUBLIC isokit::gradient PRIVATE TBB::tbb)
 
 # Measurements that run whole extractions (the filter benchmark): above surface, so no cycle.
-isokit_module(metrics "metrics/*.cpp")
+isokit_module(metrics
+  src/metrics/filter_benchmark.cpp)
 target_link_libraries(isokit_metrics PUBLIC isokit::surface)
 
-isokit_module(export "export/*.cpp")
-target_link_libraries(isokit_export PUBLIC isokit::core)
-include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake OPTIONAL)
+isokit_module(export
+  src/export/draco_decoder.cpp
+  src/export/draco_encoder.cpp
+  src/export/export_options.cpp
+  src/export/geometry_view.cpp
+  src/export/gltf_reader.cpp
+  src/export/gltf_writer.cpp
+  src/export/mesh_io.cpp
+  src/export/meshopt_decoder.cpp
+  src/export/meshopt_encoder.cpp
+  src/export/openmesh_io.cpp
+  src/export/ply_reader.cpp
+  src/export/ply_writer.cpp
+  src/export/read_whole_file.cpp
+  src/export/tinygltf_implementation.cpp
+  src/export/vertex_normals.cpp)
+include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake)
 
 add_library(isokit_extract INTERFACE)
 add_library(isokit::extract ALIAS isokit_extract)
+set_target_properties(isokit_extract PROPERTIES EXPORT_NAME extract)
 target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export)
+
+install(TARGETS isokit_core isokit_io isokit_gradient isokit_surface isokit_metrics isokit_export isokit_extract
+  EXPORT isokitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/isokit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/isokit/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isokit)

@@ -1,5 +1,4 @@
-# Dependencies of isokit::export (included by libextract/CMakeLists.txt). All are Debian 12 packages
-# found in the top-level CMakeLists.txt.
+# Dependencies of isokit::export (included by libextract/CMakeLists.txt), all Debian 12 packages.
 #
 # One tinygltf implementation only. Debian ships tinygltf twice: as libtinygltf.so and as a private
 # copy inside libdraco.so, which exports ~80 tinygltf:: symbols of its own (see
@@ -17,6 +16,12 @@
 # tests/scripts.cmake has a ctest entry (export: one tinygltf) that checks the linked test binary:
 # no libdraco.so / libtinygltf.so in its NEEDED entries and exactly one definition of
 # tinygltf::TinyGLTF::LoadBinaryFromMemory.
+find_package(TinyGLTF REQUIRED)
+find_package(draco REQUIRED)
+find_package(meshoptimizer REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 get_target_property(_isokit_tinygltf_inc TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
 if(NOT _isokit_tinygltf_inc)
   find_path(_isokit_tinygltf_inc tiny_gltf.h REQUIRED)

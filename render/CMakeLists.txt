@@ -1,6 +1,28 @@
 # The Embree 3 preview renderer. It knows meshes and points, never volumes.
-file(GLOB ISOKIT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(isokit_render STATIC ${ISOKIT_RENDER_SOURCES})
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+add_library(isokit_render STATIC
+  src/camera.cpp
+  src/color.cpp
+  src/colormap.cpp
+  src/difference.cpp
+  src/embree_device.cpp
+  src/embree_scene.cpp
+  src/grid.cpp
+  src/image.cpp
+  src/legend.cpp
+  src/point_spacing.cpp
+  src/render.cpp
+  src/report.cpp
+  src/shading.cpp
+  src/text.cpp)
 add_library(isokit::render ALIAS isokit_render)
-target_include_directories(isokit_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${STB_INCLUDE_DIR})
+target_include_directories(isokit_render
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(isokit_render PUBLIC isokit::core PRIVATE embree TBB::tbb)
+set_target_properties(isokit_render PROPERTIES EXPORT_NAME render)
+
+install(TARGETS isokit_render EXPORT isokitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/isokit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")

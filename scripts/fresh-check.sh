@@ -40,7 +40,7 @@ if [ "${1:-}" = "--in-root" ]; then
     echo "fresh-check: \$ $cmd" >&2
     start=$(date +%s)
     rc=0
-    chroot "$root" "${run_env[@]}" bash -c "cd /root/isokit && $cmd" || rc=$?
+    chroot "$root" "${run_env[@]}" bash -c "cd /root/isokit && $cmd" < /dev/null || rc=$?
     secs=$(($(date +%s) - start))
     echo "fresh-check: '$cmd' exit $rc after $((secs / 60)) min $((secs % 60)) s" >&2
     [ "$rc" -eq 0 ] || status=1
@@ -68,12 +68,9 @@ git -C "$work/ref.git" fetch -q "$repo" "$commit:refs/heads/fresh-check"
 git -C "$work/ref.git" bundle create -q "$work/isokit.bundle" fresh-check
 export FRESH_BUNDLE="$work/isokit.bundle"
 
-# The quick-start commands: the sh blocks of README's "Quick start" section, one command a line.
-git -C "$repo" show "$commit:README.md" | awk '
-  /^## / { in_section = ($0 == "## Quick start") }
-  in_section && /^```/ { in_code = !in_code; next }
-  in_section && in_code && NF { print }' > "$work/quick-start.txt"
-[ -s "$work/quick-start.txt" ] || { echo "fresh-check: no commands in README's Quick start" >&2; exit 1; }
+# The quick-start commands, one a line, as README's "Quick start" section writes them.
+git -C "$repo" show "$commit:README.md" | "$repo/scripts/readme_commands.sh" "Quick start" > "$work/quick-start.txt" ||
+  { echo "fresh-check: no commands in README's Quick start" >&2; exit 1; }
 export FRESH_COMMANDS="$work/quick-start.txt"
 
 # npm's global configuration file, if npm is here and has one.

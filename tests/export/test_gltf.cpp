@@ -6,6 +6,7 @@
 
 #include "isokit/error.hpp"
 #include "isokit/export/mesh_io.hpp"
+#include "isokit/version.hpp"
 #include "test_meshes.hpp"
 
 using namespace isokit;
@@ -60,7 +61,7 @@ TEST_CASE("glTF plain: GLB and .gltf + .bin round trip exactly", "[gltf]") {
         write_mesh(path, m, o);
         const MeshFile f = read_mesh_file(path);
         CHECK_FALSE(f.points);
-        CHECK(f.generator == "isokit 0.1.0");
+        CHECK(f.generator == std::string("isokit ") + isokit::version);
         REQUIRE(f.mesh.positions.size() == m.positions.size());
         CHECK(std::memcmp(f.mesh.positions.data(), m.positions.data(), m.positions.size() * 12) == 0);
         CHECK(std::memcmp(f.mesh.normals.data(), m.normals.data(), m.normals.size() * 12) == 0);

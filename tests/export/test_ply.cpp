@@ -4,6 +4,7 @@
 
 #include "isokit/error.hpp"
 #include "isokit/export/mesh_io.hpp"
+#include "isokit/version.hpp"
 #include "test_meshes.hpp"
 
 using namespace isokit;
@@ -48,7 +49,7 @@ TEST_CASE("PLY binary: the layout other tools read, and a byte-exact round trip"
 
     const MeshFile f = read_mesh_file(dir + "/a.ply");
     CHECK_FALSE(f.points);
-    CHECK(f.generator == "isokit 0.1.0");
+    CHECK(f.generator == std::string("isokit ") + isokit::version);
     require_same(f.mesh, m);
     write_mesh(dir + "/b.ply", f.mesh, o);
     CHECK(slurp(dir + "/b.ply") == bytes);

@@ -1,14 +1,14 @@
 # One libFuzzer executable per harness (fuzz_<name>.cpp), sharing harness_support.cpp. Only
 # configured with ISOKIT_FUZZ=ON: fuzz.cmake includes this file once the whole tree is configured.
-# Seeds in corpus/<name>/, runner run_fuzzers.sh.
+# Seeds in corpus/<name>/, runner run_fuzzers.sh. A new harness joins the list below.
+find_package(ZLIB REQUIRED)
 add_library(isokit_fuzz_support STATIC ${CMAKE_CURRENT_LIST_DIR}/harness_support.cpp)
 target_link_libraries(isokit_fuzz_support PUBLIC isokit::core PRIVATE ZLIB::ZLIB)
 
-file(GLOB _isokit_fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/fuzz_*.cpp)
 add_custom_target(isokit_fuzzers)
-foreach(_src IN LISTS _isokit_fuzz_sources)
-  get_filename_component(_name ${_src} NAME_WE)
-  add_executable(${_name} ${_src})
+foreach(_name IN ITEMS fuzz_filter_name fuzz_gltf fuzz_metaimage fuzz_nifti fuzz_nrrd fuzz_ply fuzz_raw
+                       fuzz_slice_stack fuzz_volume_spec)
+  add_executable(${_name} ${CMAKE_CURRENT_LIST_DIR}/${_name}.cpp)
   set_target_properties(${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   target_link_options(${_name} PRIVATE -fsanitize=fuzzer)
   # Each harness links only the module it fuzzes, so one can be built while others are in progress.

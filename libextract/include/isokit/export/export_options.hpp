@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "isokit/version.hpp"
+
 namespace isokit {
 
 // Output format. `automatic` picks it from the file extension (.ply .gltf .glb .obj .off); a name
@@ -48,7 +50,7 @@ struct ExportOptions {
     DracoOptions draco;
     MeshoptOptions meshopt;
     ExportMetadata metadata;
-    std::string generator = "isokit 0.1.0";  // glTF asset.generator, PLY comment
+    std::string generator = std::string("isokit ") + version;  // glTF asset.generator, PLY comment
     // The volume's placement: a column-major 4x4 matrix (glTF node.matrix) taking the mesh's
     // coordinates to the scene's. isokit's meshes are already in physical units (origin + index *
     // spacing), so the default is the identity and is not written. Use it for what a volume
