@@ -4,7 +4,8 @@
 # builds only what the tests need (the test executables and the isokit command), runs ctest there.
 # Any sanitizer report fails the test that triggered it (halt_on_error; leaks fail at exit).
 # Scripted tests labelled browser, validator or slow (headless Chromium, glTF-Validator under
-# Node) exercise file formats, not our memory safety, and are left to the plain configuration.
+# Node) exercise file formats, not our memory safety, and are left to the plain configuration, as
+# are those labelled install (they install the whole build, which this one builds only in part).
 #
 # With clang available the build is clang's and also has ISOKIT_FUZZ=ON (coverage
 # instrumentation, harmless without libFuzzer), so that tests/fuzz/run_fuzzers.sh can reuse its
@@ -30,4 +31,4 @@ cmake --build "$build" -j "$jobs" --target isokit "${targets[@]}"
 
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
-ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE 'browser|validator|slow'
+ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE 'browser|validator|slow|install'

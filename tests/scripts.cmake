@@ -1,7 +1,7 @@
 # Scripted tests (shell, Node.js, Python) run by ctest. Included by tests/CMakeLists.txt.
 # One block per module, each clearly marked; add new blocks below the existing ones.
 
-# --- export (export): files checked by the ecosystem's own tools ---
+# --- export: files checked by the ecosystem's own tools ---
 # export_fixtures writes every kind of file isokit exports (plus what each should contain); the
 # Node scripts in tests/js check them with the Khronos glTF-Validator, Google's draco3d decoder and
 # three.js in headless Chromium. The npm packages come from tests/js/package-lock.json, installed
@@ -31,7 +31,7 @@ add_test(NAME "export: one tinygltf" COMMAND sh -c
   $<TARGET_FILE:test_export>)
 # --- end export ---
 
-# --- renderer (render): isokit render / compare end to end, the report in headless Chromium ---
+# --- renderer: isokit render / compare end to end, the report in headless Chromium ---
 # cli_render.sh renders volumes, mesh and point files and checks the usage and data errors.
 # "render: compare report" writes a small torus comparison that compare_report.mjs opens in
 # headless Chromium (playwright-core from tests/js, file:// only, any network request fails the
@@ -51,3 +51,22 @@ if(ISOKIT_NODE)
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 # --- end renderer ---
+
+# --- install: the package and the README's usage as a newcomer meets them ---
+# "install: to a prefix" runs cmake --install into a scratch prefix (so it needs the whole build);
+# a separate project (examples/) is then built against that installed package only, and every
+# command of README's Usage section runs with the installed isokit on PATH.
+set(ISOKIT_INSTALL_PREFIX ${CMAKE_CURRENT_BINARY_DIR}/install-prefix)
+add_test(NAME "install: to a prefix" COMMAND sh -c "rm -rf \"$0\" && \"$1\" --install \"$2\" --prefix \"$0\""
+  ${ISOKIT_INSTALL_PREFIX} ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+set_tests_properties("install: to a prefix" PROPERTIES FIXTURES_SETUP isokit_installed LABELS install TIMEOUT 300)
+add_test(NAME "install: example against the package" COMMAND sh
+  ${CMAKE_CURRENT_SOURCE_DIR}/install/example_against_package.sh ${PROJECT_SOURCE_DIR} ${ISOKIT_INSTALL_PREFIX}
+  ${CMAKE_CURRENT_BINARY_DIR}/install-example ${CMAKE_CXX_COMPILER})
+set_tests_properties("install: example against the package" PROPERTIES FIXTURES_REQUIRED isokit_installed
+  LABELS install TIMEOUT 600)
+add_test(NAME "install: README usage" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/readme_usage.sh
+  ${PROJECT_SOURCE_DIR} ${ISOKIT_INSTALL_PREFIX} ${CMAKE_CURRENT_BINARY_DIR}/readme-usage)
+set_tests_properties("install: README usage" PROPERTIES FIXTURES_REQUIRED isokit_installed
+  LABELS install TIMEOUT 900)
+# --- end install ---

@@ -45,13 +45,27 @@ TEST_CASE("fuzz regressions: NRRD reader", "[regression]") {
 }
 
 TEST_CASE("fuzz regressions: MetaImage reader", "[regression]") {
-    for (const auto& p : regressions("metaimage"))
-        read_or_refuse(p, [](const std::string& f) { return isokit::read_metaimage(f); });
+    const auto paths = regressions("metaimage");
+    CHECK_FALSE(paths.empty());
+    for (const auto& p : paths) read_or_refuse(p, [](const std::string& f) { return isokit::read_metaimage(f); });
 }
 
-TEST_CASE("fuzz regressions: NIfTI reader and content sniffing", "[regression]") {
-    for (const auto& p : regressions("nifti")) {
-        read_or_refuse(p, [](const std::string& f) { return isokit::read_nifti(f); });
-        read_or_refuse(p, [](const std::string& f) { return isokit::read_volume(f); });
+// No NIfTI input has ever been saved (fuzz_nifti has found nothing, RELIABILITY.md), so a NIfTI case
+// of its own would loop over nothing. Instead every saved input must name a known harness: a future
+// nifti-* input is then replayed here through read_nifti and read_volume's content sniffing, and a
+// misnamed file, which nothing would replay, fails.
+TEST_CASE("fuzz regressions: every saved input names a harness that replays it", "[regression]") {
+    for (const auto& e : fs::directory_iterator(fs::path(ISOKIT_SOURCE_DIR) / "tests/data/regressions")) {
+        const std::string name = e.path().filename().string();
+        const std::string harness = name.substr(0, name.find('-'));
+        INFO(name);
+        if (harness == "nifti") {
+            read_or_refuse(e.path().string(), [](const std::string& f) { return isokit::read_nifti(f); });
+            read_or_refuse(e.path().string(), [](const std::string& f) { return isokit::read_volume(f); });
+        } else {
+            // nrrd, metaimage: the cases above; mesh readers: tests/fuzz/run_fuzzers.sh and the unit
+            // cases in tests/export.
+            CHECK((harness == "nrrd" || harness == "metaimage" || harness == "gltf" || harness == "ply"));
+        }
     }
 }

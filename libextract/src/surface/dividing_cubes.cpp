@@ -27,7 +27,7 @@ namespace isokit {
 
 namespace {
 
-constexpr std::size_t kSlab = 8;          // cell layers per slab: one GradientCache brick deep
+constexpr std::size_t kSlab = 8;  // cell layers per slab: two GradientCache bricks (4 points) deep
 constexpr int kNewtonSteps = 6;
 constexpr std::size_t kBytesPerPoint = 2 * sizeof(Vec3f);
 

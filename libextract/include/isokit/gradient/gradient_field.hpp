@@ -44,7 +44,7 @@ private:
     std::shared_ptr<const Impl> impl_;
 };
 
-// Remembers gradients of grid points, in bricks of 8x8x8 allocated on first use. Not thread-safe:
+// Remembers gradients of grid points, in bricks of 4x4x4 allocated on first use. Not thread-safe:
 // each worker owns one (results do not depend on which worker computed a point).
 class GradientCache {
 public:
