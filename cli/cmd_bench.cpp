@@ -24,6 +24,7 @@ struct BenchOptions {
     std::string filters;  // empty: default_benchmark_filters()
     int repeat = 3;
     int threads = 0;
+    Frame frame = Frame::world;
     std::string csv, plot;
 };
 
@@ -67,6 +68,7 @@ void run_bench(const BenchOptions& o) {
     FilterBenchmarkOptions opt;
     opt.repeat = o.repeat;
     opt.threads = o.threads;
+    opt.frame = o.frame;
     opt.on_filter = [&](std::size_t i, std::size_t n, const std::string& name) {
         progress.stage("filter " + std::to_string(i + 1) + "/" + std::to_string(n) + ": " + name);
     };
@@ -128,6 +130,7 @@ void register_bench(CLI::App& app) {
     cmd->add_option("--csv", o->csv, "also write the table as CSV");
     cmd->add_option("--plot", o->plot, "write an SVG of error against time with the Pareto front (samples only)");
     add_threads_option(*cmd, o->threads);
+    add_frame_option(*cmd, o->frame);
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_bench(*o); });
 }

@@ -47,6 +47,7 @@ struct CompareOptions {
     std::string reference;    // error against this filter when there is no truth
     std::string title;
     int threads = 0;
+    Frame frame = Frame::world;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -205,6 +206,7 @@ void run_compare(const CompareOptions& o) {
     for (const FilterResult& r : results) field_list.push_back(&fields.emplace_back(v, r.filter));
     MarchingCubesOptions mc;
     mc.threads = o.threads;
+    mc.frame = o.frame;
     MarchingCubesStats mc_stats;
     MultiNormalMesh surface = marching_cubes_multi(v, iso, field_list, mc, &mc_stats);
     fields.clear();
@@ -214,8 +216,8 @@ void run_compare(const CompareOptions& o) {
         for (FilterResult& r : results) {
             progress.stage("angular error, " + r.filter.name);
             r.errors = reference_field
-                           ? errors_against_field(surface.positions, r.normals, *reference_field, o.threads)
-                           : errors_against_truth(surface.positions, r.normals, *loaded.truth, o.threads);
+                           ? errors_against_field(surface.positions, r.normals, *reference_field, o.frame, o.threads)
+                           : errors_against_truth(surface.positions, r.normals, *loaded.truth, v, o.frame, o.threads);
             // An empty surface has no error to report (not an error of 0).
             if (!r.errors.empty()) r.error = summarize(std::vector<double>(r.errors.begin(), r.errors.end()));
         }
@@ -428,6 +430,7 @@ void register_compare(CLI::App& app) {
     cmd->add_option("--title", o->title, "title of the grid and report");
     add_view_options(*cmd, o->view, "512x512");
     add_threads_option(*cmd, o->threads);
+    add_frame_option(*cmd, o->frame);
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_compare(*o); });
 }

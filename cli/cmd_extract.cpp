@@ -24,6 +24,7 @@ struct ExtractOptions {
     OutputOptions report;
     std::optional<double> iso;
     int threads = 0;
+    Frame frame = Frame::world;
 };
 
 void run_extract(const ExtractOptions& o) {
@@ -46,6 +47,7 @@ void run_extract(const ExtractOptions& o) {
     const GradientField field(v, filter);
     MarchingCubesOptions mc;
     mc.threads = o.threads;
+    mc.frame = o.frame;
     MarchingCubesStats stats;
     const TriangleMesh mesh = marching_cubes(v, iso, field, mc, &stats);
     const double extract_seconds = t.seconds();
@@ -97,6 +99,7 @@ void register_extract(CLI::App& app) {
     add_gradient_options(*cmd, o->gradient);
     add_export_options(*cmd, o->output, false);
     add_threads_option(*cmd, o->threads);
+    add_frame_option(*cmd, o->frame);
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_extract(*o); });
 }

@@ -33,6 +33,11 @@ void run_info(const InfoOptions& o) {
         j["dims"] = {v.dims[0], v.dims[1], v.dims[2]};
         j["spacing"] = {v.spacing[0], v.spacing[1], v.spacing[2]};
         j["origin"] = {v.origin[0], v.origin[1], v.origin[2]};
+        nlohmann::json directions = nlohmann::json::array();  // column c: the world direction of index axis c
+        for (int c = 0; c < 3; ++c) directions.push_back({v.directions[0][c], v.directions[1][c], v.directions[2][c]});
+        j["directions"] = directions;
+        j["space"] = v.space;
+        j["unit"] = v.unit;
         j["type"] = std::string(type_name(v.type()));
         j["range"] = {range[0], range[1]};
         j["suggested_iso"] = suggested;
@@ -53,7 +58,12 @@ void run_info(const InfoOptions& o) {
                             format_bytes(static_cast<double>(v.byte_size())) + ")");
     print_field("type", std::string(type_name(v.type())));
     print_field("spacing", format_vec(v.spacing));
-    print_field("origin", format_vec(v.origin));
+    print_field("origin", format_vec(v.origin) + (v.unit.empty() ? "" : " " + v.unit));
+    if (!is_identity(v.directions))
+        for (int c = 0; c < 3; ++c)
+            print_field(std::string("direction ") + "ijk"[c],
+                        format_vec(Vec3{v.directions[0][c], v.directions[1][c], v.directions[2][c]}));
+    if (!v.space.empty()) print_field("space", v.space);
     if (v.scale != 1.0 || v.offset != 0.0)
         print_field("value map", format_number(v.scale) + " * stored + " + format_number(v.offset));
     print_field("range", format_number(range[0]) + " .. " + format_number(range[1]));

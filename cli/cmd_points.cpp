@@ -28,6 +28,7 @@ struct PointsOptions {
     int image_size = 0;
     bool project = false;
     int threads = 0;
+    Frame frame = Frame::world;
 };
 
 void run_points(const PointsOptions& o) {
@@ -52,6 +53,7 @@ void run_points(const PointsOptions& o) {
     dc.image_size = o.image_size;
     dc.project = o.project;
     dc.threads = o.threads;
+    dc.frame = o.frame;
     dc.max_bytes = o.volume.max_memory;
     DividingCubesStats stats;
     const PointCloud points = dividing_cubes(v, iso, field, dc, &stats);
@@ -112,6 +114,7 @@ void register_points(CLI::App& app) {
     cmd->add_flag("--project", o->project, "move each point onto the trilinear iso-surface (Newton steps)");
     add_export_options(*cmd, o->output, true);
     add_threads_option(*cmd, o->threads);
+    add_frame_option(*cmd, o->frame);
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_points(*o); });
 }

@@ -36,6 +36,7 @@ struct RenderCliOptions {
     std::string color_by = "none";
     std::string reference;
     int threads = 0;
+    Frame frame = Frame::world;
 };
 
 bool is_mesh_file(const std::string& path) {
@@ -96,12 +97,14 @@ Geometry from_volume(const RenderCliOptions& o, Progress& progress) {
         }
         dc.threads = o.threads;
         dc.max_bytes = o.volume.max_memory;
+        dc.frame = o.frame;
         g.points = dividing_cubes(v, g.iso, field, dc);
         g.is_points = true;
     } else {
         progress.stage("marching cubes, " + filter.name);
         MarchingCubesOptions mc;
         mc.threads = o.threads;
+        mc.frame = o.frame;
         g.mesh = marching_cubes(v, g.iso, field, mc);
     }
     if (o.color_by == "error") {
@@ -114,9 +117,9 @@ Geometry from_volume(const RenderCliOptions& o, Progress& progress) {
             ref.taps.reset();
             ref.alpha.reset();
             const GradientField reference(v, build_filter(ref));
-            g.errors = errors_against_field(positions, normals, reference, o.threads);
+            g.errors = errors_against_field(positions, normals, reference, o.frame, o.threads);
         } else if (loaded.truth) {
-            g.errors = errors_against_truth(positions, normals, *loaded.truth, o.threads);
+            g.errors = errors_against_truth(positions, normals, *loaded.truth, v, o.frame, o.threads);
         } else {
             throw CLI::ValidationError("--color-by", "error needs the true gradient (a sample:...) or --reference FILTER");
         }
@@ -229,6 +232,7 @@ void register_render(CLI::App& app) {
             },
             "FILTER", "filter"));
     add_threads_option(*cmd, o->threads);
+    add_frame_option(*cmd, o->frame);
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_render(*o); });
 }

@@ -32,13 +32,16 @@ std::vector<float> per_vertex(const std::vector<Vec3f>& positions, const std::ve
 }  // namespace
 
 std::vector<float> errors_against_truth(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals,
-                                        const AnalyticField& truth, int threads) {
-    return per_vertex(positions, normals, threads, truth.gradient);
+                                        const AnalyticField& truth, const Volume& volume, Frame frame, int threads) {
+    return per_vertex(positions, normals, threads,
+                      frame == Frame::world ? world_gradient(volume, truth.gradient) : truth.gradient);
 }
 
 std::vector<float> errors_against_field(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals,
-                                        const GradientField& reference, int threads) {
-    return per_vertex(positions, normals, threads, [&](const Vec3& p) { return reference.interpolate(p); });
+                                        const GradientField& reference, Frame frame, int threads) {
+    const std::function<Vec3(const Vec3&)> index = [&](const Vec3& p) { return reference.interpolate(p); };
+    return per_vertex(positions, normals, threads,
+                      frame == Frame::world ? world_gradient(reference.volume(), index) : index);
 }
 
 }  // namespace isokit::cli

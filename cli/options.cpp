@@ -205,6 +205,8 @@ LoadedVolume load_volume(const VolumeOptions& o) {
 
     ReadOptions read;
     read.max_bytes = o.max_memory;
+    std::vector<std::string> notes;
+    read.notes = &notes;
     LoadedVolume out;
     if (given(o.slices)) {
         int first = 0, last = 0;
@@ -221,6 +223,7 @@ LoadedVolume load_volume(const VolumeOptions& o) {
     }
     if (out.volume.source.empty()) out.volume.source = o.spec;
     out.description = o.spec;
+    for (const std::string& note : notes) std::cerr << "isokit: note: " << note << '\n';
     return out;
 }
 
@@ -287,6 +290,15 @@ void add_threads_option(CLI::App& cmd, int& threads) {
     cmd.add_option("--threads,-j", threads, "worker threads (0: all cores); the output is the same for any count")
         ->check(CLI::Range(0, 4096))
         ->capture_default_str();
+}
+
+void add_frame_option(CLI::App& cmd, Frame& frame) {
+    cmd.add_option("--frame",
+                   "world (default): place the surface in the file's world frame (its orientation); "
+                   "index: on the axis-aligned grid, origin + index * spacing")
+        ->check(CLI::IsMember({"world", "index"}))
+        ->type_name("world|index")
+        ->each([&frame](const std::string& s) { frame = parse_frame(s, "--frame"); });
 }
 
 void add_export_options(CLI::App& cmd, ExportCliOptions& o, bool points) {

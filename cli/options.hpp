@@ -17,6 +17,7 @@
 #include "isokit/gradient/filter.hpp"
 #include "isokit/samples/sample.hpp"
 #include "isokit/volume.hpp"
+#include "isokit/world_frame.hpp"
 
 namespace isokit::cli {
 
@@ -120,6 +121,10 @@ void add_output_options(CLI::App& cmd, OutputOptions& o, bool with_json = true);
 
 // --threads N (0: all cores).
 void add_threads_option(CLI::App& cmd, int& threads);
+
+// --frame world|index (default world): surfaces in the file's world frame, or on the axis-aligned
+// index grid (origin + index * spacing).
+void add_frame_option(CLI::App& cmd, Frame& frame);
 
 // Validators reused by the commands: finite numbers, >= 0, > 0.
 CLI::Validator finite_number();

@@ -70,9 +70,20 @@ TEST_CASE("MetaImage separate data file, HeaderSize, compressed data", "[metaima
     write_file(dir.file("rot.mha"), head + "TransformMatrix = 0 1 0 -1 0 0 0 0 1\nAnatomicalOrientation = RAI\n"
                                            "ITK_InputFilterName = MetaImageIO\nElementDataFile = LOCAL\n" +
                                         voxels_i16(Endian::little));
-    read_metaimage(dir.file("rot.mha"), options);
+    // As ITK reads it: row a of the written matrix is the direction of index axis a; LPS world.
+    const Volume r = read_metaimage(dir.file("rot.mha"), options);
+    CHECK(r.directions == Mat3{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}});
+    CHECK(r.space == "LPS");
+    CHECK(notes.empty());
+    write_file(dir.file("cor.mha"), head + "Offset = 1 2 3\nCenterOfRotation = 5 5 5\nElementDataFile = LOCAL\n" +
+                                        voxels_i16(Endian::little));
+    CHECK(read_metaimage(dir.file("cor.mha"), options).origin == Vec3{1, 2, 3});
     REQUIRE(notes.size() == 1);
-    CHECK_THAT(notes[0], Catch::Contains("rot.mha") && Catch::Contains("orientation"));
+    CHECK_THAT(notes[0], Catch::Contains("cor.mha") && Catch::Contains("CenterOfRotation") && Catch::Contains("ignored"));
+    // ElementSpacing 0 on an axis of one slice reads as 1, as ITK does.
+    write_file(dir.file("slice.mha"), "NDims = 3\nDimSize = 6 2 1\nElementType = MET_SHORT\nElementSpacing = 0.5 2 0\n"
+                                      "ElementDataFile = LOCAL\n" + voxels_i16(Endian::little));
+    CHECK(read_metaimage(dir.file("slice.mha")).spacing == Vec3{0.5, 2, 1});
 }
 
 TEST_CASE("MetaImage malformed headers are refused naming the file and field", "[metaimage][malformed]") {

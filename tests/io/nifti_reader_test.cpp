@@ -19,7 +19,9 @@ struct NiftiHeader {
     std::array<float, 8> pixdim{1, 1.5f, 2, 2.5f, 1, 1, 1, 1};
     float vox_offset = 352, scl_slope = 0, scl_inter = 0;
     std::int16_t qform_code = 0, sform_code = 0;
+    std::array<float, 3> quatern{0, 0, 0};  // b, c, d
     std::array<float, 3> qoffset{0, 0, 0};
+    std::uint8_t xyzt_units = 0;
     std::array<float, 12> srow{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
     std::int32_t sizeof_hdr = 348;
     std::string magic{"n+1\0", 4};
@@ -42,7 +44,9 @@ struct NiftiHeader {
         put(116, scl_inter);
         put(252, qform_code);
         put(254, sform_code);
+        for (int i = 0; i < 3; ++i) put(256 + 4 * i, quatern[i]);
         for (int i = 0; i < 3; ++i) put(268 + 4 * i, qoffset[i]);
+        h[123] = static_cast<char>(xyzt_units);
         for (int i = 0; i < 12; ++i) put(280 + 4 * i, srow[i]);
         std::memcpy(h.data() + 344, magic.data(), 4);
         return h;
@@ -277,4 +281,62 @@ TEST_CASE("NIfTI-1 malformed headers are refused naming the file and field", "[n
     ReadOptions small;
     small.max_bytes = 4096;
     require_error([&] { read_nifti(dir.file("memory.nii"), small); }, {"memory.nii", "limit"});
+}
+
+TEST_CASE("NIfTI-1 orientation: sform, else qform (quaternion, qfac), else pixdim; RAS and units", "[nifti][world]") {
+    TempDir dir;
+    const auto world = [](const Volume& v, double i, double j, double k) { return v.world(i, j, k); };
+    // sform: a permutation with a flip (j runs along -z, k along +y), as in coronal scans.
+    NiftiHeader h;
+    h.sform_code = 1;
+    h.qform_code = 1;  // the sform wins
+    h.quatern = {0.5f, 0.5f, 0.5f};
+    h.srow = {-1.5f, 0, 0, 10, 0, 0, 2.5f, -20, 0, -2, 0, 30};
+    h.xyzt_units = 2 | 8;  // mm, seconds
+    write_file(dir.file("sform.nii"), h.bytes() + voxels(Endian::little));
+    Volume v = read_nifti(dir.file("sform.nii"));
+    CHECK(v.space == "RAS");
+    CHECK(v.unit == "mm");
+    CHECK(v.spacing == Vec3{1.5, 2, 2.5});
+    CHECK(v.directions == Mat3{{{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}}});
+    CHECK(world(v, 2, 1, 1) == Vec3{10 - 3, -20 + 2.5, 30 - 2});
+
+    // qform: 90 degrees about z (b = c = 0, d = sin 45), qfac -1 flips k; spacing from pixdim.
+    h.sform_code = 0;
+    h.quatern = {0, 0, static_cast<float>(std::sqrt(0.5))};
+    h.pixdim[0] = -1;
+    h.qoffset = {1, 2, 3};
+    h.xyzt_units = 3;  // micrometres
+    write_file(dir.file("qform.nii"), h.bytes() + voxels(Endian::little));
+    v = read_nifti(dir.file("qform.nii"));
+    CHECK(v.space == "RAS");
+    CHECK(v.unit == "um");
+    CHECK(v.spacing == Vec3{1.5, 2, 2.5});
+    const Vec3 p = world(v, 1, 1, 1);  // x = -j * 2, y = i * 1.5, z = -k * 2.5 (qfac)
+    CHECK(p[0] == Approx(1 - 2));
+    CHECK(p[1] == Approx(2 + 1.5));
+    CHECK(p[2] == Approx(3 - 2.5));
+    CHECK(determinant(v.directions) == Approx(-1));
+
+    // Neither: method 1, pixdim alone, no world frame named.
+    h.qform_code = 0;
+    write_file(dir.file("none.nii"), h.bytes() + voxels(Endian::little));
+    v = read_nifti(dir.file("none.nii"));
+    CHECK(is_identity(v.directions));
+    CHECK(v.space.empty());
+    CHECK(v.origin == Vec3{0, 0, 0});
+
+    // One slice with pixdim[3] = 0 (as nibabel writes 2-D images saved as 3-D) reads as spacing 1,
+    // and a zero third sform column is completed by the normal of the slice.
+    NiftiHeader slice;
+    slice.dim = {3, 6, 2, 1, 1, 1, 1, 1};
+    slice.pixdim = {1, 0.5f, 0.25f, 0, 1, 1, 1, 1};
+    write_file(dir.file("slice.nii"), slice.bytes() + voxels(Endian::little));
+    CHECK(read_nifti(dir.file("slice.nii")).spacing == Vec3{0.5, 0.25, 1});
+    slice.sform_code = 2;
+    slice.srow = {0, 0.25f, 0, 0, -0.5f, 0, 0, 0, 0, 0, 0, 0};
+    write_file(dir.file("slice_s.nii"), slice.bytes() + voxels(Endian::little));
+    v = read_nifti(dir.file("slice_s.nii"));
+    CHECK(v.spacing == Vec3{0.5, 0.25, 1});
+    CHECK(v.directions == Mat3{{{0, 1, 0}, {-1, 0, 0}, {0, 0, 1}}});
 }

@@ -116,6 +116,23 @@ TEST_CASE("NRRD gzip encoding, byte skip and line skip", "[nrrd]") {
     write_file(dir.file("end.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
                                      "encoding: raw\nbyteskip: -1\ndata file: d.raw\n");
     CHECK(read_nrrd(dir.file("end.nhdr")).value(0, 0, 0) == 1);
+    // gzip with line skip: lines of the file before the stream (as teem reads them) ...
+    write_file(dir.file("gzl.raw.gz"), "text line\nanother\n" + gz);
+    write_file(dir.file("gzlines.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+                                         "encoding: gzip\nline skip: 2\ndata file: gzl.raw.gz\n");
+    CHECK(read_nrrd(dir.file("gzlines.nhdr")).value(2, 1, 1) == 12 + 256 * 11);
+    // ... and byte skip -1: the voxels are the last bytes of the inflated stream (a NRRD header
+    // over a .nii.gz, whose stream starts with the NIfTI header).
+    write_file(dir.file("tail.gz"), test::gzip_of(std::string(352, 'h') + voxels_u16(Endian::little), dir.file("scratch.nrrd")));
+    write_file(dir.file("tail.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+                                      "encoding: gzip\nbyte skip: -1\ndata file: tail.gz\n");
+    const Volume tail = read_nrrd(dir.file("tail.nhdr"));
+    CHECK(tail.value(0, 0, 0) == 1);
+    CHECK(tail.value(2, 1, 1) == 12 + 256 * 11);
+    write_file(dir.file("short.gz"), test::gzip_of("abc", dir.file("scratch.nrrd")));
+    write_file(dir.file("short.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+                                       "encoding: gzip\nbyte skip: -1\ndata file: short.gz\n");
+    require_error([&] { read_nrrd(dir.file("short.nhdr")); }, {"short.nhdr", "short", "inflates to 3 bytes"});
     write_file(dir.file("lines.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
                                        "encoding: raw\nline skip: 9\ndata file: d.raw\n");
     require_error([&] { read_nrrd(dir.file("lines.nhdr")); }, {"lines.nhdr", "line skip", "lines"});
@@ -168,8 +185,6 @@ TEST_CASE("NRRD ascii and hex encodings", "[nrrd]") {
     expect("hexfew.nrrd", hexf, hex.substr(0, hex.size() - 4), {"hexfew.nrrd", "short"});
     expect("hexbad.nrrd", hexf, "zz" + hex, {"hexbad.nrrd", "'z'", "not a hex digit"});
     expect("hexend.nrrd", "type: ushort\ndimension: 3\nsizes: 3 2 2\nencoding: hex\n", hex, {"hexend.nrrd", "endian", "missing"});
-    expect("gzlines.nrrd", "type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\nencoding: gzip\nline skip: 1\n", "",
-           {"gzlines.nrrd", "line skip", "not supported"});
     // A long ascii file streams through the reader's blocks: 200,000 values across many 64 KiB reads.
     std::string many;
     for (int i = 0; i < 200000; ++i) many += std::to_string(i % 65536) + (i % 17 ? " " : "\n");
@@ -195,19 +210,50 @@ TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2
     CHECK(v.origin == Vec3{1, -2, 3.5});
     CHECK(notes.empty());
 
-    // Rotated 90 degrees about z: spacing = the lengths, and a note says the orientation is dropped.
+    CHECK(v.space == "RAS");
+    CHECK(is_identity(v.directions));
+
+    // Rotated 90 degrees about z: spacing = the lengths, directions = the unit vectors (columns).
     write_file(dir.file("rot.nrrd"),
                header("type: ushort\ndimension: 3\nspace dimension: 3\nsizes: 3 2 2\n"
                       "space directions: (0,2,0) (-1,0,0) (0,0,3)\nendian: little\nencoding: raw\n") + data);
     v = read_nrrd(dir.file("rot.nrrd"), options);
     CHECK(v.spacing == Vec3{2, 1, 3});
-    REQUIRE(notes.size() == 1);
-    CHECK_THAT(notes[0], Catch::Contains("rot.nrrd") && Catch::Contains("orientation"));
+    CHECK(v.directions == Mat3{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}});
+    CHECK(v.space.empty());
+    CHECK(notes.empty());
 
+    // A sheared grid is kept (world = origin + D (index * spacing) for any invertible D) ...
     write_file(dir.file("shear.nrrd"),
-               header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\n"
+               header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\nspace units: \"mm\" \"mm\" \"mm\"\n"
                       "space directions: (1,0,0) (1,1,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
-    require_error([&] { read_nrrd(dir.file("shear.nrrd")); }, {"shear.nrrd", "space directions", "right angles"});
+    v = read_nrrd(dir.file("shear.nrrd"));
+    CHECK(v.spacing[1] == Approx(std::sqrt(2.0)));
+    CHECK(v.world(0, 1, 0)[0] == Approx(1));
+    CHECK(v.world(0, 1, 0)[1] == Approx(1));
+    CHECK(v.space == "LPS");
+    CHECK(v.unit == "mm");
+    // ... unless its axes are (almost) in one plane, or a long axis has no step.
+    write_file(dir.file("flatgrid.nrrd"),
+               header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\n"
+                      "space directions: (1,0,0) (1,0.0001,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
+    require_error([&] { read_nrrd(dir.file("flatgrid.nrrd")); }, {"flatgrid.nrrd", "space directions", "coplanar"});
+    write_file(dir.file("zero.nrrd"),
+               header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\n"
+                      "space directions: (1,0,0) (0,0,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
+    require_error([&] { read_nrrd(dir.file("zero.nrrd")); }, {"zero.nrrd", "space directions", "zero-length"});
+    // LAS is RAS with x mirrored; an axis of one sample may have no step.
+    write_file(dir.file("las.nrrd"),
+               header("type: ushort\ndimension: 3\nspace: left-anterior-superior\nsizes: 6 2 1\n"
+                      "space directions: (2,0,0) (0,3,0) (0,0,0)\nspace origin: (10,20,30)\n"
+                      "endian: little\nencoding: raw\n") + data);
+    v = read_nrrd(dir.file("las.nrrd"), options);
+    CHECK(v.space == "RAS");
+    CHECK(v.origin == Vec3{-10, 20, 30});
+    CHECK(v.spacing == Vec3{2, 3, 1});
+    CHECK(v.directions == Mat3{{{-1, 0, 0}, {0, 1, 0}, {0, 0, -1}}});
+    REQUIRE(notes.size() == 1);
+    CHECK_THAT(notes[0], Catch::Contains("las.nrrd") && Catch::Contains("mirrored"));
     write_file(dir.file("none.nrrd"),
                header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\n"
                       "space directions: none (0,1,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
@@ -221,8 +267,20 @@ TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2
                       "space directions: (1,0) (0,1,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
     require_error([&] { read_nrrd(dir.file("vec.nrrd")); }, {"vec.nrrd", "space directions", "components"});
 
-    write_file(dir.file("mins.nrrd"), header(std::string(basic) + "axis mins: 10 20 30\n") + data);
-    CHECK(read_nrrd(dir.file("mins.nrrd")).origin == Vec3{10, 20, 30});
+    // axis mins as teem places samples: cell-centred by default (half a step in), node on the min.
+    write_file(dir.file("mins.nrrd"), header(std::string(basic) + "axis mins: 10 20 30\nspacings: 2 1 4\n") + data);
+    CHECK(read_nrrd(dir.file("mins.nrrd")).origin == Vec3{11, 20.5, 32});
+    write_file(dir.file("nodes.nrrd"),
+               header(std::string(basic) + "axis mins: 10 20 30\ncenters: node cell node\n") + data);
+    CHECK(read_nrrd(dir.file("nodes.nrrd")).origin == Vec3{10, 20.5, 30});
+    write_file(dir.file("maxs.nrrd"),
+               header(std::string(basic) + "axis mins: 0 0 0\naxis maxs: 3 4 2\ncenters: cell node node\n") + data);
+    v = read_nrrd(dir.file("maxs.nrrd"));
+    CHECK(v.spacing == Vec3{1, 4, 2});
+    CHECK(v.origin == Vec3{0.5, 0, 0});
+    write_file(dir.file("zerospacing.nrrd"),
+               header("type: ushort\ndimension: 3\nsizes: 6 2 1\nspacings: 0.5 2 0\nendian: little\nencoding: raw\n") + data);
+    CHECK(read_nrrd(dir.file("zerospacing.nrrd")).spacing == Vec3{0.5, 2, 1});
 
     write_file(dir.file("flat.nrrd"),
                header("type: ushort\ndimension: 2\nsizes: 6 2\nspacings: 0.25 4\nendian: little\nencoding: raw\n") + data);

@@ -36,6 +36,8 @@ TEST_CASE("walnut.nhdr: uint16 little endian, isotropic 0.015625", "[samples][nr
 TEST_CASE("BaselineVolume.nrrd: attached gzip int16 with space directions and origin", "[samples][nrrd]") {
     const Volume v = read_volume(sample("BaselineVolume.nrrd"));
     check_volume(v, {256, 256, 51}, VoxelType::i16, {1, 1, 2.6}, 0, 18197);
+    CHECK(is_identity(v.directions));
+    CHECK(v.space == "LPS");
     CHECK(v.origin[0] == Approx(-130.427));
     CHECK(v.origin[1] == Approx(-153.278));
     CHECK(v.origin[2] == Approx(-6.25879));
@@ -71,12 +73,19 @@ TEST_CASE("KmeansTest_T1UCharRaw.nii.gz: gzip NIfTI-1, int16, coronal sform", "[
     check_volume(v, {128, 128, 62}, VoxelType::i16, {2, 2, 3}, 0, 255);
     CHECK(v.scale == 1.0);
     CHECK(v.offset == 0.0);
-    // j maps to z and k to y: the orientation is dropped, and the reader says so.
-    REQUIRE(notes.size() == 1);
-    CHECK_THAT(notes[0], Catch::Contains("KmeansTest_T1UCharRaw.nii.gz") && Catch::Contains("orientation"));
+    // j maps to z and k to y, i to -x (nibabel's affine: [[-2,0,0,0],[0,0,3,-254],[0,2,0,0]]).
+    CHECK(notes.empty());
+    CHECK(v.directions == Mat3{{{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}}});
+    CHECK(v.origin == Vec3{0, -254, 0});
+    CHECK(v.space == "RAS");
+    CHECK(v.unit == "mm");
 }
 
 TEST_CASE("anatomical.nii: big-endian NIfTI-1, int16", "[samples][nifti]") {
     const Volume v = read_volume(sample("anatomical.nii"));
     check_volume(v, {33, 41, 25}, VoxelType::i16, {2, 2, 2}, -610, 30393);
+    // LAS-flipped: nibabel's affine is diag(-2, 2, 2) with offset (32, -40, -16).
+    CHECK(v.directions == Mat3{{{-1, 0, 0}, {0, 1, 0}, {0, 0, 1}}});
+    CHECK(v.origin == Vec3{32, -40, -16});
+    CHECK(v.world(32, 40, 24) == Vec3{32 - 64, -40 + 80, -16 + 48});
 }

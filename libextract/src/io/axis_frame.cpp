@@ -1,37 +1,48 @@
 #include "axis_frame.hpp"
 
 #include <cmath>
+#include <sstream>
+
+#include "isokit/error.hpp"
 
 namespace isokit::io {
 
-AxisFrame analyse_axes(const std::array<Vec3, 3>& axes) {
+AxisFrame axis_frame(const std::array<Vec3, 3>& steps, const Dims& dims, const std::string& context) {
     AxisFrame frame;
-    for (int a = 0; a < 3; ++a)
-        frame.lengths[a] = std::sqrt(axes[a][0] * axes[a][0] + axes[a][1] * axes[a][1] + axes[a][2] * axes[a][2]);
-    frame.orthogonal = true;
-    for (int a = 0; a < 3 && frame.orthogonal; ++a) {
-        if (!(frame.lengths[a] > 0) || !std::isfinite(frame.lengths[a])) {
-            frame.orthogonal = false;
-            frame.skewed_a = frame.skewed_b = a;
-            break;
+    int missing = -1;
+    std::array<Vec3, 3> unit{};
+    for (int a = 0; a < 3; ++a) {
+        for (double c : steps[a])
+            if (!std::isfinite(c)) throw Error(context + ": the direction of axis " + std::to_string(a) + " is not finite");
+        const double len = length(steps[a]);
+        if (len > 0) {
+            frame.spacing[a] = len;
+            // Division, not a reciprocal: an axis-aligned step then gives exactly 1 (identity stays identity).
+            unit[a] = {steps[a][0] / len, steps[a][1] / len, steps[a][2] / len};
+            continue;
         }
-        for (int b = a + 1; b < 3; ++b) {
-            const double dot = axes[a][0] * axes[b][0] + axes[a][1] * axes[b][1] + axes[a][2] * axes[b][2];
-            // Headers print directions with a few digits, so allow rounding in the cosine.
-            if (std::abs(dot) > 1e-5 * frame.lengths[a] * frame.lengths[b]) {
-                frame.orthogonal = false;
-                frame.skewed_a = a;
-                frame.skewed_b = b;
-                break;
-            }
-        }
+        if (dims[a] != 1 || missing >= 0)
+            throw Error(context + ": axis " + std::to_string(a) + " has a zero-length direction");
+        missing = a;
     }
-    frame.axis_aligned = frame.orthogonal;
-    for (int a = 0; a < 3 && frame.axis_aligned; ++a)
-        for (int w = 0; w < 3; ++w) {
-            const double c = axes[a][w] / frame.lengths[a];
-            if (w == a ? c < 1 - 1e-5 : std::abs(c) > 1e-5) frame.axis_aligned = false;
-        }
+    if (missing >= 0) {
+        const Vec3 n = cross(unit[(missing + 1) % 3], unit[(missing + 2) % 3]);
+        const double len = length(n);
+        if (!(len > 0))
+            throw Error(context + ": the other two axes are parallel, so axis " + std::to_string(missing) +
+                        " has no direction");
+        unit[missing] = {n[0] / len, n[1] / len, n[2] / len};
+        frame.spacing[missing] = 1;
+    }
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) frame.directions[r][c] = unit[c][r];
+    const double det = determinant(frame.directions);
+    if (!(std::abs(det) >= 1e-3)) {
+        std::ostringstream m;
+        m << context << ": the axis directions are almost coplanar (determinant " << det
+          << "); the grid has no usable world frame";
+        throw Error(m.str());
+    }
     return frame;
 }
 

@@ -105,6 +105,13 @@ void GzipReader::skip(std::uint64_t n, const char* what) {
     }
 }
 
+std::uint64_t GzipReader::skip_to_end() {
+    std::array<unsigned char, 1 << 16> scratch;
+    while (inflate_into(scratch.data(), scratch.size()) > 0) {
+    }
+    return inflated_;
+}
+
 bool GzipReader::at_end() {
     unsigned char probe;
     return inflate_into(&probe, 1) == 0;

@@ -35,6 +35,9 @@ public:
     void read_exact(void* out, std::size_t n, const char* what);
     // Discards `n` inflated bytes (headers, byte skips) without allocating them.
     void skip(std::uint64_t n, const char* what);
+    // Inflates and discards the rest of the stream; returns the total inflated size. For data
+    // stored at the end of a stream (NRRD `byte skip: -1` over gzip), whose start needs the length.
+    std::uint64_t skip_to_end();
     // Inflates at most one more byte: true when the stream ends here (its checksum verified).
     bool at_end();
     std::uint64_t inflated() const { return inflated_; }

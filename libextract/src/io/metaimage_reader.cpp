@@ -1,5 +1,6 @@
 // MetaImage reader (ITK's MetaIO text header: "Key = Value" lines, ElementDataFile last). The
 // data follows the header (LOCAL) or sits in a file relative to the header's folder.
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <map>
@@ -43,10 +44,24 @@ VoxelType metaimage_type(const std::string& spelling, const std::string& context
                 "' (expected MET_UCHAR, MET_CHAR, MET_USHORT, MET_SHORT, MET_UINT, MET_INT, MET_FLOAT or MET_DOUBLE)");
 }
 
-}  // namespace
+// The header as entries by lower-case key (MetaIO keys are case-insensitive), and where LOCAL data start.
+struct MetaHeader {
+    std::string path;
+    std::map<std::string, Entry> entries;
+    std::uint64_t data_offset = 0;
+    int ndims = 0;  // NDims, once read
 
-Volume read_metaimage(const std::string& path, const ReadOptions& options) {
-    io::InputFile file(path);
+    bool has(const char* id) const { return entries.count(id) > 0; }
+    const std::string& value(const char* id) const { return entries.at(id).value; }
+    std::string context(const char* id) const { return io::field_context(path, has(id) ? entries.at(id).key : id); }
+    const std::string& require(const char* id, const char* name) const {
+        if (!has(id)) throw Error(io::field_context(path, name) + ": missing (a MetaImage header needs it)");
+        return value(id);
+    }
+};
+
+// Step 1: "Key = Value" lines up to ElementDataFile, which ends the header.
+MetaHeader read_header(io::InputFile& file, const std::string& path) {
     std::size_t line_number = 0;
     const io::HeaderLines header = io::read_header_lines(file, [&](std::string_view line) {
         ++line_number;
@@ -61,110 +76,148 @@ Volume read_metaimage(const std::string& path, const ReadOptions& options) {
         return io::lower(io::trim(line.substr(0, eq))) == "elementdatafile";
     }, "the ElementDataFile line, which must come last");
 
-    std::map<std::string, Entry> entries;  // by lower-case key
+    MetaHeader h;
+    h.path = path;
+    h.data_offset = header.data_offset;
     for (const std::string& line : header.lines) {
         const std::size_t eq = line.find('=');
         if (eq == std::string::npos) continue;
         const std::string key(io::trim(std::string_view(line).substr(0, eq)));
         const std::string id = io::lower(key);
-        if (entries.count(id)) throw Error(io::field_context(path, key) + ": given twice");
-        entries[id] = {key, std::string(io::trim(std::string_view(line).substr(eq + 1)))};
+        if (h.entries.count(id)) throw Error(io::field_context(path, key) + ": given twice");
+        h.entries[id] = {key, std::string(io::trim(std::string_view(line).substr(eq + 1)))};
     }
-    auto has = [&](const char* id) { return entries.count(id) > 0; };
-    auto context = [&](const char* id) { return io::field_context(path, has(id) ? entries.at(id).key : id); };
-    auto require = [&](const char* id, const char* name) -> const std::string& {
-        if (!has(id)) throw Error(io::field_context(path, name) + ": missing (a MetaImage header needs it)");
-        return entries.at(id).value;
-    };
+    return h;
+}
 
-    if (has("objecttype") && io::lower(entries.at("objecttype").value) != "image")
-        throw Error(context("objecttype") + ": '" + entries.at("objecttype").value + "' is not an Image");
-    const std::uint64_t ndims = io::parse_count(require("ndims", "NDims"), context("ndims"));
+// Step 2: object type, NDims, DimSize, ElementType, one channel.
+void read_layout(MetaHeader& h, io::VoxelData& data) {
+    if (h.has("objecttype") && io::lower(h.value("objecttype")) != "image")
+        throw Error(h.context("objecttype") + ": '" + h.value("objecttype") + "' is not an Image");
+    const std::uint64_t ndims = io::parse_count(h.require("ndims", "NDims"), h.context("ndims"));
     if (ndims != 2 && ndims != 3)
-        throw Error(context("ndims") + ": " + std::to_string(ndims) +
+        throw Error(h.context("ndims") + ": " + std::to_string(ndims) +
                     " is not supported (isokit reads 3-D volumes; 2-D reads as one slice)");
-    const int n = static_cast<int>(ndims);
-
-    io::VoxelData data;
-    data.header = path;
-    const auto sizes = io::parse_counts(require("dimsize", "DimSize"), n, context("dimsize"));
+    h.ndims = static_cast<int>(ndims);
+    const int n = h.ndims;
+    const auto sizes = io::parse_counts(h.require("dimsize", "DimSize"), n, h.context("dimsize"));
     for (int a = 0; a < 3; ++a) data.dims[a] = a < n ? sizes[a] : 1;
     for (int a = 0; a < n; ++a)
-        if (sizes[a] == 0) throw Error(context("dimsize") + ": size of axis " + std::to_string(a) + " is 0");
-    data.type = metaimage_type(require("elementtype", "ElementType"), context("elementtype"));
-    if (has("elementnumberofchannels") &&
-        io::parse_count(entries.at("elementnumberofchannels").value, context("elementnumberofchannels")) != 1)
-        throw Error(context("elementnumberofchannels") + ": " + entries.at("elementnumberofchannels").value +
+        if (sizes[a] == 0) throw Error(h.context("dimsize") + ": size of axis " + std::to_string(a) + " is 0");
+    data.type = metaimage_type(h.require("elementtype", "ElementType"), h.context("elementtype"));
+    if (h.has("elementnumberofchannels") &&
+        io::parse_count(h.value("elementnumberofchannels"), h.context("elementnumberofchannels")) != 1)
+        throw Error(h.context("elementnumberofchannels") + ": " + h.value("elementnumberofchannels") +
                     " channels; isokit reads scalar volumes (1 channel)");
+}
 
-    const char* spacing_key = has("elementspacing") ? "elementspacing" : has("elementsize") ? "elementsize" : nullptr;
+// Step 3: geometry as ITK's MetaImageIO reads it, in ITK's LPS world: ElementSpacing (ElementSize
+// when absent), Offset / Position / Origin = the world position of voxel (0, 0, 0), and
+// TransformMatrix (Rotation, Orientation) written row after row, row a being the direction of
+// index axis a (ITK's direction column a). CenterOfRotation only matters for MetaIO's spatial
+// objects and AnatomicalOrientation is derived from the matrix: ITK ignores both for images.
+void read_geometry(const MetaHeader& h, io::VoxelData& data, const ReadOptions& options) {
+    const int n = h.ndims;
+    const char* spacing_key = h.has("elementspacing") ? "elementspacing" : h.has("elementsize") ? "elementsize" : nullptr;
     if (spacing_key) {
-        const auto words = io::split_words(entries.at(spacing_key).value);
-        const auto spacing = io::parse_reals(entries.at(spacing_key).value, n, context(spacing_key));
+        const auto words = io::split_words(h.value(spacing_key));
+        const auto spacing = io::parse_reals(h.value(spacing_key), n, h.context(spacing_key));
         for (int a = 0; a < n; ++a) {
+            if (spacing[a] == 0 && data.dims[a] == 1) continue;  // one slice: no step to know (as ITK)
             if (!std::isfinite(spacing[a]) || spacing[a] <= 0)
-                throw Error(context(spacing_key) + ": spacing of axis " + std::to_string(a) + " is " +
+                throw Error(h.context(spacing_key) + ": spacing of axis " + std::to_string(a) + " is " +
                             std::string(words[a]) + "; it must be finite and greater than 0");
             data.spacing[a] = spacing[a];
         }
     }
     for (const char* key : {"offset", "position", "origin"}) {
-        if (!has(key)) continue;
-        const auto origin = io::parse_reals(entries.at(key).value, n, context(key));
+        if (!h.has(key)) continue;
+        const auto origin = io::parse_reals(h.value(key), n, h.context(key));
         for (int a = 0; a < n; ++a) {
-            if (!std::isfinite(origin[a])) throw Error(context(key) + ": value " + std::to_string(a) + " is not finite");
+            if (!std::isfinite(origin[a])) throw Error(h.context(key) + ": value " + std::to_string(a) + " is not finite");
             data.origin[a] = origin[a];
         }
         break;
     }
     for (const char* key : {"transformmatrix", "rotation", "orientation"}) {
-        if (!has(key)) continue;
-        const auto m = io::parse_reals(entries.at(key).value, static_cast<std::size_t>(n * n), context(key));
-        std::array<Vec3, 3> axes{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
+        if (!h.has(key)) continue;
+        const auto m = io::parse_reals(h.value(key), static_cast<std::size_t>(n * n), h.context(key));
+        std::array<Vec3, 3> steps{Vec3{0, 0, 0}, Vec3{0, 0, 0}, Vec3{0, 0, 0}};
         for (int a = 0; a < n; ++a)
-            for (int w = 0; w < n; ++w) axes[a][w] = m[static_cast<std::size_t>(a * n + w)];
-        if (!io::analyse_axes(axes).axis_aligned)
-            io::add_note(options, path + ": " + entries.at(key).key +
-                                      " is not the identity; read on the index grid, the orientation is dropped");
+            for (int w = 0; w < n; ++w) steps[a][w] = m[static_cast<std::size_t>(a * n + w)] * data.spacing[a];
+        const io::AxisFrame frame = io::axis_frame(steps, data.dims, h.context(key));
+        data.directions = frame.directions;
         break;
     }
+    if (h.has("centerofrotation")) {
+        const auto c = io::parse_reals(h.value("centerofrotation"), n, h.context("centerofrotation"));
+        for (double x : c)
+            if (x != 0) {
+                io::add_note(options, h.path + ": " + h.entries.at("centerofrotation").key +
+                                          " is ignored for images, as ITK does (Offset places the grid)");
+                break;
+            }
+    }
+    data.space = "LPS";
+}
 
-    if (has("binarydata") && !io::parse_bool(entries.at("binarydata").value, context("binarydata")))
-        throw Error(context("binarydata") + ": ASCII data (BinaryData = False) is not supported");
+// Step 4: binary, byte order and compression.
+void read_encoding(const MetaHeader& h, io::VoxelData& data) {
+    if (h.has("binarydata") && !io::parse_bool(h.value("binarydata"), h.context("binarydata")))
+        throw Error(h.context("binarydata") + ": ASCII data (BinaryData = False) is not supported");
     for (const char* key : {"binarydatabyteordermsb", "elementbyteordermsb"})
-        if (has(key)) data.endian = io::parse_bool(entries.at(key).value, context(key)) ? Endian::big : Endian::little;
-    const bool compressed = has("compresseddata") && io::parse_bool(entries.at("compresseddata").value, context("compresseddata"));
+        if (h.has(key)) data.endian = io::parse_bool(h.value(key), h.context(key)) ? Endian::big : Endian::little;
+    const bool compressed = h.has("compresseddata") && io::parse_bool(h.value("compresseddata"), h.context("compresseddata"));
     data.encoding = compressed ? io::Encoding::gzip : io::Encoding::raw;
+}
 
-    const std::string& data_file = require("elementdatafile", "ElementDataFile");
+// Step 5: ElementDataFile (LOCAL or a file beside the header), HeaderSize, CompressedDataSize.
+void read_data_location(const MetaHeader& h, io::VoxelData& data) {
+    const std::string& path = h.path;
+    const bool compressed = data.encoding == io::Encoding::gzip;
+    const std::string& data_file = h.require("elementdatafile", "ElementDataFile");
     const auto words = io::split_words(data_file);
-    if (words.empty()) throw Error(context("elementdatafile") + ": empty file name");
+    if (words.empty()) throw Error(h.context("elementdatafile") + ": empty file name");
     std::uint64_t start = 0;
     if (io::lower(data_file) == "local") {
         data.file = path;
-        start = header.data_offset;
+        start = h.data_offset;
     } else if (words[0] == "LIST" || (words.size() >= 3 && words[0].find('%') != std::string_view::npos)) {
-        throw Error(context("elementdatafile") + ": data split over several files (LIST or a pattern) is not "
+        throw Error(h.context("elementdatafile") + ": data split over several files (LIST or a pattern) is not "
                     "supported; join the files into one");
     } else {
         data.file = io::data_file_path(path, data_file);
     }
-    if (has("headersize")) {
-        const std::int64_t skip = io::parse_integer(entries.at("headersize").value, context("headersize"));
-        if (skip < -1) throw Error(context("headersize") + ": " + std::to_string(skip) + " is not >= -1");
-        if (skip == -1 && compressed) throw Error(context("headersize") + ": -1 (data at the end) needs uncompressed data");
+    if (h.has("headersize")) {
+        const std::int64_t skip = io::parse_integer(h.value("headersize"), h.context("headersize"));
+        if (skip < -1) throw Error(h.context("headersize") + ": " + std::to_string(skip) + " is not >= -1");
+        if (skip == -1 && compressed)
+            throw Error(h.context("headersize") + ": -1 (data at the end) needs uncompressed data");
         if (skip == -1) data.from_end = true;
         else start += static_cast<std::uint64_t>(skip);
     }
     data.offset = start;
-    if (compressed && has("compresseddatasize")) {
-        const std::uint64_t csize = io::parse_count(entries.at("compresseddatasize").value, context("compresseddatasize"));
+    if (compressed && h.has("compresseddatasize")) {
+        const std::uint64_t csize = io::parse_count(h.value("compresseddatasize"), h.context("compresseddatasize"));
         io::InputFile df(data.file, path + ": data file '" + data.file + "'");
         const std::uint64_t available = df.size() > start ? df.size() - start : 0;
         if (csize > available)
-            throw Error(context("compresseddatasize") + ": data is short: " + std::to_string(csize) +
+            throw Error(h.context("compresseddatasize") + ": data is short: " + std::to_string(csize) +
                         " compressed bytes promised, the file holds " + std::to_string(available) + " after the header");
     }
+}
+
+}  // namespace
+
+Volume read_metaimage(const std::string& path, const ReadOptions& options) {
+    io::InputFile file(path);
+    MetaHeader header = read_header(file, path);
+    io::VoxelData data;
+    data.header = path;
+    read_layout(header, data);
+    read_geometry(header, data, options);
+    read_encoding(header, data);
+    read_data_location(header, data);
     return io::load_voxels(data, options);
 }
 

@@ -92,19 +92,29 @@ std::optional<std::string> pair_header(const std::string& image) {
     return swap_suffix(image, ".img", ".hdr");
 }
 
-}  // namespace
+// Step 1: the header, wherever it is (a .nii, a pair's .hdr, either gzipped), its byte order and
+// magic, and the file that holds the image.
+struct NiftiHeader {
+    RawHeader raw;
+    std::string path;   // the header file
+    std::string image;  // the file holding the voxels (the header itself for n+1)
+    bool pair = false;
+    bool gz = false;    // the header file is gzipped
+};
 
-Volume read_nifti(const std::string& given, const ReadOptions& options) {
+NiftiHeader read_header(const std::string& given) {
     // Given the .img of a pair, read its .hdr (which names nothing: the pair shares its name). An
     // .img without a .hdr beside it may be a single-file image under another name.
     std::optional<std::string> header_of_image = pair_header(given);
     std::error_code ec;
     if (header_of_image && !std::filesystem::is_regular_file(*header_of_image, ec)) header_of_image.reset();
-    const std::string path = header_of_image.value_or(given);
+    NiftiHeader n;
+    n.path = header_of_image.value_or(given);
+    const std::string& path = n.path;
+    RawHeader& h = n.raw;
     io::InputFile file(path);
-    const bool gz = io::starts_with_gzip_magic(file);
-    RawHeader h;
-    if (gz) {
+    n.gz = io::starts_with_gzip_magic(file);
+    if (n.gz) {
         io::GzipReader reader(file, 0, file.size());
         reader.read_exact(h.bytes, header_size, "NIfTI-1 header");
     } else {
@@ -127,26 +137,28 @@ Volume read_nifti(const std::string& given, const ReadOptions& options) {
                         " in either byte order, expected 348: not a NIfTI-1 file");
     }
     const std::string magic(reinterpret_cast<const char*>(h.bytes + 344), 3);
-    const bool pair = magic == "ni1" && h.bytes[347] == 0;
-    if (!pair && (magic != "n+1" || h.bytes[347] != 0))
+    n.pair = magic == "ni1" && h.bytes[347] == 0;
+    if (!n.pair && (magic != "n+1" || h.bytes[347] != 0))
         throw Error(io::field_context(path, "magic") + ": neither 'n+1' (one .nii file) nor 'ni1' (a .hdr/.img "
                     "pair): an Analyze 7.5 file or not NIfTI-1");
-    std::string image = path;
-    if (pair) {
+    n.image = path;
+    if (n.pair) {
         const std::optional<std::string> img = pair_image(path);
         if (!img)
             throw Error(io::field_context(path, "magic") + ": 'ni1' is the header of a .hdr/.img pair, but the file "
                         "is not named .hdr (or .hdr.gz), so its image cannot be found");
-        image = *img;
+        n.image = *img;
     } else if (header_of_image) {
         throw Error(path + ": holds a single-file image (magic 'n+1'), not the header of " + given +
                     "; read the .nii image itself");
     }
+    return n;
+}
 
-    io::VoxelData data;
-    data.header = path;
-    data.file = image;
-    data.endian = h.endian;
+// Step 2: dims (one 3-D volume) and the datatype.
+void read_layout(const NiftiHeader& n, io::VoxelData& data, const ReadOptions& options) {
+    const RawHeader& h = n.raw;
+    const std::string& path = n.path;
     const int ndim = h.dim(0);
     if (ndim < 1 || ndim > 7)
         throw Error(io::field_context(path, "dim[0]") + ": " + std::to_string(ndim) + " dimensions, expected 1 to 7");
@@ -168,10 +180,36 @@ Volume read_nifti(const std::string& given, const ReadOptions& options) {
     if (bitpix != static_cast<int>(8 * type_size(data.type)))
         io::add_note(options, path + ": bitpix " + std::to_string(bitpix) + " disagrees with datatype " +
                                   std::string(type_name(data.type)) + "; the datatype is used");
+}
 
+// The rotation of a qform (nifti1.h, "METHOD 2"): quaternion (a, b, c, d) with a from the unit
+// norm, b, c, d renormalised when they alone exceed it, as nifti1_io does.
+Mat3 quaternion_rotation(double b, double c, double d) {
+    double a = 1.0 - (b * b + c * c + d * d);
+    if (a < 1e-7) {
+        const double s = 1.0 / std::sqrt(b * b + c * c + d * d);
+        b *= s, c *= s, d *= s;
+        a = 0;
+    } else {
+        a = std::sqrt(a);
+    }
+    return {{{a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)},
+             {2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b)},
+             {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b}}};
+}
+
+// Step 3: geometry, as the standard orders the three methods: the sform when sform_code > 0
+// (world = srow * (i, j, k, 1)), else the qform when qform_code > 0 (rotation, qfac = sign of
+// pixdim[0] flipping k, pixdim scaling, qoffset), else pixdim alone (method 1, no world frame).
+// sform and qform worlds are RAS; xyzt_units gives the unit.
+void read_geometry(const NiftiHeader& n, io::VoxelData& data) {
+    const RawHeader& h = n.raw;
+    const std::string& path = n.path;
+    const int ndim = h.dim(0);
     for (int a = 0; a < 3; ++a) {
         if (a >= ndim) break;  // pixdim of an absent axis is often 0: the spacing stays 1
         const float s = h.pixdim(a + 1);
+        if (s == 0 && data.dims[a] == 1) continue;  // one slice: no step to know (nibabel, ITK agree)
         if (!std::isfinite(s) || s <= 0) {
             std::ostringstream m;
             m << io::field_context(path, "pixdim[" + std::to_string(a + 1) + "]") << ": spacing " << s
@@ -181,9 +219,48 @@ Volume read_nifti(const std::string& given, const ReadOptions& options) {
         data.spacing[a] = s;
     }
 
-    // In a pair, vox_offset is where the voxels start in the .img (usually 0).
-    const float vox_offset = h.at<float>(108);
-    const float min_offset = pair ? 0.0f : static_cast<float>(header_size);
+    const int qform_code = h.at<std::int16_t>(252), sform_code = h.at<std::int16_t>(254);
+    if (sform_code > 0) {
+        std::array<Vec3, 3> steps{};
+        for (int a = 0; a < 3; ++a)
+            for (int w = 0; w < 3; ++w) steps[a][w] = h.srow(w, a);
+        for (int w = 0; w < 3; ++w) data.origin[w] = h.srow(w, 3);
+        const io::AxisFrame frame = io::axis_frame(steps, data.dims, io::field_context(path, "srow"));
+        data.spacing = frame.spacing;
+        data.directions = frame.directions;
+        data.space = "RAS";
+    } else if (qform_code > 0) {
+        for (int w = 0; w < 3; ++w) data.origin[w] = h.at<float>(268 + 4 * static_cast<std::size_t>(w));
+        const double b = h.at<float>(256), c = h.at<float>(260), d = h.at<float>(264);
+        if (!std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d))
+            throw Error(io::field_context(path, "quatern_b/c/d") + ": not finite");
+        Mat3 r = quaternion_rotation(b, c, d);
+        if (h.pixdim(0) < 0)
+            for (auto& row : r) row[2] = -row[2];
+        std::array<Vec3, 3> steps{};
+        for (int a = 0; a < 3; ++a)
+            for (int w = 0; w < 3; ++w) steps[a][w] = r[w][a] * data.spacing[a];
+        const io::AxisFrame frame = io::axis_frame(steps, data.dims, io::field_context(path, "quatern_b/c/d"));
+        data.directions = frame.directions;
+        data.space = "RAS";
+    }
+    for (int w = 0; w < 3; ++w)
+        if (!std::isfinite(data.origin[w]))
+            throw Error(io::field_context(path, sform_code > 0 ? "srow" : "qoffset") + ": origin is not finite");
+    switch (h.bytes[123] & 0x07) {
+        case 1: data.unit = "m"; break;
+        case 2: data.unit = "mm"; break;
+        case 3: data.unit = "um"; break;
+        default: break;  // unknown
+    }
+}
+
+// Step 4: where the voxels start (vox_offset; in a pair, within the .img) and whether the image
+// file is gzipped.
+void read_data_location(const NiftiHeader& n, io::VoxelData& data) {
+    const std::string& path = n.path;
+    const float vox_offset = n.raw.at<float>(108);
+    const float min_offset = n.pair ? 0.0f : static_cast<float>(header_size);
     if (!std::isfinite(vox_offset) || vox_offset < min_offset || vox_offset > 9.0e15f ||
         std::floor(vox_offset) != vox_offset) {
         std::ostringstream m;
@@ -191,9 +268,11 @@ Volume read_nifti(const std::string& given, const ReadOptions& options) {
           << min_offset << " (bad vox_offset)";
         throw Error(m.str());
     }
-    bool data_gz = gz;
-    if (pair) {
-        io::InputFile img(image, path + ": image file '" + image + "'");
+    data.file = n.image;
+    data.endian = n.raw.endian;
+    bool data_gz = n.gz;
+    if (n.pair) {
+        io::InputFile img(n.image, path + ": image file '" + n.image + "'");
         data_gz = io::starts_with_gzip_magic(img);
     }
     if (data_gz) {
@@ -204,32 +283,21 @@ Volume read_nifti(const std::string& given, const ReadOptions& options) {
     } else {
         data.offset = static_cast<std::uint64_t>(vox_offset);
     }
+}
 
-    // Origin: the world position of voxel (0,0,0), from the sform if present, else the qform.
-    const int qform_code = h.at<std::int16_t>(252), sform_code = h.at<std::int16_t>(254);
-    if (sform_code > 0) {
-        std::array<Vec3, 3> axes{};
-        for (int a = 0; a < 3; ++a)
-            for (int w = 0; w < 3; ++w) axes[a][w] = h.srow(w, a);
-        for (int w = 0; w < 3; ++w) data.origin[w] = h.srow(w, 3);
-        if (!io::analyse_axes(axes).axis_aligned)
-            io::add_note(options, path + ": the sform is not axis-aligned; read on the index grid with spacing "
-                                      "pixdim[1..3], origin from the sform, the orientation is dropped");
-    } else if (qform_code > 0) {
-        for (int w = 0; w < 3; ++w) data.origin[w] = h.at<float>(268 + 4 * static_cast<std::size_t>(w));
-        const float b = h.at<float>(256), c = h.at<float>(260), d = h.at<float>(264);
-        if (b != 0 || c != 0 || d != 0 || h.pixdim(0) < 0)
-            io::add_note(options, path + ": the qform rotates or flips the axes; read on the index grid, the "
-                                      "orientation is dropped");
-    }
-    for (int w = 0; w < 3; ++w)
-        if (!std::isfinite(data.origin[w]))
-            throw Error(io::field_context(path, sform_code > 0 ? "srow" : "qoffset") + ": origin is not finite");
+}  // namespace
 
+Volume read_nifti(const std::string& given, const ReadOptions& options) {
+    const NiftiHeader header = read_header(given);
+    io::VoxelData data;
+    data.header = header.path;
+    read_layout(header, data, options);
+    read_geometry(header, data);
+    read_data_location(header, data);
     Volume volume = io::load_voxels(data, options);
-    const float slope = h.at<float>(112), inter = h.at<float>(116);
+    const float slope = header.raw.at<float>(112), inter = header.raw.at<float>(116);
     if (std::isfinite(slope) && slope != 0) {
-        if (!std::isfinite(inter)) throw Error(io::field_context(path, "scl_inter") + ": not finite");
+        if (!std::isfinite(inter)) throw Error(io::field_context(header.path, "scl_inter") + ": not finite");
         volume.scale = slope;
         volume.offset = inter;
     }

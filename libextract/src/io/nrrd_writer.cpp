@@ -1,6 +1,6 @@
 // NRRD writer: an attached-header NRRD0004 that teem, ITK and 3D Slicer read, and read_nrrd gives
-// back byte-exact. Geometry goes in `space directions` / `space origin` (LPS, the space of ITK and
-// Slicer) because those tools ignore `spacings` once a space is set.
+// back byte-exact. Geometry goes in `space directions` / `space origin` (the volume's own space,
+// LPS when it names none) because those tools ignore `spacings` once a space is set.
 #include <zlib.h>
 
 #include <algorithm>
@@ -30,21 +30,39 @@ std::string exact(double x) {
     return buffer;
 }
 
+// NRRD's name of Volume::space; volumes without one are written in LPS, as ITK and Slicer assume.
+std::string nrrd_space(const std::string& space) {
+    if (space == "RAS") return "right-anterior-superior";
+    if (space == "scanner-xyz" || space == "3D-right-handed" || space == "3D-left-handed") return space;
+    return "left-posterior-superior";
+}
+
+// "(x,y,z)" of one axis' step: its direction times its spacing.
+std::string step_vector(const Volume& v, int axis) {
+    std::string out = "(";
+    for (int w = 0; w < 3; ++w) {
+        if (w) out += ',';
+        out += exact(v.directions[w][axis] * v.spacing[axis]);
+    }
+    out += ')';
+    return out;
+}
+
 std::string nrrd_header(const Volume& v, bool gzip) {
-    const Vec3& s = v.spacing;
     const Vec3& o = v.origin;
     std::string h = "NRRD0004\n";
     h += "# Complete NRRD file format specification at: http://teem.sourceforge.net/nrrd/format.html\n";
     h += "# written by isokit\n";
     h += "type: " + std::string(io::nrrd_type_name(v.type())) + "\n";
     h += "dimension: 3\n";
-    h += "space: left-posterior-superior\n";
+    h += "space: " + nrrd_space(v.space) + "\n";
     h += "sizes: " + std::to_string(v.dims[0]) + " " + std::to_string(v.dims[1]) + " " + std::to_string(v.dims[2]) + "\n";
-    h += "space directions: (" + exact(s[0]) + ",0,0) (0," + exact(s[1]) + ",0) (0,0," + exact(s[2]) + ")\n";
+    h += "space directions: " + step_vector(v, 0) + " " + step_vector(v, 1) + " " + step_vector(v, 2) + "\n";
     h += "kinds: domain domain domain\n";
     h += "endian: little\n";
     h += std::string("encoding: ") + (gzip ? "gzip" : "raw") + "\n";
     h += "space origin: (" + exact(o[0]) + "," + exact(o[1]) + "," + exact(o[2]) + ")\n";
+    if (!v.unit.empty()) h += "space units: \"" + v.unit + "\" \"" + v.unit + "\" \"" + v.unit + "\"\n";
     if (v.scale != 1.0) h += "isokit_value_scale:=" + exact(v.scale) + "\n";
     if (v.offset != 0.0) h += "isokit_value_offset:=" + exact(v.offset) + "\n";
     return h + "\n";
@@ -118,6 +136,13 @@ void write_nrrd(const Volume& volume, const std::string& path, bool gzip) {
                     std::to_string(volume.voxel_count()));
     for (double x : {volume.origin[0], volume.origin[1], volume.origin[2], volume.scale, volume.offset})
         if (!std::isfinite(x)) throw Error(path + ": volume to write has a non-finite origin, scale or offset");
+    for (const auto& row : volume.directions)
+        for (double x : row)
+            if (!std::isfinite(x)) throw Error(path + ": volume to write has non-finite directions");
+    if (!(std::abs(determinant(volume.directions)) >= 1e-3))
+        throw Error(path + ": volume to write has degenerate directions (their determinant is about 0)");
+    if (volume.unit.find('"') != std::string::npos)
+        throw Error(path + ": volume to write has a unit with a quote in it");
 
     AtomicFile out(path);
     out.write(nrrd_header(volume, gzip));

@@ -66,10 +66,23 @@ Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
             throw Error(where + ": byte skip " + std::to_string(data.inflated_skip) + " is too large");
         check_inflatable(where, size - offset, data.inflated_skip + bytes, "data is short");
     }
+    std::uint64_t inflated_skip = data.inflated_skip;
+    if (data.encoding == Encoding::gzip && data.from_end) {
+        // The start of data at the end of a stream is known only once the stream is measured.
+        GzipReader measure(file, offset, size - offset);
+        const std::uint64_t total = measure.skip_to_end();
+        if (total < bytes)
+            throw Error(where + ": data is short: the gzip data inflates to " + std::to_string(total) + " bytes, " +
+                        std::to_string(bytes) + " bytes of voxels are promised at its end");
+        inflated_skip = total - bytes;
+    }
 
     Volume volume = make_volume(data.dims, data.type, data.header, options.max_bytes);
     volume.spacing = data.spacing;
     volume.origin = data.origin;
+    volume.directions = data.directions;
+    volume.space = data.space;
+    volume.unit = data.unit;
     volume.source = data.header;
     void* out = volume.data();
     if (data.encoding == Encoding::raw) {
@@ -82,10 +95,10 @@ Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
         read_hex_bytes(file, offset, bytes, out, where);
     } else {
         GzipReader gz(file, offset, size - offset);
-        gz.skip(data.inflated_skip, "bytes before the voxels");
+        gz.skip(inflated_skip, "bytes before the voxels");
         gz.read_exact(out, bytes, "voxel data");
         if (data.gzip_must_end && !gz.at_end())
-            throw Error(where + ": gzip data holds more than the " + std::to_string(data.inflated_skip + bytes) +
+            throw Error(where + ": gzip data holds more than the " + std::to_string(inflated_skip + bytes) +
                         " bytes the header promises; the sizes or type are wrong");
     }
     to_native(out, volume.voxel_count(), type_size(data.type), data.endian);

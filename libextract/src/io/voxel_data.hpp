@@ -19,7 +19,8 @@ struct VoxelData {
     std::string header;          // the file the user named (messages, Volume::source)
     std::string file;            // the file holding the voxels (the header itself when attached)
     std::uint64_t offset = 0;    // byte of `file` where the voxels (or the gzip stream) start
-    bool from_end = false;       // raw only: the voxels are the last bytes of the file (offset unused)
+    bool from_end = false;       // the voxels are the last bytes of the file (raw) or of the inflated
+                                 // stream (gzip; inflated_skip unused)
     bool exact = false;          // raw only: refuse bytes after the voxels (headerless formats)
     Encoding encoding = Encoding::raw;
     std::uint64_t inflated_skip = 0;   // gzip: inflated bytes before the voxels
@@ -29,6 +30,9 @@ struct VoxelData {
     Dims dims{0, 0, 0};
     Vec3 spacing{1, 1, 1};
     Vec3 origin{0, 0, 0};
+    Mat3 directions = identity3();  // Volume::directions, space and unit
+    std::string space;
+    std::string unit;
 };
 
 // Bytes of dims[0] * dims[1] * dims[2] voxels of `type`; Error naming `context` on overflow.

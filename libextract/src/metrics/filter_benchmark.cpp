@@ -96,6 +96,8 @@ FilterBenchmark benchmark_filters(const Volume& volume, double iso, const std::v
     out.repeat = options.repeat;
     MarchingCubesOptions mc;
     mc.threads = options.threads;
+    mc.frame = options.frame;
+    const GradientFunction truth_in_frame = options.frame == Frame::world ? world_gradient(volume, truth) : truth;
     for (std::size_t f = 0; f < filters.size(); ++f) {
         FilterBenchmarkRow row;
         row.spec = filters[f];
@@ -121,7 +123,7 @@ FilterBenchmark benchmark_filters(const Volume& volume, double iso, const std::v
         row.vertices = mesh.vertex_count();
         row.triangles = mesh.triangle_count();
         row.vertices_per_second = row.seconds > 0 ? double(row.vertices) / row.seconds : 0.0;
-        if (truth && mesh.vertex_count() > 0) row.error = normal_error(mesh, truth);  // none for an empty surface
+        if (truth && mesh.vertex_count() > 0) row.error = normal_error(mesh, truth_in_frame);  // none for an empty surface
         out.rows.push_back(std::move(row));
     }
     mark_pareto_front(out.rows);

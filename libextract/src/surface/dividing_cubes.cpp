@@ -272,6 +272,7 @@ PointCloud dividing_cubes(const Volume& volume, double iso, const GradientField&
         cloud.normals.insert(cloud.normals.end(), p.normals.begin(), p.normals.end());
         p = SlabResult{};  // free as we go
     }
+    if (options.frame == Frame::world) to_world(volume, cloud);
     if (stats) {
         stats->subdivisions = n;
         stats->crossed_cells = total_crossed;

@@ -484,6 +484,11 @@ MultiNormalMesh marching_cubes_multi(const Volume& volume, double iso, std::span
             mesh = ex.run(threads, st);
         });
     });
+    if (options.frame == Frame::world) {
+        positions_to_world(volume, mesh.positions);
+        for (auto& normals : mesh.normals) normals_to_world(volume, normals);
+        winding_to_world(volume, mesh.indices);
+    }
     st.vertices = mesh.vertex_count();
     st.triangles = mesh.triangle_count();
     st.total_seconds = total.seconds();

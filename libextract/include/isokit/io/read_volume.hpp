@@ -6,11 +6,12 @@
 // Inf (callers run check_finite before extracting).
 //
 // Policies shared by the readers:
-// - Orientation: Volume has no direction matrix. A file whose axes are rotated, flipped or permuted
-//   relative to its world frame (NRRD `space directions`, MetaImage `TransformMatrix`, NIfTI sform)
-//   is read on its own index grid: spacing = the length of each axis' direction vector, origin =
-//   the world position of voxel (0, 0, 0); the orientation is dropped and a note says so (see
-//   ReadOptions::notes). Sheared (non-orthogonal) NRRD directions are refused.
+// - Orientation: readers fill Volume::directions (unit direction of each index axis in the file's
+//   world), spacing (the length of each axis' step) and origin (the world position of voxel
+//   (0, 0, 0)), plus Volume::space and, where the file says it, Volume::unit. Rotated, flipped,
+//   permuted and sheared (non-orthogonal) grids are all kept; only axes so close to one plane that
+//   the grid has no usable inverse (|det| < 1e-3) are refused. A zero (or absent) spacing on an
+//   axis of size 1 reads as 1, as pynrrd, nibabel, ITK and teem do.
 // - Trailing bytes: headered formats (NRRD raw, MetaImage raw, NIfTI) ignore bytes after the data
 //   they describe; headerless raw files and slice files must hold exactly header + data bytes,
 //   since a wrong size there almost always means wrong dims or type. A gzip stream (NRRD,
@@ -46,15 +47,22 @@ struct ReadOptions {
 // NRRD (.nrrd, .nhdr; NRRD0001..NRRD0005): attached or detached data (`data file:` / `datafile:`,
 // relative to the header's folder, or LIST / format-string forms are refused), raw, gzip, ascii
 // (numbers separated by white space or commas) or hex encoding (bzip2 is refused), little or big
-// endian, `byte skip` (-1 for raw: data at the end) and `line skip` (not with gzip),
-// `dimension` 3 (2 reads as nz = 1), `sizes`, `spacings` or `space directions`, `space origin`
-// (or `axis mins` without a space). Fields NRRD defines but isokit does not need (kinds, units,
-// labels, ...) are accepted; an unknown field is an error. Key/value pairs `isokit_value_scale:=`
-// and `isokit_value_offset:=` (written by write_nrrd) set Volume::scale/offset.
+// endian, `byte skip` (inflated bytes for gzip; -1 for raw or gzip: data at the end of the file or
+// of the inflated stream) and `line skip` (lines of the file, before any compressed stream, as
+// teem counts them), `dimension` 3 (2 reads as nz = 1), `sizes`, `spacings` or `space directions`,
+// `space origin`, `space units`, or `axis mins` (and `axis maxs`) without a space, honouring
+// `centers` (cell, teem's default, puts the first sample half a step past the min). Spaces: RAS,
+// LPS, scanner-xyz, 3D-right-handed and 3D-left-handed keep the file's coordinates (Volume::space
+// "RAS", "LPS", ...); LAS is read as RAS with x mirrored. Fields NRRD defines but isokit does not
+// need (kinds, labels, ...) are accepted; an unknown field is an error. Key/value pairs
+// `isokit_value_scale:=` and `isokit_value_offset:=` (written by write_nrrd) set Volume::scale/offset.
 Volume read_nrrd(const std::string& path, const ReadOptions& options = {});
 // MetaImage (.mha, .mhd): NDims 2 or 3, DimSize, ElementType (MET_UCHAR ... MET_DOUBLE; MET_LONG and
 // MET_ULONG are 32-bit as in MetaIO), ElementSpacing (ElementSize when absent), Offset / Position /
-// Origin, ElementDataFile LOCAL or a file relative to the header, BinaryDataByteOrderMSB /
+// Origin (world position of voxel (0, 0, 0)), TransformMatrix (Rotation, Orientation) as ITK reads
+// it: row a of the written matrix is the direction of index axis a, in ITK's LPS world
+// (Volume::space "LPS"); CenterOfRotation and AnatomicalOrientation are ignored for images, as ITK
+// does. ElementDataFile LOCAL or a file relative to the header, BinaryDataByteOrderMSB /
 // ElementByteOrderMSB, CompressedData (zlib or gzip stream), HeaderSize (bytes skipped before the
 // data, after the header for LOCAL; -1: the data are the last bytes of the file).
 // Unknown keys are ignored, as MetaIO does (ITK writes its metadata dictionary as extra keys).
@@ -62,8 +70,10 @@ Volume read_metaimage(const std::string& path, const ReadOptions& options = {});
 // NIfTI-1 (.nii, .nii.gz; compression detected from the gzip magic), either byte order (from
 // sizeof_hdr), and .hdr/.img pairs (magic "ni1"; `path` names either file, the other has the same
 // name; either may be gzipped as .hdr.gz/.img.gz). scl_slope/scl_inter become Volume::scale/offset (slope 0 or non-finite: none).
-// Spacing = pixdim[1..3]; origin = the sform translation when sform_code > 0, else qoffset when
-// qform_code > 0, else 0. 4-D files with more than one volume are refused.
+// Geometry as the standard orders it: the sform when sform_code > 0, else the qform when
+// qform_code > 0 (quaternion, qfac = sign of pixdim[0], pixdim, qoffset), both RAS (Volume::space
+// "RAS"), else pixdim alone (method 1: identity directions, origin 0, no space). xyzt_units gives
+// Volume::unit (m, mm, um). 4-D files with more than one volume are refused.
 Volume read_nifti(const std::string& path, const ReadOptions& options = {});
 // Headerless raw file described by `raw`; the file must hold exactly header_bytes + data bytes.
 Volume read_raw(const std::string& path, const RawOptions& raw, const ReadOptions& options = {});
@@ -82,9 +92,10 @@ Volume read_volume(const std::string& path, const std::optional<RawOptions>& raw
                    const ReadOptions& options = {});
 
 // Writes an attached-header NRRD0004 (raw encoding, or gzip when `gzip`), atomically (temp +
-// rename): type, dimension 3, sizes, `space: left-posterior-superior`, diagonal `space directions`
-// from the spacing, `space origin`, little endian. scale/offset other than 1/0 are kept as
-// key/value pairs. read_nrrd gives back every voxel byte-exact.
+// rename): type, dimension 3, sizes, `space` (the volume's own, left-posterior-superior when it
+// names none), `space directions` (directions times spacing), `space origin`, `space units` when
+// the unit is known, little endian. scale/offset other than 1/0 are kept as key/value pairs.
+// read_nrrd gives back every voxel byte-exact, the geometry to rounding (exactly when axis-aligned).
 void write_nrrd(const Volume& volume, const std::string& path, bool gzip = false);
 
 }  // namespace isokit

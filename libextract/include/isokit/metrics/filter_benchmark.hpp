@@ -13,16 +13,18 @@
 #include "isokit/metrics/angular_error.hpp"
 #include "isokit/vec.hpp"
 #include "isokit/volume.hpp"
+#include "isokit/world_frame.hpp"
 
 namespace isokit {
 
-// The exact gradient of the function the volume samples, at a physical position (value units per
-// physical unit). The true normal is -gradient / |gradient|.
+// The exact gradient of the function the volume samples, at an index-frame position (value units
+// per physical unit; see world_frame.hpp). The true normal is -gradient / |gradient|.
 using GradientFunction = std::function<Vec3(const Vec3&)>;
 
 struct FilterBenchmarkOptions {
     int repeat = 3;   // runs per filter (>= 1); times are the median over the runs
     int threads = 0;  // marching cubes threads, 0: all cores
+    Frame frame = Frame::world;  // where the surface is placed; errors are measured in that frame
     // Called before each filter is run: (index, count, filter name). For progress display.
     std::function<void(std::size_t, std::size_t, const std::string&)> on_filter;
 };

@@ -12,6 +12,7 @@
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/mesh.hpp"
 #include "isokit/volume.hpp"
+#include "isokit/world_frame.hpp"
 
 namespace isokit {
 
@@ -21,6 +22,7 @@ struct DividingCubesOptions {
     bool project = false;   // Newton steps onto the trilinear iso-surface
     int threads = 0;        // 0: all cores; same output for every thread count
     std::size_t max_bytes = 0;  // refuse requests whose estimated output exceeds this (0: machine memory)
+    Frame frame = Frame::world; // world: points and normals in the volume's world frame; index: axis-aligned
 };
 
 struct DividingCubesStats {
@@ -40,7 +42,7 @@ struct DividingCubesStats {
 // beyond 4096.
 int dividing_cubes_subdivisions(const Volume& volume, const DividingCubesOptions& options);
 
-// The point set. Positions in physical units, in slab order (deterministic for any thread count);
+// The point set. Positions in physical units (options.frame), in slab order (deterministic for any thread count);
 // PointCloud::spacing is the subcell edge (largest axis). An iso outside the value range gives an
 // empty cloud. Throws Error for a non-finite iso, a field of another volume, NaN/Inf voxels, or an
 // estimated peak memory (crossed cells * n^2 points, see dividing_cubes.cpp) beyond max_bytes.

@@ -8,11 +8,15 @@
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/mesh.hpp"
 #include "isokit/volume.hpp"
+#include "isokit/world_frame.hpp"
 
 namespace isokit {
 
 struct MarchingCubesOptions {
     int threads = 0;  // 0: all cores (more than the cores are not started). Same bytes for every count.
+    // world: vertices and normals in the volume's world frame (see world_frame.hpp); index: on the
+    // axis-aligned index grid, origin + index * spacing.
+    Frame frame = Frame::world;
 };
 
 // Timings of the stages, seconds, and counts (filled when `stats` is given).
@@ -34,8 +38,8 @@ struct MarchingCubesStats {
 // Extracts the iso-surface value == iso as a closed, crack-free indexed mesh (open only where it
 // leaves the volume), on the topology of the trilinear interpolant (asymptotic decider on faces, a
 // tunnel test inside cells). Vertices lie on grid edges, one per crossed edge, in physical
-// coordinates, except for rare cell-interior vertices where a contour cannot be triangulated on edge
-// vertices alone (stats->interior_vertices). The normal is -(interpolated gradient)/|..|, or the
+// coordinates of options.frame (world by default), except for rare cell-interior vertices where a
+// contour cannot be triangulated on edge vertices alone (stats->interior_vertices). The normal is -(interpolated gradient)/|..|, or the
 // area-weighted face normal where that vanishes. Voxels equal to the iso value count as inside
 // (value >= iso), and a vertex stays at least 1/256 of its edge from either grid point, so there are
 // no duplicate vertices and no zero-area triangles. NaN voxels count as outside.
