@@ -51,3 +51,17 @@ if(ISOKIT_NODE)
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 # --- end renderer ---
+
+# --- world (io): world placement against the peers ---
+# world_placement.py writes NIfTI (sform, qform with qfac; through nibabel), NRRD and MetaImage
+# files with flipped, rotated and permuted frames and checks every vertex of `isokit extract`
+# against nibabel's affine / the NRRD and ITK definitions, plus outward winding and a flipped
+# file against its unflipped twin. Needs Debian's python3-nibabel (scripts/setup.sh --test);
+# without it the script exits 77 and ctest reports the test as skipped.
+find_program(ISOKIT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(ISOKIT_SYSTEM_PYTHON)
+  add_test(NAME "world: placement against nibabel, NRRD and ITK" COMMAND ${ISOKIT_SYSTEM_PYTHON}
+    ${CMAKE_CURRENT_SOURCE_DIR}/io/world_placement.py $<TARGET_FILE:isokit> ${CMAKE_CURRENT_BINARY_DIR}/world-placement)
+  set_tests_properties("world: placement against nibabel, NRRD and ITK" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+# --- end world ---
