@@ -18,6 +18,12 @@ add_compile_options(-Wall -Wextra -Wshadow)
 if(ISOKIT_WERROR)
   add_compile_options(-Werror)
 endif()
+# GCC 12's -Wrestrict fires on libstdc++'s own inlined std::string concatenation at -O2 (GCC bug
+# 105329): thousands of false reports in code that only adds strings. Off for GCC 12 only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(ISOKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

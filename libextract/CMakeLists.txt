@@ -17,7 +17,8 @@ isokit_module(core
   src/histogram.cpp
   src/mesh.cpp
   src/otsu_threshold.cpp
-  src/volume.cpp)
+  src/volume.cpp
+  src/world_frame.cpp)
 configure_file(include/isokit/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/isokit/version.hpp @ONLY)
 target_include_directories(isokit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 

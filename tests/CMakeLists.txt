@@ -52,6 +52,7 @@ isokit_test(surface
   test_dividing_cubes_export.cpp
   test_marching_cubes.cpp
   test_marching_cubes_topology.cpp
+  test_world_frame.cpp
   LIBS isokit::surface isokit::samples isokit::export)
 isokit_test(export
   test_corruption.cpp
@@ -71,6 +72,7 @@ isokit_test(cli
   test_bench_cli.cpp
   test_cli_extract.cpp
   test_cli_info_filter.cpp
+  test_cli_world.cpp
   test_otsu.cpp
   LIBS isokit::core nlohmann_json::nlohmann_json)
 add_dependencies(test_cli isokit)

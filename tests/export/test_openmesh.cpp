@@ -13,9 +13,10 @@ using namespace isokit::test;
 TEST_CASE("OBJ and OFF through OpenMesh keep positions, normals and a closed topology", "[openmesh]") {
     const std::string dir = scratch("openmesh");
     const TriangleMesh m = icosphere(3, 2.0, {1, 1, 1});
+    const ExportOptions defaults;  // a named object: GCC 12 warns falsely (maybe-uninitialized) on the temporary
     for (const char* name : {"/m.obj", "/m.off"}) {
         INFO(name);
-        write_mesh(dir + name, m);
+        write_mesh(dir + name, m, defaults);
         OpenMesh::TriMesh_ArrayKernelT<> om;
         om.request_vertex_normals();
         OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal;
