@@ -93,6 +93,36 @@ TEST_CASE("write_nrrd writes a header other tools read: LPS space directions, li
     CHECK(text.size() == header.size() + 2 * 3 * 4 * 2);
 }
 
+TEST_CASE("write_nrrd keeps the orientation, space and unit of a rotated, flipped volume", "[nrrd][write][world]") {
+    TempDir dir;
+    Volume v = make_volume({3, 4, 5}, VoxelType::u8);
+    v.spacing = {0.5, 1.25, 2};
+    v.origin = {10, -20, 30};
+    const double c = std::cos(0.6), s = std::sin(0.6);
+    v.directions = {{{c, -s, 0}, {s, c, 0}, {0, 0, -1}}};  // rotated about z, k flipped
+    v.space = "RAS";
+    v.unit = "mm";
+    write_nrrd(v, dir.file("rot.nrrd"));
+    const std::string text = test::read_file(dir.file("rot.nrrd"));
+    CHECK_THAT(text, Catch::Contains("space: right-anterior-superior\n"));
+    CHECK_THAT(text, Catch::Contains("space units: \"mm\" \"mm\" \"mm\"\n"));
+    CHECK_THAT(text, Catch::Contains("(0,0,-2)"));
+    const Volume r = read_nrrd(dir.file("rot.nrrd"));
+    CHECK(r.space == "RAS");
+    CHECK(r.unit == "mm");
+    CHECK(r.origin == v.origin);
+    for (int a = 0; a < 3; ++a) {
+        CHECK(r.spacing[a] == Approx(v.spacing[a]).epsilon(1e-15));
+        for (int w = 0; w < 3; ++w) CHECK(r.directions[w][a] == Approx(v.directions[w][a]).margin(1e-15));
+    }
+    // Every voxel keeps its world position.
+    for (double k : {0.0, 4.0})
+        for (double i : {0.0, 2.0}) {
+            const Vec3 a = v.world(i, 3, k), b = r.world(i, 3, k);
+            for (int w = 0; w < 3; ++w) CHECK(b[w] == Approx(a[w]).margin(1e-12));
+        }
+}
+
 TEST_CASE("write_nrrd keeps a value map (scale, offset) and reads it back", "[nrrd][write]") {
     TempDir dir;
     Volume v = make_volume({3, 2, 1}, VoxelType::i16);

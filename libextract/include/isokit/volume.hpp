@@ -53,7 +53,8 @@ struct Volume {
     // Orientation: column c is the unit world direction of index axis c, as the file declares it
     // (NRRD space directions, NIfTI sform/qform, MetaImage TransformMatrix). Identity otherwise.
     Mat3 directions = identity3();
-    // The world frame the file names: "LPS" (NRRD/ITK/DICOM), "RAS" (NIfTI, NRRD RAS), "" unknown.
+    // The world frame the file names: "LPS" (NRRD/ITK/DICOM), "RAS" (NIfTI, NRRD RAS and LAS), NRRD's
+    // "scanner-xyz", "3D-right-handed", "3D-left-handed"; "" unknown.
     std::string space;
     // Length unit of spacing and origin as the file declares it ("mm", "m", "um"); "" unknown.
     std::string unit;
