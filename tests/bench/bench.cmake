@@ -8,6 +8,7 @@ add_custom_target(benchmarks)
 function(isokit_benchmark name source)
   add_executable(${name} EXCLUDE_FROM_ALL ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/${source})
   target_link_libraries(${name} PRIVATE ${ARGN})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)  # build/tests/NAME
   add_dependencies(benchmarks ${name})
 endfunction()
 

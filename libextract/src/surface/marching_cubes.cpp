@@ -387,10 +387,10 @@ private:
     // interpolated gradient there. Returns the number of fields whose gradient vanished.
     std::size_t centre_vertex(MultiNormalMesh& mesh, std::uint64_t id, std::uint16_t edges, const std::uint64_t* ids) {
         Vec3 sum{0, 0, 0};
-        int n = 0;
+        int count = 0;
         for (int e = 0; e < 12; ++e)
-            if ((edges >> e) & 1) sum = sum + to_double(mesh.positions[ids[e]]), ++n;
-        const Vec3 pos = (1.0 / n) * sum;
+            if ((edges >> e) & 1) sum = sum + to_double(mesh.positions[ids[e]]), ++count;
+        const Vec3 pos = (1.0 / count) * sum;
         mesh.positions[id] = to_float(pos);
         std::size_t bad = 0;
         for (std::size_t f = 0; f < fields_.size(); ++f) {
