@@ -29,16 +29,22 @@ ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loa
     return {c.spec, make_filter(c.spec)};
 }
 
-ExtractionInput read_extraction_input(const VolumeOptions& volume, const std::optional<double>& iso,
-                                      const GradientOptions& gradient, bool quiet, Progress& progress,
-                                      const std::string& if_empty) {
+VolumeInput read_volume_input(const VolumeOptions& volume, const std::optional<double>& iso, Progress& progress,
+                              const std::string& if_empty) {
     progress.stage("reading " + volume.spec);
     const Timer t;
-    ExtractionInput in{load_volume(volume), 0, {}, 0};
+    VolumeInput in{load_volume(volume), 0, 0};
     in.iso = resolve_iso(iso, in.loaded);
     progress.end_stage();
     check_iso_in_range(in.loaded.volume, in.iso, if_empty);  // also refuses NaN/Inf voxels
     in.read_seconds = t.seconds();
+    return in;
+}
+
+ExtractionInput read_extraction_input(const VolumeOptions& volume, const std::optional<double>& iso,
+                                      const GradientOptions& gradient, bool quiet, Progress& progress,
+                                      const std::string& if_empty) {
+    ExtractionInput in{read_volume_input(volume, iso, progress, if_empty), {}};
     in.chosen = filter_for_volume(gradient, in.loaded, in.iso, quiet);
     return in;
 }

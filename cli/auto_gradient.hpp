@@ -30,14 +30,20 @@ struct ChosenFilter {
 };
 ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loaded, double iso, bool quiet);
 
-// What extract and points do before extracting: read the volume (a "reading" progress stage,
+// What every command that extracts does first: read the volume (a "reading" progress stage,
 // timed), resolve the iso value and check it against the value range (warning with `if_empty`,
-// "the surface is empty"), then choose the filter (--gradient auto included).
-struct ExtractionInput {
+// e.g. "the surface is empty"; NaN/Inf voxels are refused).
+struct VolumeInput {
     LoadedVolume loaded;
     double iso = 0;
-    ChosenFilter chosen;
     double read_seconds = 0;  // reading and the range check
+};
+VolumeInput read_volume_input(const VolumeOptions& volume, const std::optional<double>& iso, Progress& progress,
+                              const std::string& if_empty);
+
+// read_volume_input, then the filter of --gradient (auto included): extract, points and render.
+struct ExtractionInput : VolumeInput {
+    ChosenFilter chosen;
 };
 ExtractionInput read_extraction_input(const VolumeOptions& volume, const std::optional<double>& iso,
                                       const GradientOptions& gradient, bool quiet, Progress& progress,

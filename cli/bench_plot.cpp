@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "isokit/render/plot.hpp"
 #include "isokit/render/report.hpp"
 
 namespace isokit::cli {
@@ -20,14 +21,7 @@ std::string printf_string(const char* fmt, auto... args) {
 // "Nice" tick values covering [lo, hi] for a linear axis.
 std::vector<double> linear_ticks(double lo, double hi) {
     const double span = hi - lo;
-    const double raw = span / 6;
-    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-    double step = mag;
-    for (double m : {1.0, 2.0, 5.0, 10.0})
-        if (raw <= m * mag) {
-            step = m * mag;
-            break;
-        }
+    const double step = render::nice_step(span, 6);
     std::vector<double> t;
     for (double v = std::ceil(lo / step) * step; v <= hi + 1e-12 * span; v += step) t.push_back(v);
     return t;

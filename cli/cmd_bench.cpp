@@ -4,6 +4,7 @@
 // measurement is isokit::benchmark_filters; this file parses, prints and writes.
 #include <memory>
 
+#include "auto_gradient.hpp"
 #include "bench_plot.hpp"
 #include "commands.hpp"
 #include "isokit/atomic_file.hpp"
@@ -48,21 +49,19 @@ void run_bench(const BenchOptions& o) {
     // Usage checks before any voxel is read.
     require_iso_for_files(o.iso, o.volume);
     std::vector<FilterSpec> filters;
-    try {
-        filters = o.filters.empty() ? default_benchmark_filters() : parse_filter_list(o.filters);
-    } catch (const Error& e) {
-        throw CLI::ValidationError("--filters", e.what());
-    }
+    if (o.filters.empty()) filters = default_benchmark_filters();
+    else
+        for (const std::string& item : filter_list_option("--filters", o.filters))
+            filters.push_back(parse_filter_option("--filters", item));
     if (!o.plot.empty() && !is_sample_spec(o.volume.spec))
         throw CLI::ValidationError("--plot", "plots error against time, so it needs a volume with a known gradient "
                                              "(a sample such as sample:torus)");
 
     Progress progress(o.report);
-    progress.stage("reading " + o.volume.spec);
-    LoadedVolume loaded = load_volume(o.volume);
+    const VolumeInput in = read_volume_input(o.volume, o.iso, progress, "every surface is empty");
+    const LoadedVolume& loaded = in.loaded;
     const Volume& v = loaded.volume;
-    const double iso = resolve_iso(o.iso, loaded);
-    check_iso_in_range(v, iso, "every surface is empty");  // also refuses NaN/Inf before any filter runs
+    const double iso = in.iso;
 
     FilterBenchmarkOptions opt;
     opt.repeat = o.repeat;

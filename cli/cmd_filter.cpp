@@ -26,25 +26,6 @@ struct FilterOptions {
     int points = 256;
 };
 
-// The 1-D derivative kernel of a filter: its own taps for separable filters; for a stencil, the
-// taps it applies to a signal that varies along x only (the stencil summed over y and z).
-Kernel derivative_kernel(const GradientFilter& f) {
-    if (f.separable) return f.derivative;
-    Kernel k;
-    k.taps.assign(3, 0.0);
-    for (int dz = 0; dz < 3; ++dz)
-        for (int dy = 0; dy < 3; ++dy)
-            for (int dx = 0; dx < 3; ++dx) k.taps[static_cast<std::size_t>(2 - dx)] += f.stencil[dz][dy][dx];
-    return k;  // h(n) weighs v(i - n): offset dx = -n
-}
-
-// The slope a unit ramp gets: g = sum_m h(-m) m.
-double ramp_slope(const Kernel& k) {
-    double s = 0;
-    for (int n = -k.radius(); n <= k.radius(); ++n) s += k.at(n) * -n;
-    return s;
-}
-
 nlohmann::json offsets_of(const Kernel& k) {
     nlohmann::json j = nlohmann::json::array();
     for (int n = -k.radius(); n <= k.radius(); ++n) j.push_back(n);
@@ -69,20 +50,10 @@ std::vector<std::pair<std::string, FilterSpec>> response_set(const FilterOptions
         }
         return set;
     }
-    std::size_t start = 0;
-    while (start <= o.response_set.size()) {
-        const std::size_t comma = o.response_set.find(',', start);
-        const std::string item = o.response_set.substr(start, comma - start);
-        FilterSpec spec;
-        try {
-            spec = parse_filter(item);
-        } catch (const Error& e) {
-            throw CLI::ValidationError("--response-set", e.what());
-        }
+    for (const std::string& item : filter_list_option("--response-set", o.response_set)) {
+        FilterSpec spec = parse_filter_option("--response-set", item);
         if (o.gradient.raw && spec.kind == FilterKind::goss) spec.raw = true;
         set.push_back({filter_name(spec), spec});
-        if (comma == std::string::npos) break;
-        start = comma + 1;
     }
     return set;
 }

@@ -8,13 +8,12 @@
 #include "isokit/error.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "isokit/gradient/gradient_field.hpp"
-#include "isokit/metrics/angular_error.hpp"
+#include "isokit/metrics/normal_error.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/render/point_spacing.hpp"
 #include "isokit/render/render.hpp"
 #include "isokit/surface/dividing_cubes.hpp"
 #include "isokit/surface/marching_cubes.hpp"
-#include "normal_error.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -51,7 +50,7 @@ struct Geometry {
     TriangleMesh mesh;
     PointCloud points;
     bool is_points = false;
-    std::vector<float> errors;
+    std::optional<NormalErrors> error;  // with --color-by error
     std::string source, filter;
     double iso = 0;
 };
@@ -74,20 +73,30 @@ Geometry from_file(const RenderCliOptions& o) {
 }
 
 Geometry from_volume(const RenderCliOptions& o, Progress& progress) {
-    // A filter that cannot be built is a usage error, found before the volume is read.
-    if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);
-    progress.stage("reading " + o.volume.spec);
-    LoadedVolume loaded = load_volume(o.volume);
-    const Volume& v = loaded.volume;
+    const ExtractionInput in = read_extraction_input(o.volume, o.iso, o.gradient, o.report.quiet, progress,
+                                                     "the image shows only the background");
+    const Volume& v = in.loaded.volume;
+    // What the error is measured against: --reference, a filter spec of its own (it inherits none of
+    // the --gradient options), else the sample's exact gradient.
+    std::optional<GradientField> reference;
+    GradientFunction against;
+    if (o.color_by == "error") {
+        if (!o.reference.empty()) {
+            reference.emplace(v, make_filter(parse_filter_option("--reference", o.reference)));
+            against = [&](const Vec3& p) { return reference->interpolate(p); };
+        } else if (in.loaded.truth) {
+            against = in.loaded.truth->gradient;
+        } else {
+            throw CLI::ValidationError("--color-by", "error needs the true gradient (a sample:...) or --reference FILTER");
+        }
+    }
     Geometry g;
-    g.iso = resolve_iso(o.iso, loaded);
-    check_iso_in_range(v, g.iso, "the image shows only the background");
-    const GradientFilter filter = filter_for_volume(o.gradient, loaded, g.iso, o.report.quiet).filter;
+    g.iso = in.iso;
     g.source = v.source;
-    g.filter = filter.name;
-    const GradientField field(v, filter);
+    g.filter = in.chosen.filter.name;
+    const GradientField field(v, in.chosen.filter);
     if (o.points) {
-        progress.stage("dividing cubes, " + filter.name);
+        progress.stage("dividing cubes, " + g.filter);
         DividingCubesOptions dc;
         dc.spacing = o.point_spacing;
         if (o.point_spacing == 0) {
@@ -99,27 +108,15 @@ Geometry from_volume(const RenderCliOptions& o, Progress& progress) {
         g.points = dividing_cubes(v, g.iso, field, dc);
         g.is_points = true;
     } else {
-        progress.stage("marching cubes, " + filter.name);
+        progress.stage("marching cubes, " + g.filter);
         MarchingCubesOptions mc;
         mc.threads = o.threads;
         g.mesh = marching_cubes(v, g.iso, field, mc);
     }
-    if (o.color_by == "error") {
+    if (against) {
         progress.stage("angular error");
-        const auto& positions = g.is_points ? g.points.positions : g.mesh.positions;
-        const auto& normals = g.is_points ? g.points.normals : g.mesh.normals;
-        if (!o.reference.empty()) {
-            GradientOptions ref = o.gradient;
-            ref.name = o.reference;
-            ref.taps.reset();
-            ref.alpha.reset();
-            const GradientField reference(v, build_filter(ref));
-            g.errors = errors_against_field(positions, normals, reference, o.threads);
-        } else if (loaded.truth) {
-            g.errors = errors_against_truth(positions, normals, *loaded.truth, o.threads);
-        } else {
-            throw CLI::ValidationError("--color-by", "error needs the true gradient (a sample:...) or --reference FILTER");
-        }
+        g.error = g.is_points ? normal_errors(g.points.positions, g.points.normals, against, o.threads)
+                              : normal_errors(g.mesh.positions, g.mesh.normals, against, o.threads);
     }
     return g;
 }
@@ -134,8 +131,8 @@ void run_render(const RenderCliOptions& o) {
         if (o.points) throw CLI::ValidationError("--points", "applies to volumes; point files render as points anyway");
     } else {
         require_iso_for_files(o.iso, o.volume);
-        if (!is_auto_gradient(o.gradient)) (void)resolve_filter(o.gradient);
-        if (!o.reference.empty()) (void)parse_filter(o.reference);
+        if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);
+        if (!o.reference.empty()) (void)make_filter(parse_filter_option("--reference", o.reference));
     }
     if (!o.reference.empty() && o.color_by != "error")
         throw CLI::ValidationError("--reference", "only applies with --color-by error");
@@ -153,10 +150,12 @@ void run_render(const RenderCliOptions& o) {
     progress.stage("building the BVH");
     const render::Device device;
     render::Scene scene(device);
+    const std::vector<float> no_scalars;
+    const std::vector<float>& scalars = g.error ? g.error->degrees : no_scalars;
     if (g.is_points)
-        scene.add_points(g.points, g.errors);
+        scene.add_points(g.points, scalars);
     else
-        scene.add_mesh(g.mesh, g.errors);
+        scene.add_mesh(g.mesh, scalars);
     scene.commit(o.threads);
 
     progress.stage("rendering " + o.view.size);
@@ -168,8 +167,9 @@ void run_render(const RenderCliOptions& o) {
     render::write_png(image, o.output);
     progress.finish();
 
-    std::vector<double> errors(g.errors.begin(), g.errors.end());
-    const AngularErrorStats es = summarize(errors);
+    // No statistics for an empty surface, or one without a vertex to measure (not an error of 0).
+    const bool has_error = g.error && g.error->stats.count > 0;
+    const AngularErrorStats es = has_error ? g.error->stats : AngularErrorStats{};
     const std::size_t count = g.is_points ? g.points.size() : g.mesh.triangle_count();
     if (o.report.json) {
         nlohmann::json j;
@@ -185,7 +185,7 @@ void run_render(const RenderCliOptions& o) {
         j["shadow_rays"] = stats.shadow_rays;
         j["rays_per_second"] = stats.seconds > 0 ? (stats.primary_rays + stats.shadow_rays) / stats.seconds : 0.0;
         j["total_seconds"] = total.seconds();
-        if (!errors.empty())
+        if (has_error)
             j["error"] = {{"mean", es.mean}, {"rms", es.rms}, {"p95", es.p95}, {"max", es.max}};
         print_json(j);
         return;
@@ -194,7 +194,7 @@ void run_render(const RenderCliOptions& o) {
     print_field(g.is_points ? "points" : "triangles", std::to_string(count));
     print_field("seconds", format_number(scene.build_seconds()) + " BVH, " + format_number(stats.seconds) +
                                " render, " + format_number(total.seconds()) + " total");
-    if (!errors.empty())
+    if (has_error)
         print_field("angular error", "mean " + format_number(es.mean) + ", p95 " + format_number(es.p95) + ", max " +
                                          format_number(es.max) + " degrees");
 }

@@ -276,6 +276,22 @@ GradientFilter build_filter(const GradientOptions& o) {
     }
 }
 
+FilterSpec parse_filter_option(const std::string& flag, const std::string& text) {
+    try {
+        return parse_filter(text);
+    } catch (const Error& e) {
+        throw CLI::ValidationError(flag, e.what());
+    }
+}
+
+std::vector<std::string> filter_list_option(const std::string& flag, const std::string& text) {
+    try {
+        return split_filter_list(text);
+    } catch (const Error& e) {
+        throw CLI::ValidationError(flag, e.what());
+    }
+}
+
 void add_output_options(CLI::App& cmd, OutputOptions& o, bool with_json) {
     if (with_json) cmd.add_flag("--json", o.json, "print one JSON object on stdout");
     auto* quiet = cmd.add_flag("--quiet,-q", o.quiet, "no progress on stderr");
@@ -298,27 +314,27 @@ void add_export_options(CLI::App& cmd, ExportCliOptions& o, bool points) {
         ->group(group);
     cmd.add_flag("--ascii", o.ascii, "PLY: ASCII instead of binary")->group(group);
     if (!points) {
-        cmd.add_flag("--draco", o.draco, "glTF/GLB: KHR_draco_mesh_compression")->group(group);
-        cmd.add_option("--draco-position-bits", o.draco_position_bits, "Draco quantisation of positions")
+        cmd.add_flag("--draco", o.draco.enabled, "glTF/GLB: KHR_draco_mesh_compression")->group(group);
+        cmd.add_option("--draco-position-bits", o.draco.position_bits, "Draco quantisation of positions")
             ->check(CLI::Range(8, 30))
             ->capture_default_str()
             ->group(group);
-        cmd.add_option("--draco-normal-bits", o.draco_normal_bits, "Draco quantisation of normals")
+        cmd.add_option("--draco-normal-bits", o.draco.normal_bits, "Draco quantisation of normals")
             ->check(CLI::Range(4, 16))
             ->capture_default_str()
             ->group(group);
-        cmd.add_option("--draco-speed", o.draco_speed, "Draco speed, 0 (smallest) .. 10 (fastest)")
+        cmd.add_option("--draco-speed", o.draco.speed, "Draco speed, 0 (smallest) .. 10 (fastest)")
             ->check(CLI::Range(0, 10))
             ->capture_default_str()
             ->group(group);
     }
-    auto* meshopt = cmd.add_flag("--meshopt", o.meshopt, "glTF/GLB: EXT_meshopt_compression + KHR_mesh_quantization")
+    auto* meshopt = cmd.add_flag("--meshopt", o.meshopt.enabled, "glTF/GLB: EXT_meshopt_compression + KHR_mesh_quantization")
                         ->group(group);
-    cmd.add_option("--meshopt-position-bits", o.meshopt_position_bits, "meshopt quantisation of positions")
+    cmd.add_option("--meshopt-position-bits", o.meshopt.position_bits, "meshopt quantisation of positions")
         ->check(CLI::Range(8, 16))
         ->capture_default_str()
         ->group(group);
-    cmd.add_option("--meshopt-normal-bits", o.meshopt_normal_bits, "meshopt quantisation of normals")
+    cmd.add_option("--meshopt-normal-bits", o.meshopt.normal_bits, "meshopt quantisation of normals")
         ->check(CLI::Range(4, 16))
         ->capture_default_str()
         ->group(group);
@@ -340,19 +356,14 @@ ExportOptions resolve_export(const ExportCliOptions& o, bool points, bool json) 
     }
     const bool gltf = e.format == ExportFormat::gltf || e.format == ExportFormat::glb;
     if (o.ascii && e.format != ExportFormat::ply) throw CLI::ValidationError("--ascii", "applies to PLY output only");
-    if ((o.draco || o.meshopt) && !gltf)
-        throw CLI::ValidationError(o.draco ? "--draco" : "--meshopt", "applies to .glb/.gltf output only");
-    if (o.draco && points) throw CLI::ValidationError("--draco", "compresses triangle meshes only, not points");
+    if ((o.draco.enabled || o.meshopt.enabled) && !gltf)
+        throw CLI::ValidationError(o.draco.enabled ? "--draco" : "--meshopt", "applies to .glb/.gltf output only");
+    if (o.draco.enabled && points) throw CLI::ValidationError("--draco", "compresses triangle meshes only, not points");
     if (is_stdout_path(o.output) && json)
         throw CLI::ValidationError("--json", "cannot share stdout with -o " + o.output);
     e.ascii = o.ascii;
-    e.draco.enabled = o.draco;
-    e.draco.position_bits = o.draco_position_bits;
-    e.draco.normal_bits = o.draco_normal_bits;
-    e.draco.speed = o.draco_speed;
-    e.meshopt.enabled = o.meshopt;
-    e.meshopt.position_bits = o.meshopt_position_bits;
-    e.meshopt.normal_bits = o.meshopt_normal_bits;
+    e.draco = o.draco;
+    e.meshopt = o.meshopt;
     e.generator = std::string("isokit ") + ISOKIT_VERSION;
     return e;
 }

@@ -75,15 +75,20 @@ FilterSpec resolve_filter(const GradientOptions& o);
 // make_filter(resolve_filter(o)), with any parameter error reported as a usage error.
 GradientFilter build_filter(const GradientOptions& o);
 
+// A filter named by an option other than --gradient (--reference, --difference, a list item):
+// parse_filter(text), its error reported once as a usage error of `flag`.
+FilterSpec parse_filter_option(const std::string& flag, const std::string& text);
+// The items of a filter list option (--filters, --response-set): split_filter_list(text), an empty
+// item or list reported as a usage error of `flag`.
+std::vector<std::string> filter_list_option(const std::string& flag, const std::string& text);
+
 // -o OUT and the export switches: --format, --ascii, --draco[-*], --meshopt[-*].
 struct ExportCliOptions {
     std::string output;
     std::string format;          // ply | gltf | glb | obj | off; empty: from the extension
     bool ascii = false;
-    bool draco = false;
-    int draco_position_bits = 14, draco_normal_bits = 12, draco_speed = 5;
-    bool meshopt = false;
-    int meshopt_position_bits = 14, meshopt_normal_bits = 10;
+    DracoOptions draco;      // the library's defaults (export_options.hpp says why)
+    MeshoptOptions meshopt;
 };
 
 // `points`: no Draco options (KHR_draco_mesh_compression covers triangles only).

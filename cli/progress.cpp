@@ -20,17 +20,9 @@ Progress::~Progress() { finish(); }
 void Progress::stage(const std::string& name) {
     end_stage();
     stage_ = name;
-    fraction_ = -1;
     active_ = true;
     stage_timer_.reset();
-    last_draw_ = -1;
-    draw(true);
-}
-
-void Progress::update(double fraction) {
-    if (!active_) return;
-    fraction_ = std::clamp(fraction, 0.0, 1.0);
-    draw(false);
+    draw();
 }
 
 void Progress::end_stage() {
@@ -60,13 +52,9 @@ void Progress::finish() {
     }
 }
 
-void Progress::draw(bool force) {
+void Progress::draw() {
     if (!enabled_ || !terminal_) return;
-    const double now = stage_timer_.seconds();
-    if (!force && last_draw_ >= 0 && now - last_draw_ < 0.1) return;
-    last_draw_ = now;
-    std::string line = "isokit: " + stage_ + " ...";
-    if (fraction_ >= 0) line += " " + std::to_string(static_cast<int>(fraction_ * 100 + 0.5)) + "%";
+    const std::string line = "isokit: " + stage_ + " ...";
     std::fprintf(stream_, "\r%-*s", static_cast<int>(drawn_width_), line.c_str());
     drawn_width_ = std::max(drawn_width_, line.size());
     std::fflush(stream_);

@@ -23,8 +23,6 @@ public:
 
     // Starts a named stage ("reading sample:torus"); the previous one, if any, ends.
     void stage(const std::string& name);
-    // Fraction done of the current stage, 0..1 (redrawn at most ~10 times a second on a terminal).
-    void update(double fraction);
     // Ends the current stage, reporting its time.
     void end_stage();
     // Ends everything; on a terminal clears the line. Called by the destructor too.
@@ -33,17 +31,14 @@ public:
     bool enabled() const { return enabled_; }
 
 private:
-    void draw(bool force);
+    void draw();
 
     bool enabled_ = false;
     bool terminal_ = false;
     std::FILE* stream_ = nullptr;
     std::string stage_;
-    double fraction_ = -1;   // < 0: no fraction known
     bool active_ = false;    // a stage is running
     Timer stage_timer_;
-    Timer total_timer_;
-    double last_draw_ = -1;
     std::size_t drawn_width_ = 0;
 };
 

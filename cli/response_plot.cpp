@@ -6,21 +6,12 @@
 #include <numbers>
 #include <sstream>
 
+#include "isokit/render/plot.hpp"
 #include "isokit/render/report.hpp"
 
 namespace isokit::cli {
 
 namespace {
-
-std::string csv_field(const std::string& s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string out = "\"";
-    for (char c : s) {
-        if (c == '"') out += '"';
-        out += c;
-    }
-    return out + "\"";
-}
 
 std::string num(double v) {
     char buf[32];
@@ -39,15 +30,6 @@ const char* colour(std::size_t i) {
     static const char* palette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442",
                                     "#000000"};
     return palette[i % 8];
-}
-
-// A "nice" step (1, 2 or 5 times a power of ten) giving about `count` ticks over `span`.
-double nice_step(double span, int count) {
-    const double raw = span / count;
-    const double p = std::pow(10.0, std::floor(std::log10(raw)));
-    for (double m : {1.0, 2.0, 5.0, 10.0})
-        if (m * p >= raw) return m * p;
-    return 10 * p;
 }
 
 struct Frame {
@@ -86,7 +68,7 @@ std::string response_csv(const std::vector<ResponseCurve>& curves) {
     std::ostringstream s;
     s.precision(10);
     s << "frequency,ideal";
-    for (const auto& c : curves) s << ',' << csv_field(c.label);
+    for (const auto& c : curves) s << ',' << render::csv_field(c.label);
     s << '\n';
     const std::size_t rows = curves.empty() ? 0 : curves.front().response.size();
     for (std::size_t r = 0; r < rows; ++r) {
@@ -109,7 +91,7 @@ std::string response_svg(const std::vector<ResponseCurve>& curves, const std::st
         for (double t : c.kernel.taps) tapmax = std::max(tapmax, std::abs(t));
     }
     if (tapmax == 0) tapmax = 1;
-    const double ystep = nice_step(ymax, 7);
+    const double ystep = render::nice_step(ymax, 7);
     ymax = std::ceil(ymax * 1.02 / ystep) * ystep;
 
     std::ostringstream s;
@@ -147,7 +129,7 @@ std::string response_svg(const std::vector<ResponseCurve>& curves, const std::st
 
     // Taps h(n) as stems, the kernels side by side at each offset.
     const Frame ft{70, 484, W - 100, 150, -radius - 0.5, radius + 0.5, -tapmax * 1.1, tapmax * 1.1};
-    axes(s, ft, 1, nice_step(2.2 * tapmax, 4), "offset n", "h(n)", true);
+    axes(s, ft, 1, render::nice_step(2.2 * tapmax, 4), "offset n", "h(n)", true);
     s << "<line x1='" << num(ft.left) << "' x2='" << num(ft.left + ft.width) << "' y1='" << num(ft.y(0)) << "' y2='"
       << num(ft.y(0)) << "' stroke='#444'/>\n";
     const double group = 0.7, n = static_cast<double>(std::max<std::size_t>(curves.size(), 1));

@@ -29,7 +29,8 @@ isokit_module(metrics "metrics/*.cpp")
 target_link_libraries(isokit_metrics PUBLIC isokit::surface)
 
 isokit_module(export "export/*.cpp")
-target_link_libraries(isokit_export PUBLIC isokit::core)
+# io for its binary input layer (src/io/input_file.hpp), shared by the mesh readers.
+target_link_libraries(isokit_export PUBLIC isokit::core PRIVATE isokit::io)
 include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake OPTIONAL)
 
 add_library(isokit_extract INTERFACE)

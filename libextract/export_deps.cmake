@@ -1,27 +1,14 @@
 # Dependencies of isokit::export (included by libextract/CMakeLists.txt). All are Debian 12 packages
 # found in the top-level CMakeLists.txt.
 #
-# One tinygltf implementation only. Debian ships tinygltf twice: as libtinygltf.so and as a private
-# copy inside libdraco.so, which exports ~80 tinygltf:: symbols of its own (see
-# `nm -D --defined-only /usr/lib/x86_64-linux-gnu/libdraco.so | c++filt | grep ' tinygltf::'`).
-# Linking either shared library next to our own build of the header would give two definitions of
-# every tinygltf function, and the dynamic linker would silently let one interpose the other. So:
-#  - tinygltf is compiled exactly once, in src/export/tinygltf_implementation.cpp
-#    (TINYGLTF_IMPLEMENTATION; configuration macros in include/isokit/export/tinygltf.hpp, the only
-#    way any file may include tiny_gltf.h), from the header of libtinygltf-dev; we take
-#    only its include directory and never link TinyGLTF::TinyGLTF (libtinygltf.so);
-#  - draco is linked statically (draco::draco_static, libdraco.a). A static archive contributes only
-#    the members that resolve undefined symbols; the members holding draco's tinygltf copy
-#    (tiny_gltf_utils.cc.o, gltf_decoder.cc.o) belong to draco's own glTF transcoder, which we never
-#    call, so they are not pulled in and our definitions are the only ones.
-# tests/scripts.cmake has a ctest entry (export: one tinygltf) that checks the linked test binary:
-# no libdraco.so / libtinygltf.so in its NEEDED entries and exactly one definition of
-# tinygltf::TinyGLTF::LoadBinaryFromMemory.
-get_target_property(_isokit_tinygltf_inc TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
-if(NOT _isokit_tinygltf_inc)
-  find_path(_isokit_tinygltf_inc tiny_gltf.h REQUIRED)
-endif()
-target_include_directories(isokit_export PRIVATE ${_isokit_tinygltf_inc} ${STB_INCLUDE_DIR})
+# The glTF reader and writer work on nlohmann::json; tinygltf is not part of the product (the tests
+# compile it as an independent second reader, tests/CMakeLists.txt). draco is linked statically
+# (draco::draco_static, libdraco.a): libdraco.so exports a private copy of tinygltf (~80
+# tinygltf:: symbols) that would clash with the tests' copy, while a static archive contributes only
+# the members that resolve undefined symbols, and the members holding that copy
+# (tiny_gltf_utils.cc.o, gltf_decoder.cc.o) belong to draco's own glTF transcoder, which we never
+# call.
+target_include_directories(isokit_export PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(isokit_export
   PUBLIC isokit::core
   PRIVATE draco::draco_static meshoptimizer::meshoptimizer OpenMeshCore nlohmann_json::nlohmann_json)

@@ -24,6 +24,19 @@ isokit_test(samples isokit::samples isokit::gradient)
 isokit_test(gradient isokit::gradient isokit::samples isokit::surface isokit::metrics)
 isokit_test(surface isokit::surface isokit::samples isokit::export)
 isokit_test(export isokit::export isokit::samples isokit::surface)
+# tinygltf, compiled once in tests/export/tinygltf_implementation.cpp from libtinygltf-dev's header:
+# Debian ships it twice, as libtinygltf.so and as a private copy inside libdraco.so, so linking
+# either shared library next to the header's implementation would give two definitions of every
+# tinygltf function. We take only the include directory and link draco statically ("export: one
+# tinygltf" checks the binary).
+if(TARGET test_export)
+  get_target_property(_isokit_tinygltf_inc TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
+  if(NOT _isokit_tinygltf_inc)
+    find_path(_isokit_tinygltf_inc tiny_gltf.h REQUIRED)
+  endif()
+  target_include_directories(test_export PRIVATE ${_isokit_tinygltf_inc})
+  target_link_libraries(test_export PRIVATE draco::draco_static nlohmann_json::nlohmann_json)
+endif()
 isokit_test(render isokit::render isokit::export isokit::samples isokit::surface)
 isokit_test(cli isokit::core)
 if(TARGET test_cli)

@@ -24,11 +24,11 @@ if(ISOKIT_NODE)
   endforeach()
 endif()
 
-# Exactly one tinygltf implementation in a binary that links isokit::export (see
-# libextract/export_deps.cmake): no libdraco.so / libtinygltf.so, one definition of a tinygltf function.
+# Exactly one tinygltf implementation in the test binary that compiles it (see tests/CMakeLists.txt):
+# no libdraco.so / libtinygltf.so, one definition of a tinygltf function; and none in the product.
 add_test(NAME "export: one tinygltf" COMMAND sh -c
-  "! readelf -d \"$0\" | grep -E 'libdraco|libtinygltf' && test \"$(nm -C \"$0\" | grep -c ' T tinygltf::TinyGLTF::LoadBinaryFromMemory')\" = 1"
-  $<TARGET_FILE:test_export>)
+  "! readelf -d \"$0\" | grep -E 'libdraco|libtinygltf' && test \"$(nm -C \"$0\" | grep -c ' T tinygltf::TinyGLTF::LoadBinaryFromMemory')\" = 1 && test \"$(nm -C \"$1\" | grep -c 'tinygltf::')\" = 0"
+  $<TARGET_FILE:test_export> $<TARGET_FILE:isokit>)
 # --- end export ---
 
 # --- renderer (render): isokit render / compare end to end, the report in headless Chromium ---

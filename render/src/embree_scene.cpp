@@ -29,27 +29,19 @@ void grow(Bounds& b, const Vec3& lo, const Vec3& hi) {
     }
 }
 
-bool finite(const Vec3f& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
-
 // Unit normal, or zero for a zero or non-finite input (the tracer then falls back to the face).
 void push_normal(std::vector<float>& out, const Vec3f& n) {
-    const double len = std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]);
+    const double len = length(to_double(n));
     const bool ok = std::isfinite(len) && len > 0;
     for (int k = 0; k < 3; ++k) out.push_back(ok ? static_cast<float>(n[k] / len) : 0.0f);
 }
 
-// Area-weighted vertex normals, for meshes that arrive without any.
-std::vector<Vec3f> area_weighted_normals(const TriangleMesh& mesh) {
-    std::vector<Vec3> acc(mesh.positions.size(), Vec3{0, 0, 0});
-    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-        const std::uint32_t* i = &mesh.indices[3 * t];
-        const Vec3 a = to_double(mesh.positions[i[0]]), b = to_double(mesh.positions[i[1]]),
-                   c = to_double(mesh.positions[i[2]]);
-        const Vec3 n = cross(b - a, c - a);  // length = twice the area
-        for (int k = 0; k < 3; ++k) acc[i[k]] = acc[i[k]] + n;
-    }
-    std::vector<Vec3f> out(acc.size());
-    for (std::size_t v = 0; v < acc.size(); ++v) out[v] = to_float(acc[v]);
+// Area-weighted vertex normals, for meshes that arrive without any; push_normal normalises them, and
+// leaves a vertex without a usable face at zero (the tracer then falls back to the face).
+std::vector<Vec3f> summed_face_normals(const TriangleMesh& mesh) {
+    const std::vector<Vec3> sum = face_normal_sums(mesh.positions, mesh.indices);
+    std::vector<Vec3f> out(sum.size());
+    for (std::size_t v = 0; v < sum.size(); ++v) out[v] = to_float(sum[v]);
     return out;
 }
 
@@ -115,7 +107,7 @@ std::size_t Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> sca
         }
     }
     g->vertices.resize(g->vertices.size() + padding_floats, 0.0f);
-    const std::vector<Vec3f> computed = mesh.normals.empty() ? area_weighted_normals(mesh) : std::vector<Vec3f>{};
+    const std::vector<Vec3f> computed = mesh.normals.empty() ? summed_face_normals(mesh) : std::vector<Vec3f>{};
     const std::vector<Vec3f>& normals = mesh.normals.empty() ? computed : mesh.normals;
     g->normals.reserve(3 * nv + padding_floats);
     for (const Vec3f& n : normals) push_normal(g->normals, n);

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <unordered_map>
 
-#include "isokit/export/draco_encoder.hpp"
+#include "../../libextract/src/export/draco_encoder.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "isokit/gradient/filter.hpp"
 #include "isokit/gradient/gradient_field.hpp"

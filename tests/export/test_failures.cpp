@@ -10,8 +10,8 @@
 
 #include <csignal>
 
+#include "../../libextract/src/export/geometry_view.hpp"
 #include "isokit/error.hpp"
-#include "isokit/export/geometry_view.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "test_meshes.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <cstring>
 #include <nlohmann/json.hpp>
-#include "isokit/export/tinygltf.hpp"
+#include "tinygltf.hpp"
 
 #include "isokit/error.hpp"
 #include "isokit/export/mesh_io.hpp"

@@ -21,10 +21,12 @@ void require_taps(const Kernel& k, const std::vector<double>& expected, double t
         CHECK(k.taps[i] == Approx(expected[i]).margin(tol));
     }
 }
-double ramp_slope(const Kernel& k) {
-    double s = 0;
-    for (int m = -k.radius(); m <= k.radius(); ++m) s += k.at(-m) * m;
-    return s;
+// The kernel applied, as g(i) = sum_m h(-m) v(i + m), to the ramp v(i) = 3 + i at i = 7: an oracle
+// independent of the library's ramp_slope.
+double applied_to_ramp(const Kernel& k) {
+    double g = 0;
+    for (int m = -k.radius(); m <= k.radius(); ++m) g += k.at(-m) * (3.0 + 7 + m);
+    return g;
 }
 }  // namespace
 
@@ -50,12 +52,12 @@ TEST_CASE("normalised kernels give the exact slope of a linear ramp") {
         for (double alpha : {0.0, 1.0, 4.0, 8.0, 16.0, 100.0}) {
             if (M % 4 == 0 && alpha == 0) continue;  // no ramp response at all: refused, tested below
             INFO("M = " << M << ", alpha = " << alpha);
-            CHECK(ramp_slope(goss(M, alpha)) == Approx(1.0).epsilon(1e-12));
+            CHECK(applied_to_ramp(goss(M, alpha)) == Approx(1.0).epsilon(1e-12));
         }
     for (const char* name : {"central", "sobel", "farid5", "farid7", "goss", "goss:0:3", "goss:16:65"}) {
         INFO(name);
         const GradientFilter f = make_filter(parse_filter(name));
-        CHECK(ramp_slope(f.derivative) == Approx(1.0).epsilon(1e-12));
+        CHECK(applied_to_ramp(f.derivative) == Approx(1.0).epsilon(1e-12));
         double sum = 0;
         for (double t : f.smoothing.taps) sum += t;
         CHECK(sum == Approx(1.0).epsilon(1e-12));
@@ -75,7 +77,7 @@ TEST_CASE("Goss taps are finite, odd-symmetric and normalised for every alpha, u
                     double slope = 0, weight = 0;
                     for (int n = -M / 2; n <= M / 2; ++n) slope -= raw.at(n) * n, weight += std::abs(raw.at(n));
                     if (std::abs(slope) <= 1e-3 * weight) {
-                        CHECK_THROWS_WITH(goss(M, alpha, true), Catch::Contains("--raw"));
+                        CHECK_THROWS_WITH(goss(M, alpha, true), Catch::Contains("raw (unnormalised) taps"));
                         continue;
                     }
                 }
@@ -85,7 +87,7 @@ TEST_CASE("Goss taps are finite, odd-symmetric and normalised for every alpha, u
                     REQUIRE(std::isfinite(k.at(n)));
                     CHECK(k.at(n) == -k.at(-n));
                 }
-                if (normalized) CHECK(ramp_slope(k) == Approx(1.0).epsilon(1e-12));
+                if (normalized) CHECK(applied_to_ramp(k) == Approx(1.0).epsilon(1e-12));
             }
         }
 }
@@ -169,7 +171,31 @@ TEST_CASE("filter names parse and bad parameters are refused") {
         INFO(bad);
         CHECK_THROWS_AS(parse_filter(bad), Error);
     }
-    CHECK_THROWS_WITH(goss(5, 4), Catch::Contains("--taps"));
-    CHECK_THROWS_WITH(goss(6, -1), Catch::Contains("--alpha"));
-    CHECK_THROWS_WITH(goss(6, std::nan("")), Catch::Contains("--alpha"));
+    CHECK_THROWS_WITH(goss(5, 4), Catch::Contains("tap count must be odd"));
+    CHECK_THROWS_WITH(goss(6, -1), Catch::Contains("alpha must be finite and >= 0"));
+    CHECK_THROWS_WITH(goss(6, std::nan("")), Catch::Contains("alpha must be finite and >= 0"));
+}
+
+TEST_CASE("filter lists: items in order, an empty item or list refused with its position") {
+    const auto specs = parse_filter_list("central,goss:4:9,zucker-hummel");
+    REQUIRE(specs.size() == 3);
+    CHECK(filter_name(specs[1]) == "goss:4:9");
+    CHECK(specs[2].kind == FilterKind::zucker_hummel);
+    CHECK(split_filter_list("auto,central") == std::vector<std::string>{"auto", "central"});
+    CHECK_THROWS_WITH(parse_filter_list("central,,goss:4"), "filter list 'central,,goss:4': item 2 is empty");
+    CHECK_THROWS_WITH(split_filter_list("central,"), Catch::Contains("item 2 is empty"));
+    CHECK_THROWS_WITH(split_filter_list(""), "the filter list is empty");
+    CHECK_THROWS_WITH(parse_filter_list("central,nonsense"), Catch::Contains("unknown filter 'nonsense'"));
+}
+
+TEST_CASE("derivative_kernel: a stencil seen along one axis, with the ramp slope of the filter") {
+    // Zucker-Hummel: the 3x3x3 stencil summed over y and z is a center difference, slope 1.
+    const Kernel zh = derivative_kernel(make_filter(parse_filter("zucker-hummel")));
+    require_taps(zh, {0.5, 0, -0.5}, 1e-12);
+    CHECK(ramp_slope(zh) == Approx(1.0).epsilon(1e-12));
+    // A separable filter's own derivative taps; raw Goss taps keep the paper's slope.
+    const GradientFilter g = make_filter(parse_filter("goss:4"));
+    CHECK(derivative_kernel(g).taps == g.derivative.taps);
+    CHECK(ramp_slope(central_difference()) == 1.0);
+    CHECK(ramp_slope(goss(6, 4, false)) != Approx(1.0).epsilon(1e-3));
 }

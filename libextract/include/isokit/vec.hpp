@@ -22,6 +22,14 @@ inline Vec3f to_float(const Vec3& a) {
     return {static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2])};
 }
 inline Vec3 to_double(const Vec3f& a) { return {a[0], a[1], a[2]}; }
+inline bool finite(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
+inline bool finite(const Vec3f& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
+// a / |a|, or the zero vector where a has no direction (zero length, or a length that is not finite).
+inline Vec3 normalized_or_zero(const Vec3& a) {
+    const double l = length(a);
+    if (!(l > 0) || !std::isfinite(l)) return {0, 0, 0};
+    return (1.0 / l) * a;
+}
 
 // 3x3 matrix, row-major: m[r][c]. Used for the index-to-world orientation of a volume, whose
 // column c is the world direction of index axis c.

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
+#include "draco_encoder.hpp"
 #include "isokit/error.hpp"
-#include "isokit/export/draco_encoder.hpp"
 
 namespace isokit {
 

@@ -1,4 +1,4 @@
-#include "isokit/export/draco_encoder.hpp"
+#include "draco_encoder.hpp"
 
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>

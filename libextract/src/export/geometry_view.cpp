@@ -1,4 +1,4 @@
-#include "isokit/export/geometry_view.hpp"
+#include "geometry_view.hpp"
 
 #include <cmath>
 

@@ -11,11 +11,11 @@
 #include <set>
 #include <nlohmann/json.hpp>
 
+#include "../io/input_file.hpp"
+#include "draco_encoder.hpp"
+#include "gltf.hpp"
 #include "isokit/error.hpp"
-#include "isokit/export/draco_encoder.hpp"
-#include "isokit/export/gltf.hpp"
-#include "isokit/export/meshopt_encoder.hpp"
-#include "read_whole_file.hpp"
+#include "meshopt_encoder.hpp"
 
 namespace isokit {
 
@@ -66,7 +66,7 @@ public:
     explicit Reader(std::string path) : path_(std::move(path)) {}
 
     MeshFile read() {
-        file_ = read_whole_file(path_);
+        file_ = io::read_whole_file(path_);
         std::string text;
         if (file_.size() >= 4 && std::memcmp(file_.data(), "glTF", 4) == 0) {
             parse_glb(text);
@@ -182,7 +182,7 @@ private:
                 } else {
                     const auto file = std::filesystem::path(path_).parent_path() / percent_decode(uri);
                     try {
-                        const std::vector<char> data = read_whole_file(file.string());
+                        const std::vector<char> data = io::read_whole_file(file.string());
                         out.assign(data.begin(), data.end());
                     } catch (const Error& e) {
                         fail(std::string("buffer ") + std::to_string(i) + ": " + e.what());
@@ -371,27 +371,13 @@ private:
             if (i >= part.positions.size()) fail("an index refers to vertex " + std::to_string(i) + " of " + std::to_string(part.positions.size()));
         if (part.normals.empty()) {
             if (points) fail("points without NORMAL");
-            part.normals.assign(part.positions.size(), Vec3f{0, 0, 0});
-            face_normals(part);
+            part.normals = area_weighted_normals(part.positions, part.indices);
         }
         transform(part, world, unit_normals);
         const auto base = static_cast<std::uint32_t>(out.mesh.positions.size());
         out.mesh.positions.insert(out.mesh.positions.end(), part.positions.begin(), part.positions.end());
         out.mesh.normals.insert(out.mesh.normals.end(), part.normals.begin(), part.normals.end());
         for (auto i : part.indices) out.mesh.indices.push_back(base + i);
-    }
-
-    static void face_normals(TriangleMesh& m) {
-        std::vector<Vec3> sum(m.positions.size(), Vec3{0, 0, 0});
-        for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-            const Vec3 a = to_double(m.positions[m.indices[t]]);
-            const Vec3 n = cross(to_double(m.positions[m.indices[t + 1]]) - a, to_double(m.positions[m.indices[t + 2]]) - a);
-            for (int k = 0; k < 3; ++k) sum[m.indices[t + k]] = sum[m.indices[t + k]] + n;
-        }
-        for (std::size_t i = 0; i < sum.size(); ++i) {
-            const double l = length(sum[i]);
-            m.normals[i] = l > 0 ? to_float((1 / l) * sum[i]) : Vec3f{0, 0, 1};
-        }
     }
 
     // Scene coordinates. An identity transform leaves float data untouched (exact round trips);
@@ -419,8 +405,8 @@ private:
                 const double sign = a * cof[0] + b * cof[1] + c * cof[2] < 0 ? -1.0 : 1.0;
                 for (int r = 0; r < 3; ++r) v[r] = sign * (cof[3 * r] * n[0] + cof[3 * r + 1] * n[1] + cof[3 * r + 2] * n[2]);
             }
-            const double l = length(v);
-            n = l > 0 ? to_float((1 / l) * v) : Vec3f{0, 0, 1};
+            const Vec3 u = normalized_or_zero(v);
+            n = u == Vec3{0, 0, 0} ? Vec3f{0, 0, 1} : to_float(u);
         }
     }
 

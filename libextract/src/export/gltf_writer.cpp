@@ -9,11 +9,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "draco_encoder.hpp"
+#include "gltf.hpp"
 #include "isokit/atomic_file.hpp"
 #include "isokit/error.hpp"
-#include "isokit/export/draco_encoder.hpp"
-#include "isokit/export/gltf.hpp"
-#include "isokit/export/meshopt_encoder.hpp"
+#include "meshopt_encoder.hpp"
 
 namespace isokit {
 

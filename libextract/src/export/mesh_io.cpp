@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "gltf.hpp"
 #include "isokit/error.hpp"
-#include "isokit/export/gltf.hpp"
-#include "isokit/export/openmesh_io.hpp"
-#include "isokit/export/ply.hpp"
+#include "openmesh_io.hpp"
+#include "ply.hpp"
 
 namespace isokit {
 

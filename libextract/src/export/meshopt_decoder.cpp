@@ -1,7 +1,7 @@
 #include <meshoptimizer.h>
 
 #include "isokit/error.hpp"
-#include "isokit/export/meshopt_encoder.hpp"
+#include "meshopt_encoder.hpp"
 
 namespace isokit {
 

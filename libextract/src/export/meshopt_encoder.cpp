@@ -1,4 +1,4 @@
-#include "isokit/export/meshopt_encoder.hpp"
+#include "meshopt_encoder.hpp"
 
 #include <meshoptimizer.h>
 

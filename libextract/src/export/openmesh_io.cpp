@@ -1,4 +1,4 @@
-#include "isokit/export/openmesh_io.hpp"
+#include "openmesh_io.hpp"
 
 // MeshIO must come before the mesh kernel so that the readers/writers register themselves.
 #include <OpenMesh/Core/IO/MeshIO.hh>

@@ -1,7 +1,6 @@
 // A PLY reader general enough for files from other tools (any scalar types, either byte order,
 // ASCII, polygons, extra elements), strict about everything that could make it read out of bounds.
 #include <algorithm>
-#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -11,10 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "../io/byte_swap.hpp"
+#include "../io/input_file.hpp"
 #include "isokit/error.hpp"
-#include "isokit/export/ply.hpp"
-#include "read_whole_file.hpp"
-#include "vertex_normals.hpp"
+#include "isokit/mesh.hpp"
+#include "ply.hpp"
 
 namespace isokit {
 
@@ -63,8 +63,7 @@ double decode(const char* p, Scalar s, bool swap) {
     const std::size_t n = size_of(s);
     unsigned char b[8];
     std::memcpy(b, p, n);
-    if (swap)
-        for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
+    if (swap) io::swap_bytes(b, 1, n);
     switch (s) {
         case Scalar::i8: return static_cast<std::int8_t>(b[0]);
         case Scalar::u8: return b[0];
@@ -94,7 +93,7 @@ public:
     }
 
     bool binary() const { return enc_ != Encoding::ascii; }
-    bool swap() const { return (enc_ == Encoding::big) != (std::endian::native == std::endian::big); }
+    bool swap() const { return binary() && (enc_ == Encoding::big ? Endian::big : Endian::little) != io::native_endian(); }
     // Binary only: the next `n` bytes, which the caller decodes itself; Error if the file is shorter.
     const char* take(std::size_t n) {
         if (data_.size() - pos_ < n) fail("the file ends early (truncated data)");
@@ -153,13 +152,18 @@ std::size_t min_item_bytes(const Element& e, Encoding enc) {
     return n;
 }
 
-}  // namespace
+[[noreturn]] void fail(const std::string& path, const std::string& what) { throw Error(path + ": PLY: " + what); }
 
-MeshFile read_ply(const std::string& path) {
-    const std::vector<char> data = read_whole_file(path);
-    auto fail = [&](const std::string& what) -> void { throw Error(path + ": PLY: " + what); };
+struct Header {
+    Encoding encoding = Encoding::ascii;
+    std::vector<Element> elements;
+    std::string generator;  // the "comment generator ..." line, if any
+    std::size_t body = 0;   // offset of the first byte after end_header
+};
 
-    // Header: lines up to end_header.
+// The header: lines from the "ply" magic up to end_header.
+Header read_header(const std::string& path, const std::vector<char>& data) {
+    Header h;
     std::size_t pos = 0;
     auto next_line = [&](std::string& line) {
         const std::size_t end = std::find(data.begin() + pos, data.end(), '\n') - data.begin();
@@ -170,13 +174,10 @@ MeshFile read_ply(const std::string& path) {
         return true;
     };
     std::string line;
-    if (!next_line(line) || line != "ply") fail("not a PLY file (no 'ply' magic line)");
-    Encoding enc = Encoding::ascii;
+    if (!next_line(line) || line != "ply") fail(path, "not a PLY file (no 'ply' magic line)");
     bool have_format = false;
-    std::vector<Element> elements;
-    MeshFile out;
     for (;;) {
-        if (!next_line(line)) fail("the header has no end_header line");
+        if (!next_line(line)) fail(path, "the header has no end_header line");
         std::istringstream ls(line);
         std::string word;
         ls >> word;
@@ -184,20 +185,18 @@ MeshFile read_ply(const std::string& path) {
         if (word == "comment") {
             std::string key;
             ls >> key;
-            if (key == "generator") {
-                std::getline(ls >> std::ws, out.generator);
-            }
+            if (key == "generator") std::getline(ls >> std::ws, h.generator);
             continue;
         }
         if (word == "obj_info" || word.empty()) continue;
         if (word == "format") {
             std::string f, v;
             ls >> f >> v;
-            if (f == "ascii") enc = Encoding::ascii;
-            else if (f == "binary_little_endian") enc = Encoding::little;
-            else if (f == "binary_big_endian") enc = Encoding::big;
-            else fail("unknown format '" + f + "'");
-            if (v != "1.0") fail("unsupported format version '" + v + "'");
+            if (f == "ascii") h.encoding = Encoding::ascii;
+            else if (f == "binary_little_endian") h.encoding = Encoding::little;
+            else if (f == "binary_big_endian") h.encoding = Encoding::big;
+            else fail(path, "unknown format '" + f + "'");
+            if (v != "1.0") fail(path, "unsupported format version '" + v + "'");
             have_format = true;
         } else if (word == "element") {
             Element e;
@@ -205,10 +204,10 @@ MeshFile read_ply(const std::string& path) {
             ls >> e.name >> count;
             const auto r = std::from_chars(count.data(), count.data() + count.size(), e.count);
             if (e.name.empty() || r.ec != std::errc() || r.ptr != count.data() + count.size())
-                fail("bad element line '" + line + "'");
-            elements.push_back(e);
+                fail(path, "bad element line '" + line + "'");
+            h.elements.push_back(e);
         } else if (word == "property") {
-            if (elements.empty()) fail("property before any element: '" + line + "'");
+            if (h.elements.empty()) fail(path, "property before any element: '" + line + "'");
             Property p;
             std::string t;
             ls >> t;
@@ -218,157 +217,206 @@ MeshFile read_ply(const std::string& path) {
                 p.list = true;
                 if (!parse_scalar(ct, p.count_type) || !parse_scalar(it, p.type) || p.name.empty() ||
                     p.count_type == Scalar::f32 || p.count_type == Scalar::f64)
-                    fail("bad list property '" + line + "'");
+                    fail(path, "bad list property '" + line + "'");
             } else {
                 ls >> p.name;
-                if (!parse_scalar(t, p.type) || p.name.empty()) fail("bad property '" + line + "'");
+                if (!parse_scalar(t, p.type) || p.name.empty()) fail(path, "bad property '" + line + "'");
             }
-            elements.back().properties.push_back(p);
+            h.elements.back().properties.push_back(p);
         } else {
-            fail("unknown header line '" + line + "'");
+            fail(path, "unknown header line '" + line + "'");
         }
     }
-    if (!have_format) fail("the header has no format line");
+    if (!have_format) fail(path, "the header has no format line");
+    h.body = pos;
+    return h;
+}
 
-    Body body(path, data, pos, enc);
-    bool have_faces = false;
-    bool have_normals = false;
-    for (const Element& e : elements) {
-        // Refuse counts the file cannot hold before allocating for them.
-        const std::size_t item = std::max<std::size_t>(1, min_item_bytes(e, enc));
-        if (e.count > (body.remaining() + (enc == Encoding::ascii ? 1 : 0)) / item)
-            fail("element '" + e.name + "' declares " + std::to_string(e.count) + " items but the file has only " +
-                 std::to_string(body.remaining()) + " bytes left");
-        if (e.name == "vertex") {
-            int slot[6] = {-1, -1, -1, -1, -1, -1};
-            const char* names[6] = {"x", "y", "z", "nx", "ny", "nz"};
-            for (std::size_t k = 0; k < e.properties.size(); ++k)
-                for (int s = 0; s < 6; ++s)
-                    if (e.properties[k].name == names[s] && !e.properties[k].list) slot[s] = static_cast<int>(k);
-            if (slot[0] < 0 || slot[1] < 0 || slot[2] < 0) fail("vertex element lacks x, y or z");
-            have_normals = slot[3] >= 0 && slot[4] >= 0 && slot[5] >= 0;
-            if (e.count > 0xFFFFFFFFull) fail("more vertices than u32 indices can address");
-            out.mesh.positions.resize(e.count);
-            out.mesh.normals.assign(have_normals ? e.count : 0, Vec3f{0, 0, 0});
-            const bool fixed_records = body.binary() && std::none_of(e.properties.begin(), e.properties.end(),
-                                                                     [](const Property& p) { return p.list; });
-            if (fixed_records) {
-                // Binary vertices without lists have one record size: decode the wanted fields at
-                // their offsets (a 1M-vertex file must not cost a call per property).
-                std::size_t record = 0, offset[6] = {0, 0, 0, 0, 0, 0};
-                Scalar type[6] = {};
-                for (std::size_t k = 0; k < e.properties.size(); ++k) {
-                    for (int s = 0; s < 6; ++s)
-                        if (slot[s] == static_cast<int>(k)) offset[s] = record, type[s] = e.properties[k].type;
-                    record += size_of(e.properties[k].type);
-                }
-                const int fields = have_normals ? 6 : 3;
-                const bool swap = body.swap();
-                const char* base = body.take(record * e.count);  // the count check above bounds this
-                for (std::uint64_t i = 0; i < e.count; ++i) {
-                    const char* rec = base + i * record;
-                    float v[6] = {0, 0, 0, 0, 0, 0};
-                    for (int s = 0; s < fields; ++s) {
-                        v[s] = static_cast<float>(decode(rec + offset[s], type[s], swap));
-                        if (!std::isfinite(v[s])) fail("vertex " + std::to_string(i) + " is not finite");
-                    }
-                    out.mesh.positions[i] = {v[0], v[1], v[2]};
-                    if (have_normals) out.mesh.normals[i] = {v[3], v[4], v[5]};
-                }
+// Refuses counts the file cannot hold before anything is allocated for them.
+void check_count(const Element& e, const Body& body, Encoding enc) {
+    const std::size_t item = std::max<std::size_t>(1, min_item_bytes(e, enc));
+    if (e.count > (body.remaining() + (enc == Encoding::ascii ? 1 : 0)) / item)
+        body.fail("element '" + e.name + "' declares " + std::to_string(e.count) + " items but the file has only " +
+                  std::to_string(body.remaining()) + " bytes left");
+}
+
+// Skips one item's properties (lists included).
+void skip_item(const Element& e, Body& body, const std::string& where) {
+    for (const Property& p : e.properties) {
+        if (!p.list) {
+            body.next(p.type);
+            continue;
+        }
+        const std::uint64_t n = list_length(body.next(p.count_type), body, where);
+        for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
+    }
+}
+
+// Where x y z nx ny nz sit among the vertex properties (-1: absent).
+struct VertexSlots {
+    int slot[6] = {-1, -1, -1, -1, -1, -1};
+    bool normals() const { return slot[3] >= 0 && slot[4] >= 0 && slot[5] >= 0; }
+};
+
+// Binary vertices without lists have one record size: decode the wanted fields at their offsets
+// (a 1M-vertex file must not cost a call per property).
+void read_vertex_records(const Element& e, const VertexSlots& vs, Body& body, TriangleMesh& mesh) {
+    std::size_t record = 0, offset[6] = {0, 0, 0, 0, 0, 0};
+    Scalar type[6] = {};
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        for (int s = 0; s < 6; ++s)
+            if (vs.slot[s] == static_cast<int>(k)) offset[s] = record, type[s] = e.properties[k].type;
+        record += size_of(e.properties[k].type);
+    }
+    const bool normals = vs.normals();
+    const int fields = normals ? 6 : 3;
+    const bool swap = body.swap();
+    const char* base = body.take(record * e.count);  // check_count bounds this
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+        const char* rec = base + i * record;
+        float v[6] = {0, 0, 0, 0, 0, 0};
+        for (int s = 0; s < fields; ++s) {
+            v[s] = static_cast<float>(decode(rec + offset[s], type[s], swap));
+            if (!std::isfinite(v[s])) body.fail("vertex " + std::to_string(i) + " is not finite");
+        }
+        mesh.positions[i] = {v[0], v[1], v[2]};
+        if (normals) mesh.normals[i] = {v[3], v[4], v[5]};
+    }
+}
+
+// Any vertex layout, one value at a time (ASCII, or binary with list properties).
+void read_vertex_values(const Element& e, const VertexSlots& vs, Body& body, TriangleMesh& mesh) {
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+        double v[6] = {0, 0, 0, 0, 0, 0};
+        for (std::size_t k = 0; k < e.properties.size(); ++k) {
+            const Property& p = e.properties[k];
+            if (p.list) {
+                const std::uint64_t n = list_length(body.next(p.count_type), body, "vertex " + std::to_string(i));
+                for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
                 continue;
             }
-            for (std::uint64_t i = 0; i < e.count; ++i) {
-                double v[6] = {0, 0, 0, 0, 0, 0};
-                for (std::size_t k = 0; k < e.properties.size(); ++k) {
-                    const Property& p = e.properties[k];
-                    double value = 0;
-                    if (p.list) {
-                        const std::uint64_t n = list_length(body.next(p.count_type), body, "vertex " + std::to_string(i));
-                        for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
-                        continue;
-                    }
-                    value = body.next(p.type);
-                    for (int s = 0; s < 6; ++s)
-                        if (slot[s] == static_cast<int>(k)) v[s] = value;
-                }
-                for (int s = 0; s < 6; ++s)
-                    if (!std::isfinite(static_cast<float>(v[s]))) fail("vertex " + std::to_string(i) + " is not finite");
-                out.mesh.positions[i] = {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
-                if (have_normals)
-                    out.mesh.normals[i] = {static_cast<float>(v[3]), static_cast<float>(v[4]), static_cast<float>(v[5])};
+            const double value = body.next(p.type);
+            for (int s = 0; s < 6; ++s)
+                if (vs.slot[s] == static_cast<int>(k)) v[s] = value;
+        }
+        for (int s = 0; s < 6; ++s)
+            if (!std::isfinite(static_cast<float>(v[s]))) body.fail("vertex " + std::to_string(i) + " is not finite");
+        mesh.positions[i] = {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+        if (vs.normals())
+            mesh.normals[i] = {static_cast<float>(v[3]), static_cast<float>(v[4]), static_cast<float>(v[5])};
+    }
+}
+
+// The vertex element: positions, and normals when it has all of nx ny nz. Returns whether it had.
+bool read_vertices(const Element& e, Body& body, TriangleMesh& mesh) {
+    VertexSlots vs;
+    const char* names[6] = {"x", "y", "z", "nx", "ny", "nz"};
+    for (std::size_t k = 0; k < e.properties.size(); ++k)
+        for (int s = 0; s < 6; ++s)
+            if (e.properties[k].name == names[s] && !e.properties[k].list) vs.slot[s] = static_cast<int>(k);
+    if (vs.slot[0] < 0 || vs.slot[1] < 0 || vs.slot[2] < 0) body.fail("vertex element lacks x, y or z");
+    if (e.count > 0xFFFFFFFFull) body.fail("more vertices than u32 indices can address");
+    mesh.positions.resize(e.count);
+    mesh.normals.assign(vs.normals() ? e.count : 0, Vec3f{0, 0, 0});
+    const bool fixed_records =
+        body.binary() && std::none_of(e.properties.begin(), e.properties.end(), [](const Property& p) { return p.list; });
+    if (fixed_records) read_vertex_records(e, vs, body, mesh);
+    else read_vertex_values(e, vs, body, mesh);
+    return vs.normals();
+}
+
+// Appends the fan triangulation of one polygon (it keeps a convex polygon's orientation).
+void add_fan(const std::vector<std::uint32_t>& poly, std::vector<std::uint32_t>& indices) {
+    for (std::size_t j = 1; j + 1 < poly.size(); ++j) indices.insert(indices.end(), {poly[0], poly[j], poly[j + 1]});
+}
+
+// A vertex index read from the file, checked against the vertex count.
+std::uint32_t vertex_index(double v, std::uint64_t vertices, std::uint64_t face, const Body& body) {
+    if (!(v >= 0 && v < static_cast<double>(vertices)))
+        body.fail("face " + std::to_string(face) + " refers to vertex " + number_text(v) + " of " +
+                  std::to_string(vertices));
+    return static_cast<std::uint32_t>(v);
+}
+
+// Binary faces holding only the index list (what isokit and most tools write): decoded directly.
+void read_index_lists(const Element& e, Body& body, TriangleMesh& mesh, std::vector<std::uint32_t>& poly) {
+    const Property& p = e.properties[0];
+    const std::size_t cs = size_of(p.count_type), is = size_of(p.type);
+    const bool swap = body.swap();
+    const std::uint64_t nv = mesh.positions.size();
+    for (std::uint64_t f = 0; f < e.count; ++f) {
+        const std::uint64_t n = list_length(decode(body.take(cs), p.count_type, swap), body, "face " + std::to_string(f));
+        if (n < 3) body.fail("face " + std::to_string(f) + " has " + std::to_string(n) + " vertices");
+        if (n > body.remaining() / is) body.fail("the file ends early (truncated data)");
+        const char* q = body.take(n * is);
+        poly.clear();
+        for (std::uint64_t j = 0; j < n; ++j) poly.push_back(vertex_index(decode(q + j * is, p.type, swap), nv, f, body));
+        add_fan(poly, mesh.indices);
+    }
+}
+
+// Any face layout, one value at a time; properties other than the index list are skipped.
+void read_face_values(const Element& e, std::size_t slot, Body& body, TriangleMesh& mesh,
+                      std::vector<std::uint32_t>& poly) {
+    const std::uint64_t nv = mesh.positions.size();
+    for (std::uint64_t f = 0; f < e.count; ++f) {
+        for (std::size_t k = 0; k < e.properties.size(); ++k) {
+            const Property& p = e.properties[k];
+            if (!p.list) {
+                body.next(p.type);
+                continue;
             }
+            const std::uint64_t n = list_length(body.next(p.count_type), body, "face " + std::to_string(f));
+            if (k != slot) {
+                for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
+                continue;
+            }
+            if (n < 3) body.fail("face " + std::to_string(f) + " has " + std::to_string(n) + " vertices");
+            poly.clear();
+            for (std::uint64_t j = 0; j < n; ++j) poly.push_back(vertex_index(body.next(p.type), nv, f, body));
+            add_fan(poly, mesh.indices);
+        }
+    }
+}
+
+// The face element: polygons fan-triangulated into mesh.indices.
+void read_faces(const Element& e, Body& body, TriangleMesh& mesh) {
+    int slot = -1;
+    for (std::size_t k = 0; k < e.properties.size(); ++k)
+        if (e.properties[k].list && (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
+            slot = static_cast<int>(k);
+    if (slot < 0) body.fail("face element lacks a vertex_indices list");
+    const Scalar it = e.properties[static_cast<std::size_t>(slot)].type;
+    if (it == Scalar::f32 || it == Scalar::f64) body.fail("vertex_indices must be integers");
+    mesh.indices.reserve(std::min<std::uint64_t>(e.count, 1u << 26) * 3);
+    std::vector<std::uint32_t> poly;
+    if (body.binary() && e.properties.size() == 1) read_index_lists(e, body, mesh, poly);
+    else read_face_values(e, static_cast<std::size_t>(slot), body, mesh, poly);
+}
+
+}  // namespace
+
+MeshFile read_ply(const std::string& path) {
+    const std::vector<char> data = io::read_whole_file(path);
+    const Header header = read_header(path, data);
+    MeshFile out;
+    out.generator = header.generator;
+    Body body(path, data, header.body, header.encoding);
+    bool have_faces = false, have_normals = false;
+    for (const Element& e : header.elements) {
+        check_count(e, body, header.encoding);
+        if (e.name == "vertex") {
+            have_normals = read_vertices(e, body, out.mesh);
         } else if (e.name == "face") {
             have_faces = true;
-            int slot = -1;
-            for (std::size_t k = 0; k < e.properties.size(); ++k)
-                if (e.properties[k].list && (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
-                    slot = static_cast<int>(k);
-            if (slot < 0) fail("face element lacks a vertex_indices list");
-            const Scalar it = e.properties[slot].type;
-            if (it == Scalar::f32 || it == Scalar::f64) fail("vertex_indices must be integers");
-            out.mesh.indices.reserve(std::min<std::uint64_t>(e.count, 1u << 26) * 3);
-            const std::uint64_t nv = out.mesh.positions.size();
-            if (body.binary() && e.properties.size() == 1) {
-                // Only the index list (what isokit and most tools write): decode it directly.
-                const Property& p = e.properties[0];
-                const std::size_t cs = size_of(p.count_type), is = size_of(p.type);
-                const bool swap = body.swap();
-                for (std::uint64_t f = 0; f < e.count; ++f) {
-                    const std::uint64_t n = list_length(decode(body.take(cs), p.count_type, swap), body, "face " + std::to_string(f));
-                    if (n < 3) fail("face " + std::to_string(f) + " has " + std::to_string(n) + " vertices");
-                    if (n > body.remaining() / is) fail("the file ends early (truncated data)");
-                    const char* q = body.take(n * is);
-                    std::uint32_t first = 0, prev = 0;
-                    for (std::uint64_t j = 0; j < n; ++j) {
-                        const double v = decode(q + j * is, p.type, swap);
-                        if (!(v >= 0 && v < static_cast<double>(nv)))
-                            fail("face " + std::to_string(f) + " refers to vertex " +
-                                 number_text(v) + " of " + std::to_string(nv));
-                        const auto id = static_cast<std::uint32_t>(v);
-                        // Fan triangulation keeps a convex polygon's orientation.
-                        if (j == 0) first = id;
-                        else if (j >= 2) out.mesh.indices.insert(out.mesh.indices.end(), {first, prev, id});
-                        prev = id;
-                    }
-                }
-                continue;
-            }
-            std::vector<std::uint32_t> poly;
-            for (std::uint64_t f = 0; f < e.count; ++f) {
-                for (std::size_t k = 0; k < e.properties.size(); ++k) {
-                    const Property& p = e.properties[k];
-                    if (!p.list) { body.next(p.type); continue; }
-                    const std::uint64_t n = list_length(body.next(p.count_type), body, "face " + std::to_string(f));
-                    if (static_cast<int>(k) != slot) {
-                        for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
-                        continue;
-                    }
-                    if (n < 3) fail("face " + std::to_string(f) + " has " + std::to_string(n) + " vertices");
-                    poly.clear();
-                    for (std::uint64_t j = 0; j < n; ++j) {
-                        const double v = body.next(p.type);
-                        if (!(v >= 0 && v < static_cast<double>(out.mesh.positions.size())))
-                            fail("face " + std::to_string(f) + " refers to vertex " + number_text(v) +
-                                 " of " + std::to_string(out.mesh.positions.size()));
-                        poly.push_back(static_cast<std::uint32_t>(v));
-                    }
-                    // Fan triangulation keeps a convex polygon's orientation.
-                    for (std::size_t j = 1; j + 1 < poly.size(); ++j)
-                        out.mesh.indices.insert(out.mesh.indices.end(), {poly[0], poly[j], poly[j + 1]});
-                }
-            }
+            read_faces(e, body, out.mesh);
         } else {
-            for (std::uint64_t i = 0; i < e.count; ++i)
-                for (const Property& p : e.properties) {
-                    if (!p.list) { body.next(p.type); continue; }
-                    const std::uint64_t n = list_length(body.next(p.count_type), body, "element '" + e.name + "'");
-                    for (std::uint64_t j = 0; j < n; ++j) body.next(p.type);
-                }
+            for (std::uint64_t i = 0; i < e.count; ++i) skip_item(e, body, "element '" + e.name + "'");
         }
     }
     out.points = !have_faces;
     if (!have_normals) {
-        if (out.points && !out.mesh.positions.empty()) fail("a point cloud without normals (nx ny nz)");
+        if (out.points && !out.mesh.positions.empty()) fail(path, "a point cloud without normals (nx ny nz)");
         out.mesh.normals = area_weighted_normals(out.mesh.positions, out.mesh.indices);
     }
     return out;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "isokit/atomic_file.hpp"
-#include "isokit/export/ply.hpp"
+#include "ply.hpp"
 
 namespace isokit {
 

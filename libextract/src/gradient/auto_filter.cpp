@@ -32,7 +32,7 @@ double predicted_error(const AutoFilterModelEntry& e, const NoiseEstimate& est) 
 
 AutoFilterChoice choose_filter(const NoiseEstimate& estimate) {
     const auto model = auto_filter_model();
-    if (model.empty()) throw Error("--gradient auto: no calibrated model is compiled in");
+    if (model.empty()) throw Error("automatic filter choice: no calibrated model is compiled in");
     AutoFilterChoice c;
     c.estimate = estimate;
     for (const auto& e : model) c.ranking.push_back({e.filter, predicted_error(e, estimate)});

@@ -107,7 +107,8 @@ int GradientFilter::radius() const {
 }
 
 GradientFilter make_filter(const FilterSpec& spec) {
-    if (spec.raw && spec.kind != FilterKind::goss) throw Error("--raw: only the Goss filter has raw taps");
+    if (spec.raw && spec.kind != FilterKind::goss)
+        throw Error("filter " + std::string(kind_name(spec.kind)) + ": only the Goss filter has raw (unnormalised) taps");
     if (!(spec.cross_sigma >= 0) || !std::isfinite(spec.cross_sigma) || spec.cross_sigma > 64)
         throw Error("cross smoothing sigma must be finite, >= 0 and <= 64");
     GradientFilter f;
@@ -117,7 +118,7 @@ GradientFilter make_filter(const FilterSpec& spec) {
         case FilterKind::central: f.derivative = central_difference(); break;
         case FilterKind::goss:
             if (spec.taps < 3 || spec.taps % 2 == 0 || spec.taps > 257)
-                throw Error("--taps: must be odd, between 3 and 257, got " + std::to_string(spec.taps));
+                throw Error("Goss filter: the tap count must be odd, between 3 and 257, got " + std::to_string(spec.taps));
             f.derivative = goss(spec.taps - 1, spec.alpha, !spec.raw);
             break;
         case FilterKind::sobel:
@@ -179,8 +180,37 @@ FilterSpec parse_filter(std::string_view text) {
             throw Error("filter '" + std::string(text) + "': taps must be a whole odd number");
         spec.taps = static_cast<int>(taps);
     }
-    make_filter(spec);  // validates the ranges with messages naming the option
+    make_filter(spec);  // validates the ranges
     return spec;
+}
+
+std::vector<std::string> split_filter_list(std::string_view list) {
+    if (list.empty()) throw Error("the filter list is empty");
+    std::vector<std::string> items;
+    const auto parts = split(list, ',');
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        // An empty item is a typo ("central,,goss:4"), never a request for a default filter.
+        if (parts[i].empty())
+            throw Error("filter list '" + std::string(list) + "': item " + std::to_string(i + 1) + " is empty");
+        items.emplace_back(parts[i]);
+    }
+    return items;
+}
+
+std::vector<FilterSpec> parse_filter_list(std::string_view list) {
+    std::vector<FilterSpec> specs;
+    for (const std::string& item : split_filter_list(list)) specs.push_back(parse_filter(item));
+    return specs;
+}
+
+Kernel derivative_kernel(const GradientFilter& f) {
+    if (f.separable) return f.derivative;
+    Kernel k;
+    k.taps.assign(3, 0.0);
+    for (int dz = 0; dz < 3; ++dz)
+        for (int dy = 0; dy < 3; ++dy)
+            for (int dx = 0; dx < 3; ++dx) k.taps[static_cast<std::size_t>(2 - dx)] += f.stencil[dz][dy][dx];
+    return k;  // h(n) weighs v(i - n): offset dx = -n
 }
 
 }  // namespace isokit

@@ -10,14 +10,11 @@ namespace isokit {
 
 double goss_log_window(int n, int M, double alpha);  // kaiser_window.cpp
 
-namespace {
-// Response of a kernel to the unit ramp v(i) = i: g = sum_m h(-m) m (the paper's convolution).
 double ramp_slope(const Kernel& k) {
     double s = 0;
     for (int m = -k.radius(); m <= k.radius(); ++m) s += k.at(-m) * m;
     return s;
 }
-}  // namespace
 
 Kernel central_difference() { return Kernel{{0.5, 0.0, -0.5}}; }
 
@@ -42,11 +39,11 @@ Kernel normalized_smoothing(Kernel k) {
 // Gradient Filter" equation; (-1)^n / n exactly, no cosine evaluated) times the Kaiser window.
 Kernel goss(int M, double alpha, bool normalized) {
     if (M < 2 || M % 2 != 0)
-        throw Error("--taps: Goss filter needs an odd tap count of at least 3 (M = taps - 1 even), got " +
+        throw Error("Goss filter: the tap count must be odd and at least 3 (M = taps - 1 even), got " +
                     std::to_string(M + 1));
     if (!(alpha >= 0) || !std::isfinite(alpha)) {
         std::ostringstream m;
-        m << "--alpha: must be finite and >= 0, got " << alpha;
+        m << "Goss filter: alpha must be finite and >= 0, got " << alpha;
         throw Error(m.str());
     }
     const int r = M / 2;
@@ -70,10 +67,10 @@ Kernel goss(int M, double alpha, bool normalized) {
     const double slope = ramp_slope(k);
     if (!(std::abs(slope) > 1e-3 * weight)) {
         std::ostringstream m;
-        m << "--alpha/--taps: the Goss filter with " << M + 1 << " taps and alpha " << alpha
+        m << "the Goss filter with " << M + 1 << " taps and alpha " << alpha
           << " has (almost) no response to a linear ramp, so it cannot be normalised: with (taps - 1) / 2 "
              "even the truncated ideal derivative cancels itself; use a larger alpha, "
-          << M + 3 << " taps, or --raw";
+          << M + 3 << " taps, or the raw (unnormalised) taps";
         throw Error(m.str());
     }
     return normalized_derivative(std::move(k));

@@ -49,4 +49,11 @@ void InputFile::read_exact(void* out, std::size_t n, const char* what) {
                     " bytes (" + std::to_string(n - got) + " missing)");
 }
 
+std::vector<char> read_whole_file(const std::string& path) {
+    InputFile file(path);
+    std::vector<char> data(static_cast<std::size_t>(file.size()));
+    file.read_exact(data.data(), data.size(), "the file");
+    return data;
+}
+
 }  // namespace isokit::io

@@ -1,10 +1,12 @@
 #pragma once
 // A regular file opened for reading, with its size known up front so that every reader can check
-// header fields against the bytes really present before it allocates anything.
+// header fields against the bytes really present before it allocates anything. The one binary
+// input layer of the volume readers (io) and the mesh readers (export).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace isokit::io {
 
@@ -36,5 +38,9 @@ private:
     std::FILE* file_ = nullptr;
     std::uint64_t size_ = 0;
 };
+
+// The whole of a regular file, for the readers that parse in memory (PLY, glTF, in the export
+// module). Throws Error like InputFile, and if the file is shorter than its size said.
+std::vector<char> read_whole_file(const std::string& path);
 
 }  // namespace isokit::io

@@ -18,8 +18,6 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-bool finite(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
-
 }  // namespace
 
 std::vector<FilterSpec> default_benchmark_filters() {
@@ -44,31 +42,6 @@ std::vector<FilterSpec> default_benchmark_filters() {
     return list;
 }
 
-std::vector<FilterSpec> parse_filter_list(const std::string& list) {
-    std::vector<FilterSpec> out;
-    std::size_t start = 0;
-    while (true) {
-        const std::size_t comma = list.find(',', start);
-        const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        if (item.empty()) throw Error("--filters: empty item in '" + list + "'");
-        out.push_back(parse_filter(item));
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-    }
-    return out;
-}
-
-AngularErrorStats normal_error(const TriangleMesh& mesh, const GradientFunction& truth) {
-    std::vector<double> errors;
-    errors.reserve(mesh.vertex_count());
-    for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
-        const Vec3 g = truth(to_double(mesh.positions[i]));
-        if (!finite(g) || !(length(g) > 0)) continue;
-        errors.push_back(angle_degrees(to_double(mesh.normals[i]), -1.0 * g));
-    }
-    return summarize(std::move(errors));
-}
-
 void mark_pareto_front(std::vector<FilterBenchmarkRow>& rows) {
     for (auto& r : rows) {
         r.pareto = false;
@@ -89,8 +62,9 @@ void mark_pareto_front(std::vector<FilterBenchmarkRow>& rows) {
 
 FilterBenchmark benchmark_filters(const Volume& volume, double iso, const std::vector<FilterSpec>& filters,
                                   const GradientFunction& truth, const FilterBenchmarkOptions& options) {
-    if (options.repeat < 1) throw Error("--repeat: must be at least 1, got " + std::to_string(options.repeat));
-    if (!std::isfinite(iso)) throw Error("--iso: must be finite");
+    if (options.repeat < 1)
+        throw Error("filter benchmark: the repeat count must be at least 1, got " + std::to_string(options.repeat));
+    if (!std::isfinite(iso)) throw Error("filter benchmark: the iso value must be finite");
     FilterBenchmark out;
     out.iso = iso;
     out.repeat = options.repeat;
@@ -121,7 +95,10 @@ FilterBenchmark benchmark_filters(const Volume& volume, double iso, const std::v
         row.vertices = mesh.vertex_count();
         row.triangles = mesh.triangle_count();
         row.vertices_per_second = row.seconds > 0 ? double(row.vertices) / row.seconds : 0.0;
-        if (truth && mesh.vertex_count() > 0) row.error = normal_error(mesh, truth);  // none for an empty surface
+        if (truth) {
+            const NormalErrors e = normal_errors(mesh.positions, mesh.normals, truth, options.threads);
+            if (e.stats.count > 0) row.error = e.stats;  // an empty surface has no error (not one of 0)
+        }
         out.rows.push_back(std::move(row));
     }
     mark_pareto_front(out.rows);

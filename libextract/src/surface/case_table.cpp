@@ -245,8 +245,10 @@ struct Builder {
         return best;
     }
 
-    CaseEntry entry(int cs, const std::array<bool, 6>& inside_joined) {
-        CaseEntry out;
+    // The contour segments on the six faces, linked edge to edge (next / prev), each oriented so
+    // that, seen from outside the cell, the inside lies to its right: the winding that makes the
+    // closing disks counter-clockwise seen from lower values.
+    void link_face_segments(int cs, const std::array<bool, 6>& inside_joined) {
         auto in = [&](int c) { return ((cs >> c) & 1) != 0; };
         next.fill(-1);
         prev.fill(-1);
@@ -281,8 +283,6 @@ struct Builder {
                 const P3 side{normal[1] * dv[2] - normal[2] * dv[1], normal[2] * dv[0] - normal[0] * dv[2],
                               normal[0] * dv[1] - normal[1] * dv[0]};
                 const double sgn = side[0] * (rc[0] - ma[0]) + side[1] * (rc[1] - ma[1]) + side[2] * (rc[2] - ma[2]);
-                // Seen from outside the cell, the inside lies to the right of the segment: that is
-                // the winding which makes the closing disks counter-clockwise seen from lower values.
                 if (sgn > 0) std::swap(s[0], s[1]);
                 if (next[s[0]] != -1 || prev[s[1]] != -1)
                     throw Error("marching cubes case table: inconsistent contour segments");
@@ -290,8 +290,11 @@ struct Builder {
                 prev[s[1]] = s[0];
             }
         }
-        // Cycles.
-        std::vector<std::vector<int>> cycles;
+    }
+
+    // The closed contours, each as its edges in order along next.
+    std::vector<std::vector<int>> cycles() const {
+        std::vector<std::vector<int>> out;
         std::array<bool, 12> seen{};
         for (int e = 0; e < 12; ++e) {
             if (next[e] < 0 || seen[e]) continue;
@@ -301,12 +304,16 @@ struct Builder {
                 seen[x] = true;
                 cyc.push_back(x);
             }
-            cycles.push_back(std::move(cyc));
+            out.push_back(std::move(cyc));
         }
-        out.cycle_count = std::uint8_t(cycles.size());
+        return out;
+    }
 
-        // Regions of each sign on the cube surface: corners joined along an edge of equal signs or
-        // across an ambiguous face along the diagonal its decider joined.
+    // Regions of each sign on the cube surface (out.corner_component) and, per region, the one
+    // cycle bounding it (out.inside_cycle / outside_cycle); cyc_in / cyc_out: each cycle's regions.
+    void bound_regions(int cs, const std::array<bool, 6>& inside_joined, const std::vector<std::vector<int>>& cycles,
+                       CaseEntry& out, std::vector<int>& cyc_in, std::vector<int>& cyc_out) const {
+        auto in = [&](int c) { return ((cs >> c) & 1) != 0; };
         std::array<int, 8> parent;
         std::iota(parent.begin(), parent.end(), 0);
         auto find = [&](int x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
@@ -330,7 +337,8 @@ struct Builder {
             if (root_id[r] < 0) root_id[r] = ncomp[in(c)]++;
             out.corner_component[c] = std::int8_t(root_id[r]);
         }
-        std::vector<int> cyc_in(cycles.size()), cyc_out(cycles.size());
+        cyc_in.assign(cycles.size(), 0);
+        cyc_out.assign(cycles.size(), 0);
         std::array<int, 8> count_in{}, count_out{};
         out.inside_cycle.fill(-1);
         out.outside_cycle.fill(-1);
@@ -346,9 +354,12 @@ struct Builder {
             if (count_in[c] != 1) out.inside_cycle[c] = -1;
             if (count_out[c] != 1) out.outside_cycle[c] = -1;
         }
+    }
 
-        for (const auto& cyc : cycles) disk(cyc, out.disks);
-
+    // The alternatives to separate disks: a tube joining two cycles that bound the same region,
+    // the other cycles closed by disks.
+    void add_tubes(const std::vector<std::vector<int>>& cycles, const std::vector<int>& cyc_in,
+                   const std::vector<int>& cyc_out, CaseEntry& out) {
         out.tube.fill(-1);
         for (std::size_t ci = 0; ci < cycles.size(); ++ci) {
             for (std::size_t cj = ci + 1; cj < cycles.size(); ++cj) {
@@ -369,6 +380,17 @@ struct Builder {
                 out.may_tunnel = true;
             }
         }
+    }
+
+    CaseEntry entry(int cs, const std::array<bool, 6>& inside_joined) {
+        CaseEntry out;
+        link_face_segments(cs, inside_joined);
+        const std::vector<std::vector<int>> cyc = cycles();
+        out.cycle_count = std::uint8_t(cyc.size());
+        std::vector<int> cyc_in, cyc_out;
+        bound_regions(cs, inside_joined, cyc, out, cyc_in, cyc_out);
+        for (const auto& c : cyc) disk(c, out.disks);
+        add_tubes(cyc, cyc_in, cyc_out, out);
         return out;
     }
 };

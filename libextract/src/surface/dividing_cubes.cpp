@@ -77,10 +77,8 @@ struct SlabResult {
 // unless they balance exactly.
 Vec3 outward_normal(const detail::TrilinearCell& cell, double u, double v, double w, double iso) {
     auto unit = [](const Vec3& g, Vec3& out) {
-        const double len = length(g);
-        if (!(len > 0) || !std::isfinite(len)) return false;
-        out = (-1.0 / len) * g;
-        return true;
+        out = normalized_or_zero(-1.0 * g);
+        return out != Vec3{0, 0, 0};
     };
     Vec3 n{};
     if (unit(cell.interpolated_gradient(u, v, w), n)) return n;

@@ -78,11 +78,7 @@ void allocate(V& v, std::size_t n) {
     v.resize(n);
 }
 
-inline Vec3f unit_or_zero(const Vec3& g) {
-    const double len = length(g);
-    if (!(len > 0) || !std::isfinite(len)) return {0.f, 0.f, 0.f};
-    return to_float((-1.0 / len) * g);
-}
+inline Vec3f unit_or_zero(const Vec3& g) { return to_float(normalized_or_zero(-1.0 * g)); }
 
 template <class T>
 class Extractor {
@@ -409,20 +405,7 @@ private:
         for (std::size_t v = 0; v < normals.size(); ++v)
             if (normals[v] == Vec3f{0.f, 0.f, 0.f}) ids.push_back(std::uint32_t(v));
         if (ids.empty()) return;
-        std::vector<Vec3> acc(ids.size(), Vec3{0, 0, 0});
-        const std::size_t nt = indices.size() / 3;
-        for (std::size_t t = 0; t < nt; ++t) {
-            const std::uint32_t* v = &indices[3 * t];
-            const Vec3 a = to_double(positions[v[0]]), b = to_double(positions[v[1]]), c = to_double(positions[v[2]]);
-            const Vec3 area_normal = cross(b - a, c - a);  // twice the area, along the face normal
-            for (int m = 0; m < 3; ++m) {
-                auto it = std::lower_bound(ids.begin(), ids.end(), v[m]);
-                if (it != ids.end() && *it == v[m]) {
-                    Vec3& s = acc[std::size_t(it - ids.begin())];
-                    s = s + area_normal;
-                }
-            }
-        }
+        const std::vector<Vec3> acc = face_normal_sums(positions, indices, ids);
         for (std::size_t q = 0; q < ids.size(); ++q) {
             // unit_or_zero flips the sign (it expects a gradient); the face normal already points
             // toward lower values, so flip it first. A vertex with no usable face keeps +z.

@@ -9,6 +9,7 @@
 #include <array>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "isokit/gradient/kernel.hpp"
 
@@ -38,7 +39,7 @@ struct GradientFilter {
     int radius() const;          // how far the filter reaches from the centre voxel
 };
 
-// Builds the filter. Throws Error for out-of-range parameters (message names the option).
+// Builds the filter. Throws Error for out-of-range parameters (message names the parameter).
 GradientFilter make_filter(const FilterSpec& spec);
 
 // Parses the compact form used in lists and on the command line: "central", "goss" (defaults),
@@ -47,5 +48,17 @@ GradientFilter make_filter(const FilterSpec& spec);
 FilterSpec parse_filter(std::string_view text);
 std::string filter_name(const FilterSpec& spec);
 std::string_view kind_name(FilterKind kind);
+
+// The items of a comma-separated filter list ("central,goss:4,auto"), unparsed, so that callers can
+// give names of their own (such as "auto") a meaning. Throws Error for an empty list or item.
+std::vector<std::string> split_filter_list(std::string_view list);
+// Every item parsed with parse_filter ("central,goss:4,goss:8:9,sobel+s0.8"). Throws Error naming
+// the empty item or the text that does not parse.
+std::vector<FilterSpec> parse_filter_list(std::string_view list);
+
+// The 1-D derivative kernel of a filter: its own taps for a separable filter; for a stencil
+// (Zucker-Hummel), the taps it applies to a signal that varies along x only (the stencil summed
+// over y and z). Its frequency response is the filter's response along an axis.
+Kernel derivative_kernel(const GradientFilter& f);
 
 }  // namespace isokit

@@ -31,6 +31,9 @@ double goss_window(int n, int M, double alpha);
 // log I0(x) for x >= 0, finite for every finite x (I0 itself overflows a double near x = 713).
 double log_bessel_i0(double x);
 
+// The slope a kernel gives the unit ramp v(i) = i: sum_m h(-m) m (1 for a normalised derivative).
+double ramp_slope(const Kernel& k);
+
 // Scales a derivative kernel so that a unit linear ramp gives slope 1. Throws if it has no slope.
 Kernel normalized_derivative(Kernel k);
 // Scales a smoothing kernel so its taps sum to 1.

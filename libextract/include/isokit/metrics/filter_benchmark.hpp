@@ -11,14 +11,11 @@
 #include "isokit/gradient/filter.hpp"
 #include "isokit/mesh.hpp"
 #include "isokit/metrics/angular_error.hpp"
+#include "isokit/metrics/normal_error.hpp"
 #include "isokit/vec.hpp"
 #include "isokit/volume.hpp"
 
 namespace isokit {
-
-// The exact gradient of the function the volume samples, at a physical position (value units per
-// physical unit). The true normal is -gradient / |gradient|.
-using GradientFunction = std::function<Vec3(const Vec3&)>;
 
 struct FilterBenchmarkOptions {
     int repeat = 3;   // runs per filter (>= 1); times are the median over the runs
@@ -35,7 +32,8 @@ struct FilterBenchmarkRow {
     std::size_t vertices = 0, triangles = 0;
     std::size_t gradient_points = 0;     // grid points whose gradient was computed
     double vertices_per_second = 0;      // vertices / seconds
-    std::optional<AngularErrorStats> error;  // vertex normals vs the exact normal (when known)
+    std::optional<AngularErrorStats> error;  // vertex normals vs the exact normal (when known, and
+                                             // when the surface has a vertex to measure)
     bool pareto = false;           // no other row is both faster and more accurate (needs error)
 };
 
@@ -51,15 +49,8 @@ struct FilterBenchmark {
 // make_filter refuses it.
 std::vector<FilterSpec> default_benchmark_filters();
 
-// Parses a comma-separated list of compact filter names ("central,goss:4,goss:8:9,sobel+s0.8").
-// Throws Error naming the item that does not parse.
-std::vector<FilterSpec> parse_filter_list(const std::string& list);
-
-// Angular error (degrees) of each vertex normal against -truth(position) / |..|. Vertices where the
-// exact gradient vanishes or is not finite have no true normal and are left out.
-AngularErrorStats normal_error(const TriangleMesh& mesh, const GradientFunction& truth);
-
-// Runs every filter on the volume at `iso`. `truth` may be empty (then no errors, no front).
+// Runs every filter on the volume at `iso`. `truth`, the exact gradient, may be empty (then no
+// errors, no front); errors are normal_errors' statistics of the vertex normals against it.
 // Throws Error for a bad option (repeat < 1) or a filter make_filter refuses.
 FilterBenchmark benchmark_filters(const Volume& volume, double iso, const std::vector<FilterSpec>& filters,
                                   const GradientFunction& truth, const FilterBenchmarkOptions& options = {});

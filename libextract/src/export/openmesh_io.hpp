@@ -5,8 +5,8 @@
 // tests/export/test_corruption.cpp), so isokit does not read OBJ/OFF.
 #include <string>
 
+#include "geometry_view.hpp"
 #include "isokit/export/export_options.hpp"
-#include "isokit/export/geometry_view.hpp"
 #include "isokit/export/mesh_io.hpp"
 
 namespace isokit {

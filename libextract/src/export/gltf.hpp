@@ -7,8 +7,8 @@
 // zero-count accessors), with the provenance still in asset.extras.
 #include <string>
 
+#include "geometry_view.hpp"
 #include "isokit/export/export_options.hpp"
-#include "isokit/export/geometry_view.hpp"
 #include "isokit/export/mesh_io.hpp"
 
 namespace isokit {

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "geometry_view.hpp"
 #include "isokit/export/export_options.hpp"
-#include "isokit/export/geometry_view.hpp"
 #include "isokit/mesh.hpp"
 
 namespace isokit {

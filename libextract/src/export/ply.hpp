@@ -5,8 +5,8 @@
 // property types, polygons fan-triangulated, unknown elements and properties skipped.
 #include <string>
 
+#include "geometry_view.hpp"
 #include "isokit/export/export_options.hpp"
-#include "isokit/export/geometry_view.hpp"
 #include "isokit/export/mesh_io.hpp"
 
 namespace isokit {

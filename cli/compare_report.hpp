@@ -1,0 +1,55 @@
+#pragma once
+// The folder `isokit compare` writes from a filter comparison and its renders: the side-by-side
+// grids, the difference image of two filters, the derivative kernels' frequency responses,
+// stats.csv and index.html tying them together. Presentation only: the measurement is
+// isokit::compare_filters, the images come from the renderer.
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "isokit/metrics/filter_comparison.hpp"
+#include "isokit/render/difference.hpp"
+#include "isokit/render/image.hpp"
+
+namespace isokit::cli {
+
+// One filter of the comparison as the report shows it.
+struct CompareView {
+    std::string label;                       // first caption line, e.g. "Goss α=4, 7 taps"
+    std::string file, error_file;            // its render and error map, relative to the folder
+    bool is_auto = false;                    // chosen by "auto" for this volume
+    std::string auto_reason;
+    std::optional<AngularErrorStats> error;  // none for an empty or unmeasured surface
+    double render_seconds = 0;
+    render::Image image, error_image;
+};
+
+struct CompareReport {
+    std::string title;           // of the grids and the page
+    std::string intro;           // the page's first paragraph
+    std::string error_against;   // "the analytic gradient", "the central filter", "" (unmeasured)
+    double error_top = 0;        // top of the shared error colour bar, degrees
+    std::string colormap;
+    double bvh_seconds = 0;
+    std::size_t difference_a = 0, difference_b = 0;  // the two views whose renders are differenced
+};
+
+// What the folder holds besides the per-filter images, for --json.
+struct CompareFiles {
+    std::string difference_file;
+    render::DifferenceStats difference;
+};
+
+// Writes grid.png (and grid_error.png), the difference image, response.svg, stats.csv and
+// index.html into `dir`; views[i] belongs to comparison.filters[i] and its images are written.
+CompareFiles write_compare_report(const FilterComparison& comparison, const std::vector<CompareView>& views,
+                                  const CompareReport& report, const std::filesystem::path& dir);
+
+// File-name form of a filter name: goss:4:7 -> goss_4_7.
+std::string slug(std::string name);
+// `v` with `digits` decimals.
+std::string fixed(double v, int digits);
+
+}  // namespace isokit::cli
