@@ -1,6 +1,7 @@
 #include "auto_gradient.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "isokit/metrics/timer.hpp"
 #include "isokit/otsu_threshold.hpp"
@@ -47,6 +48,45 @@ ExtractionInput read_extraction_input(const VolumeOptions& volume, const std::op
     ExtractionInput in{read_volume_input(volume, iso, progress, if_empty), {}};
     in.chosen = filter_for_volume(gradient, in.loaded, in.iso, quiet);
     return in;
+}
+
+void check_extraction_usage(const std::optional<double>& iso, const VolumeOptions& volume,
+                            const GradientOptions& gradient) {
+    require_iso_for_files(iso, volume);
+    if (!is_auto_gradient(gradient)) (void)build_filter(gradient);
+}
+
+WrittenFile write_extraction(const std::string& path, ExportOptions& exp, const ExtractionInput& in,
+                             Progress& progress, const std::function<void(const ExportOptions&)>& write) {
+    progress.stage("writing " + path);
+    const Timer t;
+    record_extraction(exp, in.loaded.volume.source, in.iso, in.chosen);
+    write(exp);
+    WrittenFile file{path, t.seconds(), std::nullopt};
+    progress.finish();
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (!ec) file.bytes = bytes;
+    return file;
+}
+
+nlohmann::json extraction_json(const ExtractionInput& in, const WrittenFile& file, double extract_seconds,
+                               double total_seconds) {
+    nlohmann::json j;
+    j["seconds"] = extract_seconds;
+    j["output"] = file.path;
+    j["volume"] = in.loaded.volume.source;
+    j["iso"] = in.iso;
+    j["filter"] = in.chosen.filter.name;
+    j["read_seconds"] = in.read_seconds;
+    j["write_seconds"] = file.seconds;
+    j["total_seconds"] = total_seconds;
+    j["bytes"] = file.bytes ? nlohmann::json(*file.bytes) : nlohmann::json(nullptr);
+    return j;
+}
+
+void print_output_field(const WrittenFile& file) {
+    print_field("output", file.path + (file.bytes ? " (" + format_bytes(static_cast<double>(*file.bytes)) + ")" : ""));
 }
 
 void record_extraction(ExportOptions& exp, const std::string& volume, double iso, const ChosenFilter& chosen) {

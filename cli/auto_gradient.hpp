@@ -4,7 +4,10 @@
 // gradient can call it once the volume is read (the choice depends on the voxels).
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <functional>
 #include <optional>
+#include <string>
 
 #include "isokit/gradient/auto_filter.hpp"
 #include "options.hpp"
@@ -48,6 +51,28 @@ struct ExtractionInput : VolumeInput {
 ExtractionInput read_extraction_input(const VolumeOptions& volume, const std::optional<double>& iso,
                                       const GradientOptions& gradient, bool quiet, Progress& progress,
                                       const std::string& if_empty);
+
+// Usage checks of the commands that extract with --gradient, before any voxel is read: --iso for a
+// file, and a filter that can be built (auto is chosen later, from the voxels).
+void check_extraction_usage(const std::optional<double>& iso, const VolumeOptions& volume,
+                            const GradientOptions& gradient);
+
+// The written file of extract and points: the write under a "writing OUT" stage, timed, after the
+// provenance is recorded in `exp`; then the progress ends.
+struct WrittenFile {
+    std::string path;
+    double seconds = 0;
+    std::optional<std::uintmax_t> bytes;  // none for a device such as /dev/stdout
+};
+WrittenFile write_extraction(const std::string& path, ExportOptions& exp, const ExtractionInput& in,
+                             Progress& progress, const std::function<void(const ExportOptions&)>& write);
+
+// The JSON keys extract and points share: seconds, output, volume, iso, filter, read_seconds,
+// write_seconds, total_seconds, bytes.
+nlohmann::json extraction_json(const ExtractionInput& in, const WrittenFile& file, double extract_seconds,
+                               double total_seconds);
+// The text line "output  OUT (size)".
+void print_output_field(const WrittenFile& file);
 
 // Writes how a surface was made (volume, iso, filter, and Goss's alpha and taps) into the export
 // metadata, so the file says it (glTF extras).

@@ -28,63 +28,43 @@ struct ExtractOptions {
 
 void run_extract(const ExtractOptions& o) {
     // Every usage check first, so that a typo never costs a volume read.
-    require_iso_for_files(o.iso, o.volume);
-    if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);  // usage errors before any read
+    check_extraction_usage(o.iso, o.volume, o.gradient);
     ExportOptions exp = resolve_export(o.output, false, o.report.json);
 
     const Timer total;
     Progress progress(o.report);
     const ExtractionInput in =
         read_extraction_input(o.volume, o.iso, o.gradient, o.report.quiet, progress, "the surface is empty");
-    const Volume& v = in.loaded.volume;
-    const double iso = in.iso, read_seconds = in.read_seconds;
-    const ChosenFilter& chosen = in.chosen;
-    const GradientFilter& filter = chosen.filter;
+    const GradientFilter& filter = in.chosen.filter;
 
     progress.stage("marching cubes, " + filter.name);
-    Timer t;
-    const GradientField field(v, filter);
+    const Timer t;
+    const GradientField field(in.loaded.volume, filter);
     MarchingCubesOptions mc;
     mc.threads = o.threads;
     MarchingCubesStats stats;
-    const TriangleMesh mesh = marching_cubes(v, iso, field, mc, &stats);
+    const TriangleMesh mesh = marching_cubes(in.loaded.volume, in.iso, field, mc, &stats);
     const double extract_seconds = t.seconds();
 
-    progress.stage("writing " + o.output.output);
-    t.reset();
-    record_extraction(exp, v.source, iso, chosen);
-    write_mesh(o.output.output, mesh, exp);
-    const double write_seconds = t.seconds();
-    progress.finish();
-
-    std::error_code ec;
-    const auto bytes = std::filesystem::file_size(o.output.output, ec);
+    const WrittenFile file = write_extraction(o.output.output, exp, in, progress,
+                                              [&](const ExportOptions& e) { write_mesh(o.output.output, mesh, e); });
     if (o.report.json) {
-        nlohmann::json j;
+        nlohmann::json j = extraction_json(in, file, extract_seconds, total.seconds());
         j["vertices"] = mesh.vertex_count();
         j["triangles"] = mesh.triangle_count();
-        j["seconds"] = extract_seconds;
-        j["output"] = o.output.output;
-        j["volume"] = v.source;
-        j["iso"] = iso;
-        j["filter"] = filter.name;
-        j["read_seconds"] = read_seconds;
         j["normals_seconds"] = stats.normals_seconds;
-        j["write_seconds"] = write_seconds;
-        j["total_seconds"] = total.seconds();
         j["gradient_points"] = stats.gradient_points;
-        j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
         print_json(j);
         return;
     }
-    if (is_stdout_path(o.output.output)) return;  // the file itself is on stdout
-    print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
+    if (is_stdout_path(file.path)) return;  // the file itself is on stdout
+    print_output_field(file);
     print_field("surface", std::to_string(mesh.vertex_count()) + " vertices, " +
-                               std::to_string(mesh.triangle_count()) + " triangles at iso " + format_number(iso));
+                               std::to_string(mesh.triangle_count()) + " triangles at iso " + format_number(in.iso));
     print_field("filter", filter.name);
     print_field("seconds", format_number(extract_seconds) + " extract (" + format_number(stats.normals_seconds) +
-                               " normals), " + format_number(read_seconds) + " read, " +
-                               format_number(write_seconds) + " write");
+                               " normals), " + format_number(in.read_seconds) + " read, " +
+                               format_number(file.seconds) + " write");
 }
 
 }  // namespace

@@ -31,22 +31,18 @@ struct PointsOptions {
 };
 
 void run_points(const PointsOptions& o) {
-    require_iso_for_files(o.iso, o.volume);
-    if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);  // usage errors before any read
+    check_extraction_usage(o.iso, o.volume, o.gradient);
     ExportOptions exp = resolve_export(o.output, true, o.report.json);
 
     const Timer total;
     Progress progress(o.report);
     const ExtractionInput in =
         read_extraction_input(o.volume, o.iso, o.gradient, o.report.quiet, progress, "the point set is empty");
-    const Volume& v = in.loaded.volume;
-    const double iso = in.iso, read_seconds = in.read_seconds;
-    const ChosenFilter& chosen = in.chosen;
-    const GradientFilter& filter = chosen.filter;
+    const GradientFilter& filter = in.chosen.filter;
 
     progress.stage("dividing cubes, " + filter.name);
-    Timer t;
-    const GradientField field(v, filter);
+    const Timer t;
+    const GradientField field(in.loaded.volume, filter);
     DividingCubesOptions dc;
     dc.spacing = o.spacing;
     dc.image_size = o.image_size;
@@ -54,45 +50,29 @@ void run_points(const PointsOptions& o) {
     dc.threads = o.threads;
     dc.max_bytes = o.volume.max_memory;
     DividingCubesStats stats;
-    const PointCloud points = dividing_cubes(v, iso, field, dc, &stats);
+    const PointCloud points = dividing_cubes(in.loaded.volume, in.iso, field, dc, &stats);
     const double extract_seconds = t.seconds();
 
-    progress.stage("writing " + o.output.output);
-    t.reset();
-    record_extraction(exp, v.source, iso, chosen);
-    write_points(o.output.output, points, exp);
-    const double write_seconds = t.seconds();
-    progress.finish();
-
-    std::error_code ec;
-    const auto bytes = std::filesystem::file_size(o.output.output, ec);
+    const WrittenFile file = write_extraction(o.output.output, exp, in, progress,
+                                              [&](const ExportOptions& e) { write_points(o.output.output, points, e); });
     if (o.report.json) {
-        nlohmann::json j;
+        nlohmann::json j = extraction_json(in, file, extract_seconds, total.seconds());
         j["points"] = points.size();
         j["triangles"] = 0;
-        j["seconds"] = extract_seconds;
-        j["output"] = o.output.output;
-        j["volume"] = v.source;
-        j["iso"] = iso;
-        j["filter"] = filter.name;
         j["spacing"] = points.spacing;
         j["subdivisions"] = stats.subdivisions;
         j["crossed_cells"] = stats.crossed_cells;
-        j["read_seconds"] = read_seconds;
-        j["write_seconds"] = write_seconds;
-        j["total_seconds"] = total.seconds();
-        j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
         print_json(j);
         return;
     }
-    if (is_stdout_path(o.output.output)) return;  // the file itself is on stdout
-    print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
-    print_field("points", std::to_string(points.size()) + " at iso " + format_number(iso) + ", spacing " +
+    if (is_stdout_path(file.path)) return;  // the file itself is on stdout
+    print_output_field(file);
+    print_field("points", std::to_string(points.size()) + " at iso " + format_number(in.iso) + ", spacing " +
                               format_number(points.spacing) + " (" + std::to_string(stats.subdivisions) +
                               " subdivisions per cell edge)");
     print_field("filter", filter.name);
-    print_field("seconds", format_number(extract_seconds) + " extract, " + format_number(read_seconds) + " read, " +
-                               format_number(write_seconds) + " write");
+    print_field("seconds", format_number(extract_seconds) + " extract, " + format_number(in.read_seconds) + " read, " +
+                               format_number(file.seconds) + " write");
 }
 
 }  // namespace

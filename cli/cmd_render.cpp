@@ -130,8 +130,7 @@ void run_render(const RenderCliOptions& o) {
         if (o.iso) throw CLI::ValidationError("--iso", "applies to volumes, not to a mesh file");
         if (o.points) throw CLI::ValidationError("--points", "applies to volumes; point files render as points anyway");
     } else {
-        require_iso_for_files(o.iso, o.volume);
-        if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);
+        check_extraction_usage(o.iso, o.volume, o.gradient);
         if (!o.reference.empty()) (void)make_filter(parse_filter_option("--reference", o.reference));
     }
     if (!o.reference.empty() && o.color_by != "error")

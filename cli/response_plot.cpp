@@ -19,12 +19,6 @@ std::string num(double v) {
     return buf;
 }
 
-std::string tick_label(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
-    return buf;
-}
-
 // Colour-blind-safe palette (Okabe & Ito).
 const char* colour(std::size_t i) {
     static const char* palette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442",
@@ -46,7 +40,7 @@ void axes(std::ostringstream& s, const Frame& f, double xstep, double ystep, con
     for (double v = std::ceil(f.y0 / ystep) * ystep; v <= f.y1 + 1e-9; v += ystep) {
         s << "<line x1='" << num(f.left) << "' x2='" << num(f.left + f.width) << "' y1='" << num(f.y(v)) << "' y2='"
           << num(f.y(v)) << "' stroke='#ddd'/>\n";
-        s << "<text x='" << num(f.left - 6) << "' y='" << num(f.y(v) + 4) << "' text-anchor='end'>" << tick_label(v)
+        s << "<text x='" << num(f.left - 6) << "' y='" << num(f.y(v) + 4) << "' text-anchor='end'>" << render::tick_label(v)
           << "</text>\n";
     }
     for (double v = std::ceil(f.x0 / xstep) * xstep; v <= f.x1 + 1e-9; v += xstep) {
@@ -54,7 +48,7 @@ void axes(std::ostringstream& s, const Frame& f, double xstep, double ystep, con
             s << "<line y1='" << num(f.top) << "' y2='" << num(f.top + f.height) << "' x1='" << num(f.x(v))
               << "' x2='" << num(f.x(v)) << "' stroke='#ddd'/>\n";
         s << "<text x='" << num(f.x(v)) << "' y='" << num(f.top + f.height + 16) << "' text-anchor='middle'>"
-          << tick_label(v) << "</text>\n";
+          << render::tick_label(v) << "</text>\n";
     }
     s << "<text x='" << num(f.left + f.width / 2) << "' y='" << num(f.top + f.height + 34)
       << "' text-anchor='middle'>" << render::escape_markup(xlabel) << "</text>\n";

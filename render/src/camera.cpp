@@ -26,12 +26,12 @@ void require(bool ok, const std::string& what) {
 }  // namespace
 
 Camera fit_camera(const Bounds& bounds, const CameraOptions& options, int width, int height) {
-    require(std::isfinite(options.azimuth), "--azimuth: must be a finite number of degrees");
+    require(std::isfinite(options.azimuth), "camera: the azimuth must be a finite number of degrees");
     require(std::isfinite(options.elevation) && std::abs(options.elevation) <= 90,
-            "--elevation: must be -90..90 degrees");
-    require(std::isfinite(options.zoom) && options.zoom > 0, "--zoom: must be > 0");
-    require(std::isfinite(options.fov) && options.fov > 0 && options.fov < 180, "--fov: must be in (0, 180) degrees");
-    require(width > 0 && height > 0, "--size: width and height must be > 0");
+            "camera: the elevation must be -90..90 degrees");
+    require(std::isfinite(options.zoom) && options.zoom > 0, "camera: the zoom must be > 0");
+    require(std::isfinite(options.fov) && options.fov > 0 && options.fov < 180, "camera: the field of view must be in (0, 180) degrees");
+    require(width > 0 && height > 0, "camera: the image width and height must be > 0");
 
     Vec3 lo{-0.5, -0.5, -0.5}, hi{0.5, 0.5, 0.5};
     if (!bounds.empty()) {

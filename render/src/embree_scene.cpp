@@ -215,7 +215,7 @@ void Scene::add_points(const PointCloud& points, std::span<const float> scalars,
 }
 
 void Scene::commit(int threads) {
-    if (threads < 0) throw Error("--threads: must be >= 0");
+    if (threads < 0) throw Error("render: the thread count must be >= 0");
     Timer timer;
     // Embree's builder runs on TBB, inside the arena it is called from.
     tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);

@@ -5,17 +5,9 @@
 #include <cstdio>
 #include <string>
 
+#include "isokit/render/plot.hpp"
+
 namespace isokit::render {
-
-namespace {
-
-std::string tick_label(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-    return buf;
-}
-
-}  // namespace
 
 Image add_legend(const Image& image, const Font& font, ColorMap map, double lo, double hi, std::string_view title,
                  Rgb8 background) {
@@ -26,7 +18,7 @@ Image add_legend(const Image& image, const Font& font, ColorMap map, double lo, 
     constexpr int ticks = 5;
     int label_w = 0;
     for (int i = 0; i < ticks; ++i)
-        label_w = std::max(label_w, font.measure(tick_label(lo + (hi - lo) * i / (ticks - 1)), fs));
+        label_w = std::max(label_w, font.measure(tick_label(lo + (hi - lo) * i / (ticks - 1), 3), fs));
     const int title_w = font.measure(title, fs);
     const int panel_w = std::max(title_w, bar_w + pad + label_w) + 2 * pad;
     Image out = make_image(image.width + panel_w, image.height, background);
@@ -47,7 +39,7 @@ Image add_legend(const Image& image, const Font& font, ColorMap map, double lo, 
         const double t = static_cast<double>(i) / (ticks - 1);
         const int ty = by + static_cast<int>(std::lround((1.0 - t) * (bar_h - 1)));
         fill_rect(out, px + bar_w, ty, pad / 2, 1, ink);
-        font.draw(out, px + bar_w + pad, ty - line / 2, tick_label(lo + (hi - lo) * t), fs, ink);
+        font.draw(out, px + bar_w + pad, ty - line / 2, tick_label(lo + (hi - lo) * t, 3), fs, ink);
     }
     return out;
 }

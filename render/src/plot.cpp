@@ -1,6 +1,7 @@
 #include "isokit/render/plot.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace isokit::render {
 
@@ -10,6 +11,12 @@ double nice_ceiling(double v, std::span<const double> mantissas) {
     for (double m : mantissas)
         if (v <= m * p) return m * p;
     return 10 * p;
+}
+
+std::string tick_label(double v, int significant) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*g", significant, std::abs(v) < 1e-12 ? 0.0 : v);
+    return buf;
 }
 
 std::string csv_field(std::string_view text) {

@@ -28,16 +28,16 @@ Vec3 normalized(const Vec3& v) {
 
 void validate(const RenderOptions& o) {
     if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
-        throw Error("--size: " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+        throw Error("render: image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                     ": each side must be 1..16384 pixels");
-    if (o.samples < 1 || o.samples > 8) throw Error("--samples: must be 1..8 (rays per pixel side)");
-    if (o.threads < 0) throw Error("--threads: must be >= 0");
+    if (o.samples < 1 || o.samples > 8) throw Error("render: samples must be 1..8 (rays per pixel side)");
+    if (o.threads < 0) throw Error("render: the thread count must be >= 0");
     if (!(std::isfinite(o.headlight) && o.headlight >= 0)) throw Error("render: headlight intensity must be >= 0");
     if (!(std::isfinite(o.key_light) && o.key_light >= 0)) throw Error("render: key light intensity must be >= 0");
     const double kl = length(o.key_direction);
     if (!(std::isfinite(kl) && kl > 0)) throw Error("render: key light direction must be a finite non-zero vector");
     if (!std::isfinite(o.scalar_min) || !std::isfinite(o.scalar_max))
-        throw Error("--error-range: the false-colour range must be finite");
+        throw Error("render: the false-colour range (scalar_min, scalar_max) must be finite");
 }
 
 // Everything a pixel's rays need, fixed for the whole image.

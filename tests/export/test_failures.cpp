@@ -132,21 +132,22 @@ TEST_CASE("Meshes that a format cannot hold are refused, not corrupted", "[failu
 }
 
 TEST_CASE("Options that do not fit the format are refused with the option named", "[failure]") {
+    // In library terms (the CLI adds its flag names).
     const std::string dir = scratch("options");
     const TriangleMesh m = icosphere(1);
     ExportOptions o;
     o.draco.enabled = true;
-    CHECK_THROWS_WITH(write_mesh(dir + "/m.ply", m, o), Catch::Contains("--draco"));
-    CHECK_THROWS_WITH(write_points(dir + "/p.glb", sphere_points(1), o), Catch::Contains("--meshopt"));
+    CHECK_THROWS_WITH(write_mesh(dir + "/m.ply", m, o), Catch::Contains("Draco compression needs a .gltf or .glb"));
+    CHECK_THROWS_WITH(write_points(dir + "/p.glb", sphere_points(1), o), Catch::Contains("use meshopt for point clouds"));
     o.meshopt.enabled = true;
     CHECK_THROWS_WITH(write_mesh(dir + "/m.glb", m, o), Catch::Contains("one of"));
     o = {};
     o.ascii = true;
-    CHECK_THROWS_WITH(write_mesh(dir + "/m.glb", m, o), Catch::Contains("--ascii"));
+    CHECK_THROWS_WITH(write_mesh(dir + "/m.glb", m, o), Catch::Contains("ASCII output applies to PLY only"));
     o = {};
     o.draco.enabled = true;
     o.draco.normal_bits = 40;
-    CHECK_THROWS_WITH(write_mesh(dir + "/m.glb", m, o), Catch::Contains("--draco-normal-bits"));
+    CHECK_THROWS_WITH(write_mesh(dir + "/m.glb", m, o), Catch::Contains("Draco normal bits"));
     CHECK_THROWS_WITH(write_mesh(dir + "/m.stl", m), Catch::Contains(".stl"));
     CHECK(files_in(dir) == 0);
 }

@@ -9,6 +9,7 @@
 #include "../common/icosphere.hpp"
 #include "isokit/mesh.hpp"
 #include "isokit/render/image.hpp"
+#include "isokit/render/render.hpp"
 
 namespace isokit::test {
 
@@ -72,6 +73,28 @@ inline SilhouetteMatch compare_silhouettes(const render::Image& a, const render:
         if (a0 >= 0 && b0 >= 0) m.worst_row = std::max({m.worst_row, std::abs(a0 - b0), std::abs(a1 - b1)});
     }
     return m;
+}
+
+// A mesh and a point cloud rendered at 300x300 from one camera, fitted to the mesh.
+struct MeshAndPoints {
+    render::Image mesh, points;
+    render::Rgb8 background;
+};
+inline MeshAndPoints render_mesh_and_points(const TriangleMesh& mesh, const PointCloud& points, double azimuth,
+                                            double elevation) {
+    render::Device device;
+    render::Scene ms(device), ps(device);
+    ms.add_mesh(mesh);
+    ms.commit();
+    ps.add_points(points);
+    ps.commit();
+    render::RenderOptions o;
+    o.width = o.height = 300;
+    render::CameraOptions co;
+    co.azimuth = azimuth;
+    co.elevation = elevation;
+    const render::Camera cam = render::fit_camera(ms.bounds(), co, o.width, o.height);
+    return {render::render_image(ms, cam, o), render::render_image(ps, cam, o), o.background};
 }
 
 }  // namespace isokit::test

@@ -26,29 +26,19 @@ TEST_CASE("silhouettes of a marching-cubes mesh and of its dividing-cubes points
     REQUIRE(mesh.triangle_count() > 1000);
     REQUIRE(points.size() > 1000);
 
-    Device device;
-    Scene ms(device), ps(device);
-    ms.add_mesh(mesh);
-    ms.commit();
-    ps.add_points(points);
-    ps.commit();
-    RenderOptions o;
-    o.width = o.height = 300;
-    CameraOptions co;
-    co.azimuth = 20;
-    co.elevation = 35;
-    const Camera cam = fit_camera(ms.bounds(), co, o.width, o.height);
-    const Image a = render_image(ms, cam, o), b = render_image(ps, cam, o);
+    const test::MeshAndPoints r = test::render_mesh_and_points(mesh, points, 20, 35);
+    const Image& a = r.mesh;
+    const Image& b = r.points;
 
     // The same rows are covered (give or take the extreme top and bottom ones, where the outline
     // is a short chord), and the covered areas agree within 2 %.
-    const test::SilhouetteMatch m = test::compare_silhouettes(a, b, o.background);
+    const test::SilhouetteMatch m = test::compare_silhouettes(a, b, r.background);
     INFO("areas " << m.area_a << " and " << m.area_b << ", rows covered by one only " << m.lonely_rows);
     CHECK(m.lonely_rows <= 2);
     CHECK(std::abs(double(m.area_a) - double(m.area_b)) < double(m.area_a) / 50);
     // Every pixel covered by one and not the other lies within 3 pixels of the mesh's outline.
     std::size_t area = 0, mismatched = 0, far = 0;
-    auto covered = [&](const Image& im, int x, int y) { return pixel(im, x, y) != o.background; };
+    auto covered = [&](const Image& im, int x, int y) { return pixel(im, x, y) != r.background; };
     for (int y = 0; y < a.height; ++y) {
         for (int x = 0; x < a.width; ++x) {
             area += covered(a, x, y);

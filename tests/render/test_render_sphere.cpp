@@ -169,24 +169,14 @@ TEST_CASE("normals change the image where they differ and nowhere else") {
 }
 
 TEST_CASE("the silhouettes of a mesh and of points on the same sphere match within a few pixels") {
-    Device device;
     const TriangleMesh mesh = test::icosphere(5);
     const PointCloud points = test::sphere_points(60000);
-    Scene ms(device), ps(device);
-    ms.add_mesh(mesh);
-    ms.commit();
-    ps.add_points(points);
-    ps.commit();
-    RenderOptions o;
-    o.width = o.height = 300;
-    CameraOptions co;
-    co.azimuth = 35;
-    co.elevation = 20;
     // The same camera for both: fitted to the mesh.
-    const Camera cam = fit_camera(ms.bounds(), co, o.width, o.height);
-    const Image a = render_image(ms, cam, o), b = render_image(ps, cam, o);
+    const test::MeshAndPoints r = test::render_mesh_and_points(mesh, points, 35, 20);
+    const Image& a = r.mesh;
+    const Image& b = r.points;
 
-    const test::SilhouetteMatch m = test::compare_silhouettes(a, b, o.background);
+    const test::SilhouetteMatch m = test::compare_silhouettes(a, b, r.background);
     CHECK(m.worst_row <= 2);
     CHECK(m.lonely_rows <= 4);  // rows covered by one and not the other: only at the top and bottom
     CHECK(std::abs(double(m.area_a) - double(m.area_b)) < 0.01 * m.area_a);
@@ -196,8 +186,8 @@ TEST_CASE("the silhouettes of a mesh and of points on the same sphere match with
         for (int x = 3; x < a.width - 3; ++x) {
             bool interior = true;
             for (int dy = -3; dy <= 3 && interior; ++dy)
-                for (int dx = -3; dx <= 3 && interior; ++dx) interior = pixel(a, x + dx, y + dy) != o.background;
-            holes += interior && pixel(b, x, y) == o.background;
+                for (int dx = -3; dx <= 3 && interior; ++dx) interior = pixel(a, x + dx, y + dy) != r.background;
+            holes += interior && pixel(b, x, y) == r.background;
         }
     CHECK(holes == 0);
 }
@@ -302,16 +292,16 @@ TEST_CASE("bad scenes and options are refused with a clear Error") {
         scene.commit();
         RenderOptions o;
         o.width = 0;
-        CHECK_THROWS_WITH(render_image(scene, Camera{}, o), Catch::Contains("--size"));
+        CHECK_THROWS_WITH(render_image(scene, Camera{}, o), Catch::Contains("image size"));
         o = {};
         o.samples = 0;
         CHECK_THROWS_AS(render_image(scene, Camera{}, o), Error);
         CameraOptions co;
         co.zoom = 0;
-        CHECK_THROWS_WITH(fit_camera(scene.bounds(), co, 10, 10), Catch::Contains("--zoom"));
+        CHECK_THROWS_WITH(fit_camera(scene.bounds(), co, 10, 10), Catch::Contains("zoom must be > 0"));
         co = {};
         co.elevation = 91;
-        CHECK_THROWS_WITH(fit_camera(scene.bounds(), co, 10, 10), Catch::Contains("--elevation"));
+        CHECK_THROWS_WITH(fit_camera(scene.bounds(), co, 10, 10), Catch::Contains("elevation must be -90..90"));
     }
 }
 

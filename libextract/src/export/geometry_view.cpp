@@ -20,7 +20,7 @@ void check_glb_size(const std::string& path, std::uint64_t total_bytes) {
     if (total_bytes > glb_max_bytes)
         throw Error(path + ": the GLB would be " + std::to_string(total_bytes) +
                     " bytes, beyond the format's 2 GiB limit (2147483647 bytes); write .gltf + .bin or use "
-                    "--draco / --meshopt");
+                    "Draco or meshopt compression");
 }
 
 void check_geometry(const std::string& path, const GeometryView& g) {

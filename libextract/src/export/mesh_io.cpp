@@ -42,19 +42,19 @@ void check_range(const std::string& path, const char* option, int value, int lo,
 void check_options(const std::string& path, ExportFormat f, bool points, const ExportOptions& o) {
     const bool gltf = f == ExportFormat::gltf || f == ExportFormat::glb;
     if (o.ascii && f != ExportFormat::ply)
-        throw Error(path + ": --ascii applies to PLY only, not " + std::string(name_of(f)));
+        throw Error(path + ": ASCII output applies to PLY only, not " + std::string(name_of(f)));
     if (o.draco.enabled && o.meshopt.enabled)
-        throw Error(path + ": choose one of --draco and --meshopt");
+        throw Error(path + ": choose one of Draco and meshopt compression");
     if ((o.draco.enabled || o.meshopt.enabled) && !gltf)
-        throw Error(path + ": " + (o.draco.enabled ? "--draco" : "--meshopt") + " needs a .gltf or .glb output, not " +
+        throw Error(path + ": " + (o.draco.enabled ? "Draco" : "meshopt") + " compression needs a .gltf or .glb output, not " +
                     name_of(f));
     if (o.draco.enabled && points)
-        throw Error(path + ": --draco compresses triangle meshes only (KHR_draco_mesh_compression has no points); "
-                           "use --meshopt for point clouds");
+        throw Error(path + ": Draco compresses triangle meshes only (KHR_draco_mesh_compression has no points); "
+                           "use meshopt for point clouds");
     if (o.draco.enabled) {
-        check_range(path, "--draco-position-bits", o.draco.position_bits, 8, 30);
-        check_range(path, "--draco-normal-bits", o.draco.normal_bits, 4, 16);
-        check_range(path, "--draco-speed", o.draco.speed, 0, 10);
+        check_range(path, "Draco position bits", o.draco.position_bits, 8, 30);
+        check_range(path, "Draco normal bits", o.draco.normal_bits, 4, 16);
+        check_range(path, "Draco speed", o.draco.speed, 0, 10);
     }
     if (o.meshopt.enabled) {
         check_range(path, "meshopt position bits", o.meshopt.position_bits, 8, 16);

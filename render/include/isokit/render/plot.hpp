@@ -18,6 +18,10 @@ double nice_ceiling(double v, std::span<const double> mantissas = kNiceMantissas
 // A tick step (1, 2 or 5 times a power of ten) giving about `count` ticks over `span` > 0.
 inline double nice_step(double span, int count) { return nice_ceiling(span / count); }
 
+// An axis or colour-bar tick value with `significant` digits (printf %g); values within 1e-12 of
+// zero print as 0, not as the rounding noise of a tick loop.
+std::string tick_label(double v, int significant = 6);
+
 // `text` as one CSV field: quoted (inner quotes doubled) when it holds a comma, quote or newline.
 std::string csv_field(std::string_view text);
 
