@@ -13,7 +13,7 @@ add_executable(isokit
   cmd_points.cpp
   cmd_render.cpp
   main.cpp
-  normal_error.cpp
+  compare_report.cpp
   options.cpp
   progress.cpp
   report.cpp

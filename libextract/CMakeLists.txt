@@ -66,7 +66,9 @@ target_link_libraries(isokit_surface PUBLIC isokit::gradient PRIVATE TBB::tbb)
 
 # Measurements that run whole extractions (the filter benchmark): above surface, so no cycle.
 isokit_module(metrics
-  src/metrics/filter_benchmark.cpp)
+  src/metrics/filter_benchmark.cpp
+  src/metrics/filter_comparison.cpp
+  src/metrics/normal_error.cpp)
 target_link_libraries(isokit_metrics PUBLIC isokit::surface)
 
 isokit_module(export
@@ -81,10 +83,9 @@ isokit_module(export
   src/export/meshopt_encoder.cpp
   src/export/openmesh_io.cpp
   src/export/ply_reader.cpp
-  src/export/ply_writer.cpp
-  src/export/read_whole_file.cpp
-  src/export/tinygltf_implementation.cpp
-  src/export/vertex_normals.cpp)
+  src/export/ply_writer.cpp)
+# io for its binary input layer (src/io/input_file.hpp), shared by the mesh readers.
+target_link_libraries(isokit_export PUBLIC isokit::core PRIVATE isokit::io)
 include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake)
 
 add_library(isokit_extract INTERFACE)

@@ -12,6 +12,7 @@ add_library(isokit_render STATIC
   src/grid.cpp
   src/image.cpp
   src/legend.cpp
+  src/plot.cpp
   src/point_spacing.cpp
   src/render.cpp
   src/report.cpp

@@ -45,6 +45,7 @@ isokit_test(gradient
   test_auto_filter.cpp
   test_gradient_field.cpp
   test_kernels.cpp
+  test_normal_errors.cpp
   test_torus_accuracy.cpp
   LIBS isokit::gradient isokit::samples isokit::surface isokit::metrics)
 isokit_test(surface
@@ -60,7 +61,23 @@ isokit_test(export
   test_gltf.cpp
   test_openmesh.cpp
   test_ply.cpp
+  tinygltf_implementation.cpp
   LIBS isokit::export isokit::samples isokit::surface nlohmann_json::nlohmann_json OpenMeshCore)
+# tinygltf, compiled once in tests/export/tinygltf_implementation.cpp from libtinygltf-dev's header:
+# Debian ships it twice, as libtinygltf.so and as a private copy inside libdraco.so, so linking
+# either shared library next to the header's implementation would give two definitions of every
+# tinygltf function. We take only the include directory and link draco statically ("export: one
+# tinygltf" checks the binary).
+find_package(TinyGLTF REQUIRED)
+find_package(draco REQUIRED)
+if(TARGET test_export)
+  get_target_property(_isokit_tinygltf_inc TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
+  if(NOT _isokit_tinygltf_inc)
+    find_path(_isokit_tinygltf_inc tiny_gltf.h REQUIRED)
+  endif()
+  target_include_directories(test_export PRIVATE ${_isokit_tinygltf_inc})
+  target_link_libraries(test_export PRIVATE draco::draco_static nlohmann_json::nlohmann_json)
+endif()
 isokit_test(render
   test_render_extracted.cpp
   test_render_image.cpp
@@ -73,6 +90,7 @@ isokit_test(cli
   test_cli_extract.cpp
   test_cli_info_filter.cpp
   test_cli_world.cpp
+  test_front_ends_agree.cpp
   test_otsu.cpp
   LIBS isokit::core nlohmann_json::nlohmann_json)
 add_dependencies(test_cli isokit)
