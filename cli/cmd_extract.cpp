@@ -1,10 +1,11 @@
-// isokit extract VOLUME --iso V -o OUT: marching cubes with normals from the chosen gradient
-// filter, exported as PLY or glTF/GLB.
+// isokit extract VOLUME --iso V[,V2,...] -o OUT: marching cubes with normals from the chosen gradient
+// filter, exported as PLY or a glTF/GLB scene (one named mesh per iso value).
 #include <filesystem>
 #include <memory>
 
 #include "commands.hpp"
 #include "isokit/export/mesh_io.hpp"
+#include "isokit/export/scene.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/marching_cubes.hpp"
@@ -12,6 +13,7 @@
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
+#include "scene_options.hpp"
 
 namespace isokit::cli {
 
@@ -22,67 +24,152 @@ struct ExtractOptions {
     GradientOptions gradient;
     ExportCliOptions output;
     OutputOptions report;
-    std::optional<double> iso;
+    SceneOptions scene;
     int threads = 0;
 };
 
+struct Surface {
+    double iso = 0;
+    TriangleMesh mesh;
+    std::size_t components_before = 0, components_after = 0;
+    std::string output;
+};
+
+// The file of surface k: OUT with its printf-style %d replaced by k, or OUT itself.
+std::string output_of(const std::string& pattern, std::size_t k) {
+    const auto at = pattern.find("%d");
+    if (at == std::string::npos) return pattern;
+    return pattern.substr(0, at) + std::to_string(k) + pattern.substr(at + 2);
+}
+
 void run_extract(const ExtractOptions& o) {
     // Every usage check first, so that a typo never costs a volume read.
-    require_iso_for_files(o.iso, o.volume);
+    require_iso_for_files(first_iso(o.scene), o.volume);
     if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);  // usage errors before any read
+    check_frame_options(o.scene);
     ExportOptions exp = resolve_export(o.output, false, o.report.json);
+    const bool per_file = o.output.output.find("%d") != std::string::npos;
+    const bool gltf = exp.format == ExportFormat::gltf || exp.format == ExportFormat::glb;
+    if (o.scene.isos.size() > 1 && !gltf && !per_file)
+        throw CLI::ValidationError("--iso", "several iso values need a glTF/GLB scene or -o with %d (e.g. out_%d.ply), "
+                                            "one file per value");
 
     const Timer total;
     Progress progress(o.report);
     const ExtractionInput in =
-        read_extraction_input(o.volume, o.iso, o.gradient, o.report.quiet, progress, "the surface is empty");
+        read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress, "the surface is empty");
     const Volume& v = in.loaded.volume;
-    const double iso = in.iso, read_seconds = in.read_seconds;
+    const double read_seconds = in.read_seconds;
     const ChosenFilter& chosen = in.chosen;
     const GradientFilter& filter = chosen.filter;
+    const std::vector<double> isos = resolve_isos(o.scene, in.loaded);
+    MarchingCubesOptions mc;
+    mc.threads = o.threads;
+    mc.region = resolve_region(o.scene.region, v.dims);
+    const auto root = scene_root(o.scene, in.loaded, o.volume);
 
     progress.stage("marching cubes, " + filter.name);
     Timer t;
     const GradientField field(v, filter);
-    MarchingCubesOptions mc;
-    mc.threads = o.threads;
-    MarchingCubesStats stats;
-    const TriangleMesh mesh = marching_cubes(v, iso, field, mc, &stats);
+    std::vector<Surface> surfaces;
+    MarchingCubesStats stats, sum;
+    for (double iso : isos) {
+        Surface s;
+        s.iso = iso;
+        s.mesh = marching_cubes(v, iso, field, mc, &stats);
+        sum.normals_seconds += stats.normals_seconds;
+        sum.gradient_points += stats.gradient_points;
+        if (o.scene.components.active())
+            s.mesh = filter_components(s.mesh, o.scene.components, &s.components_before, &s.components_after);
+        surfaces.push_back(std::move(s));
+    }
     const double extract_seconds = t.seconds();
 
     progress.stage("writing " + o.output.output);
     t.reset();
-    record_extraction(exp, v.source, iso, chosen);
-    write_mesh(o.output.output, mesh, exp);
+    record_extraction(exp, v.source, isos[0], chosen);
+    exp.metadata.unit = world_unit(o.scene, in.loaded, o.volume);
+    exp.metadata.space = v.space;
+    if (gltf && !per_file) {
+        if (isos.size() > 1) exp.metadata.iso.reset();  // each mesh carries its own
+        Scene scene;
+        scene.root = root;
+        for (std::size_t k = 0; k < surfaces.size(); ++k) {
+            const std::string name = "iso " + format_number(surfaces[k].iso);
+            scene.meshes.push_back({name, &surfaces[k].mesh, nullptr, nullptr,
+                                    surface_material(surfaces[k].mesh, surface_color(o.scene, k)), surfaces[k].iso});
+            surfaces[k].output = o.output.output;
+        }
+        write_scene(o.output.output, scene, exp);
+    } else {
+        for (std::size_t k = 0; k < surfaces.size(); ++k) {
+            ExportOptions one = exp;
+            one.metadata.iso = surfaces[k].iso;
+            surfaces[k].output = output_of(o.output.output, k);
+            if (gltf) {
+                Scene scene;
+                scene.root = root;
+                scene.meshes.push_back({"iso " + format_number(surfaces[k].iso), &surfaces[k].mesh, nullptr, nullptr,
+                                        surface_material(surfaces[k].mesh, surface_color(o.scene, k)), surfaces[k].iso});
+                write_scene(surfaces[k].output, scene, one);
+            } else {
+                write_mesh(surfaces[k].output, surfaces[k].mesh, one);
+            }
+        }
+    }
     const double write_seconds = t.seconds();
     progress.finish();
 
+    std::size_t vertices = 0, triangles = 0, before = 0, after = 0;
+    for (const Surface& s : surfaces)
+        vertices += s.mesh.vertex_count(), triangles += s.mesh.triangle_count(), before += s.components_before,
+            after += s.components_after;
     std::error_code ec;
-    const auto bytes = std::filesystem::file_size(o.output.output, ec);
+    const auto bytes = std::filesystem::file_size(surfaces[0].output, ec);
     if (o.report.json) {
         nlohmann::json j;
-        j["vertices"] = mesh.vertex_count();
-        j["triangles"] = mesh.triangle_count();
+        j["vertices"] = vertices;
+        j["triangles"] = triangles;
         j["seconds"] = extract_seconds;
         j["output"] = o.output.output;
         j["volume"] = v.source;
-        j["iso"] = iso;
+        j["iso"] = isos.size() == 1 ? nlohmann::json(isos[0]) : nlohmann::json(isos);
         j["filter"] = filter.name;
+        j["unit"] = exp.metadata.unit;
+        j["root"] = gltf ? nlohmann::json(root) : nlohmann::json(nullptr);
+        nlohmann::json list = nlohmann::json::array();
+        for (const Surface& s : surfaces) {
+            nlohmann::json e = {{"iso", s.iso}, {"vertices", s.mesh.vertex_count()},
+                                {"triangles", s.mesh.triangle_count()}, {"output", s.output}};
+            if (o.scene.components.active())
+                e["components"] = {{"before", s.components_before}, {"after", s.components_after}};
+            list.push_back(e);
+        }
+        j["surfaces"] = list;
+        if (o.scene.components.active()) j["components"] = {{"before", before}, {"after", after}};
+        if (!o.scene.region.empty())
+            j["region"] = {{"begin", mc.region.begin}, {"end", {std::min(mc.region.end[0], v.dims[0]),
+                                                                std::min(mc.region.end[1], v.dims[1]),
+                                                                std::min(mc.region.end[2], v.dims[2])}}};
         j["read_seconds"] = read_seconds;
-        j["normals_seconds"] = stats.normals_seconds;
+        j["normals_seconds"] = sum.normals_seconds;
         j["write_seconds"] = write_seconds;
         j["total_seconds"] = total.seconds();
-        j["gradient_points"] = stats.gradient_points;
-        j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
+        j["gradient_points"] = sum.gradient_points;
+        j["bytes"] = ec || (per_file && surfaces.size() > 1) ? nlohmann::json(nullptr) : nlohmann::json(bytes);
         print_json(j);
         return;
     }
     if (is_stdout_path(o.output.output)) return;  // the file itself is on stdout
     print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
-    print_field("surface", std::to_string(mesh.vertex_count()) + " vertices, " +
-                               std::to_string(mesh.triangle_count()) + " triangles at iso " + format_number(iso));
+    for (const Surface& s : surfaces)
+        print_field("surface", std::to_string(s.mesh.vertex_count()) + " vertices, " +
+                                   std::to_string(s.mesh.triangle_count()) + " triangles at iso " + format_number(s.iso) +
+                                   (o.scene.components.active() ? ", " + std::to_string(s.components_after) + " of " +
+                                                                      std::to_string(s.components_before) + " pieces kept"
+                                                                : std::string()));
     print_field("filter", filter.name);
-    print_field("seconds", format_number(extract_seconds) + " extract (" + format_number(stats.normals_seconds) +
+    print_field("seconds", format_number(extract_seconds) + " extract (" + format_number(sum.normals_seconds) +
                                " normals), " + format_number(read_seconds) + " read, " +
                                format_number(write_seconds) + " write");
 }
@@ -91,11 +178,13 @@ void run_extract(const ExtractOptions& o) {
 
 void register_extract(CLI::App& app) {
     auto o = std::make_shared<ExtractOptions>();
-    auto* cmd = app.add_subcommand("extract", "triangle mesh of an iso-surface (marching cubes) to PLY or glTF");
+    auto* cmd = app.add_subcommand("extract", "triangle meshes of iso-surfaces (marching cubes) to PLY or a glTF scene");
     add_volume_options(*cmd, o->volume);
-    add_iso_option(*cmd, o->iso);
+    add_iso_list_option(*cmd, o->scene.isos);
     add_gradient_options(*cmd, o->gradient);
     add_export_options(*cmd, o->output, false);
+    add_frame_options(*cmd, o->scene);
+    add_surface_filter_options(*cmd, o->scene);
     add_threads_option(*cmd, o->threads);
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_extract(*o); });

@@ -13,6 +13,7 @@
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
+#include "scene_options.hpp"
 
 namespace isokit::cli {
 
@@ -24,6 +25,7 @@ struct PointsOptions {
     ExportCliOptions output;
     OutputOptions report;
     std::optional<double> iso;
+    SceneOptions frame;  // --unit, --up
     double spacing = 0;
     int image_size = 0;
     bool project = false;
@@ -33,6 +35,7 @@ struct PointsOptions {
 void run_points(const PointsOptions& o) {
     require_iso_for_files(o.iso, o.volume);
     if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);  // usage errors before any read
+    check_frame_options(o.frame);
     ExportOptions exp = resolve_export(o.output, true, o.report.json);
 
     const Timer total;
@@ -60,6 +63,9 @@ void run_points(const PointsOptions& o) {
     progress.stage("writing " + o.output.output);
     t.reset();
     record_extraction(exp, v.source, iso, chosen);
+    exp.metadata.unit = world_unit(o.frame, in.loaded, o.volume);
+    exp.metadata.space = v.space;
+    if (exp.format == ExportFormat::gltf || exp.format == ExportFormat::glb) exp.placement = scene_root(o.frame, in.loaded, o.volume);
     write_points(o.output.output, points, exp);
     const double write_seconds = t.seconds();
     progress.finish();
@@ -111,6 +117,7 @@ void register_points(CLI::App& app) {
     spacing->excludes(image);
     cmd->add_flag("--project", o->project, "move each point onto the trilinear iso-surface (Newton steps)");
     add_export_options(*cmd, o->output, true);
+    add_frame_options(*cmd, o->frame, false);
     add_threads_option(*cmd, o->threads);
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_points(*o); });

@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
         d.enabled = true;
         d.normal_bits = bits;
         d.position_bits = 16;
-        const DracoPayload p = encode_draco("bench", view_of(goss), d);
+        const DracoPayload p = encode_draco("bench", view_of(goss), nullptr, nullptr, d);
         const auto m = match(goss, p.decoded, extent / 256);
         std::vector<Vec3f> ref(m.size());
         for (std::size_t i = 0; i < m.size(); ++i) ref[i] = goss.normals[m[i]];

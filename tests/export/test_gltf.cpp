@@ -53,7 +53,7 @@ TEST_CASE("glTF plain: GLB and .gltf + .bin round trip exactly", "[gltf]") {
     const std::string dir = scratch("gltf_plain");
     const TriangleMesh m = icosphere(3, 2.0, {1, 2, 3});
     ExportOptions o;
-    o.metadata = {"sample:sphere", 0.5, "goss", 4.0, 7};
+    o.metadata = {"sample:sphere", 0.5, "goss", 4.0, 7, "", ""};
     for (const char* name : {"/m.glb", "/m.gltf"}) {
         INFO(name);
         const std::string path = dir + name;
@@ -180,7 +180,7 @@ TEST_CASE("meshopt: EXT_meshopt_compression + KHR_mesh_quantization for meshes a
         CHECK(d["accessors"][1]["componentType"] == 5122);  // 12 normal bits: int16
         CHECK(d["accessors"][1]["normalized"] == true);
         CHECK(d["buffers"][1]["extensions"]["EXT_meshopt_compression"]["fallback"] == true);
-        CHECK(d["nodes"][0]["scale"][0].get<double>() == Approx(step));
+        CHECK(d["nodes"][1]["scale"][0].get<double>() == Approx(step));  // nodes[0] is the root
         const TriangleMesh r = read_mesh(dir + name);
         REQUIRE(r.positions.size() == m.positions.size());
         // meshopt keeps the vertex and triangle order; its index codec may rotate a triangle's

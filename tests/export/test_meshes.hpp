@@ -1,5 +1,6 @@
 #pragma once
 // Hand-built geometry with known normals for the export tests (marching cubes is tested elsewhere).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "../common/icosphere.hpp"
@@ -63,6 +65,30 @@ inline std::string scratch(const std::string& name) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir.string();
+}
+
+// A 4x4 RGB PNG of the flat tangent-space normal (128, 128, 255), written by hand (zlib, CRCs).
+inline std::vector<std::uint8_t> flat_normal_map_png() {
+    return {0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00,
+            0x00, 0x00, 0x04, 0x00, 0x00, 0x00, 0x04, 0x08, 0x02, 0x00, 0x00, 0x00, 0x26, 0x93, 0x09, 0x29, 0x00,
+            0x00, 0x00, 0x10, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x63, 0x68, 0x68, 0xf8, 0x0f, 0x47, 0x0c, 0xc4,
+            0x71, 0x00, 0x36, 0xd1, 0x1f, 0xf1, 0x02, 0xd7, 0x21, 0x2b, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e,
+            0x44, 0xae, 0x42, 0x60, 0x82};
+}
+
+// Spherical texture coordinates in [0, 1] (u around z, v from the +z pole) and unit tangents
+// along u (w = +1; +x where the pole makes u undefined) for a mesh centred at `centre`.
+inline void sphere_uv_tangents(const TriangleMesh& m, const Vec3& centre, std::vector<Vec2f>& uv, std::vector<Vec4f>& t) {
+    uv.clear();
+    t.clear();
+    for (const Vec3f& p : m.positions) {
+        const Vec3 d = to_double(p) - centre;
+        const double r = length(d), phi = std::atan2(d[1], d[0]);
+        uv.push_back({float(phi / (2 * M_PI) + 0.5), float(std::acos(std::clamp(d[2] / r, -1.0, 1.0)) / M_PI)});
+        const double h = std::hypot(d[0], d[1]);
+        if (h > 1e-9 * r) t.push_back({float(-d[1] / h), float(d[0] / h), 0.f, 1.f});
+        else t.push_back({1.f, 0.f, 0.f, 1.f});
+    }
 }
 
 inline std::size_t files_in(const std::string& dir) {

@@ -304,19 +304,24 @@ private:
         return multiply(t, multiply(r, s));
     }
 
-    void visit(std::size_t node_index, const Matrix& parent, int depth, MeshFile& out) {
+    // `root` is the matrix of the top-level node above this one, `below` the product of the
+    // transforms from there down to (and including) this node; for a top-level node, below is the
+    // identity and root its own matrix.
+    void visit(std::size_t node_index, const Matrix& root, const Matrix& below, int depth, MeshFile& out) {
         if (depth > 64) fail("the node hierarchy is deeper than 64 (a cycle?)");
         const json& node = array_item("nodes", node_index);
-        const Matrix world = multiply(parent, local(node));
+        const Matrix here = depth == 0 ? identity : multiply(below, local(node));
+        const Matrix top = depth == 0 ? local(node) : root;
         if (node.contains("mesh")) {
             const json& mesh = array_item("meshes", index_of(node, "mesh"));
-            for (const json& prim : mesh.at("primitives")) add_primitive(prim, world, out);
+            const std::string name = mesh.contains("name") && mesh["name"].is_string() ? mesh["name"].get<std::string>() : "";
+            for (const json& prim : mesh.at("primitives")) add_primitive(prim, name, top, here, out);
         }
         if (node.contains("children"))
-            for (const json& c : node["children"]) visit(index_value(c, "children"), world, depth + 1, out);
+            for (const json& c : node["children"]) visit(index_value(c, "children"), top, here, depth + 1, out);
     }
 
-    void add_primitive(const json& prim, const Matrix& world, MeshFile& out) {
+    void add_primitive(const json& prim, const std::string& name, const Matrix& root, const Matrix& below, MeshFile& out) {
         const int mode = int_of(prim, "mode", 4);
         if (mode != 0 && mode != 4) fail("primitive mode " + std::to_string(mode) + " (only POINTS and TRIANGLES are read)");
         const bool points = mode == 0;
@@ -324,16 +329,37 @@ private:
         seen_primitive_ = true;
         out.points = points;
         const json& attrs = prim.at("attributes");
-        TriangleMesh part;
+        MeshFilePart piece;
+        piece.name = name;
+        TriangleMesh& part = piece.mesh;
         bool unit_normals = true;  // float normals are used as stored
+        const std::size_t expected_texcoords = attrs.contains("TEXCOORD_0"), expected_tangents = attrs.contains("TANGENT");
         if (prim.contains("extensions") && prim["extensions"].contains("KHR_draco_mesh_compression")) {
             const json& e = prim["extensions"]["KHR_draco_mesh_compression"];
             const View v = view(index_of(e, "bufferView"));
             const json& ids = e.at("attributes");
-            const int normal_id = int_of(ids, "NORMAL", -1);
-            part = decode_draco(path_, v.data, v.size, int_of(ids, "POSITION"), normal_id);
+            DracoAttributeIds di;
+            di.position = int_of(ids, "POSITION");
+            di.normal = int_of(ids, "NORMAL", -1);
+            di.texcoord = int_of(ids, "TEXCOORD_0", -1);
+            di.tangent = int_of(ids, "TANGENT", -1);
+            DracoMesh dm = decode_draco(path_, v.data, v.size, di);
+            part = std::move(dm.mesh);
+            piece.texcoords = std::move(dm.texcoords);
+            piece.tangents = std::move(dm.tangents);
             if (points) part.indices.clear();
         } else {
+            if (expected_texcoords) {
+                const auto t = accessor(index_of(attrs, "TEXCOORD_0"), "VEC2", 2);
+                piece.texcoords.resize(t.size() / 2);
+                for (std::size_t k = 0; k < piece.texcoords.size(); ++k) piece.texcoords[k] = {float(t[2 * k]), float(t[2 * k + 1])};
+            }
+            if (expected_tangents) {
+                const auto t = accessor(index_of(attrs, "TANGENT"), "VEC4", 4);
+                piece.tangents.resize(t.size() / 4);
+                for (std::size_t k = 0; k < piece.tangents.size(); ++k)
+                    piece.tangents[k] = {float(t[4 * k]), float(t[4 * k + 1]), float(t[4 * k + 2]), float(t[4 * k + 3])};
+            }
             const auto p = accessor(index_of(attrs, "POSITION"), "VEC3", 3);
             part.positions.resize(p.size() / 3);
             for (std::size_t k = 0; k < part.positions.size(); ++k)
@@ -374,11 +400,34 @@ private:
             part.normals.assign(part.positions.size(), Vec3f{0, 0, 0});
             face_normals(part);
         }
-        transform(part, world, unit_normals);
+        if (!piece.texcoords.empty() && piece.texcoords.size() != part.positions.size()) fail("TEXCOORD_0 and POSITION counts differ");
+        if (!piece.tangents.empty() && piece.tangents.size() != part.positions.size()) fail("TANGENT and POSITION counts differ");
+        transform(part, below, unit_normals);
+        transform_tangents(piece.tangents, below);
+        piece.root = root;
+        TriangleMesh scene = part;
+        transform(scene, root, true);
         const auto base = static_cast<std::uint32_t>(out.mesh.positions.size());
-        out.mesh.positions.insert(out.mesh.positions.end(), part.positions.begin(), part.positions.end());
-        out.mesh.normals.insert(out.mesh.normals.end(), part.normals.begin(), part.normals.end());
-        for (auto i : part.indices) out.mesh.indices.push_back(base + i);
+        out.mesh.positions.insert(out.mesh.positions.end(), scene.positions.begin(), scene.positions.end());
+        out.mesh.normals.insert(out.mesh.normals.end(), scene.normals.begin(), scene.normals.end());
+        for (auto i : scene.indices) out.mesh.indices.push_back(base + i);
+        out.parts.push_back(std::move(piece));
+    }
+
+    // Tangents are directions on the surface: the linear part of the transform, renormalised; w
+    // flips with a mirroring transform so that the bitangent keeps its side.
+    static void transform_tangents(std::vector<Vec4f>& tangents, const Matrix& w) {
+        if (w == identity) return;
+        const double det = w[0] * (w[5] * w[10] - w[9] * w[6]) - w[4] * (w[1] * w[10] - w[9] * w[2]) +
+                           w[8] * (w[1] * w[6] - w[5] * w[2]);
+        for (Vec4f& t : tangents) {
+            Vec3 v{0, 0, 0};
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 3; ++c) v[r] += w[c * 4 + r] * t[c];
+            const double l = length(v);
+            const Vec3f u = l > 0 ? to_float((1 / l) * v) : Vec3f{1, 0, 0};
+            t = {u[0], u[1], u[2], det < 0 ? -t[3] : t[3]};
+        }
     }
 
     static void face_normals(TriangleMesh& m) {
@@ -450,7 +499,7 @@ private:
             for (std::size_t k = 0; k < doc_["nodes"].size(); ++k)
                 if (!children.count(k)) roots.push_back(k);
         }
-        for (std::size_t r : roots) visit(r, identity, 0, out);
+        for (std::size_t r : roots) visit(r, identity, identity, 0, out);
         for (std::size_t k = 0; k < out.mesh.positions.size(); ++k)
             for (int a = 0; a < 3; ++a)
                 if (!std::isfinite(out.mesh.positions[k][a]) || !std::isfinite(out.mesh.normals[k][a]))

@@ -55,6 +55,7 @@ void check_options(const std::string& path, ExportFormat f, bool points, const E
         check_range(path, "--draco-position-bits", o.draco.position_bits, 8, 30);
         check_range(path, "--draco-normal-bits", o.draco.normal_bits, 4, 16);
         check_range(path, "--draco-speed", o.draco.speed, 0, 10);
+        check_range(path, "draco texcoord bits", o.draco.texcoord_bits, 14, 30);
     }
     if (o.meshopt.enabled) {
         check_range(path, "meshopt position bits", o.meshopt.position_bits, 8, 16);
@@ -69,8 +70,8 @@ void write_any(const std::string& path, const GeometryView& g, const ExportOptio
     check_options(path, f, g.points(), o);
     switch (f) {
         case ExportFormat::ply: write_ply(path, g, o); return;
-        case ExportFormat::gltf: write_gltf(path, g, o, false); return;
-        case ExportFormat::glb: write_gltf(path, g, o, true); return;
+        case ExportFormat::gltf: write_gltf_points(path, g, o, false); return;  // meshes go through write_scene
+        case ExportFormat::glb: write_gltf_points(path, g, o, true); return;
         case ExportFormat::obj: case ExportFormat::off: write_openmesh(path, g, f); return;
         case ExportFormat::automatic: break;
     }
@@ -91,7 +92,33 @@ ExportFormat export_format_for(const std::string& path, ExportFormat requested) 
                 (ext.empty() ? std::string(" (or give the format explicitly)") : std::string()));
 }
 
+void write_scene(const std::string& path, const Scene& scene, const ExportOptions& o) {
+    const ExportFormat f = export_format_for(path, o.format);
+    if (f != ExportFormat::gltf && f != ExportFormat::glb)
+        throw Error(path + ": a scene of several meshes is written as .gltf or .glb (PLY, OBJ and OFF hold one mesh)");
+    check_options(path, f, false, o);
+    if (!is_identity(o.placement))
+        throw Error(path + ": write_scene takes the placement as Scene::root, not ExportOptions::placement");
+    const auto& r = scene.root;
+    const double det = r[0] * (r[5] * r[10] - r[9] * r[6]) - r[4] * (r[1] * r[10] - r[9] * r[2]) + r[8] * (r[1] * r[6] - r[5] * r[2]);
+    if (!(det > 0))
+        throw Error(path + ": Scene::root must have a positive determinant (a rotation and a scale; a mirrored frame "
+                           "reverses the triangles' winding instead)");
+    write_gltf_scene(path, scene, o, f == ExportFormat::glb);
+}
+
 void write_mesh(const std::string& path, const TriangleMesh& mesh, const ExportOptions& options) {
+    const ExportFormat f = export_format_for(path, options.format);
+    if (f == ExportFormat::gltf || f == ExportFormat::glb) {
+        // The one-mesh scene, placed by options.placement.
+        check_options(path, f, false, options);
+        Scene scene;
+        scene.root = options.placement;
+        scene.meshes.push_back({"isokit surface", &mesh, nullptr, nullptr, surface_material(mesh, palette_color(0)),
+                                options.metadata.iso});
+        write_gltf_scene(path, scene, options, f == ExportFormat::glb);
+        return;
+    }
     write_any(path, view_of(mesh), options);
 }
 

@@ -37,6 +37,9 @@ std::string header(const GeometryView& g, const ExportOptions& o) {
     if (!m.filter.empty()) h += comment_line("filter", m.filter);
     if (m.alpha) h += comment_line("alpha", number(*m.alpha));
     if (m.taps) h += comment_line("taps", std::to_string(*m.taps));
+    if (!m.unit.empty() || !m.space.empty())
+        h += comment_line("frame", "world coordinates" + (m.unit.empty() ? std::string() : ", unit " + m.unit) +
+                                       (m.space.empty() ? std::string() : ", space " + m.space));
     h += "element vertex " + std::to_string(g.vertex_count()) + "\n";
     for (const char* p : {"x", "y", "z", "nx", "ny", "nz"}) h += std::string("property float ") + p + "\n";
     if (!g.points()) {

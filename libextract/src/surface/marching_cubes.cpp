@@ -87,9 +87,11 @@ inline Vec3f unit_or_zero(const Vec3& g) {
 template <class T>
 class Extractor {
 public:
-    Extractor(const Volume& volume, const VolumeView<T>& view, double iso, std::span<const GradientField* const> fields)
-        : volume_(volume), view_(view), cls_(view, iso), fields_(fields), table_(case_table()),
-          nx_(volume.dims[0]), ny_(volume.dims[1]), nz_(volume.dims[2]), rows_(ny_ * nz_) {
+    // `view` covers the region only (its dims; the volume's strides); `at` is its first grid point.
+    Extractor(const Volume& volume, const VolumeView<T>& view, const Dims& at, double iso,
+              std::span<const GradientField* const> fields)
+        : volume_(volume), view_(view), cls_(view, iso), fields_(fields), table_(case_table()), at_(at),
+          nx_(view.dims[0]), ny_(view.dims[1]), nz_(view.dims[2]), rows_(ny_ * nz_) {
         for (int cs = 0; cs < 256; ++cs)
             needs_values_[cs] = table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].cycle_count >= 2;
     }
@@ -148,7 +150,7 @@ public:
                     std::size_t bytes = 0;
                     for (GradientCache& c : caches) {
                         bytes += c.bytes();
-                        c.release_below(k + 1);
+                        c.release_below(at_[2] + k + 1);
                     }
                     peak = std::max(peak, bytes);
                 }
@@ -294,6 +296,9 @@ private:
                        double fa, double fb, std::vector<GradientCache>& caches) {
         double t = fa / (fa - fb);
         t = std::isnan(t) ? 0.5 : std::clamp(t, kMinT, 1.0 - kMinT);
+        i += at_[0];
+        j += at_[1];
+        k += at_[2];
         const std::size_t idx[3] = {i, j, k};
         Vec3 pos;
         for (int a = 0; a < 3; ++a)
@@ -437,6 +442,7 @@ private:
     IsoClassifier<T> cls_;
     std::span<const GradientField* const> fields_;
     const CaseTable& table_;
+    Dims at_;
     std::size_t nx_, ny_, nz_;
     std::vector<EdgeRow> rows_;
     std::array<bool, 256> needs_values_{};
@@ -463,10 +469,20 @@ MultiNormalMesh marching_cubes_multi(const Volume& volume, double iso, std::span
             throw Error("marching cubes: the gradient field belongs to a volume of other dimensions");
     }
     if (volume.voxel_count() == 0) throw Error("marching cubes: " + volume.source + ": empty volume");
+    Dims at{}, size{};
+    for (int a = 0; a < 3; ++a) {
+        const std::size_t end = std::min(options.region.end[a], volume.dims[a]);
+        at[a] = options.region.begin[a];
+        if (at[a] >= end || (end - at[a] < 2 && volume.dims[a] >= 2))
+            throw Error("marching cubes: " + volume.source + ": the region's " + "xyz"[a] + " range " +
+                        std::to_string(at[a]) + ":" + std::to_string(end) + " holds fewer than 2 of the " +
+                        std::to_string(volume.dims[a]) + " grid points");
+        size[a] = end - at[a];
+    }
     MarchingCubesStats st;
     MultiNormalMesh mesh;
     mesh.normals.resize(fields.size());
-    if (volume.dims[0] < 2 || volume.dims[1] < 2 || volume.dims[2] < 2) {
+    if (size[0] < 2 || size[1] < 2 || size[2] < 2) {
         // No cells, so no surface (and no vertices that no triangle would use).
         st.total_seconds = total.seconds();
         if (stats) *stats = st;
@@ -478,9 +494,11 @@ MultiNormalMesh marching_cubes_multi(const Volume& volume, double iso, std::span
     // split still follows `threads`, which the output does not depend on.
     tbb::task_arena arena(std::min(threads, cores));
     arena.execute([&] {
-        visit(volume, [&](const auto& view) {
+        visit(volume, [&](auto view) {
             using T = std::remove_cv_t<std::remove_pointer_t<decltype(view.data)>>;
-            Extractor<T> ex(volume, view, iso, fields);
+            view.data += at[0] + view.sy * at[1] + view.sz * at[2];
+            view.dims = size;
+            Extractor<T> ex(volume, view, at, iso, fields);
             mesh = ex.run(threads, st);
         });
     });

@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
         Writer w{argv[1]};
         std::filesystem::create_directories(w.dir);
         ExportOptions plain, draco, meshopt;
-        plain.metadata = {"hand-built icosphere", 0.0, "analytic", std::nullopt, std::nullopt};
+        plain.metadata = {"hand-built icosphere", 0.0, "analytic", std::nullopt, std::nullopt, "", ""};
         draco = meshopt = plain;
         draco.draco.enabled = true;
         meshopt.meshopt.enabled = true;
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
         const GradientField field(torus.volume, make_filter(parse_filter("goss:4:7")));
         const TriangleMesh tm = marching_cubes(torus.volume, torus.iso, field);
         ExportOptions tp = plain;
-        tp.metadata = {"sample:torus:64x64x32", torus.iso, "goss:4:7", 4.0, 7};
+        tp.metadata = {"sample:torus:64x64x32", torus.iso, "goss:4:7", 4.0, 7, "", ""};
         ExportOptions td = tp, to = tp;
         td.draco.enabled = true;
         to.meshopt.enabled = true;

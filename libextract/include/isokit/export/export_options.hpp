@@ -19,6 +19,7 @@ struct DracoOptions {
     bool enabled = false;
     int position_bits = 14;  // 8..30
     int normal_bits = 12;    // 4..16
+    int texcoord_bits = 14;  // 14..30: a 4096-texel atlas keeps its texels apart
     int speed = 5;           // 0 (smallest file) .. 10 (fastest); used for encoder and decoder
 };
 
@@ -40,6 +41,11 @@ struct ExportMetadata {
     std::string filter;              // "central", "goss:4:7", ...
     std::optional<double> alpha;
     std::optional<int> taps;
+    // The frame of the vertex data: its length unit ("mm", "1" for unitless) and anatomical space
+    // ("LPS", "RAS"). PLY states them in a comment (its positions stay in these units); glTF in
+    // asset.extras (its root node converts them to metres).
+    std::string unit;
+    std::string space;
 };
 
 struct ExportOptions {

@@ -4,6 +4,7 @@
 // its previous content and an isokit::Error names the path and the problem.
 #include <array>
 #include <string>
+#include <vector>
 
 #include "isokit/export/export_options.hpp"
 #include "isokit/mesh.hpp"
@@ -20,12 +21,25 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const ExportO
 // refused: KHR_draco_mesh_compression covers triangles only), OBJ/OFF vertices only.
 void write_points(const std::string& path, const PointCloud& points, const ExportOptions& options = {});
 
-// What a file held. positions/normals are in scene coordinates (glTF: the node transform applied;
-// for isokit's files with identity placement that is the written positions, bit for bit).
+// One glTF mesh primitive as its scene holds it: `mesh` has the transforms of the nodes below the
+// scene's top-level node applied (for isokit's scenes: the stored floats bit for bit, or the meshopt
+// dequantisation), `root` is that top-level node's matrix (Scene::root).
+struct MeshFilePart {
+    std::string name;                 // glTF mesh name
+    TriangleMesh mesh;
+    std::vector<Vec2f> texcoords;     // TEXCOORD_0, if present
+    std::vector<Vec4f> tangents;      // TANGENT, if present
+    std::array<double, 16> root{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+};
+
+// What a file held. positions/normals are in scene coordinates (glTF: every node transform applied;
+// for isokit's files with identity placement that is the written positions, bit for bit): all
+// meshes of a scene in one, in node order.
 struct MeshFile {
     TriangleMesh mesh;       // indices empty for point clouds
     bool points = false;     // PLY without a face element, glTF mode POINTS
     std::string generator;   // glTF asset.generator or the PLY "generator" comment, if any
+    std::vector<MeshFilePart> parts;  // glTF: one per primitive with data; empty for PLY
 };
 
 // Reads .ply (binary LE/BE, ASCII), .gltf/.glb (plain, Draco, meshopt); throws Error naming the file

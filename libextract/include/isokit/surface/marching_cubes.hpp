@@ -11,8 +11,18 @@
 
 namespace isokit {
 
+// A box of grid points, index ranges [begin, end) per axis (x, y, z); end is clamped to the dims.
+struct IndexRegion {
+    Dims begin{0, 0, 0};
+    Dims end{SIZE_MAX, SIZE_MAX, SIZE_MAX};
+};
+
 struct MarchingCubesOptions {
     int threads = 0;  // 0: all cores (more than the cores are not started). Same bytes for every count.
+    // Only the cells between these grid points. The gradient still reads the voxels outside, so each
+    // vertex and normal equals the full extraction's byte for byte (in another vertex order); time
+    // and memory scale with the region. Needs at least 2 points per axis inside the volume.
+    IndexRegion region;
 };
 
 // Timings of the stages, seconds, and counts (filled when `stats` is given).
