@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 build_pkgs=(build-essential cmake pkg-config zlib1g-dev libtbb-dev libopenmesh-dev libtinygltf-dev
   libdraco-dev libembree-dev libcli11-dev libstb-dev libmeshoptimizer-dev nlohmann-json3-dev catch2
   fonts-dejavu-core)
-test_pkgs=(libbenchmark-dev nodejs npm chromium python3 python3-vtk9 python3-skimage clang
+test_pkgs=(libbenchmark-dev nodejs npm chromium blender python3 python3-vtk9 python3-skimage clang
   libclang-rt-14-dev)
 
 want=("${build_pkgs[@]}")

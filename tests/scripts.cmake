@@ -51,3 +51,19 @@ if(ISOKIT_NODE)
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 # --- end renderer ---
+
+# --- scene (export): Blender imports isokit's scenes upright at their real size ---
+# tests/blender/import_scene.py imports export_fixtures' head-like scene (head.glb, head.gltf) in
+# `blender -b` (Debian's blender, scripts/setup.sh --test) and checks bounds, height and facing.
+# Without Blender the test is skipped, saying so.
+find_program(ISOKIT_BLENDER blender)
+if(ISOKIT_BLENDER)
+  add_test(NAME "scene: blender import" COMMAND ${ISOKIT_BLENDER} -b --factory-startup --python-exit-code 1
+    --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/import_scene.py -- ${ISOKIT_EXPORT_FIXTURES})
+else()
+  add_test(NAME "scene: blender import" COMMAND sh -c
+    "echo 'blender not found: install the Debian package blender (scripts/setup.sh --test)'; exit 77")
+endif()
+set_tests_properties("scene: blender import" PROPERTIES FIXTURES_REQUIRED isokit_export_files
+  SKIP_RETURN_CODE 77 TIMEOUT 300)
+# --- end scene ---

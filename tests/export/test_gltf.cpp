@@ -212,7 +212,7 @@ TEST_CASE("meshopt: EXT_meshopt_compression + KHR_mesh_quantization for meshes a
     CHECK(worst < 1.0);
 }
 
-TEST_CASE("glTF empty mesh and points: a node without a mesh, read back as empty", "[gltf][empty]") {
+TEST_CASE("glTF empty mesh and points: a scene without nodes, read back as empty", "[gltf][empty]") {
     const std::string dir = scratch("gltf_empty");
     ExportOptions draco;
     draco.draco.enabled = true;
@@ -223,6 +223,7 @@ TEST_CASE("glTF empty mesh and points: a node without a mesh, read back as empty
             write_mesh(dir + name, TriangleMesh{}, o);
             const json d = document(dir + name);
             CHECK_FALSE(d.contains("accessors"));
+            CHECK_FALSE(d.contains("nodes"));  // the validator flags empty nodes
             CHECK_FALSE(d.contains("extensionsUsed"));
             CHECK(d["asset"]["extras"]["vertices"] == 0);
             const MeshFile f = read_mesh_file(dir + name);

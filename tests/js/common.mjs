@@ -27,12 +27,29 @@ export function manifest(dir) {
   return JSON.parse(fs.readFileSync(path.join(dir, 'manifest.json'), 'utf8'));
 }
 
-// Written positions and normals (float32 little-endian, positions then normals).
+// Written positions and normals (float32 little-endian, positions then normals). For a scene
+// (entry.root, column-major 4x4), in the root's frame: what a loader places in the world.
 export function expected(dir, entry) {
   const buf = fs.readFileSync(path.join(dir, entry.expected));
   const all = new Float32Array(buf.buffer, buf.byteOffset, buf.byteLength / 4);
   const n = entry.written_vertices;
-  return { positions: all.subarray(0, 3 * n), normals: all.subarray(3 * n, 6 * n) };
+  return inRoot(entry, all.subarray(0, 3 * n), all.subarray(3 * n, 6 * n));
+}
+
+// Positions and normals of a scene's meshes (data below the root) placed by entry.root.
+export function inRoot(entry, positions, normals) {
+  if (!entry.root) return { positions, normals };
+  const m = entry.root;
+  const apply = (src, translate) => {
+    const out = new Float64Array(src.length);
+    for (let i = 0; i < src.length; i += 3) {
+      for (let r = 0; r < 3; ++r)
+        out[i + r] = m[r] * src[i] + m[4 + r] * src[i + 1] + m[8 + r] * src[i + 2] + (translate ? m[12 + r] : 0);
+    }
+    return out;
+  };
+  // The root is a rotation times a uniform scale: normals turn with it (angles ignore the scale).
+  return { positions: apply(positions, true), normals: apply(normals, false) };
 }
 
 export function angleDeg(a, i, b, j) {

@@ -1,7 +1,7 @@
 // Decodes every Draco file isokit writes with Google's own decoder (npm draco3d, the same code the
 // Draco project ships for the web) and compares vertex count, triangle count, positions and normals
 // with what isokit wrote.
-import { need, manifest, expected, loadGltf, compare } from './common.mjs';
+import { need, manifest, expected, loadGltf, compare, inRoot } from './common.mjs';
 
 await need('draco3d');
 const draco3d = (await import('draco3d')).default;
@@ -36,15 +36,26 @@ for (const entry of manifest(dir)) {
   ++checked;
   const { json, view } = loadGltf(dir, entry.file);
   const problems = [];
-  const prim = json.meshes[0].primitives[0];
-  const ext = prim.extensions.KHR_draco_mesh_compression;
   if (!json.extensionsRequired?.includes('KHR_draco_mesh_compression')) problems.push('not in extensionsRequired');
-  const d = decode(view(ext.bufferView), ext.attributes);
-  const count = json.accessors[prim.attributes.POSITION].count;
-  if (d.positions.length / 3 !== count) problems.push(`decoded ${d.positions.length / 3} vertices, accessor says ${count}`);
-  if (d.triangles * 3 !== json.accessors[prim.indices].count) problems.push('decoded triangle count differs from the indices accessor');
-  if (d.triangles !== entry.triangles) problems.push(`${d.triangles} triangles, expected ${entry.triangles}`);
-  problems.push(...compare(entry, expected(dir, entry), d.positions, d.normals));
+  // Every primitive of every mesh, in node order (isokit's meshes hang below the root in order).
+  const positions = [], normals = [];
+  let triangles = 0;
+  for (const mesh of json.meshes) {
+    for (const prim of mesh.primitives) {
+      const ext = prim.extensions.KHR_draco_mesh_compression;
+      const d = decode(view(ext.bufferView), ext.attributes);
+      const count = json.accessors[prim.attributes.POSITION].count;
+      if (d.positions.length / 3 !== count) problems.push(`decoded ${d.positions.length / 3} vertices, accessor says ${count}`);
+      if (d.triangles * 3 !== json.accessors[prim.indices].count) problems.push('decoded triangle count differs from the indices accessor');
+      for (const x of d.positions) positions.push(x);
+      for (const x of d.normals) normals.push(x);
+      triangles += d.triangles;
+    }
+  }
+  if (triangles !== entry.triangles) problems.push(`${triangles} triangles, expected ${entry.triangles}`);
+  const placed = inRoot(entry, Float32Array.from(positions), Float32Array.from(normals));
+  problems.push(...compare(entry, expected(dir, entry), placed.positions, placed.normals));
+  const d = { positions, triangles };
   console.log(`${problems.length ? 'FAIL' : 'ok  '} ${entry.file}: ${d.positions.length / 3} vertices, ${d.triangles} triangles` +
     (problems.length ? `\n       ${problems.join('\n       ')}` : ''));
   if (problems.length) ++failed;

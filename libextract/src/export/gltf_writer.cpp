@@ -388,18 +388,23 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
     json& doc = d.doc;
     doc["asset"] = {{"version", "2.0"}, {"generator", o.generator.empty() ? "isokit" : o.generator}};
     doc["asset"]["extras"] = extras(parts, o);
-    json root_node = {{"name", "isokit"}};
-    if (!is_identity(root)) root_node["matrix"] = root;
-    d.push("nodes", root_node);
+    // glTF forbids zero-count accessors and the validator flags empty nodes, so empty parts are
+    // left out, and a scene with nothing to show has no nodes at all.
+    bool any = false;
+    for (const Part& p : parts) any = any || !(p.geometry.vertex_count() == 0 || (!p.geometry.points() && p.geometry.triangle_count() == 0));
+    if (any) {
+        json root_node = {{"name", "isokit"}};
+        if (!is_identity(root)) root_node["matrix"] = root;
+        d.push("nodes", root_node);
+    }
     std::vector<std::pair<std::size_t, std::vector<std::uint8_t>>> images;  // (image index, PNG) written beside a .gltf
     const bool embed_images = binary || is_device(path);
     for (const Part& p : parts) {
         const GeometryView& g = p.geometry;
         json node = {{"name", p.name}};
-        // glTF forbids zero-count accessors, so an empty part is a node without a mesh (and adds
-        // no compression extension, which would then be unused).
         const bool empty = g.vertex_count() == 0 || (!g.points() && g.triangle_count() == 0);
-        if (!empty) {
+        if (empty) continue;
+        {
             json primitive = {{"attributes", json::object()}, {"mode", g.points() ? 0 : 4}};
             if (o.draco.enabled && !g.points()) {
                 build_draco(path, p, o.draco, d, primitive);
@@ -442,7 +447,7 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         }
         doc["nodes"][0]["children"].push_back(d.push("nodes", node));
     }
-    doc["scenes"] = json::array({{{"nodes", {0}}}});
+    doc["scenes"] = json::array({any ? json({{"nodes", {0}}}) : json::object()});
     doc["scene"] = 0;
     if (!d.extensions.empty()) {
         doc["extensionsUsed"] = d.extensions;

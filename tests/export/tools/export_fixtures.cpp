@@ -10,7 +10,9 @@
 #include "../test_meshes.hpp"
 #include "isokit/atomic_file.hpp"
 #include "isokit/error.hpp"
+#include "isokit/export/gltf_frame.hpp"
 #include "isokit/export/mesh_io.hpp"
+#include "isokit/export/scene.hpp"
 #include "isokit/gradient/filter.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/samples/sample.hpp"
@@ -32,11 +34,12 @@ struct Writer {
     }
 
     void add(const std::string& base, const TriangleMesh* mesh, const PointCloud* points, const ExportOptions& o,
-             const std::string& compression) {
+             const std::string& compression, const Scene* scene = nullptr) {
         for (const char* ext : {".glb", ".gltf"}) {
             const std::string file = base + ext;
             const std::string path = dir + "/" + file;
-            if (mesh) write_mesh(path, *mesh, o);
+            if (scene) write_scene(path, *scene, o);
+            else if (mesh) write_mesh(path, *mesh, o);
             else write_points(path, *points, o);
             // What a loader must find: for Draco the decoded vertex count (Edgebreaker may renumber).
             const MeshFile back = read_mesh_file(path);
@@ -49,6 +52,8 @@ struct Writer {
                       {"vertices", back.mesh.positions.size()},
                       {"triangles", back.mesh.indices.size() / 3},
                       {"same_order", compression != "draco"}};
+            // Scenes: the written data is in world units under a root node (Scene::root).
+            if (scene) e["root"] = scene->root;
             const Bounds b = bounds_of(pos);
             const double extent = b.empty() ? 0 : std::max({b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2]});
             // Tolerances from the documented quantisation (BENCHMARKS.md "Export"): positions half a
@@ -65,6 +70,9 @@ struct Writer {
                 e["position_tolerance"] = 1e-6 * std::max(1.0, extent);
                 e["normal_tolerance_deg"] = 0.01;
             }
+            if (scene)  // compared in the root's frame: the unit change scales the tolerance
+                e["position_tolerance"] = e["position_tolerance"].get<double>() *
+                                          std::hypot(scene->root[0], scene->root[1], scene->root[2]);
             manifest.push_back(e);
         }
         expected(base, mesh ? mesh->positions : points->positions, mesh ? mesh->normals : points->normals);
@@ -119,6 +127,55 @@ int main(int argc, char** argv) {
         w.add("torus", &tm, nullptr, tp, "none");
         w.add("torus_draco", &tm, nullptr, td, "draco");
         w.add("torus_meshopt", &tm, nullptr, to, "meshopt");
+
+        // A head-like scan in an LPS frame, millimetres: an ellipsoid 150 x 190 x 230 mm (x left,
+        // y posterior, z superior) with a nose toward anterior (-y), as two surfaces (skin at 0,
+        // an inner shell at 0.5). Two meshes under the metres / +Y-up root node.
+        Volume head = make_volume({64, 80, 96}, VoxelType::f32, "head");
+        head.spacing = {2.5, 2.5, 2.5};
+        head.origin = {-80, -100, -120};
+        head.space = "LPS";
+        head.unit = "mm";
+        head.source = "head-like ellipsoid";
+        auto& hv = std::get<std::vector<float>>(head.voxels);
+        for (std::size_t k = 0; k < head.dims[2]; ++k)
+            for (std::size_t j = 0; j < head.dims[1]; ++j)
+                for (std::size_t i = 0; i < head.dims[0]; ++i) {
+                    const Vec3 p = head.position(double(i), double(j), double(k));
+                    const double e = 1 - std::pow(p[0] / 75, 2) - std::pow(p[1] / 95, 2) - std::pow(p[2] / 115, 2);
+                    const double nose = 0.6 * std::exp(-(std::pow(p[0] / 8, 2) + std::pow((p[1] + 95) / 8, 2) + std::pow(p[2] / 14, 2)));
+                    hv[head.index(i, j, k)] = float(e + nose);
+                }
+        const GradientField head_field(head, make_filter(parse_filter("goss:4:7")));
+        const TriangleMesh skin = marching_cubes(head, 0.0, head_field), shell = marching_cubes(head, 0.5, head_field);
+        Scene head_scene;
+        head_scene.root = gltf_root(metres_per_unit(head.unit), {0, 0, 1}, forward_axis({0, 0, 1}, head.space));
+        head_scene.meshes.push_back({"skin", &skin, nullptr, nullptr, surface_material(skin, palette_color(0)), 0.0});
+        head_scene.meshes.push_back({"shell", &shell, nullptr, nullptr, surface_material(shell, palette_color(1)), 0.5});
+        TriangleMesh both = skin;  // what a loader must see, in node order
+        both.positions.insert(both.positions.end(), shell.positions.begin(), shell.positions.end());
+        both.normals.insert(both.normals.end(), shell.normals.begin(), shell.normals.end());
+        for (auto i : shell.indices) both.indices.push_back(i + std::uint32_t(skin.positions.size()));
+        ExportOptions hp = plain;
+        hp.metadata = {head.source, std::nullopt, "goss:4:7", 4.0, 7, head.unit, head.space};
+        ExportOptions hd = hp, hm = hp;
+        hd.draco.enabled = true;
+        hm.meshopt.enabled = true;
+        w.add("head", &both, nullptr, hp, "none", &head_scene);
+        w.add("head_draco", &both, nullptr, hd, "draco", &head_scene);
+        w.add("head_meshopt", &both, nullptr, hm, "meshopt", &head_scene);
+
+        // Texture coordinates, tangents and a normal map on every encoding.
+        const TriangleMesh ts = test::icosphere(3, 2.0, {1, 2, 3});
+        std::vector<Vec2f> uv;
+        std::vector<Vec4f> tangents;
+        test::sphere_uv_tangents(ts, {1, 2, 3}, uv, tangents);
+        Scene textured;
+        textured.meshes.push_back({"textured", &ts, &uv, &tangents, surface_material(ts, palette_color(2)), std::nullopt});
+        textured.meshes[0].material.normal_texture_png = test::flat_normal_map_png();
+        w.add("textured", &ts, nullptr, plain, "none", &textured);
+        w.add("textured_draco", &ts, nullptr, draco, "draco", &textured);
+        w.add("textured_meshopt", &ts, nullptr, meshopt, "meshopt", &textured);
 
         write_file_atomically(w.dir + "/manifest.json", w.manifest.dump(1) + "\n");
         std::printf("export_fixtures: %zu files in %s\n", w.manifest.size(), w.dir.c_str());

@@ -3,8 +3,8 @@
 // matrix unless it is the identity) with one child node per mesh, each mesh one primitive:
 // TRIANGLES with u16 indices when every index fits below 65535, else u32, or POINTS without indices. Optional compression:
 // KHR_draco_mesh_compression (triangles) or EXT_meshopt_compression + KHR_mesh_quantization.
-// An empty mesh or point cloud is a scene holding one node without a mesh (glTF forbids
-// zero-count accessors), with the provenance still in asset.extras.
+// An empty mesh is left out of its scene (glTF forbids zero-count accessors); a file with nothing
+// to show holds a scene without nodes, with the provenance still in asset.extras.
 #include <string>
 
 #include "isokit/export/export_options.hpp"

@@ -57,8 +57,8 @@ SceneMaterial surface_material(const TriangleMesh& mesh, const std::array<float,
 // Compression (options.draco / options.meshopt) applies to every mesh and every attribute: Draco
 // quantises TEXCOORD_0 to options.draco.texcoord_bits and keeps tangents lossless; meshopt stores
 // [0, 1] texture coordinates as normalized u16 and tangents octahedrally with w exactly +-1.
-// options.placement must be the identity (Scene::root is the placement). An empty mesh becomes a
-// node without a mesh. Throws Error naming the path and the mesh for a bad mesh, attribute counts
+// options.placement must be the identity (Scene::root is the placement). An empty mesh is left out
+// (glTF has no empty accessors); a scene of empty meshes has no nodes. Throws Error naming the path and the mesh for a bad mesh, attribute counts
 // that differ, a tangent w other than +-1, a normal map without texture coordinates and tangents or
 // that is not a PNG, a root with a determinant <= 0, or any I/O failure (no file is left behind).
 void write_scene(const std::string& path, const Scene& scene, const ExportOptions& options = {});
