@@ -18,6 +18,7 @@ add_executable(isokit
   progress.cpp
   report.cpp
   response_plot.cpp
+  scene_options.cpp
   view_options.cpp)
 target_link_libraries(isokit PRIVATE isokit::extract isokit::samples isokit::render CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 

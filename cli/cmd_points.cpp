@@ -13,6 +13,7 @@
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
+#include "scene_options.hpp"
 
 namespace isokit::cli {
 
@@ -24,6 +25,7 @@ struct PointsOptions {
     ExportCliOptions output;
     OutputOptions report;
     std::optional<double> iso;
+    SceneOptions scene;  // --unit, --up
     double spacing = 0;
     int image_size = 0;
     bool project = false;
@@ -33,6 +35,7 @@ struct PointsOptions {
 
 void run_points(const PointsOptions& o) {
     check_extraction_usage(o.iso, o.volume, o.gradient);
+    check_frame_options(o.scene);
     ExportOptions exp = resolve_export(o.output, true, o.report.json);
 
     const Timer total;
@@ -55,6 +58,10 @@ void run_points(const PointsOptions& o) {
     const PointCloud points = dividing_cubes(in.loaded.volume, in.iso, field, dc, &stats);
     const double extract_seconds = t.seconds();
 
+    exp.metadata.unit = world_unit(o.scene, in.loaded, o.volume);
+    exp.metadata.space = in.loaded.volume.space;
+    if (exp.format == ExportFormat::gltf || exp.format == ExportFormat::glb)
+        exp.placement = scene_root(o.scene, in.loaded, o.volume);
     const WrittenFile file = write_extraction(o.output.output, exp, in, progress,
                                               [&](const ExportOptions& e) { write_points(o.output.output, points, e); });
     if (o.report.json) {
@@ -93,6 +100,7 @@ void register_points(CLI::App& app) {
     spacing->excludes(image);
     cmd->add_flag("--project", o->project, "move each point onto the trilinear iso-surface (Newton steps)");
     add_export_options(*cmd, o->output, true);
+    add_frame_options(*cmd, o->scene, false);
     add_threads_option(*cmd, o->threads);
     add_frame_option(*cmd, o->frame);
     add_output_options(*cmd, o->report);

@@ -17,6 +17,7 @@ isokit_module(core
   src/histogram.cpp
   src/mesh.cpp
   src/otsu_threshold.cpp
+  src/mesh_components.cpp
   src/volume.cpp
   src/world_frame.cpp)
 configure_file(include/isokit/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/isokit/version.hpp @ONLY)
@@ -76,6 +77,7 @@ isokit_module(export
   src/export/draco_encoder.cpp
   src/export/export_options.cpp
   src/export/geometry_view.cpp
+  src/export/gltf_frame.cpp
   src/export/gltf_reader.cpp
   src/export/gltf_writer.cpp
   src/export/mesh_io.cpp
@@ -83,7 +85,8 @@ isokit_module(export
   src/export/meshopt_encoder.cpp
   src/export/openmesh_io.cpp
   src/export/ply_reader.cpp
-  src/export/ply_writer.cpp)
+  src/export/ply_writer.cpp
+  src/export/scene.cpp)
 # io for its binary input layer (src/io/input_file.hpp), shared by the mesh readers.
 target_link_libraries(isokit_export PUBLIC isokit::core PRIVATE isokit::io)
 include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake)

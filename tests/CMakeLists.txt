@@ -61,6 +61,7 @@ isokit_test(export
   test_gltf.cpp
   test_openmesh.cpp
   test_ply.cpp
+  test_scene.cpp
   tinygltf_implementation.cpp
   LIBS isokit::export isokit::samples isokit::surface nlohmann_json::nlohmann_json OpenMeshCore)
 # tinygltf, compiled once in tests/export/tinygltf_implementation.cpp from libtinygltf-dev's header:
@@ -92,7 +93,8 @@ isokit_test(cli
   test_cli_world.cpp
   test_front_ends_agree.cpp
   test_otsu.cpp
-  LIBS isokit::core nlohmann_json::nlohmann_json)
+  test_scene_cli.cpp
+  LIBS isokit::core isokit::export nlohmann_json::nlohmann_json)
 add_dependencies(test_cli isokit)
 
 # Scripted tests (validators, browsers, CLI end to end) live in tests/scripts.cmake.

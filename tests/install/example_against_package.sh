@@ -18,9 +18,9 @@ cmake --build "$scratch/build" -j 2 >"$scratch/build.log"
 
 volume=sample:sphere:48x48x40
 "$prefix/bin/isokit" extract "$volume" --gradient goss -o "$scratch/cli.ply" --json --quiet >"$scratch/cli.json"
-iso=$(sed -n 's/.*"iso": *\([-0-9.e+]*\).*/\1/p' "$scratch/cli.json")
-vertices=$(sed -n 's/.*"vertices": *\([0-9]*\).*/\1/p' "$scratch/cli.json")
-triangles=$(sed -n 's/.*"triangles": *\([0-9]*\).*/\1/p' "$scratch/cli.json")
+iso=$(sed -n 's/.*"iso": *\([-0-9.e+]*\).*/\1/p' "$scratch/cli.json" | head -n 1)
+vertices=$(sed -n 's/.*"vertices": *\([0-9]*\).*/\1/p' "$scratch/cli.json" | head -n 1)
+triangles=$(sed -n 's/.*"triangles": *\([0-9]*\).*/\1/p' "$scratch/cli.json" | head -n 1)
 out=$("$scratch/build/goss_to_ply" "$volume" "$iso" "$scratch/example.ply")
 echo "$out"
 echo "isokit extract: iso $iso, $vertices vertices, $triangles triangles"

@@ -234,7 +234,9 @@ TEST_CASE("world frame: sheared grid, normals from the pulled-back gradient", "[
         for (const Vec3f& p : ms.positions) off = std::max(off, std::abs(e.value(to_double(p))));
         CHECK(off < 0.05);
         // The index-frame normals only rotated by D (no D^-T) are visibly wrong on a shear.
-        TriangleMesh naive = marching_cubes(sheared, 0.0, fs, MarchingCubesOptions{0, Frame::index});
+        MarchingCubesOptions index_frame;
+        index_frame.frame = Frame::index;
+        TriangleMesh naive = marching_cubes(sheared, 0.0, fs, index_frame);
         for (Vec3f& n : naive.normals) n = to_float(shear * to_double(n));
         naive.positions = ms.positions;
         CHECK(mean_error(naive, truth) > es + 2);
