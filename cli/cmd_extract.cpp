@@ -4,11 +4,13 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "isokit/bake/decimate.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/marching_cubes.hpp"
 #include "auto_gradient.hpp"
+#include "decimate_options.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -22,6 +24,7 @@ struct ExtractOptions {
     GradientOptions gradient;
     ExportCliOptions output;
     OutputOptions report;
+    DecimateCliOptions decimate;
     std::optional<double> iso;
     int threads = 0;
 };
@@ -47,8 +50,19 @@ void run_extract(const ExtractOptions& o) {
     MarchingCubesOptions mc;
     mc.threads = o.threads;
     MarchingCubesStats stats;
-    const TriangleMesh mesh = marching_cubes(v, iso, field, mc, &stats);
+    TriangleMesh mesh = marching_cubes(v, iso, field, mc, &stats);
     const double extract_seconds = t.seconds();
+
+    // Decimation collapses edges onto fine vertices, so each coarse vertex keeps the filter normal
+    // evaluated where it lies (on the fine surface; the coarse faces between them may leave it).
+    const std::size_t fine_triangles = mesh.triangle_count();
+    DecimateStats decimated;
+    if (!o.decimate.faces.empty() && fine_triangles > 0) {
+        progress.stage("decimating to " + o.decimate.faces + " faces");
+        DecimateOptions d;
+        d.decimator = parse_decimator(o.decimate.decimator);
+        mesh = decimate(mesh, resolve_faces(o.decimate, fine_triangles), d, &decimated);
+    }
 
     progress.stage("writing " + o.output.output);
     t.reset();
@@ -73,6 +87,10 @@ void run_extract(const ExtractOptions& o) {
         j["write_seconds"] = write_seconds;
         j["total_seconds"] = total.seconds();
         j["gradient_points"] = stats.gradient_points;
+        if (!o.decimate.faces.empty()) {
+            j["fine_triangles"] = fine_triangles;
+            j["decimate_seconds"] = decimated.seconds;
+        }
         j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
         print_json(j);
         return;
@@ -97,6 +115,7 @@ void register_extract(CLI::App& app) {
     add_gradient_options(*cmd, o->gradient);
     add_export_options(*cmd, o->output, false);
     add_threads_option(*cmd, o->threads);
+    add_decimate_options(*cmd, o->decimate, "");
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_extract(*o); });
 }

@@ -32,6 +32,12 @@ isokit_module(export "export/*.cpp")
 target_link_libraries(isokit_export PUBLIC isokit::core)
 include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake OPTIONAL)
 
+# Normal-mapped export: decimation, atlas, MikkTSpace tangents, the normal-map bake.
+isokit_module(bake "bake/*.cpp")
+target_include_directories(isokit_bake PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(isokit_bake PUBLIC isokit::gradient isokit::metrics
+  PRIVATE meshoptimizer::meshoptimizer OpenMeshCore OpenMeshTools TBB::tbb)
+
 add_library(isokit_extract INTERFACE)
 add_library(isokit::extract ALIAS isokit_extract)
-target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export)
+target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export isokit::bake)

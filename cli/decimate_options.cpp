@@ -1,0 +1,39 @@
+#include "decimate_options.hpp"
+
+#include "isokit/error.hpp"
+
+namespace isokit::cli {
+
+void add_decimate_options(CLI::App& cmd, DecimateCliOptions& o, const std::string& default_faces) {
+    o.faces = default_faces;
+    auto* faces = cmd.add_option("--faces", o.faces,
+                                 "decimate to N faces or to P% of the marching-cubes faces (topology and face "
+                                 "orientation kept; vertices keep their filter normals)")
+                      ->check(CLI::Validator(
+                          [](std::string& s) -> std::string {
+                              try {
+                                  (void)parse_face_target(s);
+                              } catch (const Error& e) {  // CLI11 names the option itself
+                                  const std::string m = e.what(), prefix = "--faces: ";
+                                  return m.starts_with(prefix) ? m.substr(prefix.size()) : m;
+                              }
+                              return {};
+                          },
+                          "N|P%", "faces"));
+    if (!default_faces.empty()) faces->capture_default_str();
+    cmd.add_option("--decimator", o.decimator,
+                   "meshopt (meshopt_simplify, flip and topology checked) or openmesh (OpenMesh Decimater: "
+                   "quadric priority, normal-flip and aspect-ratio limits)")
+        ->check(CLI::IsMember({"meshopt", "openmesh"}))
+        ->capture_default_str();
+}
+
+std::size_t resolve_faces(const DecimateCliOptions& o, std::size_t fine_faces) {
+    try {
+        return resolve_face_target(parse_face_target(o.faces), fine_faces);
+    } catch (const Error& e) {
+        throw CLI::ValidationError("--faces", e.what());
+    }
+}
+
+}  // namespace isokit::cli

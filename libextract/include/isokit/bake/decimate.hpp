@@ -1,0 +1,67 @@
+#pragma once
+// Decimation of an extracted iso-surface to a target face count, keeping its topology.
+//
+// Both decimators collapse edges onto one of their end points, so the coarse vertices are a subset
+// of the fine ones: their positions and normals are copied, and the coarse mesh keeps the fine
+// mesh's world units and orientation. Border vertices (where the surface leaves the volume) are
+// locked, so a bordered surface keeps its border. A collapse that would flip a face relative to the
+// fine surface, or change the topology (edge-manifoldness, Euler characteristic), is refused.
+#include <cstddef>
+#include <string>
+
+#include "isokit/mesh.hpp"
+
+namespace isokit {
+
+enum class Decimator {
+    meshopt,   // meshopt_simplify (quadric error, border locked), then the flip and topology checks
+    openmesh,  // OpenMesh Decimater: ModQuadric priority, ModNormalFlipping, ModAspectRatio
+};
+
+// "meshopt" | "openmesh"; throws Error naming `what` for anything else.
+Decimator parse_decimator(const std::string& name, const std::string& what = "--decimator");
+std::string decimator_name(Decimator d);
+
+// A face count: either `count` faces, or `percent` % of the fine mesh's faces.
+struct FaceTarget {
+    std::size_t count = 0;
+    double percent = 1.0;  // used when count == 0
+};
+
+// Parses "N" (a positive integer) or "P%" (0 < P <= 100); throws Error naming `what` otherwise.
+FaceTarget parse_face_target(const std::string& text, const std::string& what = "--faces");
+// The face count asked for on a mesh of `fine_faces` triangles (at least 4 for a percentage).
+// Throws Error naming `what` when an explicit count is 0 or above fine_faces.
+std::size_t resolve_face_target(const FaceTarget& target, std::size_t fine_faces,
+                                const std::string& what = "--faces");
+
+struct DecimateOptions {
+    Decimator decimator = Decimator::meshopt;
+};
+
+struct DecimateStats {
+    std::size_t fine_faces = 0, faces = 0, vertices = 0;
+    // meshopt: simplification passes run to meet the topology and flip checks (a failing pass is
+    // redone at a nearby face count); after 6 the OpenMesh decimator takes over (openmesh_fallback).
+    int passes = 0;
+    bool openmesh_fallback = false;
+    double seconds = 0;
+};
+
+// The fine mesh decimated to about `target_faces` triangles (fewer when topology allows and the
+// decimator gets there; more when the flip/topology checks stop it earlier). Normals are the fine
+// vertices' normals. Throws Error when target_faces is 0; a target at or above the fine face count
+// returns the mesh unchanged. An empty mesh gives an empty mesh.
+TriangleMesh decimate(const TriangleMesh& fine, std::size_t target_faces, const DecimateOptions& options = {},
+                      DecimateStats* stats = nullptr);
+
+// Topology of an indexed triangle mesh (used vertices only): Euler characteristic V - E + F,
+// and whether every edge has one or two faces, traversed in opposite directions when two.
+struct MeshTopology {
+    long euler = 0;
+    std::size_t boundary_edges = 0;
+    bool manifold = true;
+};
+MeshTopology mesh_topology(const TriangleMesh& mesh);
+
+}  // namespace isokit

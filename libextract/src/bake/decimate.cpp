@@ -1,0 +1,302 @@
+#include "isokit/bake/decimate.hpp"
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
+#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
+#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <array>
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <unordered_map>
+
+#include "isokit/error.hpp"
+#include "isokit/metrics/timer.hpp"
+
+namespace isokit {
+
+namespace {
+
+// A coarse face keeps the side of the fine surface when its geometric normal agrees with the fine
+// normals of its corners (which are fine vertices): their sum, so that one corner on a crease does
+// not veto an otherwise sound face.
+bool keeps_side(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& na, const Vec3& nb, const Vec3& nc) {
+    return dot(cross(b - a, c - a), na + nb + nc) > 0;
+}
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+    return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+std::size_t flipped_faces(const TriangleMesh& m) {
+    std::size_t n = 0;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        const std::uint32_t* v = &m.indices[3 * t];
+        if (!keeps_side(to_double(m.positions[v[0]]), to_double(m.positions[v[1]]), to_double(m.positions[v[2]]),
+                        to_double(m.normals[v[0]]), to_double(m.normals[v[1]]), to_double(m.normals[v[2]])))
+            ++n;
+    }
+    return n;
+}
+
+// Keeps only the vertices that `indices` uses, in their original order (so the result does not
+// depend on how the decimator numbered anything).
+TriangleMesh compact(const TriangleMesh& fine, std::vector<std::uint32_t> indices) {
+    std::vector<std::uint32_t> remap(fine.vertex_count(), ~0u);
+    for (const std::uint32_t v : indices) remap[v] = 0;
+    TriangleMesh out;
+    for (std::size_t v = 0; v < remap.size(); ++v) {
+        if (remap[v]) continue;
+        remap[v] = static_cast<std::uint32_t>(out.positions.size());
+        out.positions.push_back(fine.positions[v]);
+        out.normals.push_back(fine.normals[v]);
+    }
+    for (std::uint32_t& v : indices) v = remap[v];
+    out.indices = std::move(indices);
+    return out;
+}
+
+// Repairs faces that left the fine surface's side by flipping one of their edges (the diagonal
+// of the quad the face forms with a neighbour): an edge flip keeps the vertex, edge and face counts,
+// so the topology stays. Accepted only when both new faces keep the side and the new edge is not
+// already in the mesh. Returns the faces still flipped.
+std::size_t repair_flips(TriangleMesh& m) {
+    auto pos = [&](std::uint32_t v) { return to_double(m.positions[v]); };
+    auto nrm = [&](std::uint32_t v) { return to_double(m.normals[v]); };
+    auto face_ok = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        return keeps_side(pos(a), pos(b), pos(c), nrm(a), nrm(b), nrm(c));
+    };
+    // One repair per pass, each pass on a fresh edge map; the few faces a pass leaves need few passes.
+    for (int repairs = 0; repairs < 256; ++repairs) {
+        std::unordered_map<std::uint64_t, std::array<std::uint32_t, 2>> faces_of;  // edge -> its two faces
+        for (std::uint32_t f = 0; f < m.triangle_count(); ++f)
+            for (int q = 0; q < 3; ++q) {
+                auto [it, fresh] = faces_of.try_emplace(edge_key(m.indices[3 * f + q], m.indices[3 * f + (q + 1) % 3]),
+                                                        std::array<std::uint32_t, 2>{f, ~0u});
+                if (!fresh) it->second[1] = f;
+            }
+        bool fixed = false;
+        for (std::uint32_t f = 0; f < m.triangle_count() && !fixed; ++f) {
+            std::uint32_t* v = &m.indices[3 * f];
+            if (face_ok(v[0], v[1], v[2])) continue;
+            for (int q = 0; q < 3 && !fixed; ++q) {
+                const std::uint32_t a = v[q], b = v[(q + 1) % 3], c = v[(q + 2) % 3];
+                const auto it = faces_of.find(edge_key(a, b));
+                if (it == faces_of.end() || it->second[1] == ~0u) continue;
+                const std::uint32_t g = it->second[0] == f ? it->second[1] : it->second[0];
+                std::uint32_t* w = &m.indices[3 * g];
+                std::uint32_t d = ~0u;  // the neighbour's vertex opposite a-b (the neighbour runs b -> a)
+                for (int r = 0; r < 3; ++r)
+                    if (w[r] == b && w[(r + 1) % 3] == a) d = w[(r + 2) % 3];
+                if (d == ~0u || d == c || faces_of.count(edge_key(c, d))) continue;
+                if (!face_ok(c, a, d) || !face_ok(d, b, c)) continue;
+                v[0] = c, v[1] = a, v[2] = d;
+                w[0] = d, w[1] = b, w[2] = c;
+                fixed = true;
+            }
+        }
+        if (!fixed) break;
+    }
+    return flipped_faces(m);
+}
+
+// meshopt_simplify has no topology test of its own (its collapses may pinch a thin part into a
+// non-manifold edge) and its flip test is against the current, not the fine, surface. So its result
+// is checked; faces on the wrong side are repaired by edge flips, and a result that still fails
+// is redone at nearby face counts. Returns an empty mesh when no pass passes.
+TriangleMesh decimate_meshopt(const TriangleMesh& fine, std::size_t target, int& passes) {
+    const MeshTopology want = mesh_topology(fine);
+    std::vector<std::uint32_t> out(fine.indices.size());
+    const double factors[] = {1.0, 0.9, 1.1, 0.8, 1.25, 0.7};
+    passes = 0;
+    for (const double factor : factors) {
+        ++passes;
+        const auto goal = std::min(fine.triangle_count(), std::max<std::size_t>(4, std::size_t(factor * double(target))));
+        const std::size_t n = meshopt_simplify(out.data(), fine.indices.data(), fine.indices.size(),
+                                               fine.positions[0].data(), fine.vertex_count(), sizeof(Vec3f),
+                                               3 * goal, FLT_MAX, meshopt_SimplifyLockBorder, nullptr);
+        TriangleMesh m = compact(fine, std::vector<std::uint32_t>(out.begin(), out.begin() + n));
+        const MeshTopology got = mesh_topology(m);
+        if (got.euler != want.euler || got.manifold != want.manifold) continue;
+        if (repair_flips(m) == 0) return m;
+    }
+    return {};
+}
+
+using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
+
+// Refuses a collapse after which a face around the moved vertex would leave the side of the fine
+// surface (keeps_side against the fine vertex normals, kept in a vertex property).
+template <class MeshT>
+class ModFineSideT : public OpenMesh::Decimater::ModBaseT<MeshT> {
+public:
+    DECIMATING_MODULE(ModFineSideT, MeshT, FineSide);
+    explicit ModFineSideT(MeshT& mesh) : Base(mesh, true) {}
+    void set_normals(OpenMesh::VPropHandleT<Vec3> normals) { normals_ = normals; }
+
+    float collapse_priority(const CollapseInfo& ci) override {
+        MeshT& m = Base::mesh();
+        auto p = [&](typename MeshT::VertexHandle v) {
+            const auto& q = v == ci.v0 ? ci.p1 : m.point(v);
+            return Vec3{q[0], q[1], q[2]};
+        };
+        for (auto f = m.cvf_iter(ci.v0); f.is_valid(); ++f) {
+            if (*f == ci.fl || *f == ci.fr) continue;
+            auto fv = m.cfv_iter(*f);
+            const auto a = *fv, b = *++fv, c = *++fv;
+            auto n = [&](typename MeshT::VertexHandle v) { return m.property(normals_, v == ci.v0 ? ci.v1 : v); };
+            if (!keeps_side(p(a), p(b), p(c), n(a), n(b), n(c))) return float(Base::ILLEGAL_COLLAPSE);
+        }
+        return float(Base::LEGAL_COLLAPSE);
+    }
+
+private:
+    OpenMesh::VPropHandleT<Vec3> normals_;
+};
+
+TriangleMesh decimate_openmesh(const TriangleMesh& fine, std::size_t target) {
+    OMesh m;
+    std::vector<OMesh::VertexHandle> handles(fine.vertex_count());
+    OpenMesh::VPropHandleT<std::uint32_t> origin;
+    OpenMesh::VPropHandleT<Vec3> normals;
+    m.add_property(origin);
+    m.add_property(normals);
+    for (std::size_t v = 0; v < fine.vertex_count(); ++v) {
+        const auto& p = fine.positions[v];
+        handles[v] = m.add_vertex(OMesh::Point(p[0], p[1], p[2]));
+        m.property(origin, handles[v]) = static_cast<std::uint32_t>(v);
+        m.property(normals, handles[v]) = to_double(fine.normals[v]);
+    }
+    for (std::size_t t = 0; t < fine.triangle_count(); ++t) {
+        const std::uint32_t* v = &fine.indices[3 * t];
+        if (!m.add_face(handles[v[0]], handles[v[1]], handles[v[2]]).is_valid())
+            throw Error("decimate: the mesh is not edge-manifold at triangle " + std::to_string(t) +
+                        " (OpenMesh refused it)");
+    }
+    m.request_face_normals();  // ModNormalFlipping compares against them (and would say so on stderr)
+    m.update_face_normals();
+    m.request_vertex_status();
+    m.request_edge_status();
+    m.request_face_status();
+    for (const auto v : m.vertices())
+        if (m.is_boundary(v)) m.status(v).set_locked(true);
+
+    using Decimater = OpenMesh::Decimater::DecimaterT<OMesh>;
+    Decimater dec(m);
+    OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
+    OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle flipping;
+    OpenMesh::Decimater::ModAspectRatioT<OMesh>::Handle aspect;
+    typename ModFineSideT<OMesh>::Handle side;
+    dec.add(quadric);
+    dec.add(flipping);
+    dec.add(aspect);
+    dec.add(side);
+    dec.module(quadric).unset_max_err();
+    // Progressive limits between one collapse and the next; the fine-surface side is ModFineSideT's.
+    dec.module(flipping).set_max_normal_deviation(60.0);
+    dec.module(aspect).set_aspect_ratio(10.0f);
+    dec.module(side).set_normals(normals);
+    dec.initialize();
+    dec.decimate_to_faces(0, target);
+    m.garbage_collection();
+
+    std::vector<std::uint32_t> indices;
+    indices.reserve(3 * m.n_faces());
+    for (const auto f : m.faces())
+        for (const auto v : m.fv_range(f)) indices.push_back(m.property(origin, v));
+    return compact(fine, std::move(indices));
+}
+
+}  // namespace
+
+Decimator parse_decimator(const std::string& name, const std::string& what) {
+    if (name == "meshopt") return Decimator::meshopt;
+    if (name == "openmesh") return Decimator::openmesh;
+    throw Error(what + ": unknown decimator '" + name + "' (meshopt or openmesh)");
+}
+
+std::string decimator_name(Decimator d) { return d == Decimator::meshopt ? "meshopt" : "openmesh"; }
+
+FaceTarget parse_face_target(const std::string& text, const std::string& what) {
+    const bool percent = !text.empty() && text.back() == '%';
+    const std::string number = percent ? text.substr(0, text.size() - 1) : text;
+    const char* end = number.data() + number.size();
+    FaceTarget t;
+    if (percent) {
+        double p = 0;
+        const auto r = std::from_chars(number.data(), end, p);
+        if (number.empty() || r.ec != std::errc() || r.ptr != end || !(p > 0 && p <= 100))
+            throw Error(what + ": '" + text + "' is not a percentage in (0, 100]");
+        t.percent = p;
+        return t;
+    }
+    std::size_t n = 0;
+    const auto r = std::from_chars(number.data(), end, n);
+    if (number.empty() || r.ec != std::errc() || r.ptr != end)
+        throw Error(what + ": '" + text + "' is neither a face count N nor a percentage P%");
+    if (n == 0) throw Error(what + ": a face count must be at least 1");
+    t.count = n;
+    return t;
+}
+
+std::size_t resolve_face_target(const FaceTarget& target, std::size_t fine_faces, const std::string& what) {
+    if (target.count) {
+        if (target.count > fine_faces)
+            throw Error(what + ": " + std::to_string(target.count) + " faces asked for, but the surface has only " +
+                        std::to_string(fine_faces));
+        return target.count;
+    }
+    const double n = std::round(double(fine_faces) * target.percent / 100.0);
+    return std::min(fine_faces, std::max<std::size_t>(4, static_cast<std::size_t>(n)));
+}
+
+MeshTopology mesh_topology(const TriangleMesh& mesh) {
+    MeshTopology t;
+    std::unordered_map<std::uint64_t, int> edges;  // +1 per a<b traversal, +16 per b<a
+    edges.reserve(mesh.indices.size());
+    std::vector<char> used(mesh.vertex_count(), 0);
+    for (std::size_t f = 0; f < mesh.triangle_count(); ++f)
+        for (int q = 0; q < 3; ++q) {
+            const std::uint32_t a = mesh.indices[3 * f + q], b = mesh.indices[3 * f + (q + 1) % 3];
+            used[a] = 1;
+            edges[edge_key(a, b)] += a < b ? 1 : 16;
+        }
+    long vertices = 0;
+    for (const char u : used) vertices += u;
+    for (const auto& [key, n] : edges) {
+        if (n == 1 || n == 16) ++t.boundary_edges;
+        else if (n != 17) t.manifold = false;
+    }
+    t.euler = vertices - long(edges.size()) + long(mesh.triangle_count());
+    return t;
+}
+
+TriangleMesh decimate(const TriangleMesh& fine, std::size_t target_faces, const DecimateOptions& options,
+                      DecimateStats* stats) {
+    if (target_faces == 0) throw Error("decimate: the target face count must be at least 1");
+    const Timer timer;
+    int passes = 1;
+    bool fallback = false;
+    TriangleMesh out;
+    if (fine.triangle_count() == 0 || target_faces >= fine.triangle_count()) out = fine;
+    else if (options.decimator == Decimator::meshopt) {
+        out = decimate_meshopt(fine, target_faces, passes);
+        // No meshopt pass kept the topology: OpenMesh's collapses test the link condition.
+        if (out.triangle_count() == 0) out = decimate_openmesh(fine, target_faces), fallback = true;
+    } else out = decimate_openmesh(fine, target_faces);
+    if (stats) {
+        stats->fine_faces = fine.triangle_count();
+        stats->faces = out.triangle_count();
+        stats->vertices = out.vertex_count();
+        stats->passes = passes;
+        stats->openmesh_fallback = fallback;
+        stats->seconds = timer.seconds();
+    }
+    return out;
+}
+
+}  // namespace isokit
