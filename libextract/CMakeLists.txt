@@ -32,6 +32,11 @@ isokit_module(export "export/*.cpp")
 target_link_libraries(isokit_export PUBLIC isokit::core)
 include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake OPTIONAL)
 
+# Baking support: texture atlas and MikkTSpace tangents.
+isokit_module(bake "bake/*.cpp")
+target_link_libraries(isokit_bake PUBLIC isokit::core)
+target_include_directories(isokit_bake PRIVATE ${STB_INCLUDE_DIR})
+
 add_library(isokit_extract INTERFACE)
 add_library(isokit::extract ALIAS isokit_extract)
 target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export)
