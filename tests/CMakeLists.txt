@@ -25,6 +25,7 @@ isokit_test(gradient isokit::gradient isokit::samples isokit::surface isokit::me
 isokit_test(surface isokit::surface isokit::samples isokit::export)
 isokit_test(export isokit::export isokit::samples isokit::surface)
 isokit_test(render isokit::render isokit::export isokit::samples isokit::surface)
+isokit_test(bake isokit::bake isokit::samples isokit::surface)
 isokit_test(cli isokit::core)
 if(TARGET test_cli)
   add_dependencies(test_cli isokit)

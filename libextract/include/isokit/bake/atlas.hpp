@@ -35,15 +35,18 @@ struct AtlasMesh {
     double fill = 0;             // fraction of the texture's area inside chart triangles
 };
 
-// Cuts the mesh into charts and packs them. A chart is a connected set of triangles (sharing edges)
-// whose geometric normals have the same dominant axis (+-x, +-y, +-z); it is projected orthographically
-// onto the plane of that axis, unmirrored as seen from the side the normals point to (image right
-// and image up are a right-handed frame of that plane), so no triangle is flipped and every glTF
-// tangent has w = +1.
-// One scale for all charts: texel density on the surface is texels_per_unit times the cosine between
-// the triangle's normal and its chart axis (between 1/sqrt(3) and 1). Charts are packed as
-// rectangles by stb_rect_pack with one texel of padding (a conservatively rasterised chart touches
-// ceil(extent) + 1 texels) plus the gutter, at the largest density that fits the texture.
+// Cuts the mesh into charts and packs them. A chart is an edge-connected set of triangles with one
+// dominant axis (+-x, +-y, +-z): that of the triangle's vertex normals where its geometric normal is
+// within 60 degrees of it, else that of the geometric normal; components under 8 triangles join a
+// neighbouring chart where that angle allows. Each chart is projected orthographically onto the
+// plane of its axis, unmirrored as seen from the side the normals point to (image right and image up
+// are a right-handed frame of that plane), so no triangle is flipped and every glTF tangent has
+// w = +1; where a chart's projection overlaps itself, the later triangle of each overlapping pair
+// moves to a chart of its own. One scale for all charts: the UV area of a triangle is
+// texels_per_unit^2 times its area times the cosine between its normal and the chart axis (1/2..1).
+// Charts are packed as rectangles by stb_rect_pack with one texel of padding (a conservatively
+// rasterised chart touches ceil(extent) + 1 texels) plus the gutter, at the largest density (to
+// 0.1 %) that fits the texture.
 // texture_size 0 picks the smallest power of two in 512..4096 whose packing reaches two texels per
 // voxel_spacing (4096 if none does). Deterministic, single-threaded. A mesh without triangles gives
 // an empty atlas of the chosen size. Throws Error for a texture size that is not a power of two in
