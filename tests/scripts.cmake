@@ -51,3 +51,23 @@ if(ISOKIT_NODE)
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 # --- end renderer ---
+
+# --- bake (bake): MikkTSpace against the reference implementation ---
+# tangent_fixtures writes meshes with isokit's tangents (a UV sphere with seams and degenerate pole
+# triangles, an irregular mesh whose fans mix UV orientations, a mirrored grid, atlases of the torus
+# and of Marschner-Lobb); mikktspace_compare.mjs recomputes them with the npm package `mikktspace`
+# (the reference implementation in WebAssembly) and asserts >= 99.9 % of corners within 0.1 deg
+# and the same w everywhere.
+add_executable(tangent_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/bake/tools/tangent_fixtures.cpp)
+target_link_libraries(tangent_fixtures PRIVATE isokit::bake isokit::surface isokit::samples)
+set(ISOKIT_TANGENT_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/tangent-fixtures)
+add_test(NAME "bake: write tangent fixtures" COMMAND tangent_fixtures ${ISOKIT_TANGENT_FIXTURES})
+set_tests_properties("bake: write tangent fixtures" PROPERTIES FIXTURES_SETUP isokit_tangent_files TIMEOUT 300)
+find_program(ISOKIT_NODE node)
+if(ISOKIT_NODE)
+  add_test(NAME "bake: mikktspace matches the reference" COMMAND ${ISOKIT_NODE} ${ISOKIT_JS_DIR}/mikktspace_compare.mjs
+    ${ISOKIT_TANGENT_FIXTURES})
+  set_tests_properties("bake: mikktspace matches the reference" PROPERTIES FIXTURES_REQUIRED isokit_tangent_files
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+# --- end bake ---
