@@ -34,7 +34,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake OPTIONAL)
 
 # Baking support: texture atlas, MikkTSpace tangents, decimation, the normal-map bake.
 isokit_module(bake "bake/*.cpp")
-target_link_libraries(isokit_bake PUBLIC isokit::core isokit::gradient isokit::metrics
+target_link_libraries(isokit_bake PUBLIC isokit::core isokit::gradient isokit::surface isokit::metrics
   PRIVATE meshoptimizer::meshoptimizer OpenMeshCore OpenMeshTools TBB::tbb)
 target_include_directories(isokit_bake PRIVATE ${STB_INCLUDE_DIR})
 

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "isokit/bake/atlas.hpp"
+#include "isokit/bake/bake_pipeline.hpp"
 #include "isokit/bake/decimate.hpp"
 #include "isokit/bake/normal_map_bake.hpp"
 #include "isokit/bake/tangents.hpp"
@@ -100,4 +101,35 @@ TEST_CASE("bake: bad options are refused", "[bake]") {
     o.supersample = 2;
     o.search_distance = 0;
     CHECK_THROWS_AS(bake_normal_map(bm, field, s.iso, o), Error);
+}
+
+TEST_CASE("bake_surface: figures on a sample, and an empty surface", "[bake]") {
+    const Sample s = make_sample(parse_sample_spec("sample:sphere:64x64x64"));
+    const GradientField field(s.volume, make_filter(parse_filter("goss:4")));
+    BakePipelineOptions o;
+    o.faces = parse_face_target("1%");
+    o.texture_size = 512;
+    const AnalyticField truth = s.truth;
+    o.truth = [truth](const Vec3& p) {
+        const Vec3 g = truth.gradient(p);
+        return (-1.0 / length(g)) * g;
+    };
+    const BakeResult r = bake_surface(s.volume, s.iso, field, o);
+    INFO("error " << r.error.error.mean << " without " << r.error.error_without_map.mean << " truth "
+                  << r.error.truth_error->mean << " fine " << r.fine_truth_error->mean);
+    CHECK(r.atlas.mesh.triangle_count() <= r.fine_triangles / 50);
+    CHECK(r.tangents.size() == r.atlas.mesh.vertex_count());
+    CHECK(r.png.size() > 100);
+    CHECK(r.error.error.mean < 1.0);
+    // A Gaussian blob's normals interpolate well even on 1 % of the faces: the map adds only its
+    // 8-bit quantisation (about 0.3 degrees), and stays within 1 degree of the fine mesh.
+    CHECK(std::abs(r.error.truth_error->mean - r.fine_truth_error->mean) < 1.0);
+
+    const BakeResult empty = bake_surface(s.volume, 2.0, field, o);  // above the maximum
+    CHECK(empty.fine_triangles == 0);
+    CHECK(empty.atlas.mesh.triangle_count() == 0);
+    CHECK(empty.error.samples == 0);
+    CHECK(empty.png.size() > 0);
+    o.texture_size = 1000;
+    CHECK_THROWS_WITH(bake_surface(s.volume, s.iso, field, o), Catch::Contains("--texture-size"));
 }

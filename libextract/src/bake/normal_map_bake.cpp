@@ -86,7 +86,7 @@ SurfaceHit find_surface(const F& f, const Vec3& p, const Vec3& d, double reach, 
             if ((ft <= 0) != (prev_f[side] <= 0)) {
                 double a = prev_t[side], fa = prev_f[side], b = t, fb = ft;
                 int stale = 0;
-                for (int it = 0; it < 40 && std::abs(b - a) > 1e-7 * step; ++it) {
+                for (int it = 0; it < 40 && std::abs(b - a) > 1e-5 * step; ++it) {
                     const double c = (a * fb - b * fa) / (fb - fa);
                     const double fc = f.at(p + c * d) - iso;
                     if (fc == 0) { a = b = c; fa = fb = 0; break; }
@@ -177,7 +177,7 @@ double nearest_in_triangle(const double q[2], const double a[2], const double b[
         const double* v = p[(e + 1) % 3];
         const double dx = v[0] - u[0], dy = v[1] - u[1], len2 = dx * dx + dy * dy;
         const double s = len2 > 0 ? std::clamp(((q[0] - u[0]) * dx + (q[1] - u[1]) * dy) / len2, 0.0, 1.0) : 0.0;
-        const double ex = u[0] + s * dx - q[0], ey = u[1] + s * dy - q[1], d = std::hypot(ex, ey);
+        const double ex = u[0] + s * dx - q[0], ey = u[1] + s * dy - q[1], d = std::sqrt(ex * ex + ey * ey);
         if (d < best) {
             best = d;
             bary[e] = 1 - s, bary[(e + 1) % 3] = s, bary[(e + 2) % 3] = 0;
@@ -461,12 +461,18 @@ NormalMapError normal_map_error(const BakeMesh& m, const NormalMap& map, const G
                 const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
                 std::vector<char> done(std::size_t(y1 - y0) * size, 0);
                 for (const std::uint32_t tri : bins[band]) {
-                    double uv[3][2];
+                    double uv[3][2], lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
                     for (int c = 0; c < 3; ++c)
-                        for (int a = 0; a < 2; ++a) uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
-                    for (int y = y0; y < y1; ++y) {
-                        if (std::size_t(y) % stride) continue;
-                        for (int x = 0; x < size; x += int(stride)) {
+                        for (int a = 0; a < 2; ++a) {
+                            uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
+                            lo[a] = std::min(lo[a], uv[c][a]), hi[a] = std::max(hi[a], uv[c][a]);
+                        }
+                    const int st = int(stride);
+                    const int xa = std::max(0, int(std::floor(lo[0])) / st * st), xb = std::min(size - 1, int(hi[0]));
+                    const int ya = std::max(y0, int(std::floor(lo[1]))), yb = std::min(y1 - 1, int(hi[1]));
+                    for (int y = ya; y <= yb; ++y) {
+                        if (y % st) continue;
+                        for (int x = xa; x <= xb; x += st) {
                             const std::size_t i = std::size_t(y - y0) * size + x;
                             double b[3];
                             const double q[2] = {x + 0.5, y + 0.5};
