@@ -86,7 +86,7 @@ SurfaceHit find_surface(const F& f, const Vec3& p, const Vec3& d, double reach, 
             if ((ft <= 0) != (prev_f[side] <= 0)) {
                 double a = prev_t[side], fa = prev_f[side], b = t, fb = ft;
                 int stale = 0;
-                for (int it = 0; it < 40 && std::abs(b - a) > 1e-5 * step; ++it) {
+                for (int it = 0; it < 40 && std::abs(b - a) > 1e-3 * step; ++it) {  // 1/2000 voxel: far below what 8 bits resolve
                     const double c = (a * fb - b * fa) / (fb - fa);
                     const double fc = f.at(p + c * d) - iso;
                     if (fc == 0) { a = b = c; fa = fb = 0; break; }
@@ -284,7 +284,7 @@ double bake_search_distance(const TriangleMesh& coarse, const GradientField& fie
     return visit(v, [&](auto view) {
         using T = std::decay_t<decltype(view.raw(0, 0, 0))>;
         const TrilinearValue<T> f{view, v.origin, v.spacing};
-        double worst = 0;
+        std::vector<double> offsets;
         for (std::size_t t = 0; t < coarse.triangle_count(); ++t) {
             Vec3 p[3];
             for (int c = 0; c < 3; ++c) p[c] = to_double(coarse.positions[coarse.indices[3 * t + c]]);
@@ -295,10 +295,14 @@ double bake_search_distance(const TriangleMesh& coarse, const GradientField& fie
                                     0.5 * (p[2] + p[0])};
             for (const Vec3& q : probes) {
                 const SurfaceHit hit = find_surface(f, q, n, edge, 0.5 * h, iso);
-                if (hit.found) worst = std::max(worst, std::abs(hit.offset));
+                if (hit.found) offsets.push_back(std::abs(hit.offset));
             }
         }
-        return std::max(2 * worst, 2 * h);
+        // The 99th percentile, not the largest: a probe on a thin part may reach the next sheet.
+        if (offsets.empty()) return 2 * h;
+        const auto q = offsets.begin() + std::ptrdiff_t(0.99 * double(offsets.size() - 1));
+        std::nth_element(offsets.begin(), q, offsets.end());
+        return std::max(2 * *q, 2 * h);
     });
 }
 

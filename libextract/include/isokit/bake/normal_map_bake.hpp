@@ -47,9 +47,9 @@ struct BakeStats {
     double seconds = 0;
 };
 
-// How far the bake searches: twice the largest distance between the coarse faces and the
-// iso-surface measured at each face's centroid and edge midpoints (searched within the face's
-// longest edge), and at least two voxel spacings. This is the decimation error as the volume sees it.
+// How far the bake searches: twice the 99th percentile of the distances between the coarse faces
+// and the iso-surface measured at each face's centroid and edge midpoints (searched within the
+// face's longest edge), and at least two voxel spacings: the decimation error as the volume sees it.
 double bake_search_distance(const TriangleMesh& coarse, const GradientField& field, double iso);
 
 // Bakes the map. Each texel touched by a triangle (conservatively: its centre within half a texel
