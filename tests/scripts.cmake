@@ -70,4 +70,28 @@ if(ISOKIT_NODE)
   set_tests_properties("bake: mikktspace matches the reference" PROPERTIES FIXTURES_REQUIRED isokit_tangent_files
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# Real clients. normal_map_fixtures writes a fine mesh, its decimation, and the decimation with
+# atlas, tangents and a normal map of the analytic normals (a bake of its own, until `isokit bake`
+# writes these files); the clients render per-pixel shading normals of each under one camera.
+add_executable(normal_map_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/bake/tools/normal_map_fixtures.cpp)
+target_link_libraries(normal_map_fixtures PRIVATE isokit::bake isokit::surface isokit::samples
+  meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
+target_include_directories(normal_map_fixtures PRIVATE ${STB_INCLUDE_DIR})
+set(ISOKIT_NORMAL_MAP_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/normal-map-fixtures)
+add_test(NAME "bake: write normal-map fixtures" COMMAND normal_map_fixtures ${ISOKIT_NORMAL_MAP_FIXTURES})
+set_tests_properties("bake: write normal-map fixtures" PROPERTIES FIXTURES_SETUP isokit_normal_map_files TIMEOUT 300)
+if(ISOKIT_NODE)
+  add_test(NAME "bake: normal map in three.js" COMMAND ${ISOKIT_NODE} ${ISOKIT_JS_DIR}/normal_map_three.mjs
+    ${ISOKIT_NORMAL_MAP_FIXTURES})
+  set_tests_properties("bake: normal map in three.js" PROPERTIES FIXTURES_REQUIRED isokit_normal_map_files
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+find_program(ISOKIT_BLENDER blender)
+if(ISOKIT_BLENDER)
+  add_test(NAME "bake: normal map in Blender" COMMAND ${ISOKIT_BLENDER} -b --factory-startup -noaudio
+    --python ${CMAKE_CURRENT_SOURCE_DIR}/bake/blender_normal_pass.py -- ${ISOKIT_NORMAL_MAP_FIXTURES} 256)
+  set_tests_properties("bake: normal map in Blender" PROPERTIES FIXTURES_REQUIRED isokit_normal_map_files
+    TIMEOUT 300)
+endif()
 # --- end bake ---
