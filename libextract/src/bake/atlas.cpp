@@ -235,17 +235,17 @@ bool interiors_overlap(const std::array<std::array<double, 2>, 3>& p, const std:
         for (int i = 0; i < 3; ++i) {
             const auto &a = (*tri)[i], &b = (*tri)[(i + 1) % 3];
             const double nx = b[1] - a[1], ny = a[0] - b[0];
-            const double l = std::hypot(nx, ny);
+            const double l = std::sqrt(nx * nx + ny * ny);
             if (!(l > 0)) continue;
             double lo1 = 1e300, hi1 = -1e300, lo2 = 1e300, hi2 = -1e300;
             for (int j = 0; j < 3; ++j) {
-                const double d1 = (nx * p[j][0] + ny * p[j][1]) / l, d2 = (nx * q[j][0] + ny * q[j][1]) / l;
+                const double d1 = nx * p[j][0] + ny * p[j][1], d2 = nx * q[j][0] + ny * q[j][1];
                 lo1 = std::min(lo1, d1);
                 hi1 = std::max(hi1, d1);
                 lo2 = std::min(lo2, d2);
                 hi2 = std::max(hi2, d2);
             }
-            if (std::min(hi1, hi2) - std::max(lo1, lo2) <= 1e-9 * scale) return false;
+            if (std::min(hi1, hi2) - std::max(lo1, lo2) <= 1e-9 * scale * l) return false;
         }
     return true;
 }
