@@ -126,3 +126,30 @@ export function loadGltf(dir, file) {
   };
   return { json, buffers, view };
 }
+
+// A localhost server for a headless-browser page: /page.html is `html`, /three/... the three.js
+// package, /files/... the files of `dir`; anything else is 404. Resolves to { base, close }.
+export async function servePage(html, dir) {
+  const http = await import('node:http');
+  const threeDir = path.join(here, 'node_modules', 'three');
+  const types = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.html': 'text/html',
+    '.glb': 'model/gltf-binary', '.gltf': 'model/gltf+json', '.bin': 'application/octet-stream' };
+  const server = http.createServer((req, res) => {
+    const url = decodeURIComponent(new URL(req.url, 'http://localhost').pathname);
+    if (url === '/page.html') {
+      res.writeHead(200, { 'content-type': 'text/html' });
+      return res.end(html);
+    }
+    let file = null;
+    if (url.startsWith('/three/')) file = path.join(threeDir, url.slice('/three/'.length));
+    if (url.startsWith('/files/')) file = path.join(dir, url.slice('/files/'.length));
+    if (!file || file.includes('..') || !fs.existsSync(file) || !fs.statSync(file).isFile()) {
+      res.writeHead(404);
+      return res.end();
+    }
+    res.writeHead(200, { 'content-type': types[path.extname(file)] ?? 'application/octet-stream' });
+    fs.createReadStream(file).pipe(res);
+  });
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  return { base: `http://127.0.0.1:${server.address().port}`, close: () => server.close() };
+}

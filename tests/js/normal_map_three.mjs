@@ -6,9 +6,7 @@
 // by both. Fails unless the file carries uv, tangents and the map, coarse + map at least halves the
 // mean angle of coarse without it, and flipped green is worse. Prints one JSON line of figures.
 import fs from 'node:fs';
-import http from 'node:http';
-import path from 'node:path';
-import { need, here } from './common.mjs';
+import { need, servePage } from './common.mjs';
 
 await need('three', 'playwright-core');
 const { chromium } = await import('playwright-core');
@@ -90,26 +88,8 @@ window.shade = async (url, flipGreen) => {
 window.ready = true;
 </script></body></html>`;
 
-const threeDir = path.join(here, 'node_modules', 'three');
-const types = { '.js': 'text/javascript', '.html': 'text/html', '.glb': 'model/gltf-binary' };
-const server = http.createServer((req, res) => {
-  const url = decodeURIComponent(new URL(req.url, 'http://localhost').pathname);
-  if (url === '/page.html') {
-    res.writeHead(200, { 'content-type': 'text/html' });
-    return res.end(pageHtml);
-  }
-  let file = null;
-  if (url.startsWith('/three/')) file = path.join(threeDir, url.slice('/three/'.length));
-  if (url.startsWith('/files/')) file = path.join(dir, url.slice('/files/'.length));
-  if (!file || file.includes('..') || !fs.existsSync(file) || !fs.statSync(file).isFile()) {
-    res.writeHead(404);
-    return res.end();
-  }
-  res.writeHead(200, { 'content-type': types[path.extname(file)] ?? 'application/octet-stream' });
-  fs.createReadStream(file).pipe(res);
-});
-await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
-const base = `http://127.0.0.1:${server.address().port}`;
+const server = await servePage(pageHtml, dir);
+const base = server.base;
 
 const browser = await chromium.launch({
   executablePath: chromiumPath,
