@@ -78,9 +78,11 @@ SurfaceHit find_surface(const F& f, const Vec3& p, const Vec3& d, double reach, 
     double best_abs = std::abs(f0);
     double prev_t[2] = {0, 0}, prev_f[2] = {f0, f0};
     const int steps = std::max(1, int(std::ceil(reach / step)));
+    // Values fall along the normal, so from a point above iso the surface is most likely ahead.
+    const double ahead = f0 > 0 ? 1 : -1;
     for (int k = 1; k <= steps; ++k) {
         for (int side = 0; side < 2; ++side) {
-            const double t = (side ? -1 : 1) * std::min(reach, k * step);
+            const double t = (side ? -ahead : ahead) * std::min(reach, k * step);
             const double ft = f.at(p + t * d) - iso;
             if (std::abs(ft) < best_abs) best_abs = std::abs(ft), best = {p + t * d, t, false};
             if ((ft <= 0) != (prev_f[side] <= 0)) {

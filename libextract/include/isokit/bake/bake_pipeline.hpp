@@ -21,7 +21,7 @@ struct BakePipelineOptions {
     int texture_size = 0;             // 0: auto (build_atlas: about two texels per voxel spacing)
     int supersample = 2;
     int threads = 0;                  // 0: all cores; the same output for any count
-    std::size_t error_samples = 1u << 20;  // texel centres measured for the error figures (at most)
+    std::size_t error_samples = 1u << 18;  // texel centres measured for the error figures (at most)
     // The exact unit normal at a world point (samples); adds the truth_* figures.
     std::function<Vec3(const Vec3&)> truth;
 };
