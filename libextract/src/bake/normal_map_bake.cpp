@@ -67,8 +67,9 @@ struct SurfaceHit {
     bool found = false;
 };
 
-// The crossing of value == iso nearest to p along the line p + t d, |t| <= reach: steps of `step`
-// outwards on both sides until the sign changes, then Illinois regula falsi inside the bracket.
+// The crossing of value == iso nearest to p along the line p + t d, |t| <= reach, where values fall
+// along d: steps of `step` outwards on both sides until such a sign change, then Illinois regula
+// falsi inside the bracket.
 // Without a crossing, the sampled point of smallest |value - iso|. Never NaN: d is unit.
 template <class F>
 SurfaceHit find_surface(const F& f, const Vec3& p, const Vec3& d, double reach, double step, double iso) {
@@ -85,7 +86,11 @@ SurfaceHit find_surface(const F& f, const Vec3& p, const Vec3& d, double reach, 
             const double t = (side ? -ahead : ahead) * std::min(reach, k * step);
             const double ft = f.at(p + t * d) - iso;
             if (std::abs(ft) < best_abs) best_abs = std::abs(ft), best = {p + t * d, t, false};
-            if ((ft <= 0) != (prev_f[side] <= 0)) {
+            // Only a crossing of the surface's own orientation counts: values fall along +d (from
+            // above iso to below going ahead, from below to above going back). Where a coarse face
+            // bridges a fold, the nearer wall facing the other way is not the surface it stands for.
+            const bool front = t > 0 ? (prev_f[side] > 0 && ft <= 0) : (prev_f[side] <= 0 && ft > 0);
+            if (front) {
                 double a = prev_t[side], fa = prev_f[side], b = t, fb = ft;
                 int stale = 0;
                 for (int it = 0; it < 40 && std::abs(b - a) > 1e-3 * step; ++it) {  // 1/2000 voxel: far below what 8 bits resolve

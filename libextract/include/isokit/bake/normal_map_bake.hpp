@@ -55,7 +55,8 @@ double bake_search_distance(const TriangleMesh& coarse, const GradientField& fie
 // Bakes the map. Each texel touched by a triangle (conservatively: its centre within half a texel
 // diagonal of the triangle in UV) takes K x K samples; each sample takes the point of the nearest
 // covering triangle (clamped into it), searches the iso-surface of the trilinear field along the
-// interpolated normal within +-search_distance (nearest crossing, refined by Illinois regula falsi;
+// interpolated normal within +-search_distance (the nearest crossing where values fall along the
+// normal, as on the surface the face stands for; refined by Illinois regula falsi;
 // without one, the nearest point found), and takes -grad/|grad| of the filter there, expressed in
 // the interpolated frame exactly as a glTF client decodes it (the frame's inverse, so a non-orthogonal
 // frame decodes to the filter's normal) with z clamped to >= 0.01. The samples' tangent-space vectors
