@@ -14,5 +14,6 @@ void register_points(CLI::App& app);    // cmd_points.cpp
 void register_render(CLI::App& app);    // cmd_render.cpp  (renderer)
 void register_compare(CLI::App& app);   // cmd_compare.cpp (renderer)
 void register_bench(CLI::App& app);     // cmd_bench.cpp   (lead)
+void register_bake(CLI::App& app);      // cmd_bake.cpp
 
 }  // namespace isokit::cli

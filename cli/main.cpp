@@ -38,6 +38,7 @@ int run(int argc, char** argv) {
     register_render(app);
     register_compare(app);
     register_bench(app);
+    register_bake(app);
 
     try {
         app.parse(argc, argv);

@@ -65,6 +65,8 @@ json extras(const std::vector<Part>& parts, const ExportOptions& o) {
     if (m.taps) e["taps"] = *m.taps;
     if (!m.unit.empty()) e["world_unit"] = m.unit;
     if (!m.space.empty()) e["world_space"] = m.space;
+    for (const auto& [name, value] : m.figures)
+        if (std::isfinite(value)) e[name] = value;
     const bool points = !parts.empty() && parts[0].geometry.points();
     e["kind"] = points ? "points" : "mesh";
     std::size_t vertices = 0, triangles = 0;
@@ -388,23 +390,18 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
     json& doc = d.doc;
     doc["asset"] = {{"version", "2.0"}, {"generator", o.generator.empty() ? "isokit" : o.generator}};
     doc["asset"]["extras"] = extras(parts, o);
-    // glTF forbids zero-count accessors and the validator flags empty nodes, so empty parts are
-    // left out, and a scene with nothing to show has no nodes at all.
-    bool any = false;
-    for (const Part& p : parts) any = any || !(p.geometry.vertex_count() == 0 || (!p.geometry.points() && p.geometry.triangle_count() == 0));
-    if (any) {
-        json root_node = {{"name", "isokit"}};
-        if (!is_identity(root)) root_node["matrix"] = root;
-        d.push("nodes", root_node);
-    }
+    json root_node = {{"name", "isokit"}};
+    if (!is_identity(root)) root_node["matrix"] = root;
+    d.push("nodes", root_node);
     std::vector<std::pair<std::size_t, std::vector<std::uint8_t>>> images;  // (image index, PNG) written beside a .gltf
     const bool embed_images = binary || is_device(path);
     for (const Part& p : parts) {
         const GeometryView& g = p.geometry;
         json node = {{"name", p.name}};
+        // glTF forbids zero-count accessors, so an empty part is a node without a mesh (and adds
+        // no compression extension, which would then be unused).
         const bool empty = g.vertex_count() == 0 || (!g.points() && g.triangle_count() == 0);
-        if (empty) continue;
-        {
+        if (!empty) {
             json primitive = {{"attributes", json::object()}, {"mode", g.points() ? 0 : 4}};
             if (o.draco.enabled && !g.points()) {
                 build_draco(path, p, o.draco, d, primitive);
@@ -447,7 +444,7 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         }
         doc["nodes"][0]["children"].push_back(d.push("nodes", node));
     }
-    doc["scenes"] = json::array({any ? json({{"nodes", {0}}}) : json::object()});
+    doc["scenes"] = json::array({{{"nodes", {0}}}});
     doc["scene"] = 0;
     if (!d.extensions.empty()) {
         doc["extensionsUsed"] = d.extensions;

@@ -4,6 +4,8 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace isokit {
 
@@ -46,6 +48,9 @@ struct ExportMetadata {
     // asset.extras (its root node converts them to metres).
     std::string unit;
     std::string space;
+    // Further named figures for asset.extras, in this order (the bake's face count, texture size
+    // and error figures). glTF only.
+    std::vector<std::pair<std::string, double>> figures;
 };
 
 struct ExportOptions {
