@@ -5,6 +5,7 @@ find_package(TBB REQUIRED)
 add_executable(isokit
   auto_gradient.cpp
   bench_plot.cpp
+  cmd_bake.cpp
   cmd_bench.cpp
   cmd_compare.cpp
   cmd_extract.cpp
@@ -14,6 +15,7 @@ add_executable(isokit
   cmd_render.cpp
   main.cpp
   compare_report.cpp
+  decimate_options.cpp
   options.cpp
   progress.cpp
   report.cpp

@@ -4,12 +4,14 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "isokit/bake/decimate.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "isokit/export/scene.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/marching_cubes.hpp"
 #include "auto_gradient.hpp"
+#include "decimate_options.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -25,6 +27,7 @@ struct ExtractOptions {
     ExportCliOptions output;
     OutputOptions report;
     SceneOptions scene;
+    DecimateCliOptions decimate;
     int threads = 0;
     Frame frame = Frame::world;
 };
@@ -73,6 +76,8 @@ void run_extract(const ExtractOptions& o) {
     Timer t;
     const GradientField field(v, filter);
     std::vector<Surface> surfaces;
+    std::size_t fine_triangles = 0;
+    double decimate_seconds = 0;
     MarchingCubesStats stats, sum;
     for (double iso : isos) {
         Surface s;
@@ -82,6 +87,17 @@ void run_extract(const ExtractOptions& o) {
         sum.gradient_points += stats.gradient_points;
         if (o.scene.components.active())
             s.mesh = filter_components(s.mesh, o.scene.components, &s.components_before, &s.components_after);
+        // Decimation collapses edges onto fine vertices, so each coarse vertex keeps the filter
+        // normal evaluated where it lies (on the fine surface; the faces between may leave it).
+        fine_triangles += s.mesh.triangle_count();
+        if (!o.decimate.faces.empty() && s.mesh.triangle_count() > 0) {
+            progress.stage("decimating to " + o.decimate.faces + " faces");
+            DecimateOptions d;
+            d.decimator = parse_decimator(o.decimate.decimator);
+            DecimateStats ds;
+            s.mesh = decimate(s.mesh, resolve_faces(o.decimate, s.mesh.triangle_count()), d, &ds);
+            decimate_seconds += ds.seconds;
+        }
         surfaces.push_back(std::move(s));
     }
     const double extract_seconds = t.seconds();
@@ -157,6 +173,10 @@ void run_extract(const ExtractOptions& o) {
         j["write_seconds"] = write_seconds;
         j["total_seconds"] = total.seconds();
         j["gradient_points"] = sum.gradient_points;
+        if (!o.decimate.faces.empty()) {
+            j["fine_triangles"] = fine_triangles;
+            j["decimate_seconds"] = decimate_seconds;
+        }
         j["bytes"] = ec || (per_file && surfaces.size() > 1) ? nlohmann::json(nullptr) : nlohmann::json(bytes);
         print_json(j);
         return;
@@ -188,6 +208,7 @@ void register_extract(CLI::App& app) {
     add_surface_filter_options(*cmd, o->scene);
     add_threads_option(*cmd, o->threads);
     add_frame_option(*cmd, o->frame);
+    add_decimate_options(*cmd, o->decimate, "");
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_extract(*o); });
 }

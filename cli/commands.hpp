@@ -14,5 +14,6 @@ void register_points(CLI::App& app);    // cmd_points.cpp
 void register_render(CLI::App& app);    // cmd_render.cpp
 void register_compare(CLI::App& app);   // cmd_compare.cpp
 void register_bench(CLI::App& app);     // cmd_bench.cpp
+void register_bake(CLI::App& app);      // cmd_bake.cpp
 
 }  // namespace isokit::cli

@@ -91,12 +91,25 @@ isokit_module(export
 target_link_libraries(isokit_export PUBLIC isokit::core PRIVATE isokit::io)
 include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake)
 
+# Baking support: texture atlas, MikkTSpace tangents, decimation, the normal-map bake.
+find_package(meshoptimizer REQUIRED)
+find_package(OpenMesh REQUIRED)
+isokit_module(bake
+  src/bake/atlas.cpp
+  src/bake/bake_pipeline.cpp
+  src/bake/decimate.cpp
+  src/bake/normal_map_bake.cpp
+  src/bake/tangents.cpp)
+target_link_libraries(isokit_bake PUBLIC isokit::core isokit::gradient isokit::surface isokit::metrics
+  PRIVATE meshoptimizer::meshoptimizer OpenMeshCore OpenMeshTools TBB::tbb)
+target_include_directories(isokit_bake PRIVATE ${STB_INCLUDE_DIR})
+
 add_library(isokit_extract INTERFACE)
 add_library(isokit::extract ALIAS isokit_extract)
 set_target_properties(isokit_extract PROPERTIES EXPORT_NAME extract)
-target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export)
+target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export isokit::bake)
 
-install(TARGETS isokit_core isokit_io isokit_gradient isokit_surface isokit_metrics isokit_export isokit_extract
+install(TARGETS isokit_core isokit_io isokit_gradient isokit_surface isokit_metrics isokit_export isokit_bake isokit_extract
   EXPORT isokitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/isokit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/isokit/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isokit)

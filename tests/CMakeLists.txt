@@ -84,12 +84,20 @@ isokit_test(render
   test_render_image.cpp
   test_render_sphere.cpp
   LIBS isokit::render isokit::export isokit::samples isokit::surface)
+isokit_test(bake
+  test_atlas.cpp
+  test_decimate.cpp
+  test_normal_map_bake.cpp
+  test_tangents.cpp
+  LIBS isokit::bake isokit::samples isokit::surface isokit::export)
 isokit_test(cli
   test_auto_cli.cpp
   test_bad_input.cpp
   test_bench_cli.cpp
   test_cli_extract.cpp
   test_cli_info_filter.cpp
+  test_cli_bake.cpp
+  test_cli_decimate.cpp
   test_cli_world.cpp
   test_front_ends_agree.cpp
   test_otsu.cpp

@@ -54,7 +54,7 @@ TEST_CASE("glTF plain: GLB and .gltf + .bin round trip exactly", "[gltf]") {
     const std::string dir = scratch("gltf_plain");
     const TriangleMesh m = icosphere(3, 2.0, {1, 2, 3});
     ExportOptions o;
-    o.metadata = {"sample:sphere", 0.5, "goss", 4.0, 7, "", ""};
+    o.metadata = {"sample:sphere", 0.5, "goss", 4.0, 7, "", "", {}};
     for (const char* name : {"/m.glb", "/m.gltf"}) {
         INFO(name);
         const std::string path = dir + name;

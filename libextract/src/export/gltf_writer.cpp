@@ -65,6 +65,8 @@ json extras(const std::vector<Part>& parts, const ExportOptions& o) {
     if (m.taps) e["taps"] = *m.taps;
     if (!m.unit.empty()) e["world_unit"] = m.unit;
     if (!m.space.empty()) e["world_space"] = m.space;
+    for (const auto& [name, value] : m.figures)
+        if (std::isfinite(value)) e[name] = value;
     const bool points = !parts.empty() && parts[0].geometry.points();
     e["kind"] = points ? "points" : "mesh";
     std::size_t vertices = 0, triangles = 0;

@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
         Writer w{argv[1]};
         std::filesystem::create_directories(w.dir);
         ExportOptions plain, draco, meshopt;
-        plain.metadata = {"hand-built icosphere", 0.0, "analytic", std::nullopt, std::nullopt, "", ""};
+        plain.metadata = {"hand-built icosphere", 0.0, "analytic", std::nullopt, std::nullopt, "", "", {}};
         draco = meshopt = plain;
         draco.draco.enabled = true;
         meshopt.meshopt.enabled = true;
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
         const GradientField field(torus.volume, make_filter(parse_filter("goss:4:7")));
         const TriangleMesh tm = marching_cubes(torus.volume, torus.iso, field);
         ExportOptions tp = plain;
-        tp.metadata = {"sample:torus:64x64x32", torus.iso, "goss:4:7", 4.0, 7, "", ""};
+        tp.metadata = {"sample:torus:64x64x32", torus.iso, "goss:4:7", 4.0, 7, "", "", {}};
         ExportOptions td = tp, to = tp;
         td.draco.enabled = true;
         to.meshopt.enabled = true;
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
         both.normals.insert(both.normals.end(), shell.normals.begin(), shell.normals.end());
         for (auto i : shell.indices) both.indices.push_back(i + std::uint32_t(skin.positions.size()));
         ExportOptions hp = plain;
-        hp.metadata = {head.source, std::nullopt, "goss:4:7", 4.0, 7, head.unit, head.space};
+        hp.metadata = {head.source, std::nullopt, "goss:4:7", 4.0, 7, head.unit, head.space, {}};
         ExportOptions hd = hp, hm = hp;
         hd.draco.enabled = true;
         hm.meshopt.enabled = true;
