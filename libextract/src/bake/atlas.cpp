@@ -121,7 +121,8 @@ double fit_density(const std::vector<Chart>& charts, int size, int gutter, std::
 // projection then keeps its orientation and at least half its area.
 constexpr double kMinCosine = 0.5;
 // Components smaller than this are merged into a neighbouring chart where the angle allows.
-constexpr std::size_t kSmallChart = 8;
+constexpr std::size_t kSmallChart = 16;
+constexpr int kMajorityPasses = 3, kMergePasses = 3;
 
 Vec3 axis_vector(int label) {
     Vec3 a{0, 0, 0};
@@ -182,11 +183,15 @@ std::vector<std::uint32_t> components(const std::vector<std::uint64_t>& key,
     return id;
 }
 
+void merge_small(std::vector<int>& label, const std::vector<Vec3>& normal,
+                 const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs);
+
 // The chart axis of each triangle: the dominant axis of its smooth (vertex) normal where the
 // geometric normal allows it, which gives charts with smooth borders on marching-cubes meshes,
-// else that of the geometric normal; then small components join the neighbouring chart they share
-// the most edges with, where the angle allows.
-std::vector<int> chart_labels(const TriangleMesh& mesh) {
+// else that of the geometric normal; then a few passes of a majority filter over edge neighbours
+// and of merging small components into the neighbouring label they share the most edges with,
+// each only where the angle allows: fewer, rounder charts on irregular (decimated) meshes.
+std::vector<int> chart_labels(const TriangleMesh& mesh, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
     const std::size_t triangles = mesh.triangle_count();
     const bool smooth = mesh.normals.size() == mesh.positions.size();
     std::vector<int> label(triangles);
@@ -198,7 +203,28 @@ std::vector<int> chart_labels(const TriangleMesh& mesh) {
                               : normal[t];
         label[t] = length(s) > 0 && fits_axis(normal[t], dominant_axis(s)) ? dominant_axis(s) : dominant_axis(normal[t]);
     }
-    const auto pairs = edge_pairs(mesh);
+    // Majority filter: a triangle takes the label most of its edge neighbours have, where it fits.
+    for (int pass = 0; pass < kMajorityPasses; ++pass) {
+        std::vector<std::array<std::uint8_t, 6>> votes(triangles, std::array<std::uint8_t, 6>{});
+        for (const auto& [a, b] : pairs) {
+            votes[a][label[b]] = std::uint8_t(std::min(255, votes[a][label[b]] + 1));
+            votes[b][label[a]] = std::uint8_t(std::min(255, votes[b][label[a]] + 1));
+        }
+        std::vector<int> next = label;
+        for (std::size_t t = 0; t < triangles; ++t)
+            for (int l = 0; l < 6; ++l)
+                if (l != label[t] && votes[t][l] >= 2 && votes[t][l] > votes[t][label[t]] && fits_axis(normal[t], l)) next[t] = l;
+        label.swap(next);
+    }
+    for (int pass = 0; pass < kMergePasses; ++pass) merge_small(label, normal, pairs);
+    return label;
+}
+
+// Small components join the neighbouring label they share the most edges with, where all of
+// their triangles fit its axis.
+void merge_small(std::vector<int>& label, const std::vector<Vec3>& normal,
+                 const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+    const std::size_t triangles = label.size();
     const std::vector<std::uint32_t> id = components(std::vector<std::uint64_t>(label.begin(), label.end()), pairs);
     std::vector<std::size_t> size(triangles, 0);
     for (std::uint32_t c : id) ++size[c];
@@ -222,8 +248,8 @@ std::vector<int> chart_labels(const TriangleMesh& mesh) {
         if (target[id[t]] >= 0 && !fits_axis(normal[t], target[id[t]])) target[id[t]] = -1;
     for (std::size_t t = 0; t < triangles; ++t)
         if (target[id[t]] >= 0) label[t] = target[id[t]];
-    return label;
 }
+
 
 // Whether two triangles of one plane overlap in their interiors (separating axis test on the six
 // edge normals; touching along an edge or at a vertex is not overlap).
@@ -311,13 +337,14 @@ std::vector<std::uint32_t> overlapping(const TriangleMesh& mesh, const std::vect
 // generation, whose components are charts of their own, until nothing overlaps (a single triangle
 // never does).
 std::vector<std::uint32_t> split_overlaps(const TriangleMesh& mesh, const std::vector<int>& label,
+                                          const std::vector<std::uint32_t>& initial,
                                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
-    std::vector<std::uint64_t> key(label.begin(), label.end());
+    std::vector<std::uint64_t> key(initial.begin(), initial.end());
     for (std::uint64_t generation = 1;; ++generation) {
         std::vector<std::uint32_t> id = components(key, pairs);
         const std::vector<std::uint32_t> moved = overlapping(mesh, label, id);
         if (moved.empty()) return id;
-        for (std::uint32_t t : moved) key[t] = std::uint64_t(label[t]) + 6 * generation;
+        for (std::uint32_t t : moved) key[t] = (generation << 32) | std::uint64_t(label[t]);
     }
 }
 }  // namespace
@@ -363,8 +390,10 @@ AtlasMesh build_atlas(const TriangleMesh& mesh, const AtlasOptions& options) {
     for (std::uint32_t i : mesh.indices)
         if (i >= mesh.positions.size()) throw Error("atlas: a triangle index is out of range");
 
-    const std::vector<int> label = chart_labels(mesh);
-    const std::vector<std::uint32_t> chart_of = split_overlaps(mesh, label, edge_pairs(mesh));
+    const auto pairs = edge_pairs(mesh);
+    const std::vector<int> label = chart_labels(mesh, pairs);
+    const std::vector<std::uint32_t> chart_of =
+        split_overlaps(mesh, label, components(std::vector<std::uint64_t>(label.begin(), label.end()), pairs), pairs);
 
     // The extent of each chart in its plane.
     AtlasMesh out;

@@ -37,8 +37,9 @@ struct AtlasMesh {
 
 // Cuts the mesh into charts and packs them. A chart is an edge-connected set of triangles with one
 // dominant axis (+-x, +-y, +-z): that of the triangle's vertex normals where its geometric normal is
-// within 60 degrees of it, else that of the geometric normal; components under 8 triangles join a
-// neighbouring chart where that angle allows. Each chart is projected orthographically onto the
+// within 60 degrees of it, else that of the geometric normal; then a triangle takes the axis of
+// most of its neighbours, and components under 16 triangles join a neighbouring chart, where that
+// angle allows. Each chart is projected orthographically onto the
 // plane of its axis, unmirrored as seen from the side the normals point to (image right and image up
 // are a right-handed frame of that plane), so no triangle is flipped and every glTF tangent has
 // w = +1; where a chart's projection overlaps itself, the later triangle of each overlapping pair
