@@ -71,13 +71,12 @@ if(ISOKIT_NODE)
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
-# Real clients. normal_map_fixtures writes a fine mesh, its decimation, and the decimation with
-# atlas, tangents and a normal map of the analytic normals (a bake of its own, until `isokit bake`
-# writes these files); the clients render per-pixel shading normals of each under one camera.
+# Real clients. normal_map_fixtures writes a fine mesh and the bake pipeline's coarse mesh without
+# and with its normal map (GLB of its own until `isokit bake` writes them); the clients render the
+# per-pixel shading normals of each under one camera.
 add_executable(normal_map_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/bake/tools/normal_map_fixtures.cpp)
 target_link_libraries(normal_map_fixtures PRIVATE isokit::bake isokit::surface isokit::samples
-  meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
-target_include_directories(normal_map_fixtures PRIVATE ${STB_INCLUDE_DIR})
+  nlohmann_json::nlohmann_json)
 set(ISOKIT_NORMAL_MAP_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/normal-map-fixtures)
 add_test(NAME "bake: write normal-map fixtures" COMMAND normal_map_fixtures ${ISOKIT_NORMAL_MAP_FIXTURES})
 set_tests_properties("bake: write normal-map fixtures" PROPERTIES FIXTURES_SETUP isokit_normal_map_files TIMEOUT 300)
