@@ -11,6 +11,7 @@ endif()
 option(ISOKIT_BUILD_TESTS "Build the Catch2 tests and benchmarks" ON)
 option(ISOKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISOKIT_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+option(ISOKIT_PYTHON "Build the isokit Python module (pybind11); on with the tests" ${ISOKIT_BUILD_TESTS})
 
 add_compile_options(-Wall -Wextra)
 if(ISOKIT_SANITIZE)
@@ -43,4 +44,9 @@ if(ISOKIT_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)
   add_subdirectory(tests)
+endif()
+
+# After the tests: python/ registers its pytest suite with ctest.
+if(ISOKIT_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -26,18 +26,6 @@ struct FilterOptions {
     int points = 256;
 };
 
-// The 1-D derivative kernel of a filter: its own taps for separable filters; for a stencil, the
-// taps it applies to a signal that varies along x only (the stencil summed over y and z).
-Kernel derivative_kernel(const GradientFilter& f) {
-    if (f.separable) return f.derivative;
-    Kernel k;
-    k.taps.assign(3, 0.0);
-    for (int dz = 0; dz < 3; ++dz)
-        for (int dy = 0; dy < 3; ++dy)
-            for (int dx = 0; dx < 3; ++dx) k.taps[static_cast<std::size_t>(2 - dx)] += f.stencil[dz][dy][dx];
-    return k;  // h(n) weighs v(i - n): offset dx = -n
-}
-
 // The slope a unit ramp gets: g = sum_m h(-m) m.
 double ramp_slope(const Kernel& k) {
     double s = 0;

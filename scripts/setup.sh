@@ -6,9 +6,9 @@ cd "$(dirname "$0")/.."
 
 build_pkgs=(build-essential cmake pkg-config zlib1g-dev libtbb-dev libopenmesh-dev libtinygltf-dev
   libdraco-dev libembree-dev libcli11-dev libstb-dev libmeshoptimizer-dev nlohmann-json3-dev catch2
-  fonts-dejavu-core)
+  fonts-dejavu-core python3-dev pybind11-dev python3-pybind11)
 test_pkgs=(libbenchmark-dev nodejs npm chromium python3 python3-vtk9 python3-skimage clang
-  libclang-rt-14-dev)
+  libclang-rt-14-dev python3-numpy python3-pytest)
 
 want=("${build_pkgs[@]}")
 [ "${1:-}" = "--test" ] && want+=("${test_pkgs[@]}")

@@ -44,9 +44,11 @@ double Volume::value(std::size_t i, std::size_t j, std::size_t k) const {
 }
 
 const void* Volume::data() const {
+    if (external) return external.get();
     return std::visit([](const auto& vec) -> const void* { return vec.data(); }, voxels);
 }
 void* Volume::data() {
+    if (external) throw Error(source + ": the volume views external memory, which isokit does not write");
     return std::visit([](auto& vec) -> void* { return vec.data(); }, voxels);
 }
 
@@ -109,6 +111,30 @@ Volume make_volume(Dims dims, VoxelType type, std::string_view what, std::size_t
     }
     return v;
 }
+
+template <class T>
+Volume external_volume(const T* data, Dims dims, std::shared_ptr<const void> owner, std::string_view what) {
+    validate_geometry(dims, {1, 1, 1}, what);
+    if (data == nullptr) throw Error(std::string(what) + ": no voxel memory given");
+    if (reinterpret_cast<std::uintptr_t>(data) % alignof(T) != 0)
+        throw Error(std::string(what) + ": voxel memory is not aligned for " +
+                    std::string(type_name(voxel_type_of<T>::value)));
+    Volume v;
+    v.dims = dims;
+    v.voxels = std::vector<T>();
+    // The aliasing constructor: the pointer is `data`, the ownership `owner`'s.
+    v.external = std::shared_ptr<const void>(std::move(owner), data);
+    v.source = std::string(what);
+    return v;
+}
+template Volume external_volume(const std::uint8_t*, Dims, std::shared_ptr<const void>, std::string_view);
+template Volume external_volume(const std::int8_t*, Dims, std::shared_ptr<const void>, std::string_view);
+template Volume external_volume(const std::uint16_t*, Dims, std::shared_ptr<const void>, std::string_view);
+template Volume external_volume(const std::int16_t*, Dims, std::shared_ptr<const void>, std::string_view);
+template Volume external_volume(const std::uint32_t*, Dims, std::shared_ptr<const void>, std::string_view);
+template Volume external_volume(const std::int32_t*, Dims, std::shared_ptr<const void>, std::string_view);
+template Volume external_volume(const float*, Dims, std::shared_ptr<const void>, std::string_view);
+template Volume external_volume(const double*, Dims, std::shared_ptr<const void>, std::string_view);
 
 namespace {
 template <class T>

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -58,6 +59,11 @@ struct Volume {
     // Length unit of spacing and origin as the file declares it ("mm", "m", "um"); "" unknown.
     std::string unit;
     Storage voxels;
+    // Voxels in memory the volume does not own (a numpy array, a mapped file), or null. When set,
+    // `voxels` holds an empty vector of the stored type (so type() and visit() still dispatch) and
+    // view_of / visit / data() read the external memory, laid out as above (x fastest, no padding).
+    // The shared_ptr keeps the memory's owner alive as long as any copy of the volume.
+    std::shared_ptr<const void> external;
     std::string source;   // file path or sample spec, for messages and export metadata
 
     VoxelType type() const { return static_cast<VoxelType>(voxels.index()); }
@@ -74,10 +80,17 @@ struct Volume {
     Vec3 world(double i, double j, double k) const {
         return origin + directions * Vec3{i * spacing[0], j * spacing[1], k * spacing[2]};
     }
-    // Raw bytes of the voxel array (native endianness).
+    // Raw bytes of the voxel array (native endianness). The mutable form throws Error for a volume
+    // over external memory (read-only by contract).
     const void* data() const;
     void* data();
 };
+
+// A volume over `count` = nx*ny*nz voxels of type T at `data`, without copying them: `owner` keeps
+// the memory alive (it may be a no-op holder when the caller guarantees the lifetime). Checks dims
+// (validate_geometry) and that `data` is non-null and aligned for T; throws Error naming `what`.
+template <class T>
+Volume external_volume(const T* data, Dims dims, std::shared_ptr<const void> owner, std::string_view what = "volume");
 
 // Allocates a zero-filled volume. Checks that nx*ny*nz does not overflow and that the bytes fit in
 // `max_bytes` (0: the machine's physical memory) before allocating; throws Error naming `what`.
@@ -114,7 +127,8 @@ struct VolumeView {
 template <class T>
 VolumeView<T> view_of(const Volume& v) {
     const auto& vec = std::get<std::vector<T>>(v.voxels);
-    return VolumeView<T>{vec.data(), v.dims, v.dims[0], v.dims[0] * v.dims[1], v.scale, v.offset};
+    const T* data = v.external ? static_cast<const T*>(v.external.get()) : vec.data();
+    return VolumeView<T>{data, v.dims, v.dims[0], v.dims[0] * v.dims[1], v.scale, v.offset};
 }
 
 // The one dispatch point from a Volume to typed code: calls f(VolumeView<T>) for the stored type.

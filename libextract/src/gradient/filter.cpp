@@ -77,6 +77,16 @@ std::array<std::array<std::array<double, 3>, 3>, 3> zucker_hummel_stencil() {
 
 }  // namespace
 
+Kernel derivative_kernel(const GradientFilter& f) {
+    if (f.separable) return f.derivative;
+    Kernel k;
+    k.taps.assign(3, 0.0);
+    for (int dz = 0; dz < 3; ++dz)
+        for (int dy = 0; dy < 3; ++dy)
+            for (int dx = 0; dx < 3; ++dx) k.taps[static_cast<std::size_t>(2 - dx)] += f.stencil[dz][dy][dx];
+    return k;  // h(n) weighs v(i - n): offset dx = -n
+}
+
 std::string_view kind_name(FilterKind kind) {
     switch (kind) {
         case FilterKind::central: return "central";

@@ -38,6 +38,11 @@ struct GradientFilter {
     int radius() const;          // how far the filter reaches from the centre voxel
 };
 
+// The 1-D derivative kernel of a filter: its own taps for separable filters; for a stencil, the taps
+// it applies to a signal that varies along x only (the stencil summed over y and z). What `isokit
+// filter` prints and frequency_response() takes.
+Kernel derivative_kernel(const GradientFilter& filter);
+
 // Builds the filter. Throws Error for out-of-range parameters (message names the option).
 GradientFilter make_filter(const FilterSpec& spec);
 
