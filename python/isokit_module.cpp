@@ -304,8 +304,16 @@ py::object read_volume_py(const std::string& path, const std::optional<std::arra
     return py::module_::import("types").attr("SimpleNamespace")(**fields);
 }
 
-py::dict filter_taps_py(const std::string& spec) {
-    const GradientFilter f = make_filter(parse_filter(spec));
+// The spec with the paper's unnormalised taps when `raw` (Goss only, as the CLI's --raw).
+FilterSpec spec_of(const std::string& text, bool raw) {
+    FilterSpec spec = parse_filter(text);
+    if (raw && spec.kind != FilterKind::goss) throw py::value_error("raw: only the goss filter has raw (unnormalised) taps");
+    spec.raw = raw;
+    return spec;
+}
+
+py::dict filter_taps_py(const std::string& spec, bool raw) {
+    const GradientFilter f = make_filter(spec_of(spec, raw));
     const Kernel k = derivative_kernel(f);
     std::vector<int> offsets;
     for (int n = -k.radius(); n <= k.radius(); ++n) offsets.push_back(n);
@@ -313,13 +321,13 @@ py::dict filter_taps_py(const std::string& spec) {
     d["name"] = f.name;
     d["offsets"] = py::array_t<int>(static_cast<py::ssize_t>(offsets.size()), offsets.data());
     d["taps"] = py::array_t<double>(static_cast<py::ssize_t>(k.taps.size()), k.taps.data());
-    d["normalized"] = !parse_filter(spec).raw;
+    d["normalized"] = !raw;
     return d;
 }
 
-py::tuple frequency_response_py(const std::string& spec, int n) {
+py::tuple frequency_response_py(const std::string& spec, int n, bool raw) {
     if (n < 1) throw py::value_error("n: " + std::to_string(n) + " must be >= 1");
-    const auto samples = frequency_response(derivative_kernel(make_filter(parse_filter(spec))), n);
+    const auto samples = frequency_response(derivative_kernel(make_filter(spec_of(spec, raw))), n);
     py::array_t<double> f(static_cast<py::ssize_t>(samples.size())), mag(f.size()), ideal(f.size());
     for (std::size_t i = 0; i < samples.size(); ++i) {
         f.mutable_at(i) = samples[i].frequency;
@@ -435,11 +443,13 @@ of array axis c) in array-axis order (z, y, x), `space` ("LPS", "RAS", ""), `uni
 None) and `notes` (what the reader dropped or ignored). Raw files: dims (nx, ny, nz), type ("u16",
 ...), endian, spacing (sx, sy, sz) and header_bytes as the CLI takes them (x fastest in the file).)");
 
-    m.def("filter_taps", &filter_taps_py, py::arg("spec"),
+    m.def("filter_taps", &filter_taps_py, py::arg("spec"), py::kw_only(), py::arg("raw") = false,
           R"(The derivative taps of a filter spec: dict with name, offsets (-M/2..M/2), taps (taps[k] = h(offsets[k]),
-applied as g(i) = sum_m h(-m) v(i+m)) and normalized, as `isokit filter --json` prints them.)");
+applied as g(i) = sum_m h(-m) v(i+m)) and normalized, as `isokit filter --json` prints them.
+raw: Goss's taps as the paper prints them, not normalised to the exact slope of a ramp.)");
 
-    m.def("frequency_response", &frequency_response_py, py::arg("spec"), py::arg("n") = 256,
+    m.def("frequency_response", &frequency_response_py, py::arg("spec"), py::arg("n") = 256, py::kw_only(),
+          py::arg("raw") = false,
           R"(|H(f)| of the filter's derivative kernel at n + 1 frequencies over [0, 0.5] cycles per sample:
 (frequency, magnitude, ideal) float64 arrays, ideal = 2 pi f.)");
 

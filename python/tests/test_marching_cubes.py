@@ -166,7 +166,7 @@ def test_normals_with_spacing_2_1_1_are_analytic():
 
 
 @pytest.mark.parametrize("spec", ["central", "goss", "goss:4", "goss:4:9", "goss:8:11", "sobel",
-                                  "zucker-hummel", "farid5", "farid7", "auto"])
+                                  "zucker-hummel", "farid5", "farid7", "goss:4:7+s0.8", "auto"])
 def test_every_filter_spec(spec):
     f, centre = sphere((32, 32, 32), (1, 1, 1), 10.0)
     verts, faces, normals, _ = isokit.marching_cubes(f, 0.0, gradient=spec)

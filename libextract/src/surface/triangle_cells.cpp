@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <sstream>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace isokit {
 
 Dims triangle_cell(const Volume& volume, const TriangleMesh& mesh, std::size_t t) {
@@ -53,26 +56,32 @@ TriangleMesh keep_masked_cells(const TriangleMesh& mesh, const Volume& volume, c
 }
 
 std::vector<float> cell_value_spread(const TriangleMesh& mesh, const Volume& volume) {
-    std::vector<float> spread(mesh.vertex_count(), 0.0f);
+    // Each triangle's spread in parallel, then a serial max into its vertices: the same result for
+    // any thread count.
+    std::vector<float> per_triangle(mesh.triangle_count());
     visit(volume, [&](auto view) {
-        for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-            const Dims c = triangle_cell(volume, mesh, t);
-            double lo = view.value(c[0], c[1], c[2]), hi = lo;
-            for (int corner = 1; corner < 8; ++corner) {
-                const std::size_t i = std::min(c[0] + (corner & 1), volume.dims[0] - 1);
-                const std::size_t j = std::min(c[1] + ((corner >> 1) & 1), volume.dims[1] - 1);
-                const std::size_t k = std::min(c[2] + ((corner >> 2) & 1), volume.dims[2] - 1);
-                const double value = view.value(i, j, k);
-                lo = std::min(lo, value);
-                hi = std::max(hi, value);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, per_triangle.size(), 4096), [&](const auto& range) {
+            for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                const Dims c = triangle_cell(volume, mesh, t);
+                double lo = view.value(c[0], c[1], c[2]), hi = lo;
+                for (int corner = 1; corner < 8; ++corner) {
+                    const std::size_t i = std::min(c[0] + (corner & 1), volume.dims[0] - 1);
+                    const std::size_t j = std::min(c[1] + ((corner >> 1) & 1), volume.dims[1] - 1);
+                    const std::size_t k = std::min(c[2] + ((corner >> 2) & 1), volume.dims[2] - 1);
+                    const double value = view.value(i, j, k);
+                    lo = std::min(lo, value);
+                    hi = std::max(hi, value);
+                }
+                per_triangle[t] = static_cast<float>(hi - lo);
             }
-            const float s = static_cast<float>(hi - lo);
-            for (int k = 0; k < 3; ++k) {
-                float& slot = spread[mesh.indices[3 * t + k]];
-                slot = std::max(slot, s);
-            }
-        }
+        });
     });
+    std::vector<float> spread(mesh.vertex_count(), 0.0f);
+    for (std::size_t t = 0; t < per_triangle.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            float& slot = spread[mesh.indices[3 * t + k]];
+            slot = std::max(slot, per_triangle[t]);
+        }
     return spread;
 }
 
