@@ -419,7 +419,8 @@ verts are in array-axis order with `spacing` (array-axis order) applied; normals
 `gradient` filter ("central", "goss:4", "goss:4:9", "sobel", "zucker-hummel", "farid5", "farid7",
 "auto"), divided by the spacing; values are the largest value spread (max - min) of the cells
 around each vertex. Faces: "descent" (object above level) as skimage orders them, "ascent" the
-opposite. level None: the middle of the value range; outside the range: ValueError. mask: bool
+opposite. level None: the middle of the value range; outside the range: ValueError; no surface
+at a level inside it: empty (0, 3) arrays (skimage raises RuntimeError there). mask: bool
 array of the volume's shape; only triangles of cells whose lower corner is True are kept.
 isokit never makes zero-area triangles, so allow_degenerate changes nothing. threads 0: all cores
 (the output does not depend on it). The GIL is released while the surface is extracted.)");

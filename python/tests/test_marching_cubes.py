@@ -291,3 +291,11 @@ def test_bad_values_and_options():
         isokit.marching_cubes(f, 0.0, mask=np.ones((10, 10, 9), dtype=bool))
     with pytest.raises(TypeError, match="mask"):
         isokit.marching_cubes(f, 0.0, mask=np.ones(f.shape, dtype=np.int32))
+
+
+def test_no_surface_gives_empty_arrays():
+    f = np.zeros((4, 5, 6), dtype=np.float32)
+    f[1, 2, 3] = 1.0
+    verts, faces, normals, values = isokit.marching_cubes(f, 0.0)  # every voxel >= level: inside
+    assert verts.shape == (0, 3) and faces.shape == (0, 3) and normals.shape == (0, 3) and values.shape == (0,)
+    assert faces.dtype == np.int32 and verts.dtype == np.float32
