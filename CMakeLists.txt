@@ -13,6 +13,7 @@ option(ISOKIT_BUILD_BENCHMARKS "Configure the benchmark programs (needs Google B
 option(ISOKIT_WERROR "Treat compiler warnings as errors (CI builds with it)" OFF)
 option(ISOKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISOKIT_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+option(ISOKIT_PYTHON "Build the isokit Python module (pybind11); on with the tests" ${ISOKIT_BUILD_TESTS})
 
 add_compile_options(-Wall -Wextra -Wshadow)
 if(ISOKIT_WERROR)
@@ -57,4 +58,9 @@ if(ISOKIT_BUILD_TESTS)
 endif()
 if(ISOKIT_BUILD_BENCHMARKS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/tests/bench/bench.cmake)
+endif()
+
+# After the tests: python/ registers its pytest suite with ctest.
+if(ISOKIT_PYTHON)
+  add_subdirectory(python)
 endif()
