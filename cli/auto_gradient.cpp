@@ -56,8 +56,8 @@ void check_extraction_usage(const std::optional<double>& iso, const VolumeOption
     if (!is_auto_gradient(gradient)) (void)build_filter(gradient);
 }
 
-WrittenFile write_extraction(const std::string& path, ExportOptions& exp, const ExtractionInput& in,
-                             Progress& progress, const std::function<void(const ExportOptions&)>& write) {
+WrittenFile write_extraction(const std::string& path, ExportOptions& exp, const ExtractionInput& in, Progress& progress,
+                             const std::function<void(const ExportOptions&)>& write) {
     progress.stage("writing " + path);
     const Timer t;
     record_extraction(exp, in.loaded.volume.source, in.iso, in.chosen);

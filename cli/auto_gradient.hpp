@@ -64,8 +64,8 @@ struct WrittenFile {
     double seconds = 0;
     std::optional<std::uintmax_t> bytes;  // none for a device such as /dev/stdout
 };
-WrittenFile write_extraction(const std::string& path, ExportOptions& exp, const ExtractionInput& in,
-                             Progress& progress, const std::function<void(const ExportOptions&)>& write);
+WrittenFile write_extraction(const std::string& path, ExportOptions& exp, const ExtractionInput& in, Progress& progress,
+                             const std::function<void(const ExportOptions&)>& write);
 
 // The JSON keys extract and points share: seconds, output, volume, iso, filter, read_seconds,
 // write_seconds, total_seconds, bytes.

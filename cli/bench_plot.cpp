@@ -38,8 +38,7 @@ std::string bench_table(const FilterBenchmark& b) {
         if (r.error)
             out += printf_string("%8.2f %8.2f %8.2f %8.2f  %s\n", r.error->mean, r.error->rms, r.error->p95,
                                  r.error->max, r.pareto ? "*" : "");
-        else
-            out += printf_string("%8s %8s %8s %8s\n", "-", "-", "-", "-");
+        else out += printf_string("%8s %8s %8s %8s\n", "-", "-", "-", "-");
     }
     return out;
 }
@@ -52,8 +51,7 @@ std::string bench_csv(const FilterBenchmark& b) {
         if (r.error)
             out += printf_string("%.4f,%.4f,%.4f,%.4f,%d\n", r.error->mean, r.error->rms, r.error->p95, r.error->max,
                                  r.pareto ? 1 : 0);
-        else
-            out += ",,,,0\n";
+        else out += ",,,,0\n";
     }
     return out;
 }
@@ -88,7 +86,8 @@ std::string bench_svg(const FilterBenchmark& b, const std::string& title) {
     s += printf_string("<rect x=\"%d\" y=\"%d\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"#444\"/>\n", L, T, pw,
                        ph);
     for (double e : linear_ticks(0, ey1)) {
-        s += printf_string("<line x1=\"%d\" x2=\"%g\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n", L, L + pw, Y(e), Y(e));
+        s += printf_string("<line x1=\"%d\" x2=\"%g\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n", L, L + pw, Y(e),
+                           Y(e));
         s += printf_string("<text x=\"%d\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n", L - 6, Y(e) + 4, e);
     }
     for (int dec = int(std::floor(lx0)); dec <= int(std::ceil(lx1)); ++dec)
@@ -100,12 +99,14 @@ std::string bench_svg(const FilterBenchmark& b, const std::string& title) {
                                T + ph);
             s += printf_string("<text x=\"%.1f\" y=\"%g\" text-anchor=\"middle\">%g</text>\n", X(t), T + ph + 16, t);
         }
-    s += printf_string("<text x=\"%d\" y=\"%d\" text-anchor=\"middle\">extraction time, seconds (median of %d, log "
-                       "scale)</text>\n",
-                       L + int(pw / 2), H - 18, b.repeat);
-    s += printf_string("<text transform=\"translate(20 %d) rotate(-90)\" text-anchor=\"middle\">mean angular error of "
-                       "vertex normals, degrees</text>\n",
-                       T + int(ph / 2));
+    s += printf_string(
+        "<text x=\"%d\" y=\"%d\" text-anchor=\"middle\">extraction time, seconds (median of %d, log "
+        "scale)</text>\n",
+        L + int(pw / 2), H - 18, b.repeat);
+    s += printf_string(
+        "<text transform=\"translate(20 %d) rotate(-90)\" text-anchor=\"middle\">mean angular error of "
+        "vertex normals, degrees</text>\n",
+        T + int(ph / 2));
     // The front, fastest first: a staircase line through its members.
     std::vector<const FilterBenchmarkRow*> front;
     for (const auto* r : rows)
@@ -121,28 +122,32 @@ std::string bench_svg(const FilterBenchmark& b, const std::string& title) {
     }
     for (const auto* r : rows) {
         const char* colour = r->pareto ? "#c0392b" : r->spec.kind == FilterKind::goss ? "#2e86c1" : "#555";
-        s += printf_string("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\"><title>%s: %.4f s, %.2f deg</title>"
-                           "</circle>\n",
-                           X(r->seconds), Y(r->error->mean), r->pareto ? 5 : 3, colour, render::escape_markup(r->name).c_str(),
-                           r->seconds, r->error->mean);
+        s += printf_string(
+            "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\"><title>%s: %.4f s, %.2f deg</title>"
+            "</circle>\n",
+            X(r->seconds), Y(r->error->mean), r->pareto ? 5 : 3, colour, render::escape_markup(r->name).c_str(),
+            r->seconds, r->error->mean);
         if (r->pareto || r->spec.kind != FilterKind::goss)
             s += printf_string("<text x=\"%.1f\" y=\"%.1f\" fill=\"%s\">%s</text>\n", X(r->seconds) + 7,
                                Y(r->error->mean) + 4, colour, render::escape_markup(r->name).c_str());
     }
     // Legend.
     const int lx = L + int(pw) + 16;
-    s += printf_string("<circle cx=\"%d\" cy=\"%d\" r=\"5\" fill=\"#c0392b\"/><text x=\"%d\" y=\"%d\">Pareto front</text>\n",
-                       lx, T + 10, lx + 10, T + 14);
-    s += printf_string("<circle cx=\"%d\" cy=\"%d\" r=\"3\" fill=\"#2e86c1\"/><text x=\"%d\" y=\"%d\">Goss (alpha:taps)</text>\n",
-                       lx, T + 30, lx + 10, T + 34);
-    s += printf_string("<circle cx=\"%d\" cy=\"%d\" r=\"3\" fill=\"#555\"/><text x=\"%d\" y=\"%d\">other filters</text>\n",
-                       lx, T + 50, lx + 10, T + 54);
+    s += printf_string(
+        "<circle cx=\"%d\" cy=\"%d\" r=\"5\" fill=\"#c0392b\"/><text x=\"%d\" y=\"%d\">Pareto front</text>\n", lx,
+        T + 10, lx + 10, T + 14);
+    s += printf_string(
+        "<circle cx=\"%d\" cy=\"%d\" r=\"3\" fill=\"#2e86c1\"/><text x=\"%d\" y=\"%d\">Goss (alpha:taps)</text>\n", lx,
+        T + 30, lx + 10, T + 34);
+    s += printf_string(
+        "<circle cx=\"%d\" cy=\"%d\" r=\"3\" fill=\"#555\"/><text x=\"%d\" y=\"%d\">other filters</text>\n", lx, T + 50,
+        lx + 10, T + 54);
     int ly = T + 84;
     s += printf_string("<text x=\"%d\" y=\"%d\" font-weight=\"bold\">front</text>\n", lx, ly);
     for (const auto* r : front) {
         ly += 15;
-        s += printf_string("<text x=\"%d\" y=\"%d\">%s  %.2f deg</text>\n", lx, ly, render::escape_markup(r->name).c_str(),
-                           r->error->mean);
+        s += printf_string("<text x=\"%d\" y=\"%d\">%s  %.2f deg</text>\n", lx, ly,
+                           render::escape_markup(r->name).c_str(), r->error->mean);
     }
     s += "</svg>\n";
     return s;

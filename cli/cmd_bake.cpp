@@ -3,13 +3,13 @@
 #include <filesystem>
 #include <memory>
 
+#include "auto_gradient.hpp"
 #include "commands.hpp"
+#include "decimate_options.hpp"
 #include "isokit/bake/bake_pipeline.hpp"
 #include "isokit/error.hpp"
 #include "isokit/export/scene.hpp"
 #include "isokit/metrics/timer.hpp"
-#include "auto_gradient.hpp"
-#include "decimate_options.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -84,8 +84,10 @@ void run_bake(const BakeCliOptions& o) {
     exp.metadata.unit = world_unit(o.scene, in.loaded, o.volume);
     exp.metadata.space = v.space;
     auto& fig = exp.metadata.figures;
-    fig = {{"fine_triangles", double(r.fine_triangles)}, {"faces", double(r.atlas.mesh.triangle_count())},
-           {"texture_size", double(r.atlas.texture_size)}, {"supersample", double(o.supersample)}};
+    fig = {{"fine_triangles", double(r.fine_triangles)},
+           {"faces", double(r.atlas.mesh.triangle_count())},
+           {"texture_size", double(r.atlas.texture_size)},
+           {"supersample", double(o.supersample)}};
     if (r.error.samples) {
         fig.push_back({"bake_error_mean", r.error.error.mean});
         fig.push_back({"bake_error_p95", r.error.error.p95});
@@ -130,8 +132,9 @@ void run_bake(const BakeCliOptions& o) {
         j["error_samples"] = r.error.samples;
         j["read_seconds"] = in.read_seconds;
         j["seconds"] = total.seconds();
-        j["stages"] = {{"extract", r.seconds.extract}, {"decimate", r.seconds.decimate}, {"atlas", r.seconds.atlas},
-                       {"tangents", r.seconds.tangents}, {"bake", r.seconds.bake}, {"measure", r.seconds.measure},
+        j["stages"] = {{"extract", r.seconds.extract}, {"decimate", r.seconds.decimate},
+                       {"atlas", r.seconds.atlas},     {"tangents", r.seconds.tangents},
+                       {"bake", r.seconds.bake},       {"measure", r.seconds.measure},
                        {"write", write_seconds}};
         const bool measured = r.error.samples > 0;
         j["error"] = measured ? stats_json(r.error.error) : nlohmann::json(nullptr);
@@ -162,7 +165,8 @@ void run_bake(const BakeCliOptions& o) {
 
 void register_bake(CLI::App& app) {
     auto o = std::make_shared<BakeCliOptions>();
-    auto* cmd = app.add_subcommand("bake", "decimated mesh + tangent-space normal map of the filter's normals, to glTF");
+    auto* cmd =
+        app.add_subcommand("bake", "decimated mesh + tangent-space normal map of the filter's normals, to glTF");
     add_volume_options(*cmd, o->volume);
     add_iso_option(*cmd, o->iso);
     add_gradient_options(*cmd, o->gradient);

@@ -40,8 +40,7 @@ nlohmann::json row_json(const FilterBenchmarkRow& r) {
     j["gradient_points"] = r.gradient_points;
     if (r.error)
         j["error"] = {{"mean", r.error->mean}, {"rms", r.error->rms}, {"p95", r.error->p95}, {"max", r.error->max}};
-    else
-        j["error"] = nullptr;
+    else j["error"] = nullptr;
     j["pareto"] = r.pareto;
     return j;
 }
@@ -55,8 +54,9 @@ void run_bench(const BenchOptions& o) {
         for (const std::string& item : filter_list_option("--filters", o.filters))
             filters.push_back(parse_filter_option("--filters", item));
     if (!o.plot.empty() && !is_sample_spec(o.volume.spec))
-        throw CLI::ValidationError("--plot", "plots error against time, so it needs a volume with a known gradient "
-                                             "(a sample such as sample:torus)");
+        throw CLI::ValidationError("--plot",
+                                   "plots error against time, so it needs a volume with a known gradient "
+                                   "(a sample such as sample:torus)");
 
     Progress progress(o.report);
     const VolumeInput in = read_volume_input(o.volume, o.iso, progress, "every surface is empty");

@@ -33,8 +33,8 @@ struct CompareOptions {
     std::optional<double> iso;
     std::string filters = "central,goss:4,goss:8,goss:16";
     std::string output;
-    std::string difference;   // A,B
-    std::string reference;    // error against this filter when there is no truth
+    std::string difference;  // A,B
+    std::string reference;   // error against this filter when there is no truth
     std::string title;
     int threads = 0;
     Frame frame = Frame::world;
@@ -65,7 +65,8 @@ std::vector<FilterRequest> parse_requests(const std::string& list) {
 }
 
 // --difference A,B as indices into the requests (default: first and last).
-std::pair<std::size_t, std::size_t> parse_difference(const std::string& text, const std::vector<FilterRequest>& requests) {
+std::pair<std::size_t, std::size_t> parse_difference(const std::string& text,
+                                                     const std::vector<FilterRequest>& requests) {
     if (text.empty()) return {0, requests.size() - 1};
     const auto pair = filter_list_option("--difference", text);
     if (pair.size() != 2) throw CLI::ValidationError("--difference", "expected two filters A,B from --filters");
@@ -82,10 +83,12 @@ std::pair<std::size_t, std::size_t> parse_difference(const std::string& text, co
 // The label's first line: what the filter is, with Goss's alpha and taps spelled out.
 std::string describe(const ComparedFilter& f) {
     switch (f.spec.kind) {
-        case FilterKind::central: return "central difference";
+        case FilterKind::central:
+            return "central difference";
         case FilterKind::goss:
             return "Goss \xCE\xB1=" + format_number(f.spec.alpha) + ", " + std::to_string(f.spec.taps) + " taps";
-        default: return f.filter.name;
+        default:
+            return f.filter.name;
     }
 }
 
@@ -98,7 +101,8 @@ double render_views(const FilterComparison& c, std::vector<CompareView>& views, 
     render::Scene scene(device);
     const std::size_t mesh_id = scene.add_mesh(TriangleMesh{c.positions, c.filters.front().normals, c.indices});
     scene.commit(o.threads);
-    const render::Camera camera = render::fit_camera(scene.bounds(), view.camera, view.render.width, view.render.height);
+    const render::Camera camera =
+        render::fit_camera(scene.bounds(), view.camera, view.render.width, view.render.height);
     render::RenderOptions eo = view.render;
     eo.scalar_min = 0;
     eo.scalar_max = error_top;
@@ -142,7 +146,9 @@ nlohmann::json compare_json(const FilterComparison& c, const std::vector<Compare
         f["render_seconds"] = r.render_seconds;
         f["image"] = r.file;
         f["error_image"] = r.error_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error_file);
-        f["error"] = r.error ? nlohmann::json{{"mean", r.error->mean}, {"rms", r.error->rms}, {"p95", r.error->p95},
+        f["error"] = r.error ? nlohmann::json{{"mean", r.error->mean},
+                                              {"rms", r.error->rms},
+                                              {"p95", r.error->p95},
                                               {"max", r.error->max}}
                              : nlohmann::json(nullptr);
         j["filters"].push_back(f);
@@ -218,14 +224,14 @@ void run_compare(const CompareOptions& o) {
                    format_number(in.iso) +
                    ". Each filter's normals come from its gradient, trilinearly interpolated at the marching-cubes "
                    "vertices; the surfaces share their vertices and differ only in their normals. All images use the "
-                   "same camera (azimuth " + format_number(o.view.azimuth) + ", elevation " +
-                   format_number(o.view.elevation) + ") and lights.";
-    report.error_against = c.reference ? "the " + c.reference->name + " filter"
+                   "same camera (azimuth " +
+                   format_number(o.view.azimuth) + ", elevation " + format_number(o.view.elevation) + ") and lights.";
+    report.error_against = c.reference       ? "the " + c.reference->name + " filter"
                            : c.against_truth ? "the analytic gradient"
                                              : "";
     // Error maps share one colour bar so that they compare at a glance.
-    report.error_top = o.view.error_max > 0 ? o.view.error_max
-                                            : render::nice_ceiling(worst, std::array{1.0, 2.0, 2.5, 5.0, 10.0});
+    report.error_top =
+        o.view.error_max > 0 ? o.view.error_max : render::nice_ceiling(worst, std::array{1.0, 2.0, 2.5, 5.0, 10.0});
     report.colormap = o.view.colormap;
     report.difference_a = diff_a;
     report.difference_b = diff_b;
@@ -256,14 +262,17 @@ void run_compare(const CompareOptions& o) {
 
 void register_compare(CLI::App& app) {
     auto o = std::make_shared<CompareOptions>();
-    auto* cmd = app.add_subcommand("compare", "the iso-surface shaded by each gradient filter, side by side; writes an HTML report");
+    auto* cmd = app.add_subcommand(
+        "compare", "the iso-surface shaded by each gradient filter, side by side; writes an HTML report");
     add_volume_options(*cmd, o->volume);
     add_iso_option(*cmd, o->iso);
-    cmd->add_option("--filters", o->filters, "comma-separated filters, compact form (central, goss:4, goss:4:9, sobel, ...; auto: the one "
-                   "isokit picks for this volume)")
+    cmd->add_option("--filters", o->filters,
+                    "comma-separated filters, compact form (central, goss:4, goss:4:9, sobel, ...; auto: the one "
+                    "isokit picks for this volume)")
         ->capture_default_str();
     cmd->add_option("-o,--output", o->output, "output folder (created if missing)")->required();
-    cmd->add_option("--difference", o->difference, "two filters A,B whose renders to difference (default: first, last)");
+    cmd->add_option("--difference", o->difference,
+                    "two filters A,B whose renders to difference (default: first, last)");
     cmd->add_option("--reference", o->reference, "measure angular error against this filter (volumes without truth)");
     cmd->add_option("--title", o->title, "title of the grid and report");
     add_view_options(*cmd, o->view, "512x512");

@@ -3,15 +3,15 @@
 #include <filesystem>
 #include <memory>
 
+#include "auto_gradient.hpp"
 #include "commands.hpp"
+#include "decimate_options.hpp"
 #include "isokit/bake/decimate.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "isokit/export/scene.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/marching_cubes.hpp"
-#include "auto_gradient.hpp"
-#include "decimate_options.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -54,13 +54,14 @@ void run_extract(const ExtractOptions& o) {
     const bool per_file = o.output.output.find("%d") != std::string::npos;
     const bool gltf = exp.format == ExportFormat::gltf || exp.format == ExportFormat::glb;
     if (o.scene.isos.size() > 1 && !gltf && !per_file)
-        throw CLI::ValidationError("--iso", "several iso values need a glTF/GLB scene or -o with %d (e.g. out_%d.ply), "
-                                            "one file per value");
+        throw CLI::ValidationError("--iso",
+                                   "several iso values need a glTF/GLB scene or -o with %d (e.g. out_%d.ply), "
+                                   "one file per value");
 
     const Timer total;
     Progress progress(o.report);
-    const ExtractionInput in =
-        read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress, "the surface is empty");
+    const ExtractionInput in = read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress,
+                                                     "the surface is empty");
     const Volume& v = in.loaded.volume;
     const double read_seconds = in.read_seconds;
     const ChosenFilter& chosen = in.chosen;
@@ -127,7 +128,8 @@ void run_extract(const ExtractOptions& o) {
                 Scene scene;
                 scene.root = root;
                 scene.meshes.push_back({"iso " + format_number(surfaces[k].iso), &surfaces[k].mesh, nullptr, nullptr,
-                                        surface_material(surfaces[k].mesh, surface_color(o.scene, k)), surfaces[k].iso});
+                                        surface_material(surfaces[k].mesh, surface_color(o.scene, k)),
+                                        surfaces[k].iso});
                 write_scene(surfaces[k].output, scene, one);
             } else {
                 write_mesh(surfaces[k].output, surfaces[k].mesh, one);
@@ -156,8 +158,10 @@ void run_extract(const ExtractOptions& o) {
         j["root"] = gltf ? nlohmann::json(root) : nlohmann::json(nullptr);
         nlohmann::json list = nlohmann::json::array();
         for (const Surface& s : surfaces) {
-            nlohmann::json e = {{"iso", s.iso}, {"vertices", s.mesh.vertex_count()},
-                                {"triangles", s.mesh.triangle_count()}, {"output", s.output}};
+            nlohmann::json e = {{"iso", s.iso},
+                                {"vertices", s.mesh.vertex_count()},
+                                {"triangles", s.mesh.triangle_count()},
+                                {"output", s.output}};
             if (o.scene.components.active())
                 e["components"] = {{"before", s.components_before}, {"after", s.components_after}};
             list.push_back(e);
@@ -165,9 +169,10 @@ void run_extract(const ExtractOptions& o) {
         j["surfaces"] = list;
         if (o.scene.components.active()) j["components"] = {{"before", before}, {"after", after}};
         if (!o.scene.region.empty())
-            j["region"] = {{"begin", mc.region.begin}, {"end", {std::min(mc.region.end[0], v.dims[0]),
-                                                                std::min(mc.region.end[1], v.dims[1]),
-                                                                std::min(mc.region.end[2], v.dims[2])}}};
+            j["region"] = {{"begin", mc.region.begin},
+                           {"end",
+                            {std::min(mc.region.end[0], v.dims[0]), std::min(mc.region.end[1], v.dims[1]),
+                             std::min(mc.region.end[2], v.dims[2])}}};
         j["read_seconds"] = read_seconds;
         j["normals_seconds"] = sum.normals_seconds;
         j["write_seconds"] = write_seconds;
@@ -184,22 +189,24 @@ void run_extract(const ExtractOptions& o) {
     if (is_stdout_path(o.output.output)) return;  // the file itself is on stdout
     print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
     for (const Surface& s : surfaces)
-        print_field("surface", std::to_string(s.mesh.vertex_count()) + " vertices, " +
-                                   std::to_string(s.mesh.triangle_count()) + " triangles at iso " + format_number(s.iso) +
-                                   (o.scene.components.active() ? ", " + std::to_string(s.components_after) + " of " +
-                                                                      std::to_string(s.components_before) + " pieces kept"
-                                                                : std::string()));
+        print_field("surface",
+                    std::to_string(s.mesh.vertex_count()) + " vertices, " + std::to_string(s.mesh.triangle_count()) +
+                        " triangles at iso " + format_number(s.iso) +
+                        (o.scene.components.active() ? ", " + std::to_string(s.components_after) + " of " +
+                                                           std::to_string(s.components_before) + " pieces kept"
+                                                     : std::string()));
     print_field("filter", filter.name);
     print_field("seconds", format_number(extract_seconds) + " extract (" + format_number(sum.normals_seconds) +
-                               " normals), " + format_number(read_seconds) + " read, " +
-                               format_number(write_seconds) + " write");
+                               " normals), " + format_number(read_seconds) + " read, " + format_number(write_seconds) +
+                               " write");
 }
 
 }  // namespace
 
 void register_extract(CLI::App& app) {
     auto o = std::make_shared<ExtractOptions>();
-    auto* cmd = app.add_subcommand("extract", "triangle meshes of iso-surfaces (marching cubes) to PLY or a glTF scene");
+    auto* cmd =
+        app.add_subcommand("extract", "triangle meshes of iso-surfaces (marching cubes) to PLY or a glTF scene");
     add_volume_options(*cmd, o->volume);
     add_iso_list_option(*cmd, o->scene.isos);
     add_gradient_options(*cmd, o->gradient);

@@ -18,7 +18,7 @@ namespace {
 
 struct FilterOptions {
     GradientOptions gradient;
-    VolumeOptions volume;         // only for --gradient auto: the volume the filter is chosen for
+    VolumeOptions volume;  // only for --gradient auto: the volume the filter is chosen for
     std::optional<double> iso;
     bool json = false;
     std::string response;      // FILE.csv | FILE.svg
@@ -90,7 +90,8 @@ void write_response(const FilterOptions& o, const GradientFilter& chosen) {
 // --gradient auto VOLUME: the estimate, the choice and why (the choice depends on the voxels).
 void run_auto(const FilterOptions& o) {
     if (o.volume.spec.empty())
-        throw CLI::ValidationError("--gradient", "auto chooses from the data: give a VOLUME (isokit filter --gradient auto VOLUME)");
+        throw CLI::ValidationError("--gradient",
+                                   "auto chooses from the data: give a VOLUME (isokit filter --gradient auto VOLUME)");
     const LoadedVolume loaded = load_volume(o.volume);
     const double iso = auto_iso(o.iso, loaded);
     const AutoFilterChoice c = choose_auto_filter(loaded, iso);
@@ -149,7 +150,8 @@ void register_filter(CLI::App& app) {
     auto* cmd = app.add_subcommand("filter", "print a gradient filter's taps and write its frequency response");
     add_gradient_options(*cmd, o->gradient);
     cmd->add_option("VOLUME", o->volume.spec, "--gradient auto: the volume (file or sample:NAME) to choose for");
-    cmd->add_option("--noise", o->volume.noise, "--gradient auto with a sample: Gaussian noise sigma (fraction of range)")
+    cmd->add_option("--noise", o->volume.noise,
+                    "--gradient auto with a sample: Gaussian noise sigma (fraction of range)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--seed", o->volume.seed, "--gradient auto with a sample: noise seed");
     add_iso_option(*cmd, o->iso);

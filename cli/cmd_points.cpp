@@ -4,12 +4,12 @@
 #include <filesystem>
 #include <memory>
 
+#include "auto_gradient.hpp"
 #include "commands.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/dividing_cubes.hpp"
-#include "auto_gradient.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -62,8 +62,8 @@ void run_points(const PointsOptions& o) {
     exp.metadata.space = in.loaded.volume.space;
     if (exp.format == ExportFormat::gltf || exp.format == ExportFormat::glb)
         exp.placement = scene_root(o.scene, in.loaded, o.volume);
-    const WrittenFile file = write_extraction(o.output.output, exp, in, progress,
-                                              [&](const ExportOptions& e) { write_points(o.output.output, points, e); });
+    const WrittenFile file = write_extraction(
+        o.output.output, exp, in, progress, [&](const ExportOptions& e) { write_points(o.output.output, points, e); });
     if (o.report.json) {
         nlohmann::json j = extraction_json(in, file, extract_seconds, total.seconds());
         j["points"] = points.size();
@@ -94,9 +94,9 @@ void register_points(CLI::App& app) {
     add_gradient_options(*cmd, o->gradient);
     auto* spacing = cmd->add_option("--spacing", o->spacing, "wanted distance between points, physical units")
                         ->check(finite_positive());
-    auto* image = cmd->add_option("--image-size", o->image_size,
-                                  "dense enough for an image of N pixels across the whole volume")
-                      ->check(CLI::Range(1, 1 << 16));
+    auto* image =
+        cmd->add_option("--image-size", o->image_size, "dense enough for an image of N pixels across the whole volume")
+            ->check(CLI::Range(1, 1 << 16));
     spacing->excludes(image);
     cmd->add_flag("--project", o->project, "move each point onto the trilinear iso-surface (Newton steps)");
     add_export_options(*cmd, o->output, true);

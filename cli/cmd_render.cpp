@@ -89,7 +89,8 @@ Geometry from_volume(const RenderCliOptions& o, Progress& progress) {
         } else if (in.loaded.truth) {
             against = in.loaded.truth->gradient;
         } else {
-            throw CLI::ValidationError("--color-by", "error needs the true gradient (a sample:...) or --reference FILTER");
+            throw CLI::ValidationError("--color-by",
+                                       "error needs the true gradient (a sample:...) or --reference FILTER");
         }
         // Both are known in the volume's index frame; the surface is in o.frame.
         if (o.frame == Frame::world) against = world_gradient(v, against);
@@ -157,10 +158,8 @@ void run_render(const RenderCliOptions& o) {
     render::Scene scene(device);
     const std::vector<float> no_scalars;
     const std::vector<float>& scalars = g.error ? g.error->degrees : no_scalars;
-    if (g.is_points)
-        scene.add_points(g.points, scalars);
-    else
-        scene.add_mesh(g.mesh, scalars);
+    if (g.is_points) scene.add_points(g.points, scalars);
+    else scene.add_mesh(g.mesh, scalars);
     scene.commit(o.threads);
 
     progress.stage("rendering " + o.view.size);
@@ -190,8 +189,7 @@ void run_render(const RenderCliOptions& o) {
         j["shadow_rays"] = stats.shadow_rays;
         j["rays_per_second"] = stats.seconds > 0 ? (stats.primary_rays + stats.shadow_rays) / stats.seconds : 0.0;
         j["total_seconds"] = total.seconds();
-        if (has_error)
-            j["error"] = {{"mean", es.mean}, {"rms", es.rms}, {"p95", es.p95}, {"max", es.max}};
+        if (has_error) j["error"] = {{"mean", es.mean}, {"rms", es.rms}, {"p95", es.p95}, {"max", es.max}};
         print_json(j);
         return;
     }

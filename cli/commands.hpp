@@ -7,13 +7,13 @@
 
 namespace isokit::cli {
 
-void register_info(CLI::App& app);      // cmd_info.cpp
-void register_filter(CLI::App& app);    // cmd_filter.cpp
-void register_extract(CLI::App& app);   // cmd_extract.cpp
-void register_points(CLI::App& app);    // cmd_points.cpp
-void register_render(CLI::App& app);    // cmd_render.cpp
-void register_compare(CLI::App& app);   // cmd_compare.cpp
-void register_bench(CLI::App& app);     // cmd_bench.cpp
-void register_bake(CLI::App& app);      // cmd_bake.cpp
+void register_info(CLI::App& app);     // cmd_info.cpp
+void register_filter(CLI::App& app);   // cmd_filter.cpp
+void register_extract(CLI::App& app);  // cmd_extract.cpp
+void register_points(CLI::App& app);   // cmd_points.cpp
+void register_render(CLI::App& app);   // cmd_render.cpp
+void register_compare(CLI::App& app);  // cmd_compare.cpp
+void register_bench(CLI::App& app);    // cmd_bench.cpp
+void register_bake(CLI::App& app);     // cmd_bake.cpp
 
 }  // namespace isokit::cli

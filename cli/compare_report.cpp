@@ -61,22 +61,22 @@ std::string stats_csv(const FilterComparison& c, const std::vector<CompareView>&
     for (std::size_t i = 0; i < views.size(); ++i) {
         const ComparedFilter& f = c.filters[i];
         const bool goss = f.spec.kind == FilterKind::goss;
-        csv += f.filter.name + "," + std::string(kind_name(f.spec.kind)) + "," + (goss ? format_number(f.spec.alpha) : "") +
-               "," + std::to_string(f.filter.derivative.taps.size()) + "," + std::to_string(c.vertex_count()) + "," +
-               std::to_string(c.triangle_count()) + "," + format_number(c.extraction.total_seconds) + "," +
-               format_number(report.bvh_seconds) + "," + format_number(views[i].render_seconds) + ",";
+        csv += f.filter.name + "," + std::string(kind_name(f.spec.kind)) + "," +
+               (goss ? format_number(f.spec.alpha) : "") + "," + std::to_string(f.filter.derivative.taps.size()) + "," +
+               std::to_string(c.vertex_count()) + "," + std::to_string(c.triangle_count()) + "," +
+               format_number(c.extraction.total_seconds) + "," + format_number(report.bvh_seconds) + "," +
+               format_number(views[i].render_seconds) + ",";
         if (const auto& e = views[i].error)
             csv += "\"" + report.error_against + "\"," + format_number(e->mean) + "," + format_number(e->rms) + "," +
                    format_number(e->p95) + "," + format_number(e->max);
-        else
-            csv += ",,,,";
+        else csv += ",,,,";
         csv += "\n";
     }
     return csv;
 }
 
-render::Report report_page(const FilterComparison& c, const std::vector<CompareView>& views, const CompareReport& report,
-                           const CompareFiles& files) {
+render::Report report_page(const FilterComparison& c, const std::vector<CompareView>& views,
+                           const CompareReport& report, const CompareFiles& files) {
     render::Report rep;
     rep.title = "isokit compare: " + report.title;
     rep.intro.push_back(report.intro);
@@ -99,8 +99,7 @@ render::Report report_page(const FilterComparison& c, const std::vector<CompareV
             if (v.error)
                 t.rows.push_back({v.label, fixed(v.error->mean, 3), fixed(v.error->rms, 3), fixed(v.error->p95, 3),
                                   fixed(v.error->max, 3)});
-            else
-                t.rows.push_back({v.label, "-", "-", "-", "-"});
+            else t.rows.push_back({v.label, "-", "-", "-", "-"});
             err.figures.push_back({v.error_file, "error map, " + v.label, 360});
         }
         err.tables.push_back(t);
@@ -109,17 +108,22 @@ render::Report report_page(const FilterComparison& c, const std::vector<CompareV
     const CompareView& A = views[report.difference_a];
     const CompareView& B = views[report.difference_b];
     render::ReportSection diff{"Difference", {}, {}, {}, {}};
-    diff.paragraphs.push_back("Largest channel difference between the renders of " + A.label + " and " + B.label +
-                              ", amplified 4x (inferno; black: identical). " +
-                              std::to_string(files.difference.differing_pixels) +
-                              " pixels differ; the largest difference is " + std::to_string(files.difference.max_delta) +
-                              " of 255.");
-    diff.figures.push_back({files.difference_file, c.filters[report.difference_a].filter.name + " vs " +
-                                                       c.filters[report.difference_b].filter.name, 480});
+    diff.paragraphs.push_back(
+        "Largest channel difference between the renders of " + A.label + " and " + B.label +
+        ", amplified 4x (inferno; black: identical). " + std::to_string(files.difference.differing_pixels) +
+        " pixels differ; the largest difference is " + std::to_string(files.difference.max_delta) + " of 255.");
+    diff.figures.push_back(
+        {files.difference_file,
+         c.filters[report.difference_a].filter.name + " vs " + c.filters[report.difference_b].filter.name, 480});
     rep.sections.push_back(diff);
-    rep.sections.push_back({"Frequency response", {},
-                            {{"response.svg", "|H(f)| of each derivative kernel against the ideal 2\xCF\x80" "f", 0}},
-                            {}, {}});
+    rep.sections.push_back({"Frequency response",
+                            {},
+                            {{"response.svg",
+                              "|H(f)| of each derivative kernel against the ideal 2\xCF\x80"
+                              "f",
+                              0}},
+                            {},
+                            {}});
     rep.sections.push_back({"Files", {}, {}, {}, {{"stats.csv", "stats.csv: sizes, timings and errors per filter"}}});
     return rep;
 }
@@ -144,7 +148,8 @@ CompareFiles write_compare_report(const FilterComparison& c, const std::vector<C
         const Kernel k = derivative_kernel(f.filter);
         curves.push_back({f.filter.name, k, frequency_response(k, 256)});
     }
-    write_file_atomically((dir / "response.svg").string(), response_svg(curves, "Frequency response of the derivative kernels"));
+    write_file_atomically((dir / "response.svg").string(),
+                          response_svg(curves, "Frequency response of the derivative kernels"));
 
     write_file_atomically((dir / "stats.csv").string(), stats_csv(c, views, report));
     render::write_report(report_page(c, views, report, files), (dir / "index.html").string());

@@ -17,9 +17,9 @@ namespace isokit::cli {
 
 // One filter of the comparison as the report shows it.
 struct CompareView {
-    std::string label;                       // first caption line, e.g. "Goss α=4, 7 taps"
-    std::string file, error_file;            // its render and error map, relative to the folder
-    bool is_auto = false;                    // chosen by "auto" for this volume
+    std::string label;             // first caption line, e.g. "Goss α=4, 7 taps"
+    std::string file, error_file;  // its render and error map, relative to the folder
+    bool is_auto = false;          // chosen by "auto" for this volume
     std::string auto_reason;
     std::optional<AngularErrorStats> error;  // none for an empty or unmeasured surface
     double render_seconds = 0;
@@ -27,10 +27,10 @@ struct CompareView {
 };
 
 struct CompareReport {
-    std::string title;           // of the grids and the page
-    std::string intro;           // the page's first paragraph
-    std::string error_against;   // "the analytic gradient", "the central filter", "" (unmeasured)
-    double error_top = 0;        // top of the shared error colour bar, degrees
+    std::string title;          // of the grids and the page
+    std::string intro;          // the page's first paragraph
+    std::string error_against;  // "the analytic gradient", "the central filter", "" (unmeasured)
+    double error_top = 0;       // top of the shared error colour bar, degrees
     std::string colormap;
     double bvh_seconds = 0;
     std::size_t difference_a = 0, difference_b = 0;  // the two views whose renders are differenced

@@ -10,7 +10,7 @@
 namespace isokit::cli {
 
 struct DecimateCliOptions {
-    std::string faces;             // empty: no decimation
+    std::string faces;  // empty: no decimation
     std::string decimator = "meshopt";
 };
 

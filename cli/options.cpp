@@ -51,7 +51,9 @@ CLI::Validator filter_name_validator() {
 
 bool given(const std::string& s) { return !s.empty(); }
 template <class T>
-bool given(const std::vector<T>& v) { return !v.empty(); }
+bool given(const std::vector<T>& v) {
+    return !v.empty();
+}
 
 // Options that only make sense for raw files and slice stacks, by name, if any was given.
 std::string first_raw_option(const VolumeOptions& o) {
@@ -176,8 +178,7 @@ void add_volume_options(CLI::App& cmd, VolumeOptions& o, const std::string& spac
         ->group(raw);
     cmd.add_option("--header-bytes", o.header_bytes, "raw: bytes to skip at the start of the file (of each slice)")
         ->group(raw);
-    cmd.add_option("--slices", o.slices,
-                   "slice stack FIRST..LAST: VOLUME is a printf-style pattern such as MRbrain.%d")
+    cmd.add_option("--slices", o.slices, "slice stack FIRST..LAST: VOLUME is a printf-style pattern such as MRbrain.%d")
         ->check(CLI::Validator(
             [](std::string& s) -> std::string {
                 int a = 0, b = 0;
@@ -234,8 +235,7 @@ void add_gradient_options(CLI::App& cmd, GradientOptions& o) {
     cmd.add_option("--alpha", o.alpha, "goss: Kaiser window parameter, >= 0 (default 4)")
         ->check(finite_non_negative())
         ->group(group);
-    cmd.add_flag("--raw", o.raw, "goss: the paper's taps as printed, not normalised to the exact slope")
-        ->group(group);
+    cmd.add_flag("--raw", o.raw, "goss: the paper's taps as printed, not normalised to the exact slope")->group(group);
     cmd.add_option("--cross-sigma", o.cross_sigma,
                    "Gaussian smoothing (sigma in voxels) across the derivative axis, for noisy data")
         ->check(finite_non_negative())
@@ -314,8 +314,7 @@ void add_frame_option(CLI::App& cmd, Frame& frame) {
 }
 
 void add_export_options(CLI::App& cmd, ExportCliOptions& o, bool points) {
-    cmd.add_option("-o,--output", o.output, "output file: OUT.ply, .glb, .gltf, .obj or .off")
-        ->required();
+    cmd.add_option("-o,--output", o.output, "output file: OUT.ply, .glb, .gltf, .obj or .off")->required();
     auto* group = "Export";
     cmd.add_option("--format", o.format, "output format when -o has no telling extension (e.g. /dev/stdout)")
         ->check(CLI::IsMember({"ply", "gltf", "glb", "obj", "off"}))
@@ -336,8 +335,9 @@ void add_export_options(CLI::App& cmd, ExportCliOptions& o, bool points) {
             ->capture_default_str()
             ->group(group);
     }
-    auto* meshopt = cmd.add_flag("--meshopt", o.meshopt.enabled, "glTF/GLB: EXT_meshopt_compression + KHR_mesh_quantization")
-                        ->group(group);
+    auto* meshopt =
+        cmd.add_flag("--meshopt", o.meshopt.enabled, "glTF/GLB: EXT_meshopt_compression + KHR_mesh_quantization")
+            ->group(group);
     cmd.add_option("--meshopt-position-bits", o.meshopt.position_bits, "meshopt quantisation of positions")
         ->check(CLI::Range(8, 16))
         ->capture_default_str()
@@ -360,7 +360,8 @@ ExportOptions resolve_export(const ExportCliOptions& o, bool points, bool json) 
     try {
         e.format = export_format_for(o.output, requested);
     } catch (const Error& err) {
-        throw CLI::ValidationError("--output", std::string(err.what()) + " (use .ply, .glb, .gltf, .obj, .off or --format)");
+        throw CLI::ValidationError("--output",
+                                   std::string(err.what()) + " (use .ply, .glb, .gltf, .obj, .off or --format)");
     }
     const bool gltf = e.format == ExportFormat::gltf || e.format == ExportFormat::glb;
     if (o.ascii && e.format != ExportFormat::ply) throw CLI::ValidationError("--ascii", "applies to PLY output only");
@@ -386,8 +387,9 @@ void add_iso_option(CLI::App& cmd, std::optional<double>& iso) {
 
 void require_iso_for_files(const std::optional<double>& iso, const VolumeOptions& volume) {
     if (!iso && !is_sample_spec(volume.spec))
-        throw CLI::ValidationError("--iso", "required for a volume file (only samples carry an iso value; "
-                                            "'isokit info' suggests one)");
+        throw CLI::ValidationError("--iso",
+                                   "required for a volume file (only samples carry an iso value; "
+                                   "'isokit info' suggests one)");
 }
 
 double resolve_iso(const std::optional<double>& iso, const LoadedVolume& loaded) {
@@ -428,8 +430,8 @@ std::optional<std::size_t> parse_byte_size(const std::string& text) {
 bool parse_range(const std::string& text, int& first, int& last) {
     const auto dots = text.find("..");
     if (dots == std::string::npos) return false;
-    return parse_number(text.substr(0, dots), first) && parse_number(text.substr(dots + 2), last) &&
-           first <= last && first >= 0;
+    return parse_number(text.substr(0, dots), first) && parse_number(text.substr(dots + 2), last) && first <= last &&
+           first >= 0;
 }
 
 void warn(const std::string& message) { std::cerr << "isokit: warning: " << message << '\n'; }

@@ -29,15 +29,15 @@ struct VolumeOptions {
     double noise = 0.0;
     std::uint64_t seed = 1;
     // raw files and slice stacks
-    std::vector<std::size_t> dims;        // NX,NY,NZ (NX,NY for a slice stack)
-    std::string type;                     // u8, u16, ...
-    std::string endian;                   // little | big
-    std::vector<double> voxel_spacing;    // SX,SY,SZ
-    std::vector<double> origin;           // X,Y,Z
+    std::vector<std::size_t> dims;      // NX,NY,NZ (NX,NY for a slice stack)
+    std::string type;                   // u8, u16, ...
+    std::string endian;                 // little | big
+    std::vector<double> voxel_spacing;  // SX,SY,SZ
+    std::vector<double> origin;         // X,Y,Z
     std::size_t header_bytes = 0;
-    std::string slices;                   // FIRST..LAST
+    std::string slices;  // FIRST..LAST
     // every reader
-    std::size_t max_memory = 0;           // bytes; 0: physical memory
+    std::size_t max_memory = 0;  // bytes; 0: physical memory
 };
 
 // Adds VOLUME (positional, required) and the reader options to `cmd`. `spacing_flag` names the
@@ -48,9 +48,9 @@ void add_volume_options(CLI::App& cmd, VolumeOptions& o, const std::string& spac
 // A loaded volume and what is known about it.
 struct LoadedVolume {
     Volume volume;
-    std::optional<double> natural_iso;           // samples carry their iso value
-    std::optional<AnalyticField> truth;          // samples carry their exact gradient
-    std::string description;                     // one line for reports
+    std::optional<double> natural_iso;   // samples carry their iso value
+    std::optional<AnalyticField> truth;  // samples carry their exact gradient
+    std::string description;             // one line for reports
     bool is_sample = false;
 };
 
@@ -86,9 +86,9 @@ std::vector<std::string> filter_list_option(const std::string& flag, const std::
 // -o OUT and the export switches: --format, --ascii, --draco[-*], --meshopt[-*].
 struct ExportCliOptions {
     std::string output;
-    std::string format;          // ply | gltf | glb | obj | off; empty: from the extension
+    std::string format;  // ply | gltf | glb | obj | off; empty: from the extension
     bool ascii = false;
-    DracoOptions draco;      // the library's defaults (export_options.hpp says why)
+    DracoOptions draco;  // the library's defaults (export_options.hpp says why)
     MeshoptOptions meshopt;
 };
 

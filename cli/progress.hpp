@@ -37,7 +37,7 @@ private:
     bool terminal_ = false;
     std::FILE* stream_ = nullptr;
     std::string stage_;
-    bool active_ = false;    // a stage is running
+    bool active_ = false;  // a stage is running
     Timer stage_timer_;
     std::size_t drawn_width_ = 0;
 };

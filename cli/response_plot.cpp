@@ -21,8 +21,8 @@ std::string num(double v) {
 
 // Colour-blind-safe palette (Okabe & Ito).
 const char* colour(std::size_t i) {
-    static const char* palette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442",
-                                    "#000000"};
+    static const char* palette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                    "#E69F00", "#56B4E9", "#F0E442", "#000000"};
     return palette[i % 8];
 }
 
@@ -40,18 +40,18 @@ void axes(std::ostringstream& s, const Frame& f, double xstep, double ystep, con
     for (double v = std::ceil(f.y0 / ystep) * ystep; v <= f.y1 + 1e-9; v += ystep) {
         s << "<line x1='" << num(f.left) << "' x2='" << num(f.left + f.width) << "' y1='" << num(f.y(v)) << "' y2='"
           << num(f.y(v)) << "' stroke='#ddd'/>\n";
-        s << "<text x='" << num(f.left - 6) << "' y='" << num(f.y(v) + 4) << "' text-anchor='end'>" << render::tick_label(v)
-          << "</text>\n";
+        s << "<text x='" << num(f.left - 6) << "' y='" << num(f.y(v) + 4) << "' text-anchor='end'>"
+          << render::tick_label(v) << "</text>\n";
     }
     for (double v = std::ceil(f.x0 / xstep) * xstep; v <= f.x1 + 1e-9; v += xstep) {
         if (!integer_x)
-            s << "<line y1='" << num(f.top) << "' y2='" << num(f.top + f.height) << "' x1='" << num(f.x(v))
-              << "' x2='" << num(f.x(v)) << "' stroke='#ddd'/>\n";
+            s << "<line y1='" << num(f.top) << "' y2='" << num(f.top + f.height) << "' x1='" << num(f.x(v)) << "' x2='"
+              << num(f.x(v)) << "' stroke='#ddd'/>\n";
         s << "<text x='" << num(f.x(v)) << "' y='" << num(f.top + f.height + 16) << "' text-anchor='middle'>"
           << render::tick_label(v) << "</text>\n";
     }
-    s << "<text x='" << num(f.left + f.width / 2) << "' y='" << num(f.top + f.height + 34)
-      << "' text-anchor='middle'>" << render::escape_markup(xlabel) << "</text>\n";
+    s << "<text x='" << num(f.left + f.width / 2) << "' y='" << num(f.top + f.height + 34) << "' text-anchor='middle'>"
+      << render::escape_markup(xlabel) << "</text>\n";
     s << "<text transform='translate(" << num(f.left - 42) << "," << num(f.top + f.height / 2)
       << ") rotate(-90)' text-anchor='middle'>" << render::escape_markup(ylabel) << "</text>\n";
 }
@@ -93,7 +93,8 @@ std::string response_svg(const std::vector<ResponseCurve>& curves, const std::st
       << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' viewBox='0 0 " << W << ' '
       << H << "' font-family='DejaVu Sans, Arial, sans-serif' font-size='12'>\n"
       << "<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << W / 2 << "' y='24' text-anchor='middle' font-size='15'>" << render::escape_markup(title) << "</text>\n";
+      << "<text x='" << W / 2 << "' y='24' text-anchor='middle' font-size='15'>" << render::escape_markup(title)
+      << "</text>\n";
 
     // Frequency response.
     const Frame fr{70, 44, W - 100, 380, 0, 0.5, 0, ymax};
@@ -105,17 +106,17 @@ std::string response_svg(const std::vector<ResponseCurve>& curves, const std::st
     }
     for (std::size_t i = 0; i < curves.size(); ++i) {
         s << "<polyline fill='none' stroke='" << colour(i) << "' stroke-width='2' points='";
-        for (const auto& r : curves[i].response)
-            s << num(fr.x(r.frequency)) << ',' << num(fr.y(r.magnitude)) << ' ';
+        for (const auto& r : curves[i].response) s << num(fr.x(r.frequency)) << ',' << num(fr.y(r.magnitude)) << ' ';
         s << "'/>\n";
     }
     // Legend, top left (every response starts at 0 there and the ideal rises to the right).
     double ly = fr.top + 18;
     auto legend = [&](const std::string& label, const char* stroke, bool dashed) {
         s << "<line x1='" << num(fr.left + 12) << "' x2='" << num(fr.left + 40) << "' y1='" << num(ly - 4) << "' y2='"
-          << num(ly - 4) << "' stroke='" << stroke << "' stroke-width='2'"
-          << (dashed ? " stroke-dasharray='6 4'" : "") << "/>\n";
-        s << "<text x='" << num(fr.left + 46) << "' y='" << num(ly) << "'>" << render::escape_markup(label) << "</text>\n";
+          << num(ly - 4) << "' stroke='" << stroke << "' stroke-width='2'" << (dashed ? " stroke-dasharray='6 4'" : "")
+          << "/>\n";
+        s << "<text x='" << num(fr.left + 46) << "' y='" << num(ly) << "'>" << render::escape_markup(label)
+          << "</text>\n";
         ly += 17;
     };
     legend("ideal derivative (2 pi f)", "#000", true);

@@ -38,8 +38,9 @@ bool parse_index_range(const std::string& text, std::size_t dim, std::size_t& a,
 }  // namespace
 
 void add_iso_list_option(CLI::App& cmd, std::vector<double>& isos) {
-    cmd.add_option("--iso", isos,
-                   "iso value, or V1,V2,... for one surface each (samples carry their own; files need one, see isokit info)")
+    cmd.add_option(
+           "--iso", isos,
+           "iso value, or V1,V2,... for one surface each (samples carry their own; files need one, see isokit info)")
         ->delimiter(',')
         ->allow_extra_args(false)  // one token per --iso: a following VOLUME is not an iso value
         ->check(finite_number());
@@ -94,8 +95,7 @@ IndexRegion resolve_region(const std::string& region, const Dims& dims) {
     for (std::size_t comma; (comma = region.find(',', at)) != std::string::npos; at = comma + 1)
         parts.push_back(region.substr(at, comma - at));
     parts.push_back(region.substr(at));
-    if (parts.size() != 3)
-        throw CLI::ValidationError("--region", "'" + region + "' is not X0:X1,Y0:Y1,Z0:Z1");
+    if (parts.size() != 3) throw CLI::ValidationError("--region", "'" + region + "' is not X0:X1,Y0:Y1,Z0:Z1");
     for (int a = 0; a < 3; ++a) {
         std::size_t lo = 0, hi = 0;
         if (!parse_index_range(parts[a], dims[a], lo, hi))
@@ -103,11 +103,11 @@ IndexRegion resolve_region(const std::string& region, const Dims& dims) {
         const std::string axis(1, "xyz"[a]);
         if (hi > dims[a])
             throw CLI::ValidationError("--region", axis + " range " + parts[a] + " ends outside the volume (" + axis +
-                                                       " has " + std::to_string(dims[a]) + " grid points, 0:" +
-                                                       std::to_string(dims[a]) + ")");
+                                                       " has " + std::to_string(dims[a]) +
+                                                       " grid points, 0:" + std::to_string(dims[a]) + ")");
         if (hi < lo + 2)
-            throw CLI::ValidationError("--region", axis + " range " + parts[a] +
-                                                       " is empty: it needs at least 2 grid points (one cell)");
+            throw CLI::ValidationError(
+                "--region", axis + " range " + parts[a] + " is empty: it needs at least 2 grid points (one cell)");
         r.begin[a] = lo;
         r.end[a] = hi;
     }
@@ -139,7 +139,8 @@ std::string world_unit(const SceneOptions& o, const LoadedVolume& loaded, const 
             (void)metres_per_unit(loaded.volume.unit);
             return loaded.volume.unit;
         } catch (const Error&) {
-            warn(volume.spec + " declares the unit '" + loaded.volume.unit + "', which isokit does not know; taking mm (give --unit)");
+            warn(volume.spec + " declares the unit '" + loaded.volume.unit +
+                 "', which isokit does not know; taking mm (give --unit)");
             return "mm";
         }
     }

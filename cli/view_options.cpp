@@ -50,23 +50,36 @@ void add_view_options(CLI::App& cmd, ViewOptions& o, const std::string& default_
     const char* g = "View";
     cmd.add_option("--size", o.size, "image size WxH")->capture_default_str()->group(g);
     cmd.add_option("--azimuth", o.azimuth, "camera azimuth about +z, degrees (0 looks along +y)")
-        ->check(finite_in(-1e6, 1e6))->capture_default_str()->group(g);
+        ->check(finite_in(-1e6, 1e6))
+        ->capture_default_str()
+        ->group(g);
     cmd.add_option("--elevation", o.elevation, "camera elevation above the xy-plane, degrees")
-        ->check(finite_in(-90, 90))->capture_default_str()->group(g);
+        ->check(finite_in(-90, 90))
+        ->capture_default_str()
+        ->group(g);
     cmd.add_option("--zoom", o.zoom, "magnification (> 1 fills more of the image)")
-        ->check(finite_in(1e-3, 1e3))->capture_default_str()->group(g);
+        ->check(finite_in(1e-3, 1e3))
+        ->capture_default_str()
+        ->group(g);
     cmd.add_option("--fov", o.fov, "vertical field of view of the perspective camera, degrees")
-        ->check(finite_in(1, 170))->capture_default_str()->group(g);
+        ->check(finite_in(1, 170))
+        ->capture_default_str()
+        ->group(g);
     cmd.add_flag("--ortho", o.ortho, "orthographic projection")->group(g);
     cmd.add_flag("--shadows", o.shadows, "shadows from the key light (one occlusion ray per lit hit)")->group(g);
     cmd.add_option("--samples", o.samples, "N x N rays per pixel (anti-aliasing)")
-        ->check(CLI::Range(1, 8))->capture_default_str()->group(g);
+        ->check(CLI::Range(1, 8))
+        ->capture_default_str()
+        ->group(g);
     cmd.add_option("--background", o.background, "background colour, hex RRGGBB")->group(g);
     cmd.add_option("--colormap", o.colormap, "false-colour map")
-        ->check(CLI::IsMember({"viridis", "inferno"}))->capture_default_str()->group(g);
+        ->check(CLI::IsMember({"viridis", "inferno"}))
+        ->capture_default_str()
+        ->group(g);
     cmd.add_flag("--no-legend", o.no_legend, "no colour bar on false-colour images")->group(g);
     cmd.add_option("--error-max", o.error_max, "angular error (degrees) at the top of the colour map; 0: automatic")
-        ->check(finite_in(0, 180))->group(g);
+        ->check(finite_in(0, 180))
+        ->group(g);
 }
 
 ResolvedView resolve_view(const ViewOptions& o, int threads) {

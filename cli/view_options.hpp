@@ -10,15 +10,15 @@
 namespace isokit::cli {
 
 struct ViewOptions {
-    std::string size;                 // WxH
+    std::string size;  // WxH
     double azimuth = 30, elevation = 25, zoom = 1, fov = 30;
     bool ortho = false;
     bool shadows = false;
     int samples = 1;
-    std::string background;           // RRGGBB (hex), empty: the renderer's default
+    std::string background;  // RRGGBB (hex), empty: the renderer's default
     std::string colormap = "viridis";
     bool no_legend = false;
-    double error_max = 0;             // degrees at the top of the colour map; 0: automatic
+    double error_max = 0;  // degrees at the top of the colour map; 0: automatic
 };
 
 // Adds --size (default `default_size`), --azimuth, --elevation, --zoom, --fov, --ortho, --shadows,

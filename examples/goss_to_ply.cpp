@@ -25,10 +25,8 @@ int main(int argc, char** argv) {
         const std::string input = argv[1];
         const double iso = std::stod(argv[2]);
         isokit::Sample sample;
-        if (isokit::is_sample_spec(input))
-            sample = isokit::make_sample(isokit::parse_sample_spec(input));
-        else
-            sample.volume = isokit::read_volume(input);
+        if (isokit::is_sample_spec(input)) sample = isokit::make_sample(isokit::parse_sample_spec(input));
+        else sample.volume = isokit::read_volume(input);
 
         isokit::FilterSpec goss;
         goss.kind = isokit::FilterKind::goss;  // taps 7, alpha 4: the defaults

@@ -62,7 +62,8 @@ isokit_module(surface
   src/surface/case_table.cpp
   src/surface/dividing_cubes.cpp
   src/surface/dividing_cubes_subdivisions.cpp
-  src/surface/marching_cubes.cpp)
+  src/surface/marching_cubes.cpp
+  src/surface/triangle_cells.cpp)
 target_link_libraries(isokit_surface PUBLIC isokit::gradient PRIVATE TBB::tbb)
 
 # Measurements that run whole extractions (the filter benchmark): above surface, so no cycle.

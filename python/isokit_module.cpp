@@ -73,18 +73,20 @@ Volume view_as_volume(const py::array& a, const Dims& dims, const char* what) {
 
 bool native_order(const py::dtype& dt) {
     const char order = dt.attr("byteorder").cast<std::string>()[0];
-    return order == '=' || order == '|' || (order == '<') == (py::module_::import("sys").attr("byteorder").cast<std::string>() == "little");
+    return order == '=' || order == '|' ||
+           (order == '<') == (py::module_::import("sys").attr("byteorder").cast<std::string>() == "little");
 }
 
 // `spacing` in array-axis order; `min_size` the smallest extent along every axis.
 ArrayVolume array_volume(const py::handle& obj, const Triple& spacing, const char* what, std::size_t min_size) {
     if (!py::isinstance<py::array>(obj))
-        throw py::type_error(std::string(what) + ": expected a numpy array, got " +
-                             text_of(py::type::of(obj)));
+        throw py::type_error(std::string(what) + ": expected a numpy array, got " + text_of(py::type::of(obj)));
     py::array a = py::reinterpret_borrow<py::array>(obj);
-    if (a.ndim() != 3) throw py::value_error(std::string(what) + ": expected a 3-D array, got " + std::to_string(a.ndim()) + "-D");
+    if (a.ndim() != 3)
+        throw py::value_error(std::string(what) + ": expected a 3-D array, got " + std::to_string(a.ndim()) + "-D");
     if (!native_order(a.dtype()))
-        throw py::type_error(std::string(what) + ": byte order is not native; convert with .astype(a.dtype.newbyteorder('='))");
+        throw py::type_error(std::string(what) +
+                             ": byte order is not native; convert with .astype(a.dtype.newbyteorder('='))");
     for (int d = 0; d < 3; ++d)
         if (static_cast<std::size_t>(a.shape(d)) < min_size) {
             std::ostringstream m;
@@ -92,7 +94,9 @@ ArrayVolume array_volume(const py::handle& obj, const Triple& spacing, const cha
               << min_size << " along every axis";
             throw py::value_error(m.str());
         }
-    const bool aligned = reinterpret_cast<std::uintptr_t>(a.data()) % static_cast<std::uintptr_t>(a.dtype().attr("alignment").cast<int>()) == 0;
+    const bool aligned = reinterpret_cast<std::uintptr_t>(a.data()) %
+                             static_cast<std::uintptr_t>(a.dtype().attr("alignment").cast<int>()) ==
+                         0;
     const bool c_order = (a.flags() & py::array::c_style) != 0;
     const bool f_order = (a.flags() & py::array::f_style) != 0;
     ArrayVolume out;
@@ -103,7 +107,8 @@ ArrayVolume array_volume(const py::handle& obj, const Triple& spacing, const cha
     const Dims dims = out.reversed ? Dims{std::size_t(a.shape(2)), std::size_t(a.shape(1)), std::size_t(a.shape(0))}
                                    : Dims{std::size_t(a.shape(0)), std::size_t(a.shape(1)), std::size_t(a.shape(2))};
     out.volume = view_as_volume(a, dims, what);
-    out.volume.spacing = out.reversed ? Vec3{spacing[2], spacing[1], spacing[0]} : Vec3{spacing[0], spacing[1], spacing[2]};
+    out.volume.spacing =
+        out.reversed ? Vec3{spacing[2], spacing[1], spacing[0]} : Vec3{spacing[0], spacing[1], spacing[2]};
     validate_geometry(out.volume.dims, out.volume.spacing, what);
     out.array = std::move(a);
     return out;
@@ -115,8 +120,8 @@ ArrayVolume mask_volume(const py::handle& obj, const ArrayVolume& vol) {
     const py::module_ np = py::module_::import("numpy");
     py::array m = np.attr("asarray")(obj);
     if (m.ndim() != 3 || !m.attr("shape").equal(vol.array.attr("shape")))
-        throw py::value_error("mask: shape " + text_of(m.attr("shape")) +
-                              " differs from the volume's " + text_of(vol.array.attr("shape")));
+        throw py::value_error("mask: shape " + text_of(m.attr("shape")) + " differs from the volume's " +
+                              text_of(vol.array.attr("shape")));
     if (m.dtype().kind() != 'b') throw py::type_error("mask: expected a bool array, got " + text_of(m.dtype()));
     m = np.attr(vol.reversed ? "ascontiguousarray" : "asfortranarray")(m);
     ArrayVolume out;
@@ -208,7 +213,8 @@ py::tuple marching_cubes_py(const py::handle& volume, std::optional<double> leve
         // scikit-image's "descent" ones are that in (z, y, x), its "ascent" ones the opposite.
         const bool flip = in.reversed == (gradient_direction == "ascent");
         if (flip)
-            for (std::size_t t = 0; t < mesh.triangle_count(); ++t) std::swap(mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]);
+            for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+                std::swap(mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]);
     }
     return py::make_tuple(rows_of_three<float>(std::move(mesh.positions)), face_rows(std::move(mesh.indices)),
                           rows_of_three<float>(std::move(mesh.normals)), flat_array(std::move(values)));
@@ -233,7 +239,8 @@ py::tuple dividing_cubes_py(const py::handle& volume, std::optional<double> leve
         to_array_axes(cloud.positions, in.reversed);
         to_array_axes(cloud.normals, in.reversed);
     }
-    return py::make_tuple(rows_of_three<float>(std::move(cloud.positions)), rows_of_three<float>(std::move(cloud.normals)));
+    return py::make_tuple(rows_of_three<float>(std::move(cloud.positions)),
+                          rows_of_three<float>(std::move(cloud.normals)));
 }
 
 // Reverses a 3-vector (x, y, z) into array-axis order (z, y, x).
@@ -259,7 +266,8 @@ py::object read_volume_py(const std::string& path, const std::optional<std::arra
                 RawOptions r;
                 r.dims = *dims;
                 r.type = parse_voxel_type(*type, "type");
-                if (endian != "little" && endian != "big") throw Error("endian: '" + endian + "' (expected 'little' or 'big')");
+                if (endian != "little" && endian != "big")
+                    throw Error("endian: '" + endian + "' (expected 'little' or 'big')");
                 r.endian = endian == "big" ? Endian::big : Endian::little;
                 if (spacing) r.spacing = *spacing;
                 r.header_bytes = header_bytes;
@@ -307,7 +315,8 @@ py::object read_volume_py(const std::string& path, const std::optional<std::arra
 // The spec with the paper's unnormalised taps when `raw` (Goss only, as the CLI's --raw).
 FilterSpec spec_of(const std::string& text, bool raw) {
     FilterSpec spec = parse_filter(text);
-    if (raw && spec.kind != FilterKind::goss) throw py::value_error("raw: only the goss filter has raw (unnormalised) taps");
+    if (raw && spec.kind != FilterKind::goss)
+        throw py::value_error("raw: only the goss filter has raw (unnormalised) taps");
     spec.raw = raw;
     return spec;
 }
@@ -339,9 +348,11 @@ py::tuple frequency_response_py(const std::string& spec, int n, bool raw) {
 
 ExportFormat format_named(const std::optional<std::string>& name) {
     if (!name) return ExportFormat::automatic;
-    static const std::pair<const char*, ExportFormat> names[] = {
-        {"ply", ExportFormat::ply}, {"gltf", ExportFormat::gltf}, {"glb", ExportFormat::glb},
-        {"obj", ExportFormat::obj}, {"off", ExportFormat::off}};
+    static const std::pair<const char*, ExportFormat> names[] = {{"ply", ExportFormat::ply},
+                                                                 {"gltf", ExportFormat::gltf},
+                                                                 {"glb", ExportFormat::glb},
+                                                                 {"obj", ExportFormat::obj},
+                                                                 {"off", ExportFormat::off}};
     for (const auto& [n, f] : names)
         if (*name == n) return f;
     throw py::value_error("format: '" + *name + "' (expected ply, gltf, glb, obj or off)");
@@ -382,7 +393,8 @@ void write_mesh_py(const std::string& path, const py::handle& verts, const py::o
     const auto f = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
     if (!f || f.ndim() != 2 || f.shape(1) != 3) throw py::value_error("faces: expected an (n, 3) integer array");
     if (py::array(faces).dtype().kind() != 'i' && py::array(faces).dtype().kind() != 'u')
-        throw py::type_error("faces: expected integer indices, got " + py::str(py::array(faces).dtype()).cast<std::string>());
+        throw py::type_error("faces: expected integer indices, got " +
+                             py::str(py::array(faces).dtype()).cast<std::string>());
     mesh.indices.reserve(static_cast<std::size_t>(f.size()));
     for (py::ssize_t i = 0; i < f.size(); ++i) {
         const std::int64_t index = f.data()[i];
@@ -401,16 +413,18 @@ void write_mesh_py(const std::string& path, const py::handle& verts, const py::o
 PYBIND11_MODULE(isokit, m) {
     using namespace isokit::python;
     namespace py = pybind11;
-    m.doc() = "isokit: iso-surfaces from numpy volumes with normals from a chosen gradient filter.\n\n"
-              "Volumes are 3-D arrays of bool, (u)int8/16/32, float32 or float64, used without a copy when\n"
-              "C- or F-contiguous. Per-axis values (spacing, coordinates, normals) are in array-axis order,\n"
-              "as in scikit-image: (z, y, x) for a C-order (nz, ny, nx) array.";
+    m.doc() =
+        "isokit: iso-surfaces from numpy volumes with normals from a chosen gradient filter.\n\n"
+        "Volumes are 3-D arrays of bool, (u)int8/16/32, float32 or float64, used without a copy when\n"
+        "C- or F-contiguous. Per-axis values (spacing, coordinates, normals) are in array-axis order,\n"
+        "as in scikit-image: (z, y, x) for a C-order (nz, ny, nx) array.";
     m.attr("__version__") = "0.1.0";
     py::register_exception<isokit::Error>(m, "Error", PyExc_ValueError);
 
     m.def("marching_cubes", &marching_cubes_py, py::arg("volume"), py::arg("level") = py::none(), py::kw_only(),
-          py::arg("spacing") = Triple{1, 1, 1}, py::arg("gradient") = "central", py::arg("gradient_direction") = "descent",
-          py::arg("allow_degenerate") = false, py::arg("mask") = py::none(), py::arg("threads") = 0,
+          py::arg("spacing") = Triple{1, 1, 1}, py::arg("gradient") = "central",
+          py::arg("gradient_direction") = "descent", py::arg("allow_degenerate") = false, py::arg("mask") = py::none(),
+          py::arg("threads") = 0,
           R"(Iso-surface of `volume` at `level`, as skimage.measure.marching_cubes returns it.
 
 Returns (verts (V, 3) float32, faces (F, 3) int32, normals (V, 3) float32, values (V,) float32).
@@ -456,7 +470,8 @@ raw: Goss's taps as the paper prints them, not normalised to the exact slope of 
 
     m.def("write_mesh", &write_mesh_py, py::arg("path"), py::arg("verts"), py::arg("faces"), py::arg("normals"),
           py::kw_only(), py::arg("axes") = "zyx", py::arg("format") = py::none(), py::arg("ascii") = false,
-          py::arg("draco") = false, py::arg("meshopt") = false, py::arg("position_bits") = 0, py::arg("normal_bits") = 0,
+          py::arg("draco") = false, py::arg("meshopt") = false, py::arg("position_bits") = 0,
+          py::arg("normal_bits") = 0,
           R"(Writes a mesh (faces (F, 3)) or, with faces None, oriented points, atomically: .ply, .gltf, .glb,
 .obj, .off (or `format`). axes "zyx" (default): verts and normals are in marching_cubes' order for a
 C-order volume and are written as (x, y, z); "xyz": written as given. ascii (PLY), draco or meshopt

@@ -53,6 +53,7 @@ isokit_test(surface
   test_dividing_cubes_export.cpp
   test_marching_cubes.cpp
   test_marching_cubes_topology.cpp
+  test_triangle_cells.cpp
   test_world_frame.cpp
   LIBS isokit::surface isokit::samples isokit::export)
 isokit_test(export

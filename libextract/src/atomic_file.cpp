@@ -63,8 +63,7 @@ AtomicFile::~AtomicFile() {
 void AtomicFile::write(const void* data, std::size_t size) {
     if (size == 0) return;
     if (!file_) throw Error(path_ + ": write after close");
-    if (std::fwrite(data, 1, size, file_) != size)
-        throw Error(path_ + ": write failed: " + describe_errno(errno));
+    if (std::fwrite(data, 1, size, file_) != size) throw Error(path_ + ": write failed: " + describe_errno(errno));
 }
 
 void AtomicFile::sync() {

@@ -37,7 +37,8 @@ std::vector<Vec3> face_normal_sums(const std::vector<Vec3f>& positions, const st
     return sum;
 }
 
-std::vector<Vec3f> area_weighted_normals(const std::vector<Vec3f>& positions, const std::vector<std::uint32_t>& indices) {
+std::vector<Vec3f> area_weighted_normals(const std::vector<Vec3f>& positions,
+                                         const std::vector<std::uint32_t>& indices) {
     const std::vector<Vec3> sum = face_normal_sums(positions, indices);
     std::vector<Vec3f> out(sum.size());
     for (std::size_t i = 0; i < sum.size(); ++i) {

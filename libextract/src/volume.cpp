@@ -10,14 +10,22 @@ namespace isokit {
 
 std::string_view type_name(VoxelType t) {
     switch (t) {
-        case VoxelType::u8: return "u8";
-        case VoxelType::i8: return "i8";
-        case VoxelType::u16: return "u16";
-        case VoxelType::i16: return "i16";
-        case VoxelType::u32: return "u32";
-        case VoxelType::i32: return "i32";
-        case VoxelType::f32: return "f32";
-        case VoxelType::f64: return "f64";
+        case VoxelType::u8:
+            return "u8";
+        case VoxelType::i8:
+            return "i8";
+        case VoxelType::u16:
+            return "u16";
+        case VoxelType::i16:
+            return "i16";
+        case VoxelType::u32:
+            return "u32";
+        case VoxelType::i32:
+            return "i32";
+        case VoxelType::f32:
+            return "f32";
+        case VoxelType::f64:
+            return "f64";
     }
     return "?";
 }
@@ -31,10 +39,18 @@ VoxelType parse_voxel_type(std::string_view name, std::string_view what) {
 
 std::size_t type_size(VoxelType t) {
     switch (t) {
-        case VoxelType::u8: case VoxelType::i8: return 1;
-        case VoxelType::u16: case VoxelType::i16: return 2;
-        case VoxelType::u32: case VoxelType::i32: case VoxelType::f32: return 4;
-        case VoxelType::f64: return 8;
+        case VoxelType::u8:
+        case VoxelType::i8:
+            return 1;
+        case VoxelType::u16:
+        case VoxelType::i16:
+            return 2;
+        case VoxelType::u32:
+        case VoxelType::i32:
+        case VoxelType::f32:
+            return 4;
+        case VoxelType::f64:
+            return 8;
     }
     return 1;
 }
@@ -64,7 +80,8 @@ void validate_geometry(const Dims& dims, const Vec3& spacing, std::string_view w
     for (int a = 0; a < 3; ++a) {
         if (dims[a] == 0) {
             std::ostringstream m;
-            m << what << ": dimension " << "xyz"[a] << " is 0; every dimension must be at least 1";
+            m << what << ": dimension "
+              << "xyz"[a] << " is 0; every dimension must be at least 1";
             throw Error(m.str());
         }
         if (count > std::numeric_limits<std::size_t>::max() / dims[a]) {
@@ -76,8 +93,8 @@ void validate_geometry(const Dims& dims, const Vec3& spacing, std::string_view w
         count *= dims[a];
         if (!std::isfinite(spacing[a]) || spacing[a] <= 0) {
             std::ostringstream m;
-            m << what << ": spacing along " << "xyz"[a] << " is " << spacing[a]
-              << "; it must be finite and greater than 0";
+            m << what << ": spacing along "
+              << "xyz"[a] << " is " << spacing[a] << "; it must be finite and greater than 0";
             throw Error(m.str());
         }
     }
@@ -100,14 +117,30 @@ Volume make_volume(Dims dims, VoxelType type, std::string_view what, std::size_t
     Volume v;
     v.dims = dims;
     switch (type) {
-        case VoxelType::u8: v.voxels = std::vector<std::uint8_t>(count); break;
-        case VoxelType::i8: v.voxels = std::vector<std::int8_t>(count); break;
-        case VoxelType::u16: v.voxels = std::vector<std::uint16_t>(count); break;
-        case VoxelType::i16: v.voxels = std::vector<std::int16_t>(count); break;
-        case VoxelType::u32: v.voxels = std::vector<std::uint32_t>(count); break;
-        case VoxelType::i32: v.voxels = std::vector<std::int32_t>(count); break;
-        case VoxelType::f32: v.voxels = std::vector<float>(count); break;
-        case VoxelType::f64: v.voxels = std::vector<double>(count); break;
+        case VoxelType::u8:
+            v.voxels = std::vector<std::uint8_t>(count);
+            break;
+        case VoxelType::i8:
+            v.voxels = std::vector<std::int8_t>(count);
+            break;
+        case VoxelType::u16:
+            v.voxels = std::vector<std::uint16_t>(count);
+            break;
+        case VoxelType::i16:
+            v.voxels = std::vector<std::int16_t>(count);
+            break;
+        case VoxelType::u32:
+            v.voxels = std::vector<std::uint32_t>(count);
+            break;
+        case VoxelType::i32:
+            v.voxels = std::vector<std::int32_t>(count);
+            break;
+        case VoxelType::f32:
+            v.voxels = std::vector<float>(count);
+            break;
+        case VoxelType::f64:
+            v.voxels = std::vector<double>(count);
+            break;
     }
     return v;
 }

@@ -30,7 +30,8 @@ Camera fit_camera(const Bounds& bounds, const CameraOptions& options, int width,
     require(std::isfinite(options.elevation) && std::abs(options.elevation) <= 90,
             "camera: the elevation must be -90..90 degrees");
     require(std::isfinite(options.zoom) && options.zoom > 0, "camera: the zoom must be > 0");
-    require(std::isfinite(options.fov) && options.fov > 0 && options.fov < 180, "camera: the field of view must be in (0, 180) degrees");
+    require(std::isfinite(options.fov) && options.fov > 0 && options.fov < 180,
+            "camera: the field of view must be in (0, 180) degrees");
     require(width > 0 && height > 0, "camera: the image width and height must be > 0");
 
     Vec3 lo{-0.5, -0.5, -0.5}, hi{0.5, 0.5, 0.5};
@@ -73,7 +74,7 @@ Camera fit_camera(const Bounds& bounds, const CameraOptions& options, int width,
     }
     cam.ortho = options.ortho;
     if (options.ortho) {
-        cam.half_height = 1.04 * half / options.zoom;  // a margin so silhouettes do not touch the border
+        cam.half_height = 1.04 * half / options.zoom;      // a margin so silhouettes do not touch the border
         cam.eye = centre + (2.0 * depth + half) * to_eye;  // in front of everything
     } else {
         cam.half_height = t;

@@ -48,8 +48,8 @@ std::vector<Vec3f> summed_face_normals(const TriangleMesh& mesh) {
 std::vector<float> copy_scalars(std::span<const float> scalars, std::size_t count, const char* what, float& max) {
     if (scalars.empty()) return {};
     if (scalars.size() != count)
-        throw Error(std::string("render: ") + what + ": " + std::to_string(scalars.size()) +
-                    " scalars for " + std::to_string(count) + " elements");
+        throw Error(std::string("render: ") + what + ": " + std::to_string(scalars.size()) + " scalars for " +
+                    std::to_string(count) + " elements");
     std::vector<float> out(scalars.begin(), scalars.end());
     for (float& s : out) {
         if (!std::isfinite(s)) s = 0;  // an unknown value shows as the bottom of the map
@@ -83,15 +83,17 @@ Scene& Scene::operator=(Scene&&) noexcept = default;
 
 std::size_t Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> scalars) {
     if (mesh.indices.size() % 3 != 0)
-        throw Error("render: mesh: " + std::to_string(mesh.indices.size()) + " indices is not a whole number of triangles");
+        throw Error("render: mesh: " + std::to_string(mesh.indices.size()) +
+                    " indices is not a whole number of triangles");
     if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
         throw Error("render: mesh: " + std::to_string(mesh.normals.size()) + " normals for " +
                     std::to_string(mesh.positions.size()) + " vertices");
     if (mesh.triangle_count() == 0) return no_geometry;
     const std::size_t nv = mesh.positions.size();
     for (std::uint32_t i : mesh.indices)
-        if (i >= nv) throw Error("render: mesh: vertex index " + std::to_string(i) + " out of range (" +
-                                 std::to_string(nv) + " vertices)");
+        if (i >= nv)
+            throw Error("render: mesh: vertex index " + std::to_string(i) + " out of range (" + std::to_string(nv) +
+                        " vertices)");
 
     auto g = std::make_unique<SceneGeometry>();
     g->kind = SceneGeometry::Kind::mesh;

@@ -28,8 +28,8 @@ Image make_grid(std::span<const GridCell> cells, const Font& font, const GridOpt
     const int rows = (n + columns - 1) / columns;
     const int slot_w = cell_w + o.padding, slot_h = cell_h + label_h + o.padding;
     const int title_w = o.title.empty() ? 0 : font.measure(o.title, title_size) + 2 * o.padding;
-    Image out = make_image(std::max(o.padding + columns * slot_w, title_w), o.padding + title_h + rows * slot_h,
-                           o.background);
+    Image out =
+        make_image(std::max(o.padding + columns * slot_w, title_w), o.padding + title_h + rows * slot_h, o.background);
     if (!o.title.empty()) font.draw(out, o.padding, o.padding, o.title, title_size, o.text);
 
     for (int i = 0; i < n; ++i) {

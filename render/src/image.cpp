@@ -25,8 +25,8 @@ constexpr int max_side = 16384;
 
 Image make_image(int width, int height, Rgb8 fill) {
     if (width < 0 || height < 0 || width > max_side || height > max_side)
-        throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) +
-                    ": each side must be 0.." + std::to_string(max_side));
+        throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) + ": each side must be 0.." +
+                    std::to_string(max_side));
     Image image;
     image.width = width;
     image.height = height;
@@ -63,11 +63,10 @@ static void append_bytes(void* context, void* data, int size) {
 
 std::string encode_png(const Image& image) {
     if (image.empty() || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
-        throw Error("PNG: image is empty or its pixel buffer does not match " + std::to_string(image.width) +
-                    "x" + std::to_string(image.height));
+        throw Error("PNG: image is empty or its pixel buffer does not match " + std::to_string(image.width) + "x" +
+                    std::to_string(image.height));
     std::string bytes;
-    if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 3, image.rgb.data(),
-                                image.width * 3))
+    if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 3, image.rgb.data(), image.width * 3))
         throw Error("PNG: encoding failed");
     return bytes;
 }

@@ -27,7 +27,8 @@ double estimate_point_spacing(const std::vector<Vec3f>& positions) {
     std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3f& p = positions[i];
-        grid[key(coord(p[0], b.lo[0]), coord(p[1], b.lo[1]), coord(p[2], b.lo[2]))].push_back(static_cast<std::uint32_t>(i));
+        grid[key(coord(p[0], b.lo[0]), coord(p[1], b.lo[1]), coord(p[2], b.lo[2]))].push_back(
+            static_cast<std::uint32_t>(i));
     }
     const std::size_t samples = std::min<std::size_t>(n, 2048);
     std::vector<double> nearest;
@@ -43,7 +44,8 @@ double estimate_point_spacing(const std::vector<Vec3f>& positions) {
             for (long dz = -ring; dz <= ring; ++dz)
                 for (long dy = -ring; dy <= ring; ++dy)
                     for (long dx = -ring; dx <= ring; ++dx) {
-                        if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < ring && ring > 1) continue;  // inner cells: seen already
+                        if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < ring && ring > 1)
+                            continue;  // inner cells: seen already
                         const auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
                         if (it == grid.end()) continue;
                         for (std::uint32_t j : it->second) {

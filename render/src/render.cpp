@@ -46,7 +46,7 @@ struct Context {
     const Camera* camera;
     const RenderOptions* options;
     Rgb front, back;
-    Vec3 key;                    // world direction toward the key light
+    Vec3 key;  // world direction toward the key light
     double scalar_lo, scalar_scale;
     std::atomic<std::size_t> shadow_rays{0};
 };
@@ -92,7 +92,9 @@ Hit trace(Context& c, const Ray& ray, std::size_t& shadow_rays) {
         // The shading normal: the per-vertex normals interpolated at the hit, with Embree's
         // barycentrics (u weighs the second vertex, v the third).
         const double u = rh.hit.u, w = rh.hit.v, w0 = 1.0 - u - w;
-        auto normal = [&](std::uint32_t i) { return Vec3{g.normals[3 * i], g.normals[3 * i + 1], g.normals[3 * i + 2]}; };
+        auto normal = [&](std::uint32_t i) {
+            return Vec3{g.normals[3 * i], g.normals[3 * i + 1], g.normals[3 * i + 2]};
+        };
         n = normalized(w0 * normal(idx[0]) + u * normal(idx[1]) + w * normal(idx[2]));
         if (g.has_scalars())
             scalar = static_cast<float>(w0 * g.scalars[idx[0]] + u * g.scalars[idx[1]] + w * g.scalars[idx[2]]);
@@ -211,12 +213,13 @@ Image render_image(const Scene& scene, const Camera& camera, const RenderOptions
     scene.impl().device->check("tracing rays");
 
     if (options.legend && scene.has_scalars())
-        image = add_legend(image, Font::load_default(), options.colormap, lo, hi, options.legend_title,
-                           options.background);
+        image =
+            add_legend(image, Font::load_default(), options.colormap, lo, hi, options.legend_title, options.background);
 
     if (stats) {
         stats->seconds = timer.seconds();
-        stats->primary_rays = static_cast<std::size_t>(options.width) * options.height * options.samples * options.samples;
+        stats->primary_rays =
+            static_cast<std::size_t>(options.width) * options.height * options.samples * options.samples;
         stats->shadow_rays = c.shadow_rays.load();
     }
     return image;

@@ -15,9 +15,9 @@ struct SceneGeometry {
     RTCGeometry geometry = nullptr;  // our own reference, for rtcInterpolate0
     // Buffers shared with Embree, padded so that Embree's 16-byte loads of the last element stay
     // inside the allocation (Embree 3 requires this of shared buffers).
-    std::vector<float> vertices;     // mesh: x y z per vertex; points: x y z r per point
-    std::vector<float> normals;      // x y z per vertex / point, unit length or zero
-    std::vector<float> scalars;      // empty, or one per vertex / point
+    std::vector<float> vertices;         // mesh: x y z per vertex; points: x y z r per point
+    std::vector<float> normals;          // x y z per vertex / point, unit length or zero
+    std::vector<float> scalars;          // empty, or one per vertex / point
     std::vector<std::uint32_t> indices;  // mesh: three per triangle
     bool has_scalars() const { return !scalars.empty(); }
 };

@@ -69,7 +69,8 @@ int layout(const stbtt_fontinfo& info, Image* image, int x, int y, std::string_v
             const int ix = static_cast<int>(std::floor(pen));
             const float shift = static_cast<float>(pen - ix);
             int w = 0, h = 0, xoff = 0, yoff = 0;
-            unsigned char* bitmap = stbtt_GetGlyphBitmapSubpixel(&info, scale, scale, shift, 0.0f, glyph, &w, &h, &xoff, &yoff);
+            unsigned char* bitmap =
+                stbtt_GetGlyphBitmapSubpixel(&info, scale, scale, shift, 0.0f, glyph, &w, &h, &xoff, &yoff);
             for (int gy = 0; gy < h; ++gy) {
                 for (int gx = 0; gx < w; ++gx) {
                     const int px = ix + xoff + gx, py = baseline + yoff + gy;

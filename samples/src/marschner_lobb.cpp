@@ -31,8 +31,7 @@ Vec3 ml_gradient(const Vec3& p) {
     // x / r, so use sin(pi r / 2) / r, whose limit at r = 0 is pi / 2.
     const double sin_over_r = r > 1e-9 ? std::sin(kPi * r / 2) / r : kPi / 2;
     const double radial = kPi * kPi * kFM * sin_over_r * std::sin(2 * kPi * kFM * std::cos(kPi * r / 2));
-    return {norm * kAlpha * radial * p[0], norm * kAlpha * radial * p[1],
-            norm * (-kPi / 2) * std::cos(kPi * p[2] / 2)};
+    return {norm * kAlpha * radial * p[0], norm * kAlpha * radial * p[1], norm * (-kPi / 2) * std::cos(kPi * p[2] / 2)};
 }
 }  // namespace
 

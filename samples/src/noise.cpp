@@ -30,7 +30,7 @@ double open_unit(std::uint64_t bits) { return (static_cast<double>(bits >> 11) +
 
 double gaussian_deviate(std::uint64_t seed, std::uint64_t index) {
     constexpr std::uint64_t golden = 0x9e3779b97f4a7c15ULL;
-    const std::uint64_t key = mix64(seed + golden);   // decorrelates neighbouring seeds
+    const std::uint64_t key = mix64(seed + golden);  // decorrelates neighbouring seeds
     const double u1 = open_unit(mix64(key + (2 * index + 1) * golden));
     const double u2 = open_unit(mix64(key + (2 * index + 2) * golden));
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);

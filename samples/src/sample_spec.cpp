@@ -33,13 +33,13 @@ bool all_digits(std::string_view s) {
 
 Dims parse_size(std::string_view part, const std::string& text) {
     const auto fields = split(part, 'x');
-    if (fields.size() != 3)
-        throw Error(text + ": size '" + std::string(part) + "' must be NXxNYxNZ, e.g. 128x128x64");
+    if (fields.size() != 3) throw Error(text + ": size '" + std::string(part) + "' must be NXxNYxNZ, e.g. 128x128x64");
     Dims dims{0, 0, 0};
     std::size_t product = 1;
     for (std::size_t a = 0; a < 3; ++a) {
         const std::string_view f = fields[a];
-        if (!all_digits(f)) throw Error(text + ": size '" + std::string(part) + "': '" + std::string(f) + "' is not a whole number");
+        if (!all_digits(f))
+            throw Error(text + ": size '" + std::string(part) + "': '" + std::string(f) + "' is not a whole number");
         const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), dims[a]);
         if (ec == std::errc::result_out_of_range || ptr != f.data() + f.size())
             throw Error(text + ": size '" + std::string(part) + "': '" + std::string(f) + "' is too large");
@@ -53,9 +53,12 @@ Dims parse_size(std::string_view part, const std::string& text) {
 
 Dims default_dims(SampleKind kind) {
     switch (kind) {
-        case SampleKind::sphere: return {128, 128, 128};
-        case SampleKind::torus: return {256, 256, 128};
-        case SampleKind::marschner_lobb: return {41, 41, 41};
+        case SampleKind::sphere:
+            return {128, 128, 128};
+        case SampleKind::torus:
+            return {256, 256, 128};
+        case SampleKind::marschner_lobb:
+            return {41, 41, 41};
     }
     return {0, 0, 0};
 }
@@ -66,9 +69,12 @@ bool is_sample_spec(std::string_view text) { return text.starts_with(kPrefix); }
 
 std::string_view sample_name(SampleKind kind) {
     switch (kind) {
-        case SampleKind::sphere: return "sphere";
-        case SampleKind::torus: return "torus";
-        case SampleKind::marschner_lobb: return "marschner-lobb";
+        case SampleKind::sphere:
+            return "sphere";
+        case SampleKind::torus:
+            return "torus";
+        case SampleKind::marschner_lobb:
+            return "marschner-lobb";
     }
     return "?";
 }
@@ -89,7 +95,9 @@ SampleSpec parse_sample_spec(std::string_view text) {
         const std::string_view part = parts[p];
         // A size starts with a digit; anything else must be a voxel type, which comes last.
         if (!part.empty() && part[0] >= '0' && part[0] <= '9') {
-            if (have_size || spec.type) throw Error(t + ": unexpected size '" + std::string(part) + "' (expected sample:NAME[:NXxNYxNZ][:TYPE])");
+            if (have_size || spec.type)
+                throw Error(t + ": unexpected size '" + std::string(part) +
+                            "' (expected sample:NAME[:NXxNYxNZ][:TYPE])");
             spec.dims = parse_size(part, t);
             have_size = true;
         } else {
@@ -110,9 +118,15 @@ Sample make_sample_field(const SampleSpec& spec) {
     validate_geometry(dims, {1, 1, 1}, what);
     Sample s;
     switch (spec.kind) {
-        case SampleKind::sphere: s = detail::build_sphere(dims, what); break;
-        case SampleKind::torus: s = detail::build_torus(dims, what); break;
-        case SampleKind::marschner_lobb: s = detail::build_marschner_lobb(dims, what); break;
+        case SampleKind::sphere:
+            s = detail::build_sphere(dims, what);
+            break;
+        case SampleKind::torus:
+            s = detail::build_torus(dims, what);
+            break;
+        case SampleKind::marschner_lobb:
+            s = detail::build_marschner_lobb(dims, what);
+            break;
     }
     s.volume.source = what;
     return s;

@@ -46,7 +46,9 @@ std::array<double, 2> grid_range(const Volume& v, const VoxelValue& value) {
                     }
             return acc;
         },
-        [](Range a, const Range& b) { return Range{std::min(a[0], b[0]), std::max(a[1], b[1])}; });
+        [](Range a, const Range& b) {
+            return Range{std::min(a[0], b[0]), std::max(a[1], b[1])};
+        });
 }
 
 template <class T>

@@ -38,8 +38,8 @@ Sample build_sphere(const Dims& dims, const std::string& what) {
         return (-2.0 * inv2s2 * f) * d;
     };
     std::ostringstream desc;
-    desc << "Gaussian sphere exp(-|p-c|^2/(2 s^2)), c = (" << c[0] << ", " << c[1] << ", " << c[2]
-         << "), s = " << s << "; iso 0.5 is the sphere of radius " << radius;
+    desc << "Gaussian sphere exp(-|p-c|^2/(2 s^2)), c = (" << c[0] << ", " << c[1] << ", " << c[2] << "), s = " << s
+         << "; iso 0.5 is the sphere of radius " << radius;
     out.description = desc.str();
     return out;
 }

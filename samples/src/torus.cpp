@@ -38,9 +38,9 @@
 namespace isokit {
 
 namespace {
-constexpr double kInnerFrequency = 0.435;   // cycles/voxel, the paper's 0.87 of Nyquist
-constexpr double kThetaFrequency = 0.25;    // cycles/voxel
-constexpr double kMargin = 8;               // voxels between the torus and the volume border
+constexpr double kInnerFrequency = 0.435;  // cycles/voxel, the paper's 0.87 of Nyquist
+constexpr double kThetaFrequency = 0.25;   // cycles/voxel
+constexpr double kMargin = 8;              // voxels between the torus and the volume border
 constexpr double kMinMinorRadius = 6;
 }  // namespace
 
@@ -135,13 +135,12 @@ Sample build_torus(const Dims& dims, const std::string& what) {
     const double two_pi = 2 * std::numbers::pi;
     const double gap = t.minor_radius - t.k / std::numbers::pi;  // surface to the Nyquist radius
     std::ostringstream d;
-    d << "torus R = " << t.major_radius << ", r = " << t.minor_radius << " voxels with waves "
-      << t.amplitude_phi << " sin(" << t.k << " phi) + " << t.amplitude_theta << " sin(" << t.m
-      << " theta) (" << kInnerFrequency << " to " << t.k / (two_pi * 3 * t.minor_radius) << " and "
-      << t.m / (two_pi * t.minor_radius) << " cycles/voxel) in a Gaussian envelope of sigma "
-      << t.envelope_sigma << " (" << std::exp(-gap * gap / (2 * t.envelope_sigma * t.envelope_sigma))
-      << " at the Nyquist radius); f = " << t.saturation << " tanh((r + waves - q)/" << t.saturation
-      << "), iso 0";
+    d << "torus R = " << t.major_radius << ", r = " << t.minor_radius << " voxels with waves " << t.amplitude_phi
+      << " sin(" << t.k << " phi) + " << t.amplitude_theta << " sin(" << t.m << " theta) (" << kInnerFrequency << " to "
+      << t.k / (two_pi * 3 * t.minor_radius) << " and " << t.m / (two_pi * t.minor_radius)
+      << " cycles/voxel) in a Gaussian envelope of sigma " << t.envelope_sigma << " ("
+      << std::exp(-gap * gap / (2 * t.envelope_sigma * t.envelope_sigma))
+      << " at the Nyquist radius); f = " << t.saturation << " tanh((r + waves - q)/" << t.saturation << "), iso 0";
     out.description = d.str();
     return out;
 }

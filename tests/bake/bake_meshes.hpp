@@ -40,8 +40,8 @@ inline AtlasMesh uv_sphere(int segments, int rings) {
     auto at = [&](int i, int j) { return std::uint32_t(i * (segments + 1) + j); };
     for (int i = 0; i < rings; ++i)
         for (int j = 0; j < segments; ++j)  // counter-clockwise seen from outside
-            a.mesh.indices.insert(a.mesh.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1),
-                                                         at(i, j + 1)});
+            a.mesh.indices.insert(a.mesh.indices.end(),
+                                  {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
     a.texture_size = 512;
     return a;
 }
@@ -84,8 +84,8 @@ inline AtlasMesh mirrored_grid(int n) {
     auto at = [&](int i, int j) { return std::uint32_t(i * (n + 1) + j); };
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
-            a.mesh.indices.insert(a.mesh.indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1),
-                                                         at(i + 1, j)});
+            a.mesh.indices.insert(a.mesh.indices.end(),
+                                  {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i + 1, j)});
     a.texture_size = 512;
     return a;
 }

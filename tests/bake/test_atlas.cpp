@@ -14,20 +14,23 @@ using namespace isokit;
 namespace {
 
 double signed_uv_area(const AtlasMesh& a, std::size_t t) {
-    const Vec2f &p = a.uvs[a.mesh.indices[3 * t]], &q = a.uvs[a.mesh.indices[3 * t + 1]], &r = a.uvs[a.mesh.indices[3 * t + 2]];
+    const Vec2f &p = a.uvs[a.mesh.indices[3 * t]], &q = a.uvs[a.mesh.indices[3 * t + 1]],
+                &r = a.uvs[a.mesh.indices[3 * t + 2]];
     return 0.5 * ((double(q[0]) - p[0]) * (double(r[1]) - p[1]) - (double(q[1]) - p[1]) * (double(r[0]) - p[0]));
 }
 
 double surface_area(const TriangleMesh& m, std::size_t t) {
     const Vec3 p = to_double(m.positions[m.indices[3 * t]]);
-    return 0.5 * length(cross(to_double(m.positions[m.indices[3 * t + 1]]) - p, to_double(m.positions[m.indices[3 * t + 2]]) - p));
+    return 0.5 * length(cross(to_double(m.positions[m.indices[3 * t + 1]]) - p,
+                              to_double(m.positions[m.indices[3 * t + 2]]) - p));
 }
 
 // V - E + F with vertices welded by position.
 long euler_characteristic(const std::vector<Vec3f>& positions, const std::vector<std::uint32_t>& indices) {
     std::map<Vec3f, std::uint32_t> weld;
     std::vector<std::uint32_t> id(positions.size());
-    for (std::size_t v = 0; v < positions.size(); ++v) id[v] = weld.emplace(positions[v], std::uint32_t(weld.size())).first->second;
+    for (std::size_t v = 0; v < positions.size(); ++v)
+        id[v] = weld.emplace(positions[v], std::uint32_t(weld.size())).first->second;
     std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
     for (std::size_t t = 0; t < indices.size() / 3; ++t)
         for (int i = 0; i < 3; ++i) edges.insert(std::minmax(id[indices[3 * t + i]], id[indices[3 * t + (i + 1) % 3]]));

@@ -10,9 +10,7 @@ using namespace isokit;
 
 namespace {
 
-double angle_deg(const Vec3& a, const Vec3& b) {
-    return std::atan2(length(cross(a, b)), dot(a, b)) * 180 / M_PI;
-}
+double angle_deg(const Vec3& a, const Vec3& b) { return std::atan2(length(cross(a, b)), dot(a, b)) * 180 / M_PI; }
 Vec3 xyz(const Vec4f& t) { return {t[0], t[1], t[2]}; }
 
 // Per-vertex tangents as glTF needs them: unit, orthogonal to the normal, w = +-1, the three

@@ -20,7 +20,9 @@ using namespace isokit;
 
 int main(int argc, char** argv) {
     if (argc < 5) {
-        std::fprintf(stderr, "usage: bench_bake VOLUME FILTER FACES TEXTURE [iso=V] [noise=S] [runs=N] [decimator=D] [threads=N]\n");
+        std::fprintf(
+            stderr,
+            "usage: bench_bake VOLUME FILTER FACES TEXTURE [iso=V] [noise=S] [runs=N] [decimator=D] [threads=N]\n");
         return 2;
     }
     double iso = 0, noise = 0;
@@ -62,8 +64,12 @@ int main(int argc, char** argv) {
         const Timer t;
         r = bake_surface(volume, iso, field, o);
         totals.push_back(t.seconds());
-        stages.push_back({{"extract", r.seconds.extract}, {"decimate", r.seconds.decimate}, {"atlas", r.seconds.atlas},
-                          {"tangents", r.seconds.tangents}, {"bake", r.seconds.bake}, {"measure", r.seconds.measure},
+        stages.push_back({{"extract", r.seconds.extract},
+                          {"decimate", r.seconds.decimate},
+                          {"atlas", r.seconds.atlas},
+                          {"tangents", r.seconds.tangents},
+                          {"bake", r.seconds.bake},
+                          {"measure", r.seconds.measure},
                           {"total", totals.back()}});
     }
     auto stats = [](const AngularErrorStats& s) { return nlohmann::json{{"mean", s.mean}, {"p95", s.p95}}; };

@@ -281,25 +281,26 @@ int validate(const std::string& in_path, const std::string& out_path) {
             if (v < best_err) best_err = v, best = f;
         }
         if (auto_err > best_err * 1.05) ++losses;
-        std::snprintf(buf, sizeof buf, "| %s | %.3f | %.3f | %s | %.2f | %s | %.2f | %.2f | %.2f | %.2f |\n", key.c_str(),
-                      est[key].relative_noise, est[key].detail, c.name.c_str(), auto_err, best.c_str(), best_err,
-                      e.at("goss:4:7"), e.at("central"), e.at("sobel"));
+        std::snprintf(buf, sizeof buf, "| %s | %.3f | %.3f | %s | %.2f | %s | %.2f | %.2f | %.2f | %.2f |\n",
+                      key.c_str(), est[key].relative_noise, est[key].detail, c.name.c_str(), auto_err, best.c_str(),
+                      best_err, e.at("goss:4:7"), e.at("central"), e.at("sobel"));
         md << buf;
     }
     const double n = double(order.size());
     std::vector<std::pair<double, std::string>> avg;
     for (const auto& [f, s] : sum_fixed) avg.push_back({s / n, f});
     std::sort(avg.begin(), avg.end());
-    std::snprintf(buf, sizeof buf,
-                  "\nAverage mean error over the %zu held-out cases: **auto %.2f deg**. Auto is more than 5 %% worse "
-                  "than the best fixed filter of that case in %d of them.\n\n| fixed filter (best 10 of %zu, and peers) "
-                  "| average error | auto better by |\n|---|---|---|\n",
-                  order.size(), sum_auto / n, losses, avg.size());
+    std::snprintf(
+        buf, sizeof buf,
+        "\nAverage mean error over the %zu held-out cases: **auto %.2f deg**. Auto is more than 5 %% worse "
+        "than the best fixed filter of that case in %d of them.\n\n| fixed filter (best 10 of %zu, and peers) "
+        "| average error | auto better by |\n|---|---|---|\n",
+        order.size(), sum_auto / n, losses, avg.size());
     md << buf;
     int beaten_by = 0;
     for (std::size_t i = 0; i < avg.size(); ++i) {
-        const bool peer = std::find(kPeers.begin(), kPeers.end(), avg[i].second) != kPeers.end() ||
-                          avg[i].second == "goss:4:7";
+        const bool peer =
+            std::find(kPeers.begin(), kPeers.end(), avg[i].second) != kPeers.end() || avg[i].second == "goss:4:7";
         if (avg[i].first < sum_auto / n) ++beaten_by;
         if (i < 10 || peer) {
             std::snprintf(buf, sizeof buf, "| %s | %.2f | %.2f |\n", avg[i].second.c_str(), avg[i].first,

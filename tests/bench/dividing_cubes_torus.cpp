@@ -6,8 +6,8 @@
 // CPU second (process CPU time, all threads) as well as per wall second: on a shared machine
 // the wall figure is only an upper bound on the time.
 #include <cstdio>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
     }
     const std::string spec = argc > 1 ? argv[1] : "sample:torus";
     const auto spacings = split(argc > 2 ? argv[2] : "1,0.5");
-    const auto filters = split(argc > 3 ? argv[3] : "central,goss:4:7,goss:8:7,goss:16:7,sobel,zucker-hummel,farid5,farid7");
+    const auto filters =
+        split(argc > 3 ? argv[3] : "central,goss:4:7,goss:8:7,goss:16:7,sobel,zucker-hummel,farid5,farid7");
     const Sample s = make_sample(parse_sample_spec(spec));
     std::printf("%s: %s\n\n", s.volume.source.c_str(), s.description.c_str());
     std::printf("| spacing | n | filter | points | wall s | CPU s | M points/CPU s | mean (deg) | rms | p95 | max |\n");
@@ -91,7 +92,9 @@ int main(int argc, char** argv) {
             std::fflush(stdout);
         }
     }
-    std::printf("\n| spacing | n | mean distance to the analytic surface | with --project | Newton moved (mean) | seconds with --project |\n");
+    std::printf(
+        "\n| spacing | n | mean distance to the analytic surface | with --project | Newton moved (mean) | seconds with "
+        "--project |\n");
     std::printf("|---|---|---|---|---|---|\n");
     const GradientField field(s.volume, make_filter(FilterSpec{}));
     for (const std::string& sp : spacings) {

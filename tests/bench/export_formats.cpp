@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <functional>
 #include <filesystem>
+#include <functional>
 #include <unordered_map>
 
 #include "../../libextract/src/export/draco_encoder.hpp"
@@ -45,7 +45,8 @@ std::vector<std::size_t> match(const TriangleMesh& written, const TriangleMesh& 
                 for (int dx = -1; dx <= 1; ++dx) {
                     auto [a, b] = grid.equal_range(key(decoded.positions[i], dx, dy, dz));
                     for (auto it = a; it != b; ++it) {
-                        const double d = length(to_double(decoded.positions[i]) - to_double(written.positions[it->second]));
+                        const double d =
+                            length(to_double(decoded.positions[i]) - to_double(written.positions[it->second]));
                         if (d < best) best = d, out[i] = it->second;
                     }
                 }
@@ -111,7 +112,8 @@ int main(int argc, char** argv) {
         mo.meshopt.position_bits = 16;
         write_mesh(dir + "/q.glb", goss, mo);
         const AngularErrorStats me = summarize(angular_errors(read_mesh(dir + "/q.glb").normals, goss.normals));
-        std::printf("| %d | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f |\n", bits, de.mean, de.p95, de.max, me.mean, me.p95, me.max);
+        std::printf("| %d | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f |\n", bits, de.mean, de.p95, de.max, me.mean,
+                    me.p95, me.max);
     }
 
     struct Format {
@@ -123,18 +125,22 @@ int main(int argc, char** argv) {
     ascii.ascii = true;
     draco.draco.enabled = true;
     meshopt.meshopt.enabled = true;
-    const Format formats[] = {{"PLY binary", "t.ply", {}},       {"PLY ASCII", "ta.ply", ascii},
-                              {"GLB", "t.glb", {}},              {".gltf + .bin", "t.gltf", {}},
-                              {"GLB Draco (defaults)", "td.glb", draco}, {"GLB meshopt (defaults)", "tm.glb", meshopt},
-                              {"OBJ (OpenMesh)", "t.obj", {}},   {"OFF (OpenMesh)", "t.off", {}}};
+    const Format formats[] = {{"PLY binary", "t.ply", {}},
+                              {"PLY ASCII", "ta.ply", ascii},
+                              {"GLB", "t.glb", {}},
+                              {".gltf + .bin", "t.gltf", {}},
+                              {"GLB Draco (defaults)", "td.glb", draco},
+                              {"GLB meshopt (defaults)", "tm.glb", meshopt},
+                              {"OBJ (OpenMesh)", "t.obj", {}},
+                              {"OFF (OpenMesh)", "t.off", {}}};
     std::printf("\n| format | bytes | bytes/triangle | write CPU ms | write wall ms |\n|---|---|---|---|---|\n");
     for (const Format& f : formats) {
         const std::string path = dir + "/" + f.file;
         const auto [wall, cpu] = median_seconds([&] { write_mesh(path, goss, f.options); });
         std::uintmax_t bytes = std::filesystem::file_size(path);
         if (std::string(f.file) == "t.gltf") bytes += std::filesystem::file_size(dir + "/t.bin");
-        std::printf("| %s | %ju | %.2f | %.0f | %.0f |\n", f.name, bytes, double(bytes) / goss.triangle_count(), cpu * 1e3,
-                    wall * 1e3);
+        std::printf("| %s | %ju | %.2f | %.0f | %.0f |\n", f.name, bytes, double(bytes) / goss.triangle_count(),
+                    cpu * 1e3, wall * 1e3);
     }
     return 0;
 }

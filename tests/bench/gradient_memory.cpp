@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
             for (std::size_t i = 0; i + 1 < v.dims[0]; ++i) {
                 const bool first = inside(i, j, k);
                 bool mixed = false;
-                for (int c = 1; c < 8 && !mixed; ++c) mixed = inside(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2)) != first;
+                for (int c = 1; c < 8 && !mixed; ++c)
+                    mixed = inside(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2)) != first;
                 if (!mixed) continue;
                 ++crossed;
                 for (int c = 0; c < 8; ++c) checksum += cache.at_grid(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2))[0];

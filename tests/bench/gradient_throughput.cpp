@@ -45,7 +45,7 @@ void rows(benchmark::State& state, const char* filter) {
 }
 }  // namespace
 
-#define ISOKIT_FILTER_BENCH(label, name)                        \
+#define ISOKIT_FILTER_BENCH(label, name)                                   \
     BENCHMARK_CAPTURE(points, label, name)->Unit(benchmark::kMillisecond); \
     BENCHMARK_CAPTURE(rows, label, name)->Unit(benchmark::kMillisecond)
 

@@ -47,7 +47,8 @@ int write_sample(const std::string& spec, const std::string& path) {
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) return 1;
     for (std::size_t q = 0; q < v.voxel_count(); ++q) {
-        const float x = static_cast<float>(v.value(q % v.dims[0], (q / v.dims[0]) % v.dims[1], q / (v.dims[0] * v.dims[1])));
+        const float x =
+            static_cast<float>(v.value(q % v.dims[0], (q / v.dims[0]) % v.dims[1], q / (v.dims[0] * v.dims[1])));
         std::fwrite(&x, sizeof x, 1, f);
     }
     std::fclose(f);
@@ -62,7 +63,8 @@ int main(int argc, char** argv) {
     try {
         if (argc == 4 && std::string(argv[1]) == "--write") return write_sample(argv[2], argv[3]);
         if (argc < 8) {
-            std::cerr << "usage: " << argv[0] << " --write SPEC FILE.raw | FILE.raw NX NY NZ ISO FILTER THREADS [REPEAT]\n";
+            std::cerr << "usage: " << argv[0]
+                      << " --write SPEC FILE.raw | FILE.raw NX NY NZ ISO FILTER THREADS [REPEAT]\n";
             return 2;
         }
         const Dims dims{std::stoull(argv[2]), std::stoull(argv[3]), std::stoull(argv[4])};
@@ -97,7 +99,8 @@ int main(int argc, char** argv) {
             std::cout << "{\"tool\": \"isokit\", \"filter\": \"" << filter << "\", \"threads\": " << threads
                       << ", \"field_s\": " << field_s << ", \"classify_s\": " << st.classify_seconds
                       << ", \"allocate_s\": " << st.allocate_seconds << ", \"normals_s\": " << st.normals_seconds
-                      << ", \"triangles_s\": " << st.triangles_seconds << ", \"total_s\": " << st.total_seconds + field_s << ", \"cpu_s\": " << cpu
+                      << ", \"triangles_s\": " << st.triangles_seconds
+                      << ", \"total_s\": " << st.total_seconds + field_s << ", \"cpu_s\": " << cpu
                       << ", \"vertices\": " << st.vertices << ", \"triangles\": " << st.triangles
                       << ", \"tri_per_s\": " << double(st.triangles) / (st.total_seconds + field_s)
                       << ", \"gradient_points\": " << st.gradient_points

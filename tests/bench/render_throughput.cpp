@@ -37,7 +37,8 @@ TriangleMesh rippled_torus(int nu, int nv) {
     auto id = [&](int i, int j) { return static_cast<std::uint32_t>((j % nv) * nu + (i % nu)); };
     for (int j = 0; j < nv; ++j)
         for (int i = 0; i < nu; ++i)
-            m.indices.insert(m.indices.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+            m.indices.insert(m.indices.end(),
+                             {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     return m;
 }
 

@@ -47,7 +47,8 @@ struct TempDir {
 inline RunResult run_cli(const std::string& args) {
     TempDir dir;
     const std::string out = dir / "stdout", err = dir / "stderr";
-    const std::string command = std::string("'") + ISOKIT_CLI + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
+    const std::string command =
+        std::string("'") + ISOKIT_CLI + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
     const int status = std::system(command.c_str());
     RunResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);

@@ -67,7 +67,8 @@ std::string quoted(const std::string& s) {
 
 // gzip of `data` by the gzip command (-n: no name or time stamp), so that this test needs no zlib.
 std::string gzip(const std::string& data) {
-    const std::string base = (fs::temp_directory_path() / ("isokit-bad-input-gz-" + std::to_string(::getpid()))).string();
+    const std::string base =
+        (fs::temp_directory_path() / ("isokit-bad-input-gz-" + std::to_string(::getpid()))).string();
     write_bytes(base, data);
     REQUIRE(std::system(("gzip -n -c " + quoted(base) + " > " + quoted(base + ".gz")).c_str()) == 0);
     const std::string z = read_bytes(base + ".gz");
@@ -77,7 +78,7 @@ std::string gzip(const std::string& data) {
 }
 
 struct Run {
-    int code = -1;       // exit code, or -1 when killed by a signal
+    int code = -1;  // exit code, or -1 when killed by a signal
     int signal = 0;
     std::string out, err;
 };
@@ -86,11 +87,11 @@ struct Run {
 // stdout and stderr captured in files outside the folder under test.
 Run isokit(const std::string& args, const std::string& prefix = "") {
     static int counter = 0;
-    const std::string base = (fs::temp_directory_path() / ("isokit-bad-input-run-" + std::to_string(::getpid()) + "-" +
-                                                           std::to_string(counter++)))
+    const std::string base = (fs::temp_directory_path() /
+                              ("isokit-bad-input-run-" + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
                                  .string();
-    const std::string command = prefix + " " + quoted(ISOKIT_CLI) + " " + args + " >" + quoted(base + ".out") +
-                                " 2>" + quoted(base + ".err") + " </dev/null";
+    const std::string command = prefix + " " + quoted(ISOKIT_CLI) + " " + args + " >" + quoted(base + ".out") + " 2>" +
+                                quoted(base + ".err") + " </dev/null";
     const std::string shell = "/bin/sh -c " + quoted(command);
     const int status = std::system(shell.c_str());
     Run r;
@@ -152,13 +153,12 @@ std::string u8_ramp(std::size_t n) {
 }
 
 // NIfTI-1 single-file header (348 bytes + 4 extension bytes), little-endian, 3-D.
-std::string nifti_header(int nx, int ny, int nz, short datatype, short bitpix, float vox_offset,
-                         float spacing = 1.0f) {
+std::string nifti_header(int nx, int ny, int nz, short datatype, short bitpix, float vox_offset, float spacing = 1.0f) {
     std::string h(352, '\0');
     auto put = [&h](std::size_t at, const auto& v) { std::memcpy(h.data() + at, &v, sizeof v); };
     put(0, std::int32_t{348});
-    const std::int16_t dim[8] = {3, static_cast<std::int16_t>(nx), static_cast<std::int16_t>(ny),
-                                 static_cast<std::int16_t>(nz), 1, 1, 1, 1};
+    const std::int16_t dim[8] = {
+        3, static_cast<std::int16_t>(nx), static_cast<std::int16_t>(ny), static_cast<std::int16_t>(nz), 1, 1, 1, 1};
     std::memcpy(h.data() + 40, dim, sizeof dim);
     put(70, datatype);
     put(72, bitpix);
@@ -183,8 +183,8 @@ TEST_CASE("bad input: truncated data (NRRD raw data cut short)", "[bad-input]") 
 TEST_CASE("bad input: header that lies about sizes (MetaImage DimSize beyond its data)", "[bad-input]") {
     Folder dir;
     const std::string vol = dir / "liar.mha";
-    write_bytes(vol, "NDims = 3\nDimSize = 1000 1000 1000\nElementType = MET_USHORT\nElementDataFile = LOCAL\n" +
-                         u8_ramp(64));
+    write_bytes(
+        vol, "NDims = 3\nDimSize = 1000 1000 1000\nElementType = MET_USHORT\nElementDataFile = LOCAL\n" + u8_ramp(64));
     expect_data_error(dir, kExtract + quoted(vol), vol, "(ends after|short|truncat|missing|holds only|expected)");
 }
 
@@ -201,9 +201,7 @@ TEST_CASE("bad input: dims that need more memory than the machine has", "[bad-in
     Folder dir;
     const std::string data = dir / "huge.raw";
     const std::uintmax_t bytes = 30000ull * 1000 * 1000;
-    {
-        std::ofstream(data, std::ios::binary).put('\0');
-    }
+    { std::ofstream(data, std::ios::binary).put('\0'); }
     std::error_code ec;
     fs::resize_file(data, bytes, ec);
     if (ec) {
@@ -211,8 +209,9 @@ TEST_CASE("bad input: dims that need more memory than the machine has", "[bad-in
         return;
     }
     const std::string vol = dir / "huge.nhdr";
-    write_bytes(vol, "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 30000 1000 1000\nencoding: raw\n"
-                     "data file: huge.raw\n\n");
+    write_bytes(vol,
+                "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 30000 1000 1000\nencoding: raw\n"
+                "data file: huge.raw\n\n");
     expect_data_error(dir, kExtract + quoted(vol), vol, "(memory|limit).*MiB");
 }
 
@@ -234,9 +233,10 @@ TEST_CASE("bad input: zero spacing (NRRD spacings)", "[bad-input]") {
 TEST_CASE("bad input: negative spacing (MetaImage ElementSpacing)", "[bad-input]") {
     Folder dir;
     const std::string vol = dir / "negative_spacing.mha";
-    write_bytes(vol, "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementSpacing = 1 -0.5 1\n"
-                     "ElementDataFile = LOCAL\n" +
-                         u8_ramp(8));
+    write_bytes(vol,
+                "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementSpacing = 1 -0.5 1\n"
+                "ElementDataFile = LOCAL\n" +
+                    u8_ramp(8));
     expect_data_error(dir, kExtract + quoted(vol), vol, "spacing");
 }
 
@@ -323,15 +323,15 @@ TEST_CASE("bad input: NIfTI vox_offset not finite", "[bad-input]") {
 TEST_CASE("bad input: slice stack with a missing slice", "[bad-input]") {
     Folder dir;
     for (int s : {1, 2, 4}) write_bytes(dir / ("slice" + std::to_string(s)), u8_ramp(16));
-    expect_data_error(dir, kExtract + quoted(dir / "slice%d") + " --slices 1..4 --dims 4,4 --type u8",
-                      dir / "slice3", "(cannot open|no such|missing)");
+    expect_data_error(dir, kExtract + quoted(dir / "slice%d") + " --slices 1..4 --dims 4,4 --type u8", dir / "slice3",
+                      "(cannot open|no such|missing)");
 }
 
 TEST_CASE("bad input: slice stack with a short slice", "[bad-input]") {
     Folder dir;
     for (int s : {1, 2, 3}) write_bytes(dir / ("slice" + std::to_string(s)), u8_ramp(s == 2 ? 15 : 16));
-    expect_data_error(dir, kExtract + quoted(dir / "slice%d") + " --slices 1..3 --dims 4,4 --type u8",
-                      dir / "slice2", "(\\b15\\b|short|ends|size|holds)");
+    expect_data_error(dir, kExtract + quoted(dir / "slice%d") + " --slices 1..3 --dims 4,4 --type u8", dir / "slice2",
+                      "(\\b15\\b|short|ends|size|holds)");
 }
 
 TEST_CASE("bad input: NaN voxels", "[bad-input]") {
@@ -341,7 +341,8 @@ TEST_CASE("bad input: NaN voxels", "[bad-input]") {
     v[5] = std::numeric_limits<float>::quiet_NaN();
     write_bytes(vol, nrrd("type: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\n", bytes_of(v)));
     // voxel 5 is (1, 0, 1)
-    expect_data_error(dir, "extract --quiet --iso 0.5 " + quoted(vol), vol, "(nan|finite).*1, ?0, ?1|1, ?0, ?1.*(nan|finite)");
+    expect_data_error(dir, "extract --quiet --iso 0.5 " + quoted(vol), vol,
+                      "(nan|finite).*1, ?0, ?1|1, ?0, ?1.*(nan|finite)");
 }
 
 TEST_CASE("bad input: Inf voxels", "[bad-input]") {
@@ -393,7 +394,8 @@ TEST_CASE("bad input: unwritable folder (run as nobody)", "[bad-input]") {
     const std::string out = dir / "out.ply";
     write_bytes(out, kPrevious);
     // The binary must be reachable by nobody for the row to mean anything.
-    if (std::system(("setpriv --reuid=65534 --regid=65534 --clear-groups test -x " + quoted(ISOKIT_CLI)).c_str()) != 0) {
+    if (std::system(("setpriv --reuid=65534 --regid=65534 --clear-groups test -x " + quoted(ISOKIT_CLI)).c_str()) !=
+        0) {
         WARN("the isokit binary is not executable by nobody; row not run");
         return;
     }

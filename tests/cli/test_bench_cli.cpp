@@ -2,14 +2,14 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
-#include <algorithm>
 
 namespace {
 
@@ -49,8 +49,9 @@ std::filesystem::path temp_dir() {
 TEST_CASE("bench --json follows the contract and measures the sample's error", "[cli][bench]") {
     const auto dir = temp_dir();
     const auto csv = dir / "bench.csv", svg = dir / "bench.svg";
-    const Run r = run("bench sample:torus:64x64x32 --filters central,goss:4,sobel,goss:8:9+s0.8 --repeat 2 --json --csv " +
-                      csv.string() + " --plot " + svg.string());
+    const Run r =
+        run("bench sample:torus:64x64x32 --filters central,goss:4,sobel,goss:8:9+s0.8 --repeat 2 --json --csv " +
+            csv.string() + " --plot " + svg.string());
     REQUIRE(r.code == 0);
     const auto j = nlohmann::json::parse(r.out);
     REQUIRE(j["filters"].is_array());
@@ -67,7 +68,8 @@ TEST_CASE("bench --json follows the contract and measures the sample's error", "
         if (vertices) CHECK(f["vertices"].get<std::size_t>() == vertices);  // same surface, other normals
         vertices = f["vertices"].get<std::size_t>();
         REQUIRE(f["error"].is_object());
-        const double mean = f["error"]["mean"], rms = f["error"]["rms"], p95 = f["error"]["p95"], mx = f["error"]["max"];
+        const double mean = f["error"]["mean"], rms = f["error"]["rms"], p95 = f["error"]["p95"],
+                     mx = f["error"]["max"];
         CHECK(0 < mean);
         CHECK(mean <= rms);
         CHECK(rms <= mx);
@@ -106,7 +108,7 @@ TEST_CASE("bench usage errors exit 2", "[cli][bench]") {
     CHECK(run("bench sample:sphere:32x32x32 --filters goss:0:5").code == 2);  // not normalisable
     CHECK(run("bench sample:sphere:32x32x32 --repeat 0").code == 2);
     const std::string file = std::string(ISOKIT_SOURCE_DIR) + "/samples/data/nucleon.nrrd";
-    CHECK(run("bench " + file + " --filters central").code == 2);  // a file needs --iso
+    CHECK(run("bench " + file + " --filters central").code == 2);            // a file needs --iso
     CHECK(run("bench " + file + " --iso 100 --plot /tmp/x.svg").code == 2);  // no truth to plot
 }
 
@@ -120,8 +122,8 @@ TEST_CASE("filter --gradient auto prints the estimate and smooths more for a noi
     CHECK(b["estimate"]["relative_noise"].get<double>() > 0.3);
     CHECK(b["spec"]["cross_sigma"].get<double>() > a["spec"]["cross_sigma"].get<double>());
     CHECK_FALSE(b["reason"].get<std::string>().empty());
-    CHECK(run("filter --gradient auto").code == 2);                     // needs a VOLUME
-    CHECK(run("filter --gradient central sample:torus").code == 2);     // only auto reads one
+    CHECK(run("filter --gradient auto").code == 2);                  // needs a VOLUME
+    CHECK(run("filter --gradient central sample:torus").code == 2);  // only auto reads one
 }
 
 TEST_CASE("bench of an empty surface reports no error values, not zeros", "[cli][bench]") {

@@ -19,7 +19,8 @@ TEST_CASE("bake writes a GLB and reports its figures", "[cli][bake]") {
     for (const char* key : {"faces", "vertices", "fine_triangles", "texture_size", "charts", "atlas_fill", "seconds",
                             "stages", "error", "error_without_map", "truth_error", "truth_error_without_map"})
         CHECK(j.contains(key));
-    for (const char* stage : {"extract", "decimate", "atlas", "tangents", "bake", "write"}) CHECK(j["stages"].contains(stage));
+    for (const char* stage : {"extract", "decimate", "atlas", "tangents", "bake", "write"})
+        CHECK(j["stages"].contains(stage));
     CHECK(j["texture_size"] == 512);
     CHECK(j["faces"].get<double>() <= 0.03 * j["fine_triangles"].get<double>());
     CHECK(j["error"]["mean"].get<double>() < 1.5);
@@ -43,10 +44,10 @@ TEST_CASE("bake: bad options and outputs are refused, nothing is written", "[cli
         std::string args, option;
         int code;
     };
-    for (const Case& c : {Case{"--faces 0", "--faces", 2}, Case{"--faces abc", "--faces", 2},
-                          Case{"--faces 99999999", "--faces", 2}, Case{"--texture-size 1000", "--texture-size", 2},
-                          Case{"--texture-size 16384", "--texture-size", 2},
-                          Case{"--supersample 0", "--supersample", 2}, Case{"--decimator qslim", "--decimator", 2}}) {
+    for (const Case& c :
+         {Case{"--faces 0", "--faces", 2}, Case{"--faces abc", "--faces", 2}, Case{"--faces 99999999", "--faces", 2},
+          Case{"--texture-size 1000", "--texture-size", 2}, Case{"--texture-size 16384", "--texture-size", 2},
+          Case{"--supersample 0", "--supersample", 2}, Case{"--decimator qslim", "--decimator", 2}}) {
         INFO(c.args);
         const auto r = run_cli(base + c.args + " -o " + out);
         CHECK(r.code == c.code);

@@ -77,8 +77,8 @@ TEST_CASE("info on a headerless raw file and on a slice stack") {
     std::string bytes;
     for (int i = 0; i < 4 * 3 * 2; ++i) bytes.push_back(static_cast<char>(10 + i));
     isokit::test::write_bytes(dir / "cube.raw", bytes);
-    const json raw = parse_stdout(
-        run_cli("info '" + (dir / "cube.raw") + "' --dims 4,3,2 --type u8 --spacing 0.5,1,2 --json"));
+    const json raw =
+        parse_stdout(run_cli("info '" + (dir / "cube.raw") + "' --dims 4,3,2 --type u8 --spacing 0.5,1,2 --json"));
     CHECK(raw.at("dims") == json({4, 3, 2}));
     CHECK(raw.at("range") == json({10.0, 33.0}));
     CHECK(raw.at("spacing") == json({0.5, 1.0, 2.0}));
@@ -93,8 +93,8 @@ TEST_CASE("info on a headerless raw file and on a slice stack") {
         }
         isokit::test::write_bytes(dir / ("s." + std::to_string(z)), slice);
     }
-    const json stack = parse_stdout(
-        run_cli("info '" + (dir / "s.%d") + "' --slices 1..3 --dims 2,2 --type u16 --endian big --json"));
+    const json stack =
+        parse_stdout(run_cli("info '" + (dir / "s.%d") + "' --slices 1..3 --dims 2,2 --type u16 --endian big --json"));
     CHECK(stack.at("dims") == json({2, 2, 3}));
     CHECK(stack.at("type") == "u16");
     CHECK(stack.at("range") == json({1000.0, 3003.0}));
@@ -144,11 +144,12 @@ TEST_CASE("bad gradient options are usage errors (exit 2) naming the option") {
         const char* args;
         const char* option;
     };
-    for (const Case& c : {Case{"--gradient goss --taps 6", "--taps"}, Case{"--gradient goss --taps -7", "--taps"},
-                          Case{"--gradient goss --taps 1", "--taps"}, Case{"--gradient goss --alpha -1", "--alpha"},
-                          Case{"--gradient goss --alpha nan", "--alpha"}, Case{"--gradient goss --alpha inf", "--alpha"},
-                          Case{"--gradient nosuch", "--gradient"}, Case{"--gradient central --taps 9", "--taps"},
-                          Case{"--gradient sobel --alpha 2", "--alpha"}, Case{"--gradient goss:x", "--gradient"}}) {
+    for (const Case& c :
+         {Case{"--gradient goss --taps 6", "--taps"}, Case{"--gradient goss --taps -7", "--taps"},
+          Case{"--gradient goss --taps 1", "--taps"}, Case{"--gradient goss --alpha -1", "--alpha"},
+          Case{"--gradient goss --alpha nan", "--alpha"}, Case{"--gradient goss --alpha inf", "--alpha"},
+          Case{"--gradient nosuch", "--gradient"}, Case{"--gradient central --taps 9", "--taps"},
+          Case{"--gradient sobel --alpha 2", "--alpha"}, Case{"--gradient goss:x", "--gradient"}}) {
         const auto r = run_cli(std::string("filter ") + c.args);
         INFO(c.args << " -> " << r.err);
         CHECK(r.code == 2);
@@ -160,13 +161,13 @@ TEST_CASE("bad gradient options are usage errors (exit 2) naming the option") {
 
 TEST_CASE("usage errors of volumes and outputs exit 2") {
     TempDir dir;
-    CHECK(run_cli("info sample:sphere --dims 4,4,4").code == 2);         // raw options on a sample
+    CHECK(run_cli("info sample:sphere --dims 4,4,4").code == 2);  // raw options on a sample
     CHECK(run_cli("info sample:no-such-sample").code == 2);
     CHECK(run_cli("info sample:sphere --max-memory lots").code == 2);
-    CHECK(run_cli("info sample:sphere --quiet --progress").code == 2);   // exclusive
-    CHECK(run_cli("extract sample:sphere:16x16x16").code == 2);          // -o missing
+    CHECK(run_cli("info sample:sphere --quiet --progress").code == 2);  // exclusive
+    CHECK(run_cli("extract sample:sphere:16x16x16").code == 2);         // -o missing
     CHECK(run_cli("extract '" + source_path("samples/data/nucleon.nrrd") + "' -o '" + (dir / "a.ply") + "'").code ==
-          2);                                                            // a file needs --iso
+          2);  // a file needs --iso
     CHECK(run_cli("extract sample:sphere:16x16x16 --draco -o '" + (dir / "a.ply") + "'").code == 2);
     CHECK(run_cli("extract sample:sphere:16x16x16 -o '" + (dir / "a.xyz") + "'").code == 2);
     CHECK(run_cli("points sample:sphere:16x16x16 --spacing 1 --image-size 64 -o '" + (dir / "a.ply") + "'").code == 2);

@@ -54,12 +54,14 @@ TEST_CASE("render and compare take --reference as a filter spec of its own", "[c
     TempDir dir;
     const std::string volume = "sample:torus:56x56x30 --noise 0.05";
     // The issue's example: goss:4 with cross smoothing, measured against plain central.
-    const auto render = json_of("render " + volume + " -g goss:4 --cross-sigma 1 --color-by error --reference central "
-                                "--size 32x32 -o " + dir / "r.png");
-    const auto compare = json_of("compare " + volume + " --filters goss:4+s1 --reference central --size 32x32 -o " +
-                                 dir / "cmp");
-    const auto smoothed = json_of("compare " + volume + " --filters goss:4+s1 --reference central+s1 --size 32x32 -o " +
-                                  dir / "cmp2");
+    const auto render = json_of("render " + volume +
+                                " -g goss:4 --cross-sigma 1 --color-by error --reference central "
+                                "--size 32x32 -o " +
+                                dir / "r.png");
+    const auto compare =
+        json_of("compare " + volume + " --filters goss:4+s1 --reference central --size 32x32 -o " + dir / "cmp");
+    const auto smoothed =
+        json_of("compare " + volume + " --filters goss:4+s1 --reference central+s1 --size 32x32 -o " + dir / "cmp2");
     REQUIRE(render["filter"] == "goss:4:7+s1");
     const double mean = render["error"]["mean"].get<double>();
     CHECK(mean == compare["filters"][0]["error"]["mean"].get<double>());
@@ -68,8 +70,8 @@ TEST_CASE("render and compare take --reference as a filter spec of its own", "[c
     CHECK(std::abs(mean - smoothed["filters"][0]["error"]["mean"].get<double>()) > 0.1);
 
     // --raw belongs to --gradient, not to the reference.
-    const auto raw = run_cli("render " + volume + " -g goss --raw --color-by error --reference central --size 16x16 -o " +
-                             dir / "raw.png");
+    const auto raw = run_cli("render " + volume +
+                             " -g goss --raw --color-by error --reference central --size 16x16 -o " + dir / "raw.png");
     INFO(raw.err);
     CHECK(raw.code == 0);
 }
@@ -94,7 +96,8 @@ TEST_CASE("bench and compare refuse an empty list item alike, naming --filters o
 
 TEST_CASE("compare plots every filter's response, Zucker-Hummel included", "[cli][agree]") {
     TempDir dir;
-    const auto r = run_cli("compare sample:sphere:16x16x16 --filters central,zucker-hummel --size 16x16 -o " + dir / "cmp");
+    const auto r =
+        run_cli("compare sample:sphere:16x16x16 --filters central,zucker-hummel --size 16x16 -o " + dir / "cmp");
     INFO(r.err);
     REQUIRE(r.code == 0);
     const std::string svg = read_text(dir / "cmp/response.svg");

@@ -31,7 +31,8 @@ TEST_CASE("Otsu: two classes separated by a gap get the middle of the gap") {
 
     // Unequal classes with some spread: the threshold separates them.
     Volume w = make_volume({12, 1, 1}, VoxelType::u16);
-    std::get<std::vector<std::uint16_t>>(w.voxels) = {1000, 1010, 1020, 1005, 1015, 1000, 1010, 1020, 3000, 3010, 2990, 3005};
+    std::get<std::vector<std::uint16_t>>(w.voxels) = {1000, 1010, 1020, 1005, 1015, 1000,
+                                                      1010, 1020, 3000, 3010, 2990, 3005};
     const double t = otsu_threshold(w);
     CHECK(t > 1020);
     CHECK(t < 2990);

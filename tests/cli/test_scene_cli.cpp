@@ -35,7 +35,8 @@ TEST_CASE("extract --iso A,B: a GLB of two named meshes equal to two single-iso 
     REQUIRE(r.code == 0);
     REQUIRE(run_cli("extract " + vol + " --iso 0.3 --quiet -o " + q(dir / "a.glb")).code == 0);
     REQUIRE(run_cli("extract " + vol + " --iso 0.6 --quiet -o " + q(dir / "b.glb")).code == 0);
-    const MeshFile two = read_mesh_file(dir / "two.glb"), a = read_mesh_file(dir / "a.glb"), b = read_mesh_file(dir / "b.glb");
+    const MeshFile two = read_mesh_file(dir / "two.glb"), a = read_mesh_file(dir / "a.glb"),
+                   b = read_mesh_file(dir / "b.glb");
     REQUIRE(two.parts.size() == 2);
     CHECK(two.parts[0].name == "iso 0.3");
     CHECK(two.parts[1].name == "iso 0.6");
@@ -57,10 +58,12 @@ TEST_CASE("extract -o out_%d.ply writes one PLY per iso value, in world units, s
     TempDir dir;
     REQUIRE(run_cli("extract sample:sphere:24x24x24 --iso 0.3,0.6 --quiet -o " + q(dir / "s_%d.ply")).code == 0);
     CHECK(read_mesh(dir / "s_0.ply").vertex_count() > read_mesh(dir / "s_1.ply").vertex_count());
-    CHECK(isokit::test::read_text(dir / "s_0.ply").find("comment frame world coordinates, unit 1\n") != std::string::npos);
+    CHECK(isokit::test::read_text(dir / "s_0.ply").find("comment frame world coordinates, unit 1\n") !=
+          std::string::npos);
 }
 
-TEST_CASE("extract: the glTF root node in metres, +Y up; unit from the file, mm for scans, 1 for samples", "[scene-cli]") {
+TEST_CASE("extract: the glTF root node in metres, +Y up; unit from the file, mm for scans, 1 for samples",
+          "[scene-cli]") {
     TempDir dir;
     auto root_of = [&](const std::string& args) {
         const auto r = run_cli("extract " + args + " --json --quiet -o " + q(dir / "r.glb"));
@@ -71,7 +74,8 @@ TEST_CASE("extract: the glTF root node in metres, +Y up; unit from the file, mm 
     CHECK(sample["unit"] == "1");
     // world (x, y, z) -> glTF (x, z, -y): +z up becomes +Y, -y faces the camera (+Z).
     CHECK(sample["root"] == json({1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0}));
-    const json scan = root_of(q(isokit::test::source_path("samples/data/MRbrain.nhdr")) + " --iso 1500 --region 100:140,100:140,40:60");
+    const json scan = root_of(q(isokit::test::source_path("samples/data/MRbrain.nhdr")) +
+                              " --iso 1500 --region 100:140,100:140,40:60");
     CHECK(scan["unit"] == "mm");
     CHECK(scan["root"][0] == 0.001);
     CHECK(scan["root"][9] == 0.001);  // z -> +Y
@@ -82,7 +86,8 @@ TEST_CASE("extract: the glTF root node in metres, +Y up; unit from the file, mm 
     CHECK(f.parts.at(0).root[0] == 0.01);
 }
 
-TEST_CASE("extract --region equals the matching part of the full extraction, normals at the cut included", "[scene-cli]") {
+TEST_CASE("extract --region equals the matching part of the full extraction, normals at the cut included",
+          "[scene-cli]") {
     TempDir dir;
     // Goss alpha 4 with 9 taps reads 4 voxels beyond each grid point: the cut needs the voxels outside.
     const std::string vol = "sample:torus:64x64x32 --noise 0.02 -g goss:4:9 --quiet";
@@ -126,7 +131,8 @@ TEST_CASE("extract --region equals the matching part of the full extraction, nor
     CHECK(missing == 0);
 }
 
-TEST_CASE("extract --largest removes every speck of a noisy sphere and keeps the main body's Euler characteristic", "[scene-cli]") {
+TEST_CASE("extract --largest removes every speck of a noisy sphere and keeps the main body's Euler characteristic",
+          "[scene-cli]") {
     TempDir dir;
     const std::string vol = "sample:sphere:48x48x48 --noise 0.1 --seed 3 --quiet";
     REQUIRE(run_cli("extract " + vol + " -o " + q(dir / "all.ply")).code == 0);

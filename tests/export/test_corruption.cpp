@@ -19,8 +19,8 @@ TEST_CASE("Randomly corrupted files never crash the readers", "[robust]") {
     ascii.ascii = true;
     draco.draco.enabled = true;
     meshopt.meshopt.enabled = true;
-    const std::pair<const char*, ExportOptions> kinds[] = {
-        {"a.ply", {}}, {"b.ply", ascii}, {"c.glb", {}}, {"d.glb", draco}, {"e.glb", meshopt}, {"f.gltf", meshopt}};
+    const std::pair<const char*, ExportOptions> kinds[] = {{"a.ply", {}},    {"b.ply", ascii},   {"c.glb", {}},
+                                                           {"d.glb", draco}, {"e.glb", meshopt}, {"f.gltf", meshopt}};
     std::mt19937 rng(12345);
     int errors = 0, decoded = 0;
     for (const auto& [name, options] : kinds) {
@@ -39,7 +39,8 @@ TEST_CASE("Randomly corrupted files never crash the readers", "[robust]") {
                 ++decoded;
                 REQUIRE(f.mesh.normals.size() == f.mesh.positions.size());
                 for (auto i : f.mesh.indices) REQUIRE(i < f.mesh.positions.size());
-                for (const auto& p : f.mesh.positions) REQUIRE((std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])));
+                for (const auto& p : f.mesh.positions)
+                    REQUIRE((std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])));
             } catch (const Error& e) {
                 ++errors;
                 REQUIRE(std::string(e.what()).find(path) != std::string::npos);

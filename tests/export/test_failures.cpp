@@ -138,7 +138,8 @@ TEST_CASE("Options that do not fit the format are refused with the option named"
     ExportOptions o;
     o.draco.enabled = true;
     CHECK_THROWS_WITH(write_mesh(dir + "/m.ply", m, o), Catch::Contains("Draco compression needs a .gltf or .glb"));
-    CHECK_THROWS_WITH(write_points(dir + "/p.glb", sphere_points(1), o), Catch::Contains("use meshopt for point clouds"));
+    CHECK_THROWS_WITH(write_points(dir + "/p.glb", sphere_points(1), o),
+                      Catch::Contains("use meshopt for point clouds"));
     o.meshopt.enabled = true;
     CHECK_THROWS_WITH(write_mesh(dir + "/m.glb", m, o), Catch::Contains("one of"));
     o = {};

@@ -23,9 +23,7 @@ json glb_json(const std::string& path) {
     return json::parse(b.substr(20, len));
 }
 
-json document(const std::string& path) {
-    return path.ends_with(".glb") ? glb_json(path) : json::parse(slurp(path));
-}
+json document(const std::string& path) { return path.ends_with(".glb") ? glb_json(path) : json::parse(slurp(path)); }
 
 double max_angle(const TriangleMesh& a, const TriangleMesh& b) {
     double worst = 0;
@@ -143,7 +141,8 @@ TEST_CASE("Draco: KHR_draco_mesh_compression, decoded by draco and by tinygltf",
         const json d = document(dir + name);
         CHECK(d["extensionsUsed"] == json::array({"KHR_draco_mesh_compression"}));
         CHECK(d["extensionsRequired"] == json::array({"KHR_draco_mesh_compression"}));
-        CHECK(d["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"].contains("NORMAL"));
+        CHECK(d["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"].contains(
+            "NORMAL"));
         const TriangleMesh r = read_mesh(dir + name);
         CHECK(r.positions.size() == d["accessors"][0]["count"].get<std::size_t>());
         CHECK(r.indices.size() == m.indices.size());
@@ -152,7 +151,8 @@ TEST_CASE("Draco: KHR_draco_mesh_compression, decoded by draco and by tinygltf",
         // 14 position bits over an extent of 6: half a step is 6 / 16383 / 2 per axis.
         CHECK(worst <= std::sqrt(3.0) * 6.0 / 16383 / 2 * 1.01);
         double worst_angle = 0;
-        for (std::size_t i = 0; i < match.size(); ++i) worst_angle = std::max(worst_angle, angle_deg(r.normals[i], m.normals[match[i]]));
+        for (std::size_t i = 0; i < match.size(); ++i)
+            worst_angle = std::max(worst_angle, angle_deg(r.normals[i], m.normals[match[i]]));
         // 12 normal bits: documented bound 0.1 degrees (BENCHMARKS.md measures the maximum).
         CHECK(worst_angle < 0.1);
     }
@@ -190,7 +190,8 @@ TEST_CASE("meshopt: EXT_meshopt_compression + KHR_mesh_quantization for meshes a
         for (std::size_t t = 0; t < m.indices.size(); t += 3) {
             const std::uint32_t* a = &m.indices[t];
             const std::uint32_t* b = &r.indices[t];
-            const bool same = (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) || (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) ||
+            const bool same = (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) ||
+                              (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) ||
                               (a[0] == b[2] && a[1] == b[0] && a[2] == b[1]);
             if (!same) FAIL("triangle " << t / 3 << " differs");
         }
@@ -209,7 +210,8 @@ TEST_CASE("meshopt: EXT_meshopt_compression + KHR_mesh_quantization for meshes a
     CHECK(f.points);
     REQUIRE(f.mesh.normals.size() == pc.normals.size());
     double worst = 0;
-    for (std::size_t i = 0; i < pc.normals.size(); ++i) worst = std::max(worst, angle_deg(f.mesh.normals[i], pc.normals[i]));
+    for (std::size_t i = 0; i < pc.normals.size(); ++i)
+        worst = std::max(worst, angle_deg(f.mesh.normals[i], pc.normals[i]));
     CHECK(worst < 1.0);
 }
 
@@ -255,8 +257,7 @@ TEST_CASE("glTF malformed files throw Error naming the file", "[gltf][robust]") 
         {"bad json", "{\"asset\": {\"version\": \"2.0\"}, "},
         {"no asset", "{}"},
         {"version 1", "{\"asset\": {\"version\": \"1.0\"}}"},
-        {"missing buffer file",
-         R"({"asset":{"version":"2.0"},"buffers":[{"uri":"nothere.bin","byteLength":12}]})"},
+        {"missing buffer file", R"({"asset":{"version":"2.0"},"buffers":[{"uri":"nothere.bin","byteLength":12}]})"},
         {"accessor past view",
          R"({"asset":{"version":"2.0"},"buffers":[{"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAA","byteLength":12}],
             "bufferViews":[{"buffer":0,"byteLength":12}],"accessors":[{"bufferView":0,"componentType":5126,"count":2,"type":"VEC3"}],
@@ -304,11 +305,13 @@ TEST_CASE("glTF malformed files throw Error naming the file", "[gltf][robust]") 
     spit(dir + "/unsigned.gltf", indexed(R"("componentType":5123)"));
     CHECK(read_mesh(dir + "/unsigned.gltf").indices == std::vector<std::uint32_t>{0, 0, 0});
     spit(dir + "/signed.gltf", indexed(R"("componentType":5122)"));
-    CHECK_THROWS_WITH(read_mesh(dir + "/signed.gltf"), Catch::Contains("signed.gltf") && Catch::Contains("componentType 5122"));
+    CHECK_THROWS_WITH(read_mesh(dir + "/signed.gltf"),
+                      Catch::Contains("signed.gltf") && Catch::Contains("componentType 5122"));
     // Integer fields written as huge floats (fuzz_gltf: componentType 5.1e68) are refused, not
     // converted.
     spit(dir + "/floaty.gltf", indexed(R"("componentType":5.12622e68)"));
-    CHECK_THROWS_WITH(read_mesh(dir + "/floaty.gltf"), Catch::Contains("floaty.gltf") && Catch::Contains("componentType"));
+    CHECK_THROWS_WITH(read_mesh(dir + "/floaty.gltf"),
+                      Catch::Contains("floaty.gltf") && Catch::Contains("componentType"));
     std::string mode = indexed(R"("componentType":5123)");
     mode.replace(mode.find(R"("indices":1)"), 11, R"("indices":1,"mode":1e300)");
     spit(dir + "/mode.gltf", mode);
@@ -319,5 +322,6 @@ TEST_CASE("glTF malformed files throw Error naming the file", "[gltf][robust]") 
     spit(dir + "/child.gltf", child);
     CHECK_THROWS_WITH(read_mesh(dir + "/child.gltf"), Catch::Contains("child.gltf") && Catch::Contains("children"));
     spit(dir + "/normalized.gltf", indexed(R"("componentType":5123,"normalized":true)"));
-    CHECK_THROWS_WITH(read_mesh(dir + "/normalized.gltf"), Catch::Contains("normalized.gltf") && Catch::Contains("normalized"));
+    CHECK_THROWS_WITH(read_mesh(dir + "/normalized.gltf"),
+                      Catch::Contains("normalized.gltf") && Catch::Contains("normalized"));
 }

@@ -105,10 +105,11 @@ TEST_CASE("PLY empty mesh and empty point cloud are valid files", "[ply][empty]"
 
 TEST_CASE("PLY from other tools: big-endian doubles, quads, extra properties and elements", "[ply]") {
     const std::string dir = scratch("ply_foreign");
-    std::string s = "ply\r\nformat binary_big_endian 1.0\r\nobj_info made by hand\r\nelement vertex 4\r\n"
-                    "property double x\r\nproperty double y\r\nproperty double z\r\nproperty uchar red\r\n"
-                    "element face 1\r\nproperty uchar flags\r\nproperty list int short vertex_index\r\n"
-                    "element edge 1\r\nproperty int a\r\nproperty int b\r\nend_header\r\n";
+    std::string s =
+        "ply\r\nformat binary_big_endian 1.0\r\nobj_info made by hand\r\nelement vertex 4\r\n"
+        "property double x\r\nproperty double y\r\nproperty double z\r\nproperty uchar red\r\n"
+        "element face 1\r\nproperty uchar flags\r\nproperty list int short vertex_index\r\n"
+        "element edge 1\r\nproperty int a\r\nproperty int b\r\nend_header\r\n";
     auto be = [&](const void* p, int n) {
         const auto* b = static_cast<const char*>(p);
         for (int k = n - 1; k >= 0; --k) s += b[k];
@@ -135,8 +136,9 @@ TEST_CASE("PLY from other tools: big-endian doubles, quads, extra properties and
 
     // The same with the index list as the face's only property (the reader's direct path), a
     // pentagon among the quads, and then a binary face of two vertices, which is refused.
-    std::string t = "ply\nformat binary_big_endian 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
-                    "property float z\nelement face 2\nproperty list uchar uint vertex_indices\nend_header\n";
+    std::string t =
+        "ply\nformat binary_big_endian 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 2\nproperty list uchar uint vertex_indices\nend_header\n";
     s.swap(t);
     const float xyz5[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 0.5f, 0}};
     for (auto& v : xyz5)
@@ -156,7 +158,8 @@ TEST_CASE("PLY from other tools: big-endian doubles, quads, extra properties and
     s += char(2);
     for (std::uint32_t i : {0u, 1u}) be(&i, 4);
     spit(dir + "/two.ply", s);
-    CHECK_THROWS_WITH(read_mesh(dir + "/two.ply"), Catch::Contains("two.ply") && Catch::Contains("face 0 has 2 vertices"));
+    CHECK_THROWS_WITH(read_mesh(dir + "/two.ply"),
+                      Catch::Contains("two.ply") && Catch::Contains("face 0 has 2 vertices"));
 }
 
 TEST_CASE("PLY malformed files throw Error naming the file", "[ply][robust]") {
@@ -177,26 +180,34 @@ TEST_CASE("PLY malformed files throw Error naming the file", "[ply][robust]") {
         {"no end_header", "ply\nformat ascii 1.0\nelement vertex 1\n"},
         {"bad format", "ply\nformat binary_middle_endian 1.0\nend_header\n"},
         {"bad type", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n"},
-        {"huge count", "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float x\n"
-                       "property float y\nproperty float z\nend_header\n"},
+        {"huge count",
+         "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\n"},
         {"index out of range", bad_index},
-        {"ascii garbage", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                          "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n1 2 x 0 0 1\n"},
-        {"ascii nan", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                      "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n1 2 nan 0 0 1\n"},
+        {"ascii garbage",
+         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+         "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n1 2 x 0 0 1\n"},
+        {"ascii nan",
+         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+         "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n1 2 nan 0 0 1\n"},
         // List lengths that must not drive a loop (fuzz_ply: 2.2e49 in an extra element).
-        {"huge list length", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
-                             "element edge 1\nproperty list uchar int v\nend_header\n0 0 0\n2.2e49 1\n"},
-        {"fractional list length", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                                   "property float z\nelement edge 1\nproperty list uchar int v\nend_header\n0 0 0\n1.5 1\n"},
-        {"huge index", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                       "element face 1\nproperty uchar flag\nproperty list uchar int vertex_indices\nend_header\n"
-                       "0 0 0\n1 0 0\n0 1 0\n0 3 0 1 1e124\n"},
-        {"nan index", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                      "element face 1\nproperty uchar flag\nproperty list uchar int vertex_indices\nend_header\n"
-                      "0 0 0\n1 0 0\n0 1 0\n0 3 0 1 nan\n"},
-        {"two-vertex face", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
-                            "element face 1\nproperty list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n2 0 1\n"},
+        {"huge list length",
+         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+         "element edge 1\nproperty list uchar int v\nend_header\n0 0 0\n2.2e49 1\n"},
+        {"fractional list length",
+         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+         "property float z\nelement edge 1\nproperty list uchar int v\nend_header\n0 0 0\n1.5 1\n"},
+        {"huge index",
+         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+         "element face 1\nproperty uchar flag\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0\n1 0 0\n0 1 0\n0 3 0 1 1e124\n"},
+        {"nan index",
+         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+         "element face 1\nproperty uchar flag\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0\n1 0 0\n0 1 0\n0 3 0 1 nan\n"},
+        {"two-vertex face",
+         "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+         "element face 1\nproperty list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n2 0 1\n"},
     };
     for (const Case& c : cases) {
         INFO(c.name);

@@ -107,7 +107,8 @@ TEST_CASE("write_scene: TEXCOORD_0, TANGENT and a normal map, plain, Draco and m
             CHECK(mt["normalTexture"]["index"] == 0);
             CHECK(mt["normalTexture"]["texCoord"] == 0);
             CHECK(mt["normalTexture"]["scale"] == 1);
-            CHECK(d["samplers"][0] == json({{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}));
+            CHECK(d["samplers"][0] ==
+                  json({{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}));
             if (std::string(ext) == ".glb") {
                 CHECK(d["images"][0]["mimeType"] == "image/png");
                 CHECK(d["images"][0].contains("bufferView"));
@@ -135,11 +136,14 @@ TEST_CASE("write_scene: TEXCOORD_0, TANGENT and a normal map, plain, Draco and m
                 }
             }
             // Plain: exact. Draco: 14 bits over the [0, 1] range. meshopt: normalized u16.
-            const double uv_tol = std::string(kind) == "plain" ? 0 : std::string(kind) == "draco" ? 0.5 / 16383 * 1.01 : 0.5 / 65535 * 1.01;
+            const double uv_tol = std::string(kind) == "plain"   ? 0
+                                  : std::string(kind) == "draco" ? 0.5 / 16383 * 1.01
+                                                                 : 0.5 / 65535 * 1.01;
             double worst_uv = 0, worst_t = 0;
             for (std::size_t k = 0; k < match.size(); ++k) {
                 const std::size_t i = match[k];
-                worst_uv = std::max({worst_uv, double(std::abs(p.texcoords[k][0] - uv[i][0])), double(std::abs(p.texcoords[k][1] - uv[i][1]))});
+                worst_uv = std::max({worst_uv, double(std::abs(p.texcoords[k][0] - uv[i][0])),
+                                     double(std::abs(p.texcoords[k][1] - uv[i][1]))});
                 worst_t = std::max(worst_t, angle_deg({p.tangents[k][0], p.tangents[k][1], p.tangents[k][2]},
                                                       {tangents[i][0], tangents[i][1], tangents[i][2]}));
                 REQUIRE(p.tangents[k][3] == tangents[i][3]);  // w exactly +-1

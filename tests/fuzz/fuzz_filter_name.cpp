@@ -13,8 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         spec = parse_filter(text);
     } catch (const Error& e) {
         // The message quotes the text, so a text starting with NUL reads as empty through what().
-        if (std::string_view(e.what()).empty() && (text.empty() || text[0] != '\0'))
-            fuzz::fail("empty error message");
+        if (std::string_view(e.what()).empty() && (text.empty() || text[0] != '\0')) fuzz::fail("empty error message");
         return 0;
     }
     const std::string name = filter_name(spec);

@@ -14,8 +14,9 @@
 
 namespace {
 
-constexpr double kSpacings[8] = {1.0, 0.5, 2.5, 0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
-                                 std::numeric_limits<double>::infinity(), 1e-300};
+constexpr double kSpacings[8] = {
+    1.0,   0.5, 2.5, 0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+    1e-300};
 
 std::uint32_t u32_at(const std::uint8_t* p) {
     return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[3]} << 24;

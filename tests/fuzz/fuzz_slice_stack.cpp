@@ -62,7 +62,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (c == '/') c = '_';
         pattern = dir + "/" + text;
     }
-    fuzz::read_and_check(
-        [&] { return read_slice_stack(pattern, first, last, raw, ReadOptions{fuzz::max_bytes}); });
+    fuzz::read_and_check([&] { return read_slice_stack(pattern, first, last, raw, ReadOptions{fuzz::max_bytes}); });
     return 0;
 }

@@ -9,15 +9,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     try {
         (void)parse_voxel_type(text, "--type");
-    } catch (const Error&) {
-    }
+    } catch (const Error&) {}
     SampleSpec spec;
     try {
         spec = parse_sample_spec(text);
     } catch (const Error& e) {
         // The message quotes the text, so a text starting with NUL reads as empty through what().
-        if (std::string_view(e.what()).empty() && (text.empty() || text[0] != '\0'))
-            fuzz::fail("empty error message");
+        if (std::string_view(e.what()).empty() && (text.empty() || text[0] != '\0')) fuzz::fail("empty error message");
         return 0;
     }
     if (!is_sample_spec(text)) fuzz::fail("parse_sample_spec accepted text that is_sample_spec rejects");

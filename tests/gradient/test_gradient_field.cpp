@@ -13,8 +13,8 @@
 using namespace isokit;
 
 namespace {
-const char* kAllFilters[] = {"central", "goss", "goss:0:3", "goss:8:11", "goss:4:33", "sobel", "zucker-hummel",
-                             "farid5", "farid7", "goss:4:7+s1"};
+const char* kAllFilters[] = {"central", "goss",          "goss:0:3", "goss:8:11", "goss:4:33",
+                             "sobel",   "zucker-hummel", "farid5",   "farid7",    "goss:4:7+s1"};
 
 template <class T>
 Volume filled(Dims dims, Vec3 spacing, const std::function<double(const Vec3&)>& f) {
@@ -33,7 +33,8 @@ Volume filled(Dims dims, Vec3 spacing, const std::function<double(const Vec3&)>&
 TEST_CASE("every normalised filter is exact on a linear function, in physical units, any spacing") {
     const Vec3 a{0.7, -1.3, 2.1};
     const auto linear = [&](const Vec3& p) { return 5.0 + dot(a, p); };
-    for (Vec3 spacing : {Vec3{1, 1, 1}, Vec3{1, 1, 4}, Vec3{1e-3, 1e-3, 1e-3}, Vec3{1e3, 1e3, 1e3}, Vec3{0.5, 2, 1e3}}) {
+    for (Vec3 spacing :
+         {Vec3{1, 1, 1}, Vec3{1, 1, 4}, Vec3{1e-3, 1e-3, 1e-3}, Vec3{1e3, 1e3, 1e3}, Vec3{0.5, 2, 1e3}}) {
         const Volume v = filled<double>({36, 36, 36}, spacing, linear);
         for (const char* name : kAllFilters) {
             INFO(name << ", spacing " << spacing[0] << " x " << spacing[1] << " x " << spacing[2]);
@@ -126,7 +127,8 @@ TEST_CASE("a constant region has exactly zero gradient") {
 
 TEST_CASE("values at the type limits do not overflow") {
     SECTION("u16 0 / 65535 step") {
-        const Volume v = filled<std::uint16_t>({8, 8, 8}, {1, 1, 1}, [](const Vec3& p) { return p[0] > 2 ? 65535.0 : 0.0; });
+        const Volume v =
+            filled<std::uint16_t>({8, 8, 8}, {1, 1, 1}, [](const Vec3& p) { return p[0] > 2 ? 65535.0 : 0.0; });
         for (const char* name : kAllFilters) {
             const Vec3 g = GradientField(v, make_filter(parse_filter(name))).at_grid(4, 4, 4);
             INFO(name);

@@ -34,10 +34,18 @@ TEST_CASE("center difference is [1/2, 0, -1/2]") { require_taps(central_differen
 
 TEST_CASE("Goss filter reproduces the paper's printed coefficients (M = 6)") {
     // Figure 2: plain truncation; figures 5-7: the Kaiser-windowed filters.
-    SECTION("truncated, alpha = 0") { require_taps(goss(6, 0, false), {1.0 / 3, -0.5, 1, 0, -1, 0.5, -1.0 / 3}, 1e-12); }
-    SECTION("alpha = 4") { require_taps(goss(6, 4, false), {0.1086, -0.3167, 0.8964, 0, -0.8964, 0.3167, -0.1086}, 0.5e-4); }
-    SECTION("alpha = 8") { require_taps(goss(6, 8, false), {0.0276, -0.1845, 0.7888, 0, -0.7888, 0.1845, -0.0276}, 0.5e-4); }
-    SECTION("alpha = 16") { require_taps(goss(6, 16, false), {0.0018, -0.0631, 0.6116, 0, -0.6116, 0.0631, -0.0018}, 0.5e-4); }
+    SECTION("truncated, alpha = 0") {
+        require_taps(goss(6, 0, false), {1.0 / 3, -0.5, 1, 0, -1, 0.5, -1.0 / 3}, 1e-12);
+    }
+    SECTION("alpha = 4") {
+        require_taps(goss(6, 4, false), {0.1086, -0.3167, 0.8964, 0, -0.8964, 0.3167, -0.1086}, 0.5e-4);
+    }
+    SECTION("alpha = 8") {
+        require_taps(goss(6, 8, false), {0.0276, -0.1845, 0.7888, 0, -0.7888, 0.1845, -0.0276}, 0.5e-4);
+    }
+    SECTION("alpha = 16") {
+        require_taps(goss(6, 16, false), {0.0018, -0.0631, 0.6116, 0, -0.6116, 0.0631, -0.0018}, 0.5e-4);
+    }
 }
 
 TEST_CASE("the Kaiser window taken literally (N = M + 1) does not give the printed taps") {
@@ -65,8 +73,8 @@ TEST_CASE("normalised kernels give the exact slope of a linear ramp") {
 }
 
 TEST_CASE("Goss taps are finite, odd-symmetric and normalised for every alpha, up to DBL_MAX") {
-    const std::vector<double> alphas{0.0, 1e-300, 1e-10, 0.5, 4, 100, 699, 700, 701, 712, 713, 714, 1e3,
-                                     1e4, 1e5, 1e10, 1e100, 1e300, DBL_MAX};
+    const std::vector<double> alphas{0.0, 1e-300, 1e-10, 0.5, 4,   100,  699,   700,   701,    712,
+                                     713, 714,    1e3,   1e4, 1e5, 1e10, 1e100, 1e300, DBL_MAX};
     for (int M : {2, 4, 6, 8, 16, 32, 64})
         for (double alpha : alphas) {
             INFO("M = " << M << ", alpha = " << alpha);
@@ -106,12 +114,15 @@ TEST_CASE("as alpha grows the normalised Goss kernel converges to the center dif
         previous = dist;
         if (alpha >= 1e3) CHECK(dist < 1e-6);
     }
-    require_taps(goss(64, 1e300), [] {
-        std::vector<double> t(65, 0.0);
-        t[31] = 0.5;
-        t[33] = -0.5;
-        return t;
-    }(), 0);
+    require_taps(
+        goss(64, 1e300),
+        [] {
+            std::vector<double> t(65, 0.0);
+            t[31] = 0.5;
+            t[33] = -0.5;
+            return t;
+        }(),
+        0);
 }
 
 TEST_CASE("log I0 is finite and accurate across the overflow point of I0") {

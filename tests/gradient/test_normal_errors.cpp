@@ -18,11 +18,16 @@ TEST_CASE("normal_errors: angles against -gradient, unmeasured where the gradien
     const double inf = std::numeric_limits<double>::infinity();
     const GradientFunction reference = [&](const Vec3& p) -> Vec3 {
         switch (static_cast<int>(p[0])) {
-            case 0: return {0, 0, -2};   // normal (0, 0, 1): 0 degrees
-            case 1: return {0, -3, 0};   // normal (0, 1, 0): 90 degrees
-            case 2: return {0, 0, 0};    // vanished: no reference normal
-            case 3: return {1, 0, 0};    // normal (-1, 0, 0): 180 degrees
-            default: return {inf, 0, 0}; // not finite: no reference normal
+            case 0:
+                return {0, 0, -2};  // normal (0, 0, 1): 0 degrees
+            case 1:
+                return {0, -3, 0};  // normal (0, 1, 0): 90 degrees
+            case 2:
+                return {0, 0, 0};  // vanished: no reference normal
+            case 3:
+                return {1, 0, 0};  // normal (-1, 0, 0): 180 degrees
+            default:
+                return {inf, 0, 0};  // not finite: no reference normal
         }
     };
     const NormalErrors e = normal_errors(positions, normals, reference, 1);

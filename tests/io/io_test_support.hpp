@@ -53,9 +53,7 @@ inline std::string read_file(const std::string& path) {
     return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-inline std::string bytes_of(const void* data, std::size_t n) {
-    return std::string(static_cast<const char*>(data), n);
-}
+inline std::string bytes_of(const void* data, std::size_t n) { return std::string(static_cast<const char*>(data), n); }
 
 // A gzip stream of `bytes`, taken from the body of a gzip NRRD written by write_nrrd.
 inline std::string gzip_of(const std::string& bytes, const std::string& scratch) {

@@ -23,8 +23,9 @@ const std::string head = "ObjectType = Image\nNDims = 3\nDimSize = 3 2 2\nElemen
 
 TEST_CASE("MetaImage LOCAL data, both byte-order keys, spacing and origin", "[metaimage]") {
     TempDir dir;
-    write_file(dir.file("le.mha"), head + "ElementSpacing = 0.5 0.75 2\nOffset = 1 2 3\n"
-                                          "BinaryDataByteOrderMSB = False\nElementDataFile = LOCAL\n" +
+    write_file(dir.file("le.mha"), head +
+                                       "ElementSpacing = 0.5 0.75 2\nOffset = 1 2 3\n"
+                                       "BinaryDataByteOrderMSB = False\nElementDataFile = LOCAL\n" +
                                        voxels_i16(Endian::little));
     Volume v = read_volume(dir.file("le.mha"));
     CHECK(v.type() == VoxelType::i16);
@@ -33,14 +34,18 @@ TEST_CASE("MetaImage LOCAL data, both byte-order keys, spacing and origin", "[me
     CHECK(v.origin == Vec3{1, 2, 3});
     CHECK(v.value(0, 0, 0) == -5 * 257);
     CHECK(v.value(2, 1, 1) == 6 * 257);
-    write_file(dir.file("be.mha"), head + "ElementSize = 4 5 6\nPosition = -1 -2 -3\nElementByteOrderMSB = True\n"
-                                          "ElementDataFile = LOCAL\n" + voxels_i16(Endian::big));
+    write_file(dir.file("be.mha"), head +
+                                       "ElementSize = 4 5 6\nPosition = -1 -2 -3\nElementByteOrderMSB = True\n"
+                                       "ElementDataFile = LOCAL\n" +
+                                       voxels_i16(Endian::big));
     v = read_volume(dir.file("be.mha"));
     CHECK(v.spacing == Vec3{4, 5, 6});  // ElementSize when ElementSpacing is absent
     CHECK(v.origin == Vec3{-1, -2, -3});
     CHECK(v.value(2, 1, 1) == 6 * 257);
-    write_file(dir.file("crlf.mha"), "NDims = 2\r\nDimSize = 6 2\r\nElementType = MET_SHORT\r\nOrigin = 7 8\r\n"
-                                     "ElementDataFile = LOCAL\r\n" + voxels_i16(Endian::little));
+    write_file(dir.file("crlf.mha"),
+               "NDims = 2\r\nDimSize = 6 2\r\nElementType = MET_SHORT\r\nOrigin = 7 8\r\n"
+               "ElementDataFile = LOCAL\r\n" +
+                   voxels_i16(Endian::little));
     v = read_volume(dir.file("crlf.mha"));
     CHECK(v.dims == Dims{6, 2, 1});
     CHECK(v.origin == Vec3{7, 8, 0});
@@ -61,14 +66,16 @@ TEST_CASE("MetaImage separate data file, HeaderSize, compressed data", "[metaima
                                       "\nElementDataFile = LOCAL\n" + zlib);
     CHECK(read_volume(dir.file("z.mha")).value(2, 1, 1) == 6 * 257);
     const std::string gz = test::gzip_of(voxels_i16(Endian::big), dir.file("scratch.nrrd"));
-    write_file(dir.file("g.mha"), head + "ElementByteOrderMSB = True\nCompressedData = True\nElementDataFile = LOCAL\n" + gz);
+    write_file(dir.file("g.mha"),
+               head + "ElementByteOrderMSB = True\nCompressedData = True\nElementDataFile = LOCAL\n" + gz);
     CHECK(read_volume(dir.file("g.mha")).value(2, 1, 1) == 6 * 257);
 
     std::vector<std::string> notes;
     ReadOptions options;
     options.notes = &notes;
-    write_file(dir.file("rot.mha"), head + "TransformMatrix = 0 1 0 -1 0 0 0 0 1\nAnatomicalOrientation = RAI\n"
-                                           "ITK_InputFilterName = MetaImageIO\nElementDataFile = LOCAL\n" +
+    write_file(dir.file("rot.mha"), head +
+                                        "TransformMatrix = 0 1 0 -1 0 0 0 0 1\nAnatomicalOrientation = RAI\n"
+                                        "ITK_InputFilterName = MetaImageIO\nElementDataFile = LOCAL\n" +
                                         voxels_i16(Endian::little));
     // As ITK reads it: row a of the written matrix is the direction of index axis a; LPS world.
     const Volume r = read_metaimage(dir.file("rot.mha"), options);
@@ -79,10 +86,13 @@ TEST_CASE("MetaImage separate data file, HeaderSize, compressed data", "[metaima
                                         voxels_i16(Endian::little));
     CHECK(read_metaimage(dir.file("cor.mha"), options).origin == Vec3{1, 2, 3});
     REQUIRE(notes.size() == 1);
-    CHECK_THAT(notes[0], Catch::Contains("cor.mha") && Catch::Contains("CenterOfRotation") && Catch::Contains("ignored"));
+    CHECK_THAT(notes[0],
+               Catch::Contains("cor.mha") && Catch::Contains("CenterOfRotation") && Catch::Contains("ignored"));
     // ElementSpacing 0 on an axis of one slice reads as 1, as ITK does.
-    write_file(dir.file("slice.mha"), "NDims = 3\nDimSize = 6 2 1\nElementType = MET_SHORT\nElementSpacing = 0.5 2 0\n"
-                                      "ElementDataFile = LOCAL\n" + voxels_i16(Endian::little));
+    write_file(dir.file("slice.mha"),
+               "NDims = 3\nDimSize = 6 2 1\nElementType = MET_SHORT\nElementSpacing = 0.5 2 0\n"
+               "ElementDataFile = LOCAL\n" +
+                   voxels_i16(Endian::little));
     CHECK(read_metaimage(dir.file("slice.mha")).spacing == Vec3{0.5, 2, 1});
 }
 
@@ -108,14 +118,16 @@ TEST_CASE("MetaImage malformed headers are refused naming the file and field", "
            {"ndims.mha", "NDims", "not supported"});
     expect("count.mha", "NDims = 3\nDimSize = 3 2\nElementType = MET_SHORT\n" + local,
            {"count.mha", "DimSize", "expected 3 values"});
-    expect("zero.mha", "NDims = 3\nDimSize = 3 0 2\nElementType = MET_SHORT\n" + local, {"zero.mha", "DimSize", "is 0"});
+    expect("zero.mha", "NDims = 3\nDimSize = 3 0 2\nElementType = MET_SHORT\n" + local,
+           {"zero.mha", "DimSize", "is 0"});
     expect("type.mha", "NDims = 3\nDimSize = 3 2 2\nElementType = MET_RGB\n" + local,
            {"type.mha", "ElementType", "MET_RGB", "unsupported"});
     expect("wide.mha", "NDims = 3\nDimSize = 3 2 2\nElementType = MET_LONG_LONG\n" + local,
            {"wide.mha", "ElementType", "64-bit"});
     expect("channels.mha", head + "ElementNumberOfChannels = 3\n" + local,
            {"channels.mha", "ElementNumberOfChannels", "channels"});
-    expect("object.mha", "ObjectType = Tube\n" + head.substr(head.find('\n') + 1) + local, {"object.mha", "ObjectType", "Tube"});
+    expect("object.mha", "ObjectType = Tube\n" + head.substr(head.find('\n') + 1) + local,
+           {"object.mha", "ObjectType", "Tube"});
     expect("ascii.mha", head + "BinaryData = False\n" + local, {"ascii.mha", "BinaryData", "not supported"});
     expect("bool.mha", head + "ElementByteOrderMSB = Maybe\n" + local, {"bool.mha", "ElementByteOrderMSB", "Maybe"});
     for (const char* bad : {"0", "-2", "nan"})
@@ -134,8 +146,8 @@ TEST_CASE("MetaImage malformed headers are refused naming the file and field", "
            {"csize.mha", "CompressedDataSize", "short"}, test::zlib_stored_of(data));
     expect("overflow.mha", "NDims = 3\nDimSize = 4294967296 4294967296 4294967296\nElementType = MET_UCHAR\n" + local,
            {"overflow.mha", "overflow"});
-    write_file(dir.file("memory.mha"), "NDims = 3\nDimSize = 50 50 50\nElementType = MET_UCHAR\n" + local +
-                                           std::string(50 * 50 * 50, 'x'));
+    write_file(dir.file("memory.mha"),
+               "NDims = 3\nDimSize = 50 50 50\nElementType = MET_UCHAR\n" + local + std::string(50 * 50 * 50, 'x'));
     ReadOptions small;
     small.max_bytes = 1000;
     require_error([&] { read_metaimage(dir.file("memory.mha"), small); }, {"memory.mha", "limit"});

@@ -170,9 +170,9 @@ TEST_CASE("NIfTI-1 scl_slope and scl_inter apply through Volume::value, slope 0 
 
 TEST_CASE("NIfTI-1 types, origin, extensions before vox_offset, 2-D images", "[nifti]") {
     TempDir dir;
-    const std::vector<std::pair<int, VoxelType>> types{{2, VoxelType::u8},    {4, VoxelType::i16}, {8, VoxelType::i32},
-                                                       {16, VoxelType::f32},  {64, VoxelType::f64}, {256, VoxelType::i8},
-                                                       {512, VoxelType::u16}, {768, VoxelType::u32}};
+    const std::vector<std::pair<int, VoxelType>> types{
+        {2, VoxelType::u8},   {4, VoxelType::i16},  {8, VoxelType::i32},   {16, VoxelType::f32},
+        {64, VoxelType::f64}, {256, VoxelType::i8}, {512, VoxelType::u16}, {768, VoxelType::u32}};
     for (const auto& [code, type] : types) {
         NiftiHeader h;
         h.datatype = static_cast<std::int16_t>(code);
@@ -223,7 +223,8 @@ TEST_CASE("NIfTI-1 malformed headers are refused naming the file and field", "[n
     for (int code : {0, 1, 32, 128, 1024, 1280, 1536, 1792, 2048, 2304, 77}) {
         h = {};
         h.datatype = static_cast<std::int16_t>(code);
-        expect("type" + std::to_string(code) + ".nii", h, {"type" + std::to_string(code) + ".nii", "datatype", "not supported"});
+        expect("type" + std::to_string(code) + ".nii", h,
+               {"type" + std::to_string(code) + ".nii", "datatype", "not supported"});
     }
     h = {};
     h.datatype = 1024;

@@ -44,17 +44,34 @@ TEST_CASE("NRRD attached raw data in both byte orders", "[nrrd]") {
 }
 
 TEST_CASE("NRRD accepts every type spelling of the format", "[nrrd]") {
-    const std::vector<std::pair<std::string, VoxelType>> spellings{
-        {"signed char", VoxelType::i8}, {"int8", VoxelType::i8}, {"int8_t", VoxelType::i8},
-        {"uchar", VoxelType::u8}, {"unsigned char", VoxelType::u8}, {"uint8", VoxelType::u8},
-        {"uint8_t", VoxelType::u8}, {"short", VoxelType::i16}, {"short int", VoxelType::i16},
-        {"signed short", VoxelType::i16}, {"signed short int", VoxelType::i16}, {"int16", VoxelType::i16},
-        {"int16_t", VoxelType::i16}, {"ushort", VoxelType::u16}, {"unsigned short", VoxelType::u16},
-        {"unsigned short int", VoxelType::u16}, {"uint16", VoxelType::u16}, {"uint16_t", VoxelType::u16},
-        {"int", VoxelType::i32}, {"signed int", VoxelType::i32}, {"int32", VoxelType::i32},
-        {"int32_t", VoxelType::i32}, {"uint", VoxelType::u32}, {"unsigned int", VoxelType::u32},
-        {"uint32", VoxelType::u32}, {"uint32_t", VoxelType::u32}, {"float", VoxelType::f32},
-        {"double", VoxelType::f64}};
+    const std::vector<std::pair<std::string, VoxelType>> spellings{{"signed char", VoxelType::i8},
+                                                                   {"int8", VoxelType::i8},
+                                                                   {"int8_t", VoxelType::i8},
+                                                                   {"uchar", VoxelType::u8},
+                                                                   {"unsigned char", VoxelType::u8},
+                                                                   {"uint8", VoxelType::u8},
+                                                                   {"uint8_t", VoxelType::u8},
+                                                                   {"short", VoxelType::i16},
+                                                                   {"short int", VoxelType::i16},
+                                                                   {"signed short", VoxelType::i16},
+                                                                   {"signed short int", VoxelType::i16},
+                                                                   {"int16", VoxelType::i16},
+                                                                   {"int16_t", VoxelType::i16},
+                                                                   {"ushort", VoxelType::u16},
+                                                                   {"unsigned short", VoxelType::u16},
+                                                                   {"unsigned short int", VoxelType::u16},
+                                                                   {"uint16", VoxelType::u16},
+                                                                   {"uint16_t", VoxelType::u16},
+                                                                   {"int", VoxelType::i32},
+                                                                   {"signed int", VoxelType::i32},
+                                                                   {"int32", VoxelType::i32},
+                                                                   {"int32_t", VoxelType::i32},
+                                                                   {"uint", VoxelType::u32},
+                                                                   {"unsigned int", VoxelType::u32},
+                                                                   {"uint32", VoxelType::u32},
+                                                                   {"uint32_t", VoxelType::u32},
+                                                                   {"float", VoxelType::f32},
+                                                                   {"double", VoxelType::f64}};
     TempDir dir;
     for (const auto& [spelling, type] : spellings) {
         INFO(spelling);
@@ -80,20 +97,24 @@ TEST_CASE("NRRD detached headers: data file / datafile relative to the header's 
     TempDir dir;
     std::filesystem::create_directory(dir.file("sub"));
     write_file(dir.file("sub/data.raw"), voxels_u16(Endian::big));
-    write_file(dir.file("a.nhdr"), "NRRD0004\ntype: uint16\ndimension: 3\nsizes: 3 2 2\nendian: big\n"
-                                   "encoding: raw\ndata file: sub/data.raw\n");
-    write_file(dir.file("sub/b.nhdr"), "NRRD0005\ntype: uint16\ndimension: 3\nsizes: 3 2 2\nendian: big\n"
-                                       "encoding: raw\ndatafile: ./data.raw\n");
+    write_file(dir.file("a.nhdr"),
+               "NRRD0004\ntype: uint16\ndimension: 3\nsizes: 3 2 2\nendian: big\n"
+               "encoding: raw\ndata file: sub/data.raw\n");
+    write_file(dir.file("sub/b.nhdr"),
+               "NRRD0005\ntype: uint16\ndimension: 3\nsizes: 3 2 2\nendian: big\n"
+               "encoding: raw\ndatafile: ./data.raw\n");
     for (const char* name : {"a.nhdr", "sub/b.nhdr"}) {
         const Volume v = read_volume(dir.file(name));
         CHECK(v.value(1, 0, 0) == 2 + 256);
         CHECK(v.source == dir.file(name));
     }
-    write_file(dir.file("gone.nhdr"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 3 2 2\nencoding: raw\n"
-                                      "data file: nowhere.raw\n");
+    write_file(dir.file("gone.nhdr"),
+               "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 3 2 2\nencoding: raw\n"
+               "data file: nowhere.raw\n");
     require_error([&] { read_nrrd(dir.file("gone.nhdr")); }, {"gone.nhdr", "data file", "nowhere.raw", "cannot open"});
-    write_file(dir.file("list.nhdr"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 3 2 2\nencoding: raw\n"
-                                      "data file: LIST\nx.raw\n");
+    write_file(dir.file("list.nhdr"),
+               "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 3 2 2\nencoding: raw\n"
+               "data file: LIST\nx.raw\n");
     require_error([&] { read_nrrd(dir.file("list.nhdr")); }, {"list.nhdr", "data file", "not supported"});
 }
 
@@ -105,36 +126,44 @@ TEST_CASE("NRRD gzip encoding, byte skip and line skip", "[nrrd]") {
 
     // byte skip counts inflated bytes for gzip
     const std::string gz_skip = test::gzip_of("abcd" + voxels_u16(Endian::little), dir.file("scratch.nrrd"));
-    write_file(dir.file("gzskip.nrrd"),
-               header("type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\nencoding: gz\nbyte skip: 4\n") + gz_skip);
+    write_file(
+        dir.file("gzskip.nrrd"),
+        header("type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\nencoding: gz\nbyte skip: 4\n") + gz_skip);
     CHECK(read_nrrd(dir.file("gzskip.nrrd")).value(0, 0, 0) == 1);
 
     write_file(dir.file("d.raw"), "line one\nline two\nXY" + voxels_u16(Endian::little));
-    write_file(dir.file("skips.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
-                                       "encoding: raw\nline skip: 2\nbyte skip: 2\ndata file: d.raw\n");
+    write_file(dir.file("skips.nhdr"),
+               "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+               "encoding: raw\nline skip: 2\nbyte skip: 2\ndata file: d.raw\n");
     CHECK(read_nrrd(dir.file("skips.nhdr")).value(2, 1, 1) == 12 + 256 * 11);
-    write_file(dir.file("end.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
-                                     "encoding: raw\nbyteskip: -1\ndata file: d.raw\n");
+    write_file(dir.file("end.nhdr"),
+               "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+               "encoding: raw\nbyteskip: -1\ndata file: d.raw\n");
     CHECK(read_nrrd(dir.file("end.nhdr")).value(0, 0, 0) == 1);
     // gzip with line skip: lines of the file before the stream (as teem reads them) ...
     write_file(dir.file("gzl.raw.gz"), "text line\nanother\n" + gz);
-    write_file(dir.file("gzlines.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
-                                         "encoding: gzip\nline skip: 2\ndata file: gzl.raw.gz\n");
+    write_file(dir.file("gzlines.nhdr"),
+               "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+               "encoding: gzip\nline skip: 2\ndata file: gzl.raw.gz\n");
     CHECK(read_nrrd(dir.file("gzlines.nhdr")).value(2, 1, 1) == 12 + 256 * 11);
     // ... and byte skip -1: the voxels are the last bytes of the inflated stream (a NRRD header
     // over a .nii.gz, whose stream starts with the NIfTI header).
-    write_file(dir.file("tail.gz"), test::gzip_of(std::string(352, 'h') + voxels_u16(Endian::little), dir.file("scratch.nrrd")));
-    write_file(dir.file("tail.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
-                                      "encoding: gzip\nbyte skip: -1\ndata file: tail.gz\n");
+    write_file(dir.file("tail.gz"),
+               test::gzip_of(std::string(352, 'h') + voxels_u16(Endian::little), dir.file("scratch.nrrd")));
+    write_file(dir.file("tail.nhdr"),
+               "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+               "encoding: gzip\nbyte skip: -1\ndata file: tail.gz\n");
     const Volume tail = read_nrrd(dir.file("tail.nhdr"));
     CHECK(tail.value(0, 0, 0) == 1);
     CHECK(tail.value(2, 1, 1) == 12 + 256 * 11);
     write_file(dir.file("short.gz"), test::gzip_of("abc", dir.file("scratch.nrrd")));
-    write_file(dir.file("short.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
-                                       "encoding: gzip\nbyte skip: -1\ndata file: short.gz\n");
+    write_file(dir.file("short.nhdr"),
+               "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+               "encoding: gzip\nbyte skip: -1\ndata file: short.gz\n");
     require_error([&] { read_nrrd(dir.file("short.nhdr")); }, {"short.nhdr", "short", "inflates to 3 bytes"});
-    write_file(dir.file("lines.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
-                                       "encoding: raw\nline skip: 9\ndata file: d.raw\n");
+    write_file(dir.file("lines.nhdr"),
+               "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 3 2 2\nendian: little\n"
+               "encoding: raw\nline skip: 9\ndata file: d.raw\n");
     require_error([&] { read_nrrd(dir.file("lines.nhdr")); }, {"lines.nhdr", "line skip", "lines"});
 }
 
@@ -150,8 +179,9 @@ TEST_CASE("NRRD ascii and hex encodings", "[nrrd]") {
     CHECK(a.value(2, 1, 1) == 12 + 256 * 11);
     // Detached, with line skip and floats in several spellings.
     write_file(dir.file("f.txt"), "# a comment line\n-1.5 +2 3e2 .25\n-0 1e-3\n");
-    write_file(dir.file("f.nhdr"), "NRRD0004\ntype: float\ndimension: 3\nsizes: 3 2 1\nencoding: text\n"
-                                   "line skip: 1\ndata file: f.txt\n");
+    write_file(dir.file("f.nhdr"),
+               "NRRD0004\ntype: float\ndimension: 3\nsizes: 3 2 1\nencoding: text\n"
+               "line skip: 1\ndata file: f.txt\n");
     const Volume f = read_nrrd(dir.file("f.nhdr"));
     CHECK(f.value(0, 0, 0) == -1.5);
     CHECK(f.value(1, 0, 0) == 2);
@@ -161,8 +191,10 @@ TEST_CASE("NRRD ascii and hex encodings", "[nrrd]") {
     // hex: two digits per byte in the header's byte order, white space between pairs allowed.
     std::string hex;
     const char* digits = "0123456789aBcDeF";
-    for (unsigned char c : voxels_u16(Endian::big)) hex += std::string{digits[c >> 4], digits[c & 15]} + (c % 5 ? "" : "\n ");
-    write_file(dir.file("h.nrrd"), header("type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: big\nencoding: hex\n") + hex);
+    for (unsigned char c : voxels_u16(Endian::big))
+        hex += std::string{digits[c >> 4], digits[c & 15]} + (c % 5 ? "" : "\n ");
+    write_file(dir.file("h.nrrd"),
+               header("type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: big\nencoding: hex\n") + hex);
     const Volume h = read_nrrd(dir.file("h.nrrd"));
     CHECK(h.value(0, 0, 0) == 1);
     CHECK(h.value(2, 1, 1) == 12 + 256 * 11);
@@ -184,11 +216,13 @@ TEST_CASE("NRRD ascii and hex encodings", "[nrrd]") {
     const std::string hexf = "type: ushort\ndimension: 3\nsizes: 3 2 2\nendian: big\nencoding: hex\n";
     expect("hexfew.nrrd", hexf, hex.substr(0, hex.size() - 4), {"hexfew.nrrd", "short"});
     expect("hexbad.nrrd", hexf, "zz" + hex, {"hexbad.nrrd", "'z'", "not a hex digit"});
-    expect("hexend.nrrd", "type: ushort\ndimension: 3\nsizes: 3 2 2\nencoding: hex\n", hex, {"hexend.nrrd", "endian", "missing"});
+    expect("hexend.nrrd", "type: ushort\ndimension: 3\nsizes: 3 2 2\nencoding: hex\n", hex,
+           {"hexend.nrrd", "endian", "missing"});
     // A long ascii file streams through the reader's blocks: 200,000 values across many 64 KiB reads.
     std::string many;
     for (int i = 0; i < 200000; ++i) many += std::to_string(i % 65536) + (i % 17 ? " " : "\n");
-    write_file(dir.file("many.nrrd"), header("type: ushort\ndimension: 3\nsizes: 100 100 20\nencoding: ascii\n") + many);
+    write_file(dir.file("many.nrrd"),
+               header("type: ushort\ndimension: 3\nsizes: 100 100 20\nencoding: ascii\n") + many);
     const Volume m = read_nrrd(dir.file("many.nrrd"));
     CHECK(m.value(99, 99, 19) == 199999 % 65536);
     CHECK(m.value(37, 12, 5) == (37 + 100 * 12 + 10000 * 5) % 65536);
@@ -204,7 +238,8 @@ TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2
     write_file(dir.file("space.nrrd"),
                header("type: ushort\ndimension: 3\nspace: RAS\nsizes: 3 2 2\n"
                       "space directions: (0.5,0,0) (0, 1.5, 0) (0,0,3)\nspace origin: (1,-2,3.5)\n"
-                      "endian: little\nencoding: raw\n") + data);
+                      "endian: little\nencoding: raw\n") +
+                   data);
     Volume v = read_nrrd(dir.file("space.nrrd"), options);
     CHECK(v.spacing == Vec3{0.5, 1.5, 3});
     CHECK(v.origin == Vec3{1, -2, 3.5});
@@ -216,7 +251,8 @@ TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2
     // Rotated 90 degrees about z: spacing = the lengths, directions = the unit vectors (columns).
     write_file(dir.file("rot.nrrd"),
                header("type: ushort\ndimension: 3\nspace dimension: 3\nsizes: 3 2 2\n"
-                      "space directions: (0,2,0) (-1,0,0) (0,0,3)\nendian: little\nencoding: raw\n") + data);
+                      "space directions: (0,2,0) (-1,0,0) (0,0,3)\nendian: little\nencoding: raw\n") +
+                   data);
     v = read_nrrd(dir.file("rot.nrrd"), options);
     CHECK(v.spacing == Vec3{2, 1, 3});
     CHECK(v.directions == Mat3{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}});
@@ -226,7 +262,8 @@ TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2
     // A sheared grid is kept (world = origin + D (index * spacing) for any invertible D) ...
     write_file(dir.file("shear.nrrd"),
                header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\nspace units: \"mm\" \"mm\" \"mm\"\n"
-                      "space directions: (1,0,0) (1,1,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
+                      "space directions: (1,0,0) (1,1,0) (0,0,1)\nendian: little\nencoding: raw\n") +
+                   data);
     v = read_nrrd(dir.file("shear.nrrd"));
     CHECK(v.spacing[1] == Approx(std::sqrt(2.0)));
     CHECK(v.world(0, 1, 0)[0] == Approx(1));
@@ -236,17 +273,19 @@ TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2
     // ... unless its axes are (almost) in one plane, or a long axis has no step.
     write_file(dir.file("flatgrid.nrrd"),
                header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\n"
-                      "space directions: (1,0,0) (1,0.0001,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
+                      "space directions: (1,0,0) (1,0.0001,0) (0,0,1)\nendian: little\nencoding: raw\n") +
+                   data);
     require_error([&] { read_nrrd(dir.file("flatgrid.nrrd")); }, {"flatgrid.nrrd", "space directions", "coplanar"});
     write_file(dir.file("zero.nrrd"),
                header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\n"
-                      "space directions: (1,0,0) (0,0,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
+                      "space directions: (1,0,0) (0,0,0) (0,0,1)\nendian: little\nencoding: raw\n") +
+                   data);
     require_error([&] { read_nrrd(dir.file("zero.nrrd")); }, {"zero.nrrd", "space directions", "zero-length"});
     // LAS is RAS with x mirrored; an axis of one sample may have no step.
-    write_file(dir.file("las.nrrd"),
-               header("type: ushort\ndimension: 3\nspace: left-anterior-superior\nsizes: 6 2 1\n"
-                      "space directions: (2,0,0) (0,3,0) (0,0,0)\nspace origin: (10,20,30)\n"
-                      "endian: little\nencoding: raw\n") + data);
+    write_file(dir.file("las.nrrd"), header("type: ushort\ndimension: 3\nspace: left-anterior-superior\nsizes: 6 2 1\n"
+                                            "space directions: (2,0,0) (0,3,0) (0,0,0)\nspace origin: (10,20,30)\n"
+                                            "endian: little\nencoding: raw\n") +
+                                         data);
     v = read_nrrd(dir.file("las.nrrd"), options);
     CHECK(v.space == "RAS");
     CHECK(v.origin == Vec3{-10, 20, 30});
@@ -256,15 +295,18 @@ TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2
     CHECK_THAT(notes[0], Catch::Contains("las.nrrd") && Catch::Contains("mirrored"));
     write_file(dir.file("none.nrrd"),
                header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\n"
-                      "space directions: none (0,1,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
+                      "space directions: none (0,1,0) (0,0,1)\nendian: little\nencoding: raw\n") +
+                   data);
     require_error([&] { read_nrrd(dir.file("none.nrrd")); }, {"none.nrrd", "space directions", "none"});
     write_file(dir.file("both.nrrd"),
                header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\nspacings: 1 1 1\n"
-                      "space directions: (1,0,0) (0,1,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
+                      "space directions: (1,0,0) (0,1,0) (0,0,1)\nendian: little\nencoding: raw\n") +
+                   data);
     require_error([&] { read_nrrd(dir.file("both.nrrd")); }, {"both.nrrd", "spacings", "only one"});
     write_file(dir.file("vec.nrrd"),
                header("type: ushort\ndimension: 3\nspace: LPS\nsizes: 3 2 2\n"
-                      "space directions: (1,0) (0,1,0) (0,0,1)\nendian: little\nencoding: raw\n") + data);
+                      "space directions: (1,0) (0,1,0) (0,0,1)\nendian: little\nencoding: raw\n") +
+                   data);
     require_error([&] { read_nrrd(dir.file("vec.nrrd")); }, {"vec.nrrd", "space directions", "components"});
 
     // axis mins as teem places samples: cell-centred by default (half a step in), node on the min.
@@ -278,12 +320,14 @@ TEST_CASE("NRRD geometry: space directions, space origin, axis mins, dimension 2
     v = read_nrrd(dir.file("maxs.nrrd"));
     CHECK(v.spacing == Vec3{1, 4, 2});
     CHECK(v.origin == Vec3{0.5, 0, 0});
-    write_file(dir.file("zerospacing.nrrd"),
-               header("type: ushort\ndimension: 3\nsizes: 6 2 1\nspacings: 0.5 2 0\nendian: little\nencoding: raw\n") + data);
+    write_file(
+        dir.file("zerospacing.nrrd"),
+        header("type: ushort\ndimension: 3\nsizes: 6 2 1\nspacings: 0.5 2 0\nendian: little\nencoding: raw\n") + data);
     CHECK(read_nrrd(dir.file("zerospacing.nrrd")).spacing == Vec3{0.5, 2, 1});
 
-    write_file(dir.file("flat.nrrd"),
-               header("type: ushort\ndimension: 2\nsizes: 6 2\nspacings: 0.25 4\nendian: little\nencoding: raw\n") + data);
+    write_file(
+        dir.file("flat.nrrd"),
+        header("type: ushort\ndimension: 2\nsizes: 6 2\nspacings: 0.25 4\nendian: little\nencoding: raw\n") + data);
     v = read_nrrd(dir.file("flat.nrrd"));
     CHECK(v.dims == Dims{6, 2, 1});
     CHECK(v.spacing == Vec3{0.25, 4, 1});
@@ -363,8 +407,9 @@ TEST_CASE("NRRD sizes that overflow, exceed memory or the data are refused befor
                header("type: uchar\ndimension: 3\nsizes: 4294967296 4294967296 2\nencoding: raw\n") + "x");
     require_error([&] { read_nrrd(dir.file("overflow.nrrd")); }, {"overflow.nrrd", "overflow"});
     // 2^21 cubed 2-byte voxels: the voxel count fits, the bytes do not.
-    write_file(dir.file("bytes.nrrd"),
-               header("type: short\ndimension: 3\nsizes: 2097152 2097152 2097152\nendian: little\nencoding: raw\n") + "x");
+    write_file(
+        dir.file("bytes.nrrd"),
+        header("type: short\ndimension: 3\nsizes: 2097152 2097152 2097152\nendian: little\nencoding: raw\n") + "x");
     require_error([&] { read_nrrd(dir.file("bytes.nrrd")); }, {"bytes.nrrd", "overflow"});
     // Complete data, but more than the memory limit allows.
     const std::string big(64 * 64 * 64, '\x07');
@@ -375,7 +420,8 @@ TEST_CASE("NRRD sizes that overflow, exceed memory or the data are refused befor
     CHECK(read_nrrd(dir.file("memory.nrrd")).value(63, 63, 63) == 7);
     // A header promising a huge volume over a tiny file: refused from the file size, nothing allocated.
     write_file(dir.file("huge.nrrd"), header("type: float\ndimension: 3\nsizes: 100000 100000 100000\n"
-                                             "endian: little\nencoding: raw\n") + "tiny");
+                                             "endian: little\nencoding: raw\n") +
+                                          "tiny");
     require_error([&] { read_nrrd(dir.file("huge.nrrd")); }, {"huge.nrrd", "short"});
     // One byte short.
     const std::string data = voxels_u16(Endian::little);
@@ -417,8 +463,8 @@ TEST_CASE("NRRD bad gzip data is refused: garbage, corrupt, truncated, too long,
     require_error([&] { read_nrrd(dir.file("longer.nrrd")); }, {"longer.nrrd", "gzip", "more than"});
 
     // 100 bytes of gzip cannot hold 10^15 voxels: refused from the compressed size, before allocating.
-    write_file(dir.file("bomb.nrrd"), header("type: uchar\ndimension: 3\nsizes: 100000 100000 100000\nencoding: gzip\n") +
-                                          gz);
+    write_file(dir.file("bomb.nrrd"),
+               header("type: uchar\ndimension: 3\nsizes: 100000 100000 100000\nencoding: gzip\n") + gz);
     require_error([&] { read_nrrd(dir.file("bomb.nrrd")); }, {"bomb.nrrd", "cannot inflate"});
 
     // Two concatenated gzip members are one stream.

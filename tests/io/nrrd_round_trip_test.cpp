@@ -36,14 +36,30 @@ Volume patterned(VoxelType type) {
     v.spacing = {0.5, 1.25, 2.6000000000000001};
     v.origin = {-130.42699999999999, 0.1, 1e-300};
     switch (type) {
-        case VoxelType::u8: fill_pattern<std::uint8_t>(v); break;
-        case VoxelType::i8: fill_pattern<std::int8_t>(v); break;
-        case VoxelType::u16: fill_pattern<std::uint16_t>(v); break;
-        case VoxelType::i16: fill_pattern<std::int16_t>(v); break;
-        case VoxelType::u32: fill_pattern<std::uint32_t>(v); break;
-        case VoxelType::i32: fill_pattern<std::int32_t>(v); break;
-        case VoxelType::f32: fill_pattern<float>(v); break;
-        case VoxelType::f64: fill_pattern<double>(v); break;
+        case VoxelType::u8:
+            fill_pattern<std::uint8_t>(v);
+            break;
+        case VoxelType::i8:
+            fill_pattern<std::int8_t>(v);
+            break;
+        case VoxelType::u16:
+            fill_pattern<std::uint16_t>(v);
+            break;
+        case VoxelType::i16:
+            fill_pattern<std::int16_t>(v);
+            break;
+        case VoxelType::u32:
+            fill_pattern<std::uint32_t>(v);
+            break;
+        case VoxelType::i32:
+            fill_pattern<std::int32_t>(v);
+            break;
+        case VoxelType::f32:
+            fill_pattern<float>(v);
+            break;
+        case VoxelType::f64:
+            fill_pattern<double>(v);
+            break;
     }
     return v;
 }

@@ -78,7 +78,8 @@ TEST_CASE("slice stack of MRbrain equals the single-file read", "[slices][sample
     const std::size_t slice = 256 * 256 * 2;
     REQUIRE(whole.size() == 109 * slice);
     // The Stanford archive's own naming: MRbrain.1 .. MRbrain.109.
-    for (int k = 1; k <= 109; ++k) write_file(dir.file("MRbrain." + std::to_string(k)), whole.substr((k - 1) * slice, slice));
+    for (int k = 1; k <= 109; ++k)
+        write_file(dir.file("MRbrain." + std::to_string(k)), whole.substr((k - 1) * slice, slice));
     const Volume stack = read_slice_stack(dir.file("MRbrain.%d"), 1, 109, mrbrain_slice_options());
     const Volume single = read_volume(sample("MRbrain.nhdr"));
     CHECK(stack.dims == single.dims);
@@ -124,8 +125,8 @@ TEST_CASE("slice stacks: missing or short slices and bad patterns are refused", 
     zero.dims = {4, 0, 1};
     require_error([&] { read_slice_stack(dir.file("sl.%d"), 0, 4, zero); }, {"sl.%d", "dimension y is 0"});
 
-    for (const char* bad : {"%s%n", "slice%n", "%s", "%d%d", "nothing", "%5$d", "%ld", "%x", "%1000d", "%.5000d",
-                            "%*d", "%", "end%", "%#d", "%lld"}) {
+    for (const char* bad : {"%s%n", "slice%n", "%s", "%d%d", "nothing", "%5$d", "%ld", "%x", "%1000d", "%.5000d", "%*d",
+                            "%", "end%", "%#d", "%lld"}) {
         INFO(bad);
         require_error([&] { read_slice_stack(dir.file(bad), 0, 4, raw); }, {bad, "slice pattern"});
     }

@@ -16,8 +16,9 @@ TEST_CASE("read_volume dispatches by extension, then by content", "[dispatch]") 
     write_file(dir.file("baseline.dat"), nrrd);
     write_file(dir.file("anatomical.img"), nii);
     write_file(dir.file("kmeans.gz"), niigz);
-    write_file(dir.file("local.txt"), "ObjectType = Image\nNDims = 3\nDimSize = 1 1 2\nElementType = MET_UCHAR\n"
-                                      "ElementDataFile = LOCAL\nab");
+    write_file(dir.file("local.txt"),
+               "ObjectType = Image\nNDims = 3\nDimSize = 1 1 2\nElementType = MET_UCHAR\n"
+               "ElementDataFile = LOCAL\nab");
     CHECK(read_volume(dir.file("UPPER.NRRD")).dims == Dims{256, 256, 51});
     CHECK(read_volume(dir.file("baseline.dat")).dims == Dims{256, 256, 51});
     CHECK(read_volume(dir.file("anatomical.img")).dims == Dims{33, 41, 25});

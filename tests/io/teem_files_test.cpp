@@ -39,5 +39,6 @@ TEST_CASE("teem's attached signed char NRRD without endian field", "[nrrd][teem]
     const Volume v = read_volume(fixture("teem_i8_attached.nrrd"));
     check_geometry(v, VoxelType::i8);
     const auto& c = std::get<std::vector<std::int8_t>>(v.voxels);
-    for (std::size_t i = 0; i < c.size(); ++i) CHECK(static_cast<unsigned char>(c[i]) == static_cast<unsigned char>(i * 37 + 11));
+    for (std::size_t i = 0; i < c.size(); ++i)
+        CHECK(static_cast<unsigned char>(c[i]) == static_cast<unsigned char>(i * 37 + 11));
 }

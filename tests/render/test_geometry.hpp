@@ -25,7 +25,8 @@ inline PointCloud sphere_points(int n, float radius = 1.0f) {
     for (int i = 0; i < n; ++i) {
         const double z = 1.0 - (2.0 * i + 1.0) / n;
         const double r = std::sqrt(1.0 - z * z), phi = golden * i;
-        const Vec3f u{static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)), static_cast<float>(z)};
+        const Vec3f u{static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
+                      static_cast<float>(z)};
         pc.normals.push_back(u);
         pc.positions.push_back({radius * u[0], radius * u[1], radius * u[2]});
     }
@@ -41,7 +42,8 @@ inline TriangleMesh faceted(const TriangleMesh& m) {
         const Vec3f& b = m.positions[m.indices[3 * t + 1]];
         const Vec3f& c = m.positions[m.indices[3 * t + 2]];
         const Vec3f e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        const Vec3f n = unit({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]});
+        const Vec3f n =
+            unit({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]});
         for (const Vec3f* v : {&a, &b, &c}) {
             out.indices.push_back(static_cast<std::uint32_t>(out.positions.size()));
             out.positions.push_back(*v);
@@ -54,8 +56,8 @@ inline TriangleMesh faceted(const TriangleMesh& m) {
 // How two renders' silhouettes (pixels not of the background colour) compare, row by row.
 struct SilhouetteMatch {
     std::size_t area_a = 0, area_b = 0;  // covered pixels
-    int worst_row = 0;    // largest shift of a row's first or last covered pixel
-    int lonely_rows = 0;  // rows covered in one image and not the other
+    int worst_row = 0;                   // largest shift of a row's first or last covered pixel
+    int lonely_rows = 0;                 // rows covered in one image and not the other
 };
 
 inline SilhouetteMatch compare_silhouettes(const render::Image& a, const render::Image& b, render::Rgb8 background) {

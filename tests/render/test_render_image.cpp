@@ -62,7 +62,8 @@ TEST_CASE("colour maps match matplotlib's published viridis and inferno") {
     CHECK(colormap(ColorMap::viridis, -5) == colormap(ColorMap::viridis, 0));
     CHECK(colormap(ColorMap::viridis, NAN) == colormap(ColorMap::viridis, 0));
     // Perceptual maps rise in lightness: the green channel of viridis grows monotonically.
-    for (int i = 1; i <= 100; ++i) REQUIRE(colormap(ColorMap::viridis, i / 100.0).g >= colormap(ColorMap::viridis, (i - 1) / 100.0).g);
+    for (int i = 1; i <= 100; ++i)
+        REQUIRE(colormap(ColorMap::viridis, i / 100.0).g >= colormap(ColorMap::viridis, (i - 1) / 100.0).g);
     CHECK(parse_colormap("inferno") == ColorMap::inferno);
     CHECK_THROWS_WITH(parse_colormap("jet"), Catch::Contains("jet"));
 }
@@ -70,7 +71,8 @@ TEST_CASE("colour maps match matplotlib's published viridis and inferno") {
 TEST_CASE("PNG round trip is byte exact and writes are atomic") {
     Image im = make_image(37, 11, {10, 20, 30});
     for (int y = 0; y < im.height; ++y)
-        for (int x = 0; x < im.width; ++x) set_pixel(im, x, y, {std::uint8_t(x * 7), std::uint8_t(y * 23), std::uint8_t(x ^ y)});
+        for (int x = 0; x < im.width; ++x)
+            set_pixel(im, x, y, {std::uint8_t(x * 7), std::uint8_t(y * 23), std::uint8_t(x ^ y)});
     const std::string dir = temp_dir("png");
     const std::string path = dir + "/a.png";
     write_png(im, path);
@@ -137,7 +139,8 @@ TEST_CASE("text, legends and grids draw where they should") {
     CHECK(bottom_y > top_y + 150);
 
     std::vector<GridCell> cells;
-    for (int i = 0; i < 3; ++i) cells.push_back({make_image(50, 40, {200, 0, 0}), {"filter " + std::to_string(i), "mean 1.0"}});
+    for (int i = 0; i < 3; ++i)
+        cells.push_back({make_image(50, 40, {200, 0, 0}), {"filter " + std::to_string(i), "mean 1.0"}});
     GridOptions go;
     go.columns = 2;
     go.padding = 10;
@@ -154,7 +157,8 @@ TEST_CASE("the report is plain HTML with its text escaped") {
     CHECK(escape_markup("plain") == "plain");
     Report r;
     r.title = "a <b> & c";
-    r.sections.push_back({"grid", {"text"}, {{"grid.png", "the \"grid\"", 0}}, {{{"filter", "mean"}, {{"goss", "1.5"}}}}, {}});
+    r.sections.push_back(
+        {"grid", {"text"}, {{"grid.png", "the \"grid\"", 0}}, {{{"filter", "mean"}, {{"goss", "1.5"}}}}, {}});
     const std::string html = report_html(r);
     CHECK(html.find("a &lt;b&gt; &amp; c") != std::string::npos);
     CHECK(html.find("<img src=\"grid.png\" alt=\"the &quot;grid&quot;\"") != std::string::npos);

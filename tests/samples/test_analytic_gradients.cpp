@@ -47,7 +47,8 @@ std::vector<Vec3> random_points_in(const Volume& v, int count, std::uint64_t see
     std::mt19937_64 rng(seed);
     std::vector<Vec3> pts;
     for (int n = 0; n < count; ++n)
-        pts.push_back(v.position(unit(rng) * static_cast<double>(v.dims[0] - 1), unit(rng) * static_cast<double>(v.dims[1] - 1),
+        pts.push_back(v.position(unit(rng) * static_cast<double>(v.dims[0] - 1),
+                                 unit(rng) * static_cast<double>(v.dims[1] - 1),
                                  unit(rng) * static_cast<double>(v.dims[2] - 1)));
     return pts;
 }
@@ -63,7 +64,7 @@ TEST_CASE("sphere gradient matches finite differences", "[samples][gradient]") {
 TEST_CASE("marschner-lobb gradient matches finite differences", "[samples][gradient]") {
     const Sample s = make_sample(parse_sample_spec("sample:marschner-lobb:9x9x9"));
     auto pts = random_points_in(s.volume, 2000, 12);
-    pts.push_back({0, 0, 0.3});      // on the axis r = 0, where the gradient uses the limit
+    pts.push_back({0, 0, 0.3});  // on the axis r = 0, where the gradient uses the limit
     pts.push_back({1e-12, 0, -0.5});
     CHECK(worst_relative_error(s.truth, pts, 1e-6) < 1e-5);
 }
@@ -79,7 +80,8 @@ TEST_CASE("torus gradient matches finite differences near and away from the surf
         const double phi = 2 * std::numbers::pi * unit(rng), theta = 2 * std::numbers::pi * unit(rng);
         const double q = t.minor_radius + 8 * (unit(rng) - 0.5);
         const double rho = t.major_radius + q * std::cos(theta);
-        pts.push_back({t.centre[0] + rho * std::cos(phi), t.centre[1] + rho * std::sin(phi), t.centre[2] + q * std::sin(theta)});
+        pts.push_back(
+            {t.centre[0] + rho * std::cos(phi), t.centre[1] + rho * std::sin(phi), t.centre[2] + q * std::sin(theta)});
     }
     for (const Vec3& p : random_points_in(s.volume, 1000, 14)) pts.push_back(p);
     CHECK(worst_relative_error(s.truth, pts, 1e-5) < 1e-5);
@@ -110,7 +112,7 @@ TEST_CASE("value convention: inside is above iso, -grad points outward", "[sampl
     SECTION("marschner-lobb") {
         const Sample s = make_sample(parse_sample_spec("sample:marschner-lobb"));
         CHECK(s.iso == 0.5);
-        CHECK(s.truth.value({0, 0, -1}) > s.iso);   // 1 - sin(-pi/2) = 2: the bottom is inside
+        CHECK(s.truth.value({0, 0, -1}) > s.iso);  // 1 - sin(-pi/2) = 2: the bottom is inside
         CHECK(s.truth.value({0, 0, 1}) < s.iso);
         CHECK(s.volume.origin == Vec3{-1, -1, -1});
         CHECK(s.volume.spacing[0] == Approx(0.05));

@@ -13,7 +13,8 @@ using namespace isokit;
 namespace {
 
 bool same_bytes(const Volume& a, const Volume& b) {
-    return a.type() == b.type() && a.byte_size() == b.byte_size() && std::memcmp(a.data(), b.data(), a.byte_size()) == 0;
+    return a.type() == b.type() && a.byte_size() == b.byte_size() &&
+           std::memcmp(a.data(), b.data(), a.byte_size()) == 0;
 }
 
 SampleSpec noisy(const char* text, double noise, std::uint64_t seed) {
@@ -39,7 +40,7 @@ TEST_CASE("gaussian_deviate is a standard normal", "[samples][noise]") {
     }
     CHECK(sum / n == Approx(0).margin(0.01));
     CHECK(sum2 / n == Approx(1).epsilon(0.01));
-    CHECK(sum4 / n == Approx(3).epsilon(0.03));           // Gaussian kurtosis
+    CHECK(sum4 / n == Approx(3).epsilon(0.03));  // Gaussian kurtosis
     CHECK(double(within1) / n == Approx(0.6827).margin(0.003));
     CHECK(gaussian_deviate(7, 5) == gaussian_deviate(7, 5));
     CHECK(gaussian_deviate(7, 5) != gaussian_deviate(8, 5));

@@ -38,15 +38,15 @@ TEST_CASE("bad sample specs are errors naming the text", "[samples][spec][errors
         const char* text;
         const char* says;
     };
-    for (const Bad& b : {Bad{"sample:cube", "unknown sample 'cube'"}, Bad{"sample:", "unknown sample"},
-                         Bad{"sample:sphere:0x5x5", "at least 1"}, Bad{"sample:sphere:5x5", "NXxNYxNZ"},
-                         Bad{"sample:sphere:5x5x5x5", "NXxNYxNZ"}, Bad{"sample:sphere:5x-5x5", "-5"},
-                         Bad{"sample:sphere:5x5x", "not a whole number"}, Bad{"sample:sphere:5x5x5a", "5a"},
-                         Bad{"sample:sphere:99999999999999999999999x5x5", "too large"},
-                         Bad{"sample:sphere:4294967296x4294967296x4294967296", "overflows"},
-                         Bad{"sample:sphere:u9", "u9"}, Bad{"sample:sphere:8x8x8:f32:u8", "too many"},
-                         Bad{"sample:sphere:u8:8x8x8", "unexpected size"}, Bad{"sample:sphere:f32:u8", "more than one"},
-                         Bad{"torus", "not a sample spec"}}) {
+    for (const Bad& b :
+         {Bad{"sample:cube", "unknown sample 'cube'"}, Bad{"sample:", "unknown sample"},
+          Bad{"sample:sphere:0x5x5", "at least 1"}, Bad{"sample:sphere:5x5", "NXxNYxNZ"},
+          Bad{"sample:sphere:5x5x5x5", "NXxNYxNZ"}, Bad{"sample:sphere:5x-5x5", "-5"},
+          Bad{"sample:sphere:5x5x", "not a whole number"}, Bad{"sample:sphere:5x5x5a", "5a"},
+          Bad{"sample:sphere:99999999999999999999999x5x5", "too large"},
+          Bad{"sample:sphere:4294967296x4294967296x4294967296", "overflows"}, Bad{"sample:sphere:u9", "u9"},
+          Bad{"sample:sphere:8x8x8:f32:u8", "too many"}, Bad{"sample:sphere:u8:8x8x8", "unexpected size"},
+          Bad{"sample:sphere:f32:u8", "more than one"}, Bad{"torus", "not a sample spec"}}) {
         INFO(b.text);
         CHECK_THROWS_AS(parse_sample_spec(b.text), Error);
         CHECK_THROWS_WITH(parse_sample_spec(b.text), Catch::Contains(b.text) && Catch::Contains(b.says));

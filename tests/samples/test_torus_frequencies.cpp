@@ -20,7 +20,8 @@ int sign_changes_around(const AnalyticField& f, const TorusParameters& t, double
     double prev = 0;
     for (int s = 0; s <= n; ++s) {
         const double phi = 2 * kPi * (s + 0.5) / n;  // offset: never exactly on a zero of sin(k phi)
-        const double v = f.value({t.centre[0] + rho * std::cos(phi), t.centre[1] + rho * std::sin(phi), t.centre[2] + z});
+        const double v =
+            f.value({t.centre[0] + rho * std::cos(phi), t.centre[1] + rho * std::sin(phi), t.centre[2] + z});
         if (s > 0 && (v > 0) != (prev > 0)) ++changes;
         prev = v;
     }

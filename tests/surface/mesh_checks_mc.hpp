@@ -17,10 +17,10 @@ namespace mc_test {
 
 struct MeshReport {
     std::size_t vertices = 0, edges = 0, faces = 0;
-    std::size_t nonmanifold_edges = 0;     // used by more than two triangles
-    std::size_t open_edges_inside = 0;     // used once but not lying on the volume border
-    std::size_t open_edges_border = 0;     // used once, on a border plane
-    std::size_t orientation_conflicts = 0; // an edge traversed twice in the same direction
+    std::size_t nonmanifold_edges = 0;      // used by more than two triangles
+    std::size_t open_edges_inside = 0;      // used once but not lying on the volume border
+    std::size_t open_edges_border = 0;      // used once, on a border plane
+    std::size_t orientation_conflicts = 0;  // an edge traversed twice in the same direction
     std::size_t zero_area = 0, duplicate_positions = 0, unused_vertices = 0, bad_indices = 0;
     std::size_t non_finite = 0, non_unit_normals = 0;
     std::size_t components = 0;
@@ -42,8 +42,8 @@ inline std::ostream& operator<<(std::ostream& o, const MeshReport& r) {
     return o << "V " << r.vertices << " E " << r.edges << " F " << r.faces << " chi " << r.euler() << " components "
              << r.components << " nonmanifold " << r.nonmanifold_edges << " open-inside " << r.open_edges_inside
              << " open-border " << r.open_edges_border << " orientation " << r.orientation_conflicts << " zero-area "
-             << r.zero_area << " duplicates " << r.duplicate_positions << " unused " << r.unused_vertices << " bad-index "
-             << r.bad_indices << " non-finite " << r.non_finite << " non-unit " << r.non_unit_normals;
+             << r.zero_area << " duplicates " << r.duplicate_positions << " unused " << r.unused_vertices
+             << " bad-index " << r.bad_indices << " non-finite " << r.non_finite << " non-unit " << r.non_unit_normals;
 }
 
 inline MeshReport check_mesh(const isokit::TriangleMesh& m, const isokit::Volume& vol) {
@@ -54,8 +54,9 @@ inline MeshReport check_mesh(const isokit::TriangleMesh& m, const isokit::Volume
     for (std::size_t v = 0; v < m.positions.size(); ++v) {
         for (int a = 0; a < 3; ++a)
             if (!std::isfinite(m.positions[v][a]) || !std::isfinite(m.normals[v][a])) ++r.non_finite;
-        const double len = std::sqrt(double(m.normals[v][0]) * m.normals[v][0] + double(m.normals[v][1]) * m.normals[v][1] +
-                                     double(m.normals[v][2]) * m.normals[v][2]);
+        const double len =
+            std::sqrt(double(m.normals[v][0]) * m.normals[v][0] + double(m.normals[v][1]) * m.normals[v][1] +
+                      double(m.normals[v][2]) * m.normals[v][2]);
         if (std::abs(len - 1.0) > 1e-5) ++r.non_unit_normals;
     }
     {

@@ -85,9 +85,10 @@ TEST_CASE("dividing cubes: points lie within half a subcell diagonal of the sphe
         const PointCloud cp = dividing_cubes(s.volume, s.iso, field, p, &sp);
         REQUIRE(cp.size() == c.size());
         const Distances dp = distances(s, cp);
-        std::printf("dividing cubes, sphere 128^3, n = %d: %zu points, distance to the analytic surface mean %.4f max %.4f;"
-                    " projected mean %.4f max %.4f (moved mean %.4f)\n",
-                    n, c.size(), d.mean, d.max, dp.mean, dp.max, sp.mean_projection);
+        std::printf(
+            "dividing cubes, sphere 128^3, n = %d: %zu points, distance to the analytic surface mean %.4f max %.4f;"
+            " projected mean %.4f max %.4f (moved mean %.4f)\n",
+            n, c.size(), d.mean, d.max, dp.mean, dp.max, sp.mean_projection);
         // Projected points are on the trilinear surface: only the interpolation error remains.
         CHECK(dp.max <= interpolation_error);
         CHECK(dp.mean < 0.05 * d.mean);
@@ -142,7 +143,8 @@ TEST_CASE("dividing cubes: no point in a cell the surface does not cross", "[sur
         const PointCloud c = dividing_cubes(s.volume, s.iso, field, o);
         REQUIRE(c.size() > 0);
         for (const Vec3f& p : c.positions) {
-            const std::size_t i = static_cast<std::size_t>(std::floor(p[0])), j = static_cast<std::size_t>(std::floor(p[1])),
+            const std::size_t i = static_cast<std::size_t>(std::floor(p[0])),
+                              j = static_cast<std::size_t>(std::floor(p[1])),
                               k = static_cast<std::size_t>(std::floor(p[2]));
             bool above = false, below = false;
             for (int d = 0; d < 8; ++d) {
@@ -217,8 +219,9 @@ TEST_CASE("dividing cubes: requests beyond the memory limit are refused", "[surf
     const GradientField field(s.volume, make_filter(FilterSpec{}));
     DividingCubesOptions o = with_spacing(1.0 / 64);
     o.max_bytes = 64 << 20;
-    CHECK_THROWS_WITH(dividing_cubes(s.volume, s.iso, field, o),
-                      Catch::Contains("sample:sphere:32x32x32") && Catch::Contains("MiB") && Catch::Contains("coarser"));
+    CHECK_THROWS_WITH(dividing_cubes(s.volume, s.iso, field, o), Catch::Contains("sample:sphere:32x32x32") &&
+                                                                     Catch::Contains("MiB") &&
+                                                                     Catch::Contains("coarser"));
     o.spacing = 0.5;
     CHECK(dividing_cubes(s.volume, s.iso, field, o).size() > 0);
     CHECK_THROWS_AS(dividing_cubes(s.volume, std::nan(""), field, o), Error);

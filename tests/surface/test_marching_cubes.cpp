@@ -34,10 +34,11 @@ double angle_deg(const Vec3& a, const Vec3& b) {
 }  // namespace
 
 TEST_CASE("3x3x3 with one inside voxel gives a closed octahedron", "[marching_cubes]") {
-    const Volume v = volume_from<float>({3, 3, 3}, [](auto i, auto j, auto k) { return (i == 1 && j == 1 && k == 1) ? 1.0 : 0.0; });
+    const Volume v =
+        volume_from<float>({3, 3, 3}, [](auto i, auto j, auto k) { return (i == 1 && j == 1 && k == 1) ? 1.0 : 0.0; });
     const TriangleMesh m = extract(v, 0.5);
     const auto r = check_mesh(m, v);
-        INFO(r);
+    INFO(r);
     CHECK(r.closed_manifold());
     CHECK(m.vertex_count() == 6);
     CHECK(m.triangle_count() == 8);
@@ -55,7 +56,7 @@ TEST_CASE("sample sphere: closed, Euler characteristic 2, positions and normals"
         for (const double iso : {0.4, 0.5, 0.8}) {
             const TriangleMesh m = extract(s.volume, iso);
             const auto r = check_mesh(m, s.volume);
-        INFO(r);
+            INFO(r);
             INFO(spec << " iso " << iso);
             CHECK(r.closed_manifold());
             CHECK(r.euler() == 2);
@@ -89,7 +90,8 @@ TEST_CASE("sphere normals agree with the analytic gradient; triangles wind with 
         std::size_t against = 0;
         for (std::size_t t = 0; t < m.triangle_count(); ++t) {
             const std::uint32_t* v = &m.indices[3 * t];
-            const Vec3 a = to_double(m.positions[v[0]]), b = to_double(m.positions[v[1]]), c = to_double(m.positions[v[2]]);
+            const Vec3 a = to_double(m.positions[v[0]]), b = to_double(m.positions[v[1]]),
+                       c = to_double(m.positions[v[2]]);
             const Vec3 nsum = to_double(m.normals[v[0]]) + to_double(m.normals[v[1]]) + to_double(m.normals[v[2]]);
             if (dot(cross(b - a, c - a), nsum) <= 0) ++against;
         }
@@ -103,7 +105,7 @@ TEST_CASE("sample torus: closed, Euler characteristic 0", "[marching_cubes]") {
         for (const double iso : {s.iso - 0.5, s.iso, s.iso + 0.5}) {
             const TriangleMesh m = extract(s.volume, iso);
             const auto r = check_mesh(m, s.volume);
-        INFO(r);
+            INFO(r);
             INFO(spec << " iso " << iso);
             CHECK(r.closed_manifold());
             CHECK(r.components == 1);
@@ -168,7 +170,8 @@ void check_multi_matches_single(const Volume& v, double iso, const std::vector<c
 TEST_CASE("several filters at once give each filter's marching cubes byte for byte", "[marching_cubes]") {
     const Sample torus = make_sample(parse_sample_spec("sample:torus:64x64x32"));
     for (const int threads : {1, 2})
-        check_multi_matches_single(torus.volume, torus.iso, {"central", "goss:4", "goss:16:9", "sobel", "farid5"}, threads);
+        check_multi_matches_single(torus.volume, torus.iso, {"central", "goss:4", "goss:16:9", "sobel", "farid5"},
+                                   threads);
     // Alternating slices along x: the central difference vanishes at every grid point, so its
     // normals all come from the area-weighted fallback while the 3x3x3 and Goss kernels differ.
     const Volume stripes = mc_test::volume_from<float>({8, 5, 5}, [](auto i, auto, auto) { return double(i % 2); });
@@ -224,7 +227,7 @@ TEST_CASE("integer voxels, value scaling and spacing are honoured", "[marching_c
     v.offset = 1.0;
     const TriangleMesh m = extract(v, 1.5);
     const auto r = check_mesh(m, v);
-        INFO(r);
+    INFO(r);
     CHECK(r.closed_manifold());
     CHECK(r.euler() == 2);
     for (std::size_t q = 0; q < m.vertex_count(); ++q) {
@@ -232,7 +235,8 @@ TEST_CASE("integer voxels, value scaling and spacing are honoured", "[marching_c
         const Vec3 c{10 + 9.6 * 0.5, -3 + 10.3 * 0.5, 2 + 5.7};
         const Vec3 d = p - c;
         // The analytic surface: ellipsoid x^2 + y^2 + z^2 = 40 ln 2 in index units (z doubled).
-        const double rho = std::sqrt((d[0] / 0.5) * (d[0] / 0.5) + (d[1] / 0.5) * (d[1] / 0.5) + (2 * d[2]) * (2 * d[2]));
+        const double rho =
+            std::sqrt((d[0] / 0.5) * (d[0] / 0.5) + (d[1] / 0.5) * (d[1] / 0.5) + (2 * d[2]) * (2 * d[2]));
         CHECK(std::abs(rho - std::sqrt(40 * std::log(2.0))) < 0.6);
         CHECK(dot(to_double(m.normals[q]), d) > 0);
     }

@@ -81,11 +81,12 @@ TEST_CASE("every configuration of a 2x2x2 volume is a manifold open only on the 
         for (int trial = 0; trial < 24; ++trial) {
             double val[8];
             for (int c = 0; c < 8; ++c) val[c] = ((cs >> c) & 1) ? mag(rng) : -mag(rng);
-            const Volume v = volume_from<float>({2, 2, 2}, [&](auto i, auto j, auto k) { return val[i + 2 * j + 4 * k]; });
+            const Volume v =
+                volume_from<float>({2, 2, 2}, [&](auto i, auto j, auto k) { return val[i + 2 * j + 4 * k]; });
             MarchingCubesStats st;
             const TriangleMesh m = extract(v, 0.0, &st);
             const auto r = check_mesh(m, v);
-        INFO(r);
+            INFO(r);
             INFO("case " << cs << " trial " << trial);
             REQUIRE(r.bordered_manifold());
             REQUIRE(m.vertex_count() == crossed_edges(v, 0.0) + st.interior_vertices);
@@ -148,7 +149,7 @@ TEST_CASE("random small volumes are crack-free; padded ones give closed oriented
                 MarchingCubesStats st;
                 const TriangleMesh mesh = extract(v, 0.0, &st);
                 const auto r = check_mesh(mesh, v);
-        INFO(r);
+                INFO(r);
                 INFO("n " << n << " trial " << trial << " padded " << padded);
                 REQUIRE(r.bordered_manifold());
                 REQUIRE(mesh.vertex_count() == crossed_edges(v, 0.0) + st.interior_vertices);
@@ -175,11 +176,12 @@ TEST_CASE("iso values equal to voxel values give no duplicate vertices or zero-a
     for (int trial = 0; trial < 150; ++trial) {
         std::vector<int> vals(6 * 6 * 6);
         for (auto& x : vals) x = u(rng);
-        const Volume v = volume_from<std::uint8_t>({6, 6, 6}, [&](auto i, auto j, auto k) { return vals[i + 6 * (j + 6 * k)]; });
+        const Volume v =
+            volume_from<std::uint8_t>({6, 6, 6}, [&](auto i, auto j, auto k) { return vals[i + 6 * (j + 6 * k)]; });
         for (const double iso : {1.0, 2.0, 3.0}) {
             const TriangleMesh m = extract(v, iso);
             const auto r = check_mesh(m, v);
-        INFO(r);
+            INFO(r);
             INFO("trial " << trial << " iso " << iso);
             REQUIRE(r.bordered_manifold());  // includes no duplicates, no zero area
         }
@@ -190,7 +192,7 @@ TEST_CASE("iso values equal to voxel values give no duplicate vertices or zero-a
     });
     const TriangleMesh m = extract(plateau, 100.0);
     const auto r = check_mesh(m, plateau);
-        INFO(r);
+    INFO(r);
     CHECK(r.closed_manifold());
     CHECK(r.euler() == 2);
     // Vertices sit at the clamp distance outside the plateau, not on its voxels.
@@ -246,7 +248,8 @@ std::size_t trilinear_regions(const double f[8], int n) {
             const int p = stack.back();
             stack.pop_back();
             const int x = p % n, y = (p / n) % n, z = p / (n * n);
-            const int nb[6][3] = {{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z}, {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}};
+            const int nb[6][3] = {{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z},
+                                  {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}};
             for (const auto& q : nb) {
                 if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= n || q[1] >= n || q[2] >= n) continue;
                 const int id = q[0] + n * (q[1] + n * q[2]);
@@ -291,8 +294,8 @@ TEST_CASE("cell topology matches the trilinear interpolant (sampled)", "[marchin
         tunnel_mismatch += st.tunnels > 0 && !ok;
     }
     INFO(cells << " cells, " << mismatches << " disagree; " << with_tunnel << " with a tunnel, " << tunnel_mismatch
-                << " of those disagree; " << unresolved << " tunnels left as disks, " << mismatch_unresolved
-                << " disagreements among them");
+               << " of those disagree; " << unresolved << " tunnels left as disks, " << mismatch_unresolved
+               << " disagreements among them");
     CHECK(cells > 1000);
     CHECK(with_tunnel > 0);
     // The only disagreements are the counted tunnels into a region bounded by several contours

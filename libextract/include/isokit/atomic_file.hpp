@@ -35,7 +35,7 @@ public:
 private:
     std::string path_, temp_;
     std::FILE* file_ = nullptr;
-    bool direct_ = false;     // writing straight to a device or FIFO
+    bool direct_ = false;  // writing straight to a device or FIFO
     bool committed_ = false;
 };
 

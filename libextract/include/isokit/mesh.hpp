@@ -47,6 +47,7 @@ std::vector<Vec3> face_normal_sums(const std::vector<Vec3f>& positions, const st
 
 // Area-weighted vertex normals: face_normal_sums normalised. A vertex without any non-degenerate
 // triangle gets (0, 0, 1), so no NaN ever appears. For meshes that arrive without normals.
-std::vector<Vec3f> area_weighted_normals(const std::vector<Vec3f>& positions, const std::vector<std::uint32_t>& indices);
+std::vector<Vec3f> area_weighted_normals(const std::vector<Vec3f>& positions,
+                                         const std::vector<std::uint32_t>& indices);
 
 }  // namespace isokit

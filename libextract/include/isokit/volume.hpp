@@ -29,15 +29,40 @@ std::string_view type_name(VoxelType t);
 VoxelType parse_voxel_type(std::string_view name, std::string_view what = "type");
 std::size_t type_size(VoxelType t);
 
-template <class T> struct voxel_type_of;
-template <> struct voxel_type_of<std::uint8_t> { static constexpr VoxelType value = VoxelType::u8; };
-template <> struct voxel_type_of<std::int8_t> { static constexpr VoxelType value = VoxelType::i8; };
-template <> struct voxel_type_of<std::uint16_t> { static constexpr VoxelType value = VoxelType::u16; };
-template <> struct voxel_type_of<std::int16_t> { static constexpr VoxelType value = VoxelType::i16; };
-template <> struct voxel_type_of<std::uint32_t> { static constexpr VoxelType value = VoxelType::u32; };
-template <> struct voxel_type_of<std::int32_t> { static constexpr VoxelType value = VoxelType::i32; };
-template <> struct voxel_type_of<float> { static constexpr VoxelType value = VoxelType::f32; };
-template <> struct voxel_type_of<double> { static constexpr VoxelType value = VoxelType::f64; };
+template <class T>
+struct voxel_type_of;
+template <>
+struct voxel_type_of<std::uint8_t> {
+    static constexpr VoxelType value = VoxelType::u8;
+};
+template <>
+struct voxel_type_of<std::int8_t> {
+    static constexpr VoxelType value = VoxelType::i8;
+};
+template <>
+struct voxel_type_of<std::uint16_t> {
+    static constexpr VoxelType value = VoxelType::u16;
+};
+template <>
+struct voxel_type_of<std::int16_t> {
+    static constexpr VoxelType value = VoxelType::i16;
+};
+template <>
+struct voxel_type_of<std::uint32_t> {
+    static constexpr VoxelType value = VoxelType::u32;
+};
+template <>
+struct voxel_type_of<std::int32_t> {
+    static constexpr VoxelType value = VoxelType::i32;
+};
+template <>
+struct voxel_type_of<float> {
+    static constexpr VoxelType value = VoxelType::f32;
+};
+template <>
+struct voxel_type_of<double> {
+    static constexpr VoxelType value = VoxelType::f64;
+};
 
 using Dims = std::array<std::size_t, 3>;
 
@@ -49,7 +74,7 @@ struct Volume {
     Dims dims{0, 0, 0};
     Vec3 spacing{1, 1, 1};
     Vec3 origin{0, 0, 0};
-    double scale = 1.0;   // value = scale * stored + offset
+    double scale = 1.0;  // value = scale * stored + offset
     double offset = 0.0;
     // Orientation: column c is the unit world direction of index axis c, as the file declares it
     // (NRRD space directions, NIfTI sform/qform, MetaImage TransformMatrix). Identity otherwise.
@@ -65,14 +90,12 @@ struct Volume {
     // view_of / visit / data() read the external memory, laid out as above (x fastest, no padding).
     // The shared_ptr keeps the memory's owner alive as long as any copy of the volume.
     std::shared_ptr<const void> external;
-    std::string source;   // file path or sample spec, for messages and export metadata
+    std::string source;  // file path or sample spec, for messages and export metadata
 
     VoxelType type() const { return static_cast<VoxelType>(voxels.index()); }
     std::size_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }
     std::size_t byte_size() const { return voxel_count() * type_size(type()); }
-    std::size_t index(std::size_t i, std::size_t j, std::size_t k) const {
-        return i + dims[0] * (j + dims[1] * k);
-    }
+    std::size_t index(std::size_t i, std::size_t j, std::size_t k) const { return i + dims[0] * (j + dims[1] * k); }
     // Value at a voxel in value units (scale and offset applied). For tests and tools, not hot loops.
     double value(std::size_t i, std::size_t j, std::size_t k) const;
     Vec3 position(double i, double j, double k) const {

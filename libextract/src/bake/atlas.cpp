@@ -29,8 +29,7 @@ constexpr int kAutoMin = 512, kAutoMax = 4096;
 bool is_power_of_two(long long n) { return n > 0 && (n & (n - 1)) == 0; }
 
 void check_size_range(int size, const std::string& option) {
-    if (!is_power_of_two(size))
-        throw Error(option + ": " + std::to_string(size) + " is not a power of two");
+    if (!is_power_of_two(size)) throw Error(option + ": " + std::to_string(size) + " is not a power of two");
     if (size < kMinTextureSize || size > kMaxTextureSize)
         throw Error(option + ": " + std::to_string(size) + " is outside " + std::to_string(kMinTextureSize) + ".." +
                     std::to_string(kMaxTextureSize));
@@ -75,9 +74,7 @@ struct Chart {
 
 // The rectangle a chart of the given extent takes at density s: its texel footprint under
 // conservative rasterisation (ceil(extent) + 1 texels) plus the gutter.
-int rect_side(double extent, double s, int gutter) {
-    return int(std::ceil(extent * s)) + 1 + gutter;
-}
+int rect_side(double extent, double s, int gutter) { return int(std::ceil(extent * s)) + 1 + gutter; }
 
 // Packs the charts into size x size at density s; fills rects and returns whether all fit.
 bool pack(const std::vector<Chart>& charts, double s, int size, int gutter, std::vector<stbrp_rect>& rects) {
@@ -115,7 +112,6 @@ double fit_density(const std::vector<Chart>& charts, int size, int gutter, std::
     }
     return lo;
 }
-
 
 // A triangle may join a chart whose axis is within 60 degrees of its geometric normal: the
 // projection then keeps its orientation and at least half its area.
@@ -191,7 +187,8 @@ void merge_small(std::vector<int>& label, const std::vector<Vec3>& normal,
 // else that of the geometric normal; then a few passes of a majority filter over edge neighbours
 // and of merging small components into the neighbouring label they share the most edges with,
 // each only where the angle allows: fewer, rounder charts on irregular (decimated) meshes.
-std::vector<int> chart_labels(const TriangleMesh& mesh, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+std::vector<int> chart_labels(const TriangleMesh& mesh,
+                              const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
     const std::size_t triangles = mesh.triangle_count();
     const bool smooth = mesh.normals.size() == mesh.positions.size();
     std::vector<int> label(triangles);
@@ -199,9 +196,11 @@ std::vector<int> chart_labels(const TriangleMesh& mesh, const std::vector<std::p
     for (std::size_t t = 0; t < triangles; ++t) {
         const std::uint32_t* v = &mesh.indices[3 * t];
         normal[t] = geometric_normal(mesh, t);
-        const Vec3 s = smooth ? to_double(mesh.normals[v[0]]) + to_double(mesh.normals[v[1]]) + to_double(mesh.normals[v[2]])
-                              : normal[t];
-        label[t] = length(s) > 0 && fits_axis(normal[t], dominant_axis(s)) ? dominant_axis(s) : dominant_axis(normal[t]);
+        const Vec3 s =
+            smooth ? to_double(mesh.normals[v[0]]) + to_double(mesh.normals[v[1]]) + to_double(mesh.normals[v[2]])
+                   : normal[t];
+        label[t] =
+            length(s) > 0 && fits_axis(normal[t], dominant_axis(s)) ? dominant_axis(s) : dominant_axis(normal[t]);
     }
     // Majority filter: a triangle takes the label most of its edge neighbours have, where it fits.
     for (int pass = 0; pass < kMajorityPasses; ++pass) {
@@ -213,7 +212,8 @@ std::vector<int> chart_labels(const TriangleMesh& mesh, const std::vector<std::p
         std::vector<int> next = label;
         for (std::size_t t = 0; t < triangles; ++t)
             for (int l = 0; l < 6; ++l)
-                if (l != label[t] && votes[t][l] >= 2 && votes[t][l] > votes[t][label[t]] && fits_axis(normal[t], l)) next[t] = l;
+                if (l != label[t] && votes[t][l] >= 2 && votes[t][l] > votes[t][label[t]] && fits_axis(normal[t], l))
+                    next[t] = l;
         label.swap(next);
     }
     for (int pass = 0; pass < kMergePasses; ++pass) merge_small(label, normal, pairs);
@@ -250,13 +250,13 @@ void merge_small(std::vector<int>& label, const std::vector<Vec3>& normal,
         if (target[id[t]] >= 0) label[t] = target[id[t]];
 }
 
-
 // Whether two triangles of one plane overlap in their interiors (separating axis test on the six
 // edge normals; touching along an edge or at a vertex is not overlap).
 bool interiors_overlap(const std::array<std::array<double, 2>, 3>& p, const std::array<std::array<double, 2>, 3>& q) {
     double scale = 0;
     for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 2; ++k) scale = std::max({scale, std::fabs(p[i][k] - p[0][k]), std::fabs(q[i][k] - q[0][k])});
+        for (int k = 0; k < 2; ++k)
+            scale = std::max({scale, std::fabs(p[i][k] - p[0][k]), std::fabs(q[i][k] - q[0][k])});
     for (const auto* tri : {&p, &q})
         for (int i = 0; i < 3; ++i) {
             const auto &a = (*tri)[i], &b = (*tri)[(i + 1) % 3];
@@ -305,7 +305,8 @@ std::vector<std::uint32_t> overlapping(const TriangleMesh& mesh, const std::vect
     std::vector<Entry> entries;
     for (std::uint32_t t = 0; t < triangles; ++t)
         for (std::int64_t cy = cell_of(box[t][1]); cy <= cell_of(box[t][3]); ++cy)
-            for (std::int64_t cx = cell_of(box[t][0]); cx <= cell_of(box[t][2]); ++cx) entries.push_back({id[t], cx, cy, t});
+            for (std::int64_t cx = cell_of(box[t][0]); cx <= cell_of(box[t][2]); ++cx)
+                entries.push_back({id[t], cx, cy, t});
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
         return std::tie(a.chart, a.cx, a.cy, a.t) < std::tie(b.chart, b.cx, b.cy, b.t);
     });
@@ -321,7 +322,8 @@ std::vector<std::uint32_t> overlapping(const TriangleMesh& mesh, const std::vect
                 if (cell_of(std::max(box[s][0], box[t][0])) != entries[i].cx ||
                     cell_of(std::max(box[s][1], box[t][1])) != entries[i].cy)
                     continue;  // tested in another cell, or the boxes do not meet
-                if (box[s][0] >= box[t][2] || box[t][0] >= box[s][2] || box[s][1] >= box[t][3] || box[t][1] >= box[s][3])
+                if (box[s][0] >= box[t][2] || box[t][0] >= box[s][2] || box[s][1] >= box[t][3] ||
+                    box[t][1] >= box[s][3])
                     continue;
                 if (interiors_overlap(uv[s], uv[t])) moved.push_back(t);
             }
@@ -367,8 +369,7 @@ int parse_texture_size(const std::string& text, const std::string& option) {
     } catch (const std::exception&) {
         used = 0;
     }
-    if (used == 0 || used != text.size())
-        throw Error(option + ": '" + text + "' is neither a number nor 'auto'");
+    if (used == 0 || used != text.size()) throw Error(option + ": '" + text + "' is neither a number nor 'auto'");
     if (!is_power_of_two(n)) throw Error(option + ": '" + text + "' is not a power of two");
     if (n < kMinTextureSize || n > kMaxTextureSize)
         throw Error(option + ": '" + text + "' is outside " + std::to_string(kMinTextureSize) + ".." +
@@ -382,7 +383,8 @@ AtlasMesh build_atlas(const TriangleMesh& mesh, const AtlasOptions& options) {
         throw Error("atlas: the voxel spacing must be positive for an automatic texture size");
     const int largest = options.texture_size ? options.texture_size : kAutoMax;
     if (options.gutter < 0 || options.gutter > largest / 4)
-        throw Error("atlas: gutter " + std::to_string(options.gutter) + " is outside 0.." + std::to_string(largest / 4));
+        throw Error("atlas: gutter " + std::to_string(options.gutter) + " is outside 0.." +
+                    std::to_string(largest / 4));
     for (const Vec3f& p : mesh.positions)
         if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
             throw Error("atlas: a vertex position is not finite");
@@ -470,7 +472,8 @@ AtlasMesh build_atlas(const TriangleMesh& mesh, const AtlasOptions& options) {
         }
         const Vec2f &a = out.uvs[out.mesh.indices[3 * t]], &b = out.uvs[out.mesh.indices[3 * t + 1]],
                     &d = out.uvs[out.mesh.indices[3 * t + 2]];
-        fill += 0.5 * std::fabs((double(b[0]) - a[0]) * (double(d[1]) - a[1]) - (double(b[1]) - a[1]) * (double(d[0]) - a[0]));
+        fill += 0.5 * std::fabs((double(b[0]) - a[0]) * (double(d[1]) - a[1]) -
+                                (double(b[1]) - a[1]) * (double(d[0]) - a[0]));
     }
     out.fill = fill;
     return out;

@@ -53,8 +53,7 @@ AngularErrorStats shaded_truth_error(const TriangleMesh& m, const std::function<
 constexpr double kBakeBytesPerTexel = 80;
 }  // namespace
 
-BakeResult bake_surface(const Volume& volume, double iso, const GradientField& field,
-                        const BakePipelineOptions& o) {
+BakeResult bake_surface(const Volume& volume, double iso, const GradientField& field, const BakePipelineOptions& o) {
     if (o.texture_size) check_texture_size(o.texture_size, kBakeBytesPerTexel);
     if (o.supersample < 1 || o.supersample > 8) throw Error("--supersample: K must be in 1..8");
     BakeResult r;
@@ -70,7 +69,8 @@ BakeResult bake_surface(const Volume& volume, double iso, const GradientField& f
 
     t.reset();
     TriangleMesh coarse;
-    if (r.fine_triangles) coarse = decimate(fine, resolve_face_target(o.faces, r.fine_triangles), o.decimate, &r.decimation);
+    if (r.fine_triangles)
+        coarse = decimate(fine, resolve_face_target(o.faces, r.fine_triangles), o.decimate, &r.decimation);
     r.seconds.decimate = t.seconds();
     if (o.truth && r.fine_triangles) {
         r.fine_truth_error = shaded_truth_error(fine, o.truth, o.error_samples);

@@ -1,11 +1,11 @@
 #include "isokit/bake/decimate.hpp"
 
+#include <meshoptimizer.h>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
-#include <meshoptimizer.h>
 
 #include <algorithm>
 #include <array>
@@ -115,10 +115,11 @@ TriangleMesh decimate_meshopt(const TriangleMesh& fine, std::size_t target, int&
     passes = 0;
     for (const double factor : factors) {
         ++passes;
-        const auto goal = std::min(fine.triangle_count(), std::max<std::size_t>(4, std::size_t(factor * double(target))));
+        const auto goal =
+            std::min(fine.triangle_count(), std::max<std::size_t>(4, std::size_t(factor * double(target))));
         const std::size_t n = meshopt_simplify(out.data(), fine.indices.data(), fine.indices.size(),
-                                               fine.positions[0].data(), fine.vertex_count(), sizeof(Vec3f),
-                                               3 * goal, FLT_MAX, meshopt_SimplifyLockBorder, nullptr);
+                                               fine.positions[0].data(), fine.vertex_count(), sizeof(Vec3f), 3 * goal,
+                                               FLT_MAX, meshopt_SimplifyLockBorder, nullptr);
         TriangleMesh m = compact(fine, std::vector<std::uint32_t>(out.begin(), out.begin() + n));
         const MeshTopology got = mesh_topology(m);
         if (got.euler != want.euler || got.manifold != want.manifold) continue;

@@ -27,8 +27,8 @@ namespace isokit {
 
 namespace {
 
-constexpr int kBand = 8;            // texel rows per parallel task
-constexpr double kMinZ = 0.01;      // tangent-space z floor: blue stays above 127
+constexpr int kBand = 8;        // texel rows per parallel task
+constexpr double kMinZ = 0.01;  // tangent-space z floor: blue stays above 127
 
 // The trilinear interpolant of the voxel values, with its derivative, at a world point (clamped to
 // the grid as GradientField clamps).
@@ -51,9 +51,7 @@ struct TrilinearValue {
             i1[a] = std::min(i0[a] + 1, view.dims[a] - 1);
             t[a] = std::clamp(u - f, 0.0, 1.0);
         }
-        auto v = [&](int c) {
-            return view.value(c & 1 ? i1[0] : i0[0], c & 2 ? i1[1] : i0[1], c & 4 ? i1[2] : i0[2]);
-        };
+        auto v = [&](int c) { return view.value(c & 1 ? i1[0] : i0[0], c & 2 ? i1[1] : i0[1], c & 4 ? i1[2] : i0[2]); };
         auto lerp = [](double a, double b, double s) { return (1 - s) * a + s * b; };
         const double x00 = lerp(v(0), v(1), t[0]), x10 = lerp(v(2), v(3), t[0]);
         const double x01 = lerp(v(4), v(5), t[0]), x11 = lerp(v(6), v(7), t[0]);
@@ -93,10 +91,15 @@ SurfaceHit find_surface(const F& f, const Vec3& p, const Vec3& d, double reach, 
             if (front) {
                 double a = prev_t[side], fa = prev_f[side], b = t, fb = ft;
                 int stale = 0;
-                for (int it = 0; it < 40 && std::abs(b - a) > 1e-3 * step; ++it) {  // 1/2000 voxel: far below what 8 bits resolve
+                for (int it = 0; it < 40 && std::abs(b - a) > 1e-3 * step;
+                     ++it) {  // 1/2000 voxel: far below what 8 bits resolve
                     const double c = (a * fb - b * fa) / (fb - fa);
                     const double fc = f.at(p + c * d) - iso;
-                    if (fc == 0) { a = b = c; fa = fb = 0; break; }
+                    if (fc == 0) {
+                        a = b = c;
+                        fa = fb = 0;
+                        break;
+                    }
                     if ((fc <= 0) == (fb <= 0)) {
                         b = c, fb = fc;
                         if (++stale >= 2) fa *= 0.5;  // Illinois: keep the old end moving
@@ -277,7 +280,8 @@ void dilate(std::vector<Vec3>& texel, std::vector<char>& mask, int size, int rin
         for (int y = 0; y < s; ++y)
             for (int x = 0; x < s; ++x) {
                 const std::size_t i = std::size_t(y) * s + x;
-                if (!defined[l][i]) level[l][i] = level[l + 1][std::size_t(y / 2) * side[l + 1] + x / 2], defined[l][i] = 1;
+                if (!defined[l][i])
+                    level[l][i] = level[l + 1][std::size_t(y / 2) * side[l + 1] + x / 2], defined[l][i] = 1;
             }
     }
     texel.swap(level[0]);
@@ -355,8 +359,10 @@ NormalMap bake_normal_map(const BakeMesh& m, const GradientField& field, double 
                             uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
                             lo[a] = std::min(lo[a], uv[c][a]), hi[a] = std::max(hi[a], uv[c][a]);
                         }
-                    const int x0 = std::max(0, int(std::floor(lo[0] - kCover))), x1 = std::min(size - 1, int(std::floor(hi[0] + kCover)));
-                    const int ya = std::max(y0, int(std::floor(lo[1] - kCover))), yb = std::min(y1 - 1, int(std::floor(hi[1] + kCover)));
+                    const int x0 = std::max(0, int(std::floor(lo[0] - kCover))),
+                              x1 = std::min(size - 1, int(std::floor(hi[0] + kCover)));
+                    const int ya = std::max(y0, int(std::floor(lo[1] - kCover))),
+                              yb = std::min(y1 - 1, int(std::floor(hi[1] + kCover)));
                     for (int y = ya; y <= yb; ++y)
                         for (int x = x0; x <= x1; ++x) {
                             double b[3];

@@ -92,11 +92,9 @@ public:
         const std::size_t triangles = mesh_.triangle_count();
         weld(triangles);
         for (std::size_t t = 0; t < triangles; ++t) {
-            const Vec3f& p0 = position(int(3 * t)), &p1 = position(int(3 * t + 1)), &p2 = position(int(3 * t + 2));
-            if (p0 == p1 || p0 == p2 || p1 == p2)
-                degenerate_.push_back(int(t));
-            else
-                good_.push_back(int(t));
+            const Vec3f &p0 = position(int(3 * t)), &p1 = position(int(3 * t + 1)), &p2 = position(int(3 * t + 2));
+            if (p0 == p1 || p0 == p2 || p1 == p2) degenerate_.push_back(int(t));
+            else good_.push_back(int(t));
         }
         info_.resize(good_.size());
         for (std::size_t f = 0; f < good_.size(); ++f) init_triangle(int(f));
@@ -125,7 +123,7 @@ private:
         std::unordered_map<CornerData, int, CornerHash> first;
         first.reserve(mesh_.vertex_count());
         for (int c = 0; c < int(3 * triangles); ++c) {
-            const Vec3f& p = position(c), &n = normal(c);
+            const Vec3f &p = position(c), &n = normal(c);
             const Vec2f& t = uv(c);
             weld_[c] = first.try_emplace(CornerData{{p[0], p[1], p[2], n[0], n[1], n[2], t[0], t[1]}}, c).first->second;
         }
@@ -167,9 +165,8 @@ private:
                 const int a = welded(f, i), b = welded(f, (i + 1) % 3);
                 edges.push_back({std::min(a, b), std::max(a, b), f});
             }
-        std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-            return std::tie(x.i0, x.i1, x.f) < std::tie(y.i0, y.i1, y.f);
-        });
+        std::sort(edges.begin(), edges.end(),
+                  [](const Edge& x, const Edge& y) { return std::tie(x.i0, x.i1, x.f) < std::tie(y.i0, y.i1, y.f); });
         // The edge of triangle f between vertices a and b: its number and its direction.
         auto locate = [&](int f, int a, int b, int& from, int& to) {
             for (int i = 0; i < 3; ++i) {
@@ -276,8 +273,7 @@ private:
                 for (int t : group.triangles) {
                     const Vec3f os2 = tangent_part(info_[t].os, n), ot2 = tangent_part(info_[t].ot, n);
                     const bool any = info_[f].group_with_any || info_[t].group_with_any;
-                    if (any || f == t || (dotf(os, os2) > threshold && dotf(ot, ot2) > threshold))
-                        members.push_back(t);
+                    if (any || f == t || (dotf(os, os2) > threshold && dotf(ot, ot2) > threshold)) members.push_back(t);
                 }
                 std::sort(members.begin(), members.end());
                 std::size_t s = 0;
@@ -306,16 +302,15 @@ private:
 
     const TriangleMesh& mesh_;
     const std::vector<Vec2f>& uvs_;
-    std::vector<int> weld_;        // per corner: the first corner with the same data
-    std::vector<int> good_;        // triangles with three distinct positions, in order
-    std::vector<int> degenerate_;  // the others
+    std::vector<int> weld_;           // per corner: the first corner with the same data
+    std::vector<int> good_;           // triangles with three distinct positions, in order
+    std::vector<int> degenerate_;     // the others
     std::vector<TriangleInfo> info_;  // per good triangle
     std::vector<Group> groups_;
 };
 
 void check_inputs(const TriangleMesh& mesh, const std::vector<Vec2f>& uvs) {
-    if (mesh.normals.size() != mesh.positions.size())
-        throw Error("tangents: the mesh needs one normal per vertex");
+    if (mesh.normals.size() != mesh.positions.size()) throw Error("tangents: the mesh needs one normal per vertex");
     if (uvs.size() != mesh.positions.size()) throw Error("tangents: the mesh needs one uv per vertex");
     if (mesh.indices.size() % 3 != 0) throw Error("tangents: the index count is not a multiple of 3");
     for (std::uint32_t i : mesh.indices)

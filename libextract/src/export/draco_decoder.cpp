@@ -8,7 +8,8 @@
 
 namespace isokit {
 
-DracoMesh decode_draco(const std::string& path, const std::uint8_t* data, std::size_t size, const DracoAttributeIds& ids) {
+DracoMesh decode_draco(const std::string& path, const std::uint8_t* data, std::size_t size,
+                       const DracoAttributeIds& ids) {
     draco::DecoderBuffer buf;
     buf.Init(reinterpret_cast<const char*>(data), size);
     draco::Decoder dec;
@@ -23,8 +24,8 @@ DracoMesh decode_draco(const std::string& path, const std::uint8_t* data, std::s
         const draco::PointAttribute* a = dm->GetAttributeByUniqueId(static_cast<std::uint32_t>(id));
         if (!a) throw Error(path + ": the Draco data has no attribute " + std::to_string(id) + " (" + what + ")");
         if (a->num_components() != N)
-            throw Error(path + ": Draco attribute " + std::string(what) + " has " + std::to_string(a->num_components()) +
-                        " components, expected " + std::to_string(N));
+            throw Error(path + ": Draco attribute " + std::string(what) + " has " +
+                        std::to_string(a->num_components()) + " components, expected " + std::to_string(N));
         values.resize(n);
         for (draco::PointIndex i(0); i < n; ++i) {
             float v[N];

@@ -39,6 +39,7 @@ DracoPayload encode_draco(const std::string& path, const GeometryView& mesh, con
 
 // Decodes a Draco mesh bitstream: attributes by unique id (normal, texcoord, tangent < 0: none);
 // throws Error naming `path` for a malformed stream, a missing attribute or a wrong component count.
-DracoMesh decode_draco(const std::string& path, const std::uint8_t* data, std::size_t size, const DracoAttributeIds& ids);
+DracoMesh decode_draco(const std::string& path, const std::uint8_t* data, std::size_t size,
+                       const DracoAttributeIds& ids);
 
 }  // namespace isokit

@@ -40,8 +40,8 @@ void check_geometry(const std::string& path, const GeometryView& g) {
         throw Error(path + ": " + std::to_string(idx.size()) + " indices is not a whole number of triangles");
     for (std::size_t i = 0; i < idx.size(); ++i)
         if (idx[i] >= p.size())
-            throw Error(path + ": index " + std::to_string(i) + " is " + std::to_string(idx[i]) + ", but there are only " +
-                        std::to_string(p.size()) + " vertices");
+            throw Error(path + ": index " + std::to_string(i) + " is " + std::to_string(idx[i]) +
+                        ", but there are only " + std::to_string(p.size()) + " vertices");
 }
 
 }  // namespace isokit

@@ -1,10 +1,10 @@
 #pragma once
 // glTF 2.0: .gltf (JSON + a .bin beside it, both committed together) and .glb. A root node (its
 // matrix unless it is the identity) with one child node per mesh, each mesh one primitive:
-// TRIANGLES with u16 indices when every index fits below 65535, else u32, or POINTS without indices. Optional compression:
-// KHR_draco_mesh_compression (triangles) or EXT_meshopt_compression + KHR_mesh_quantization.
-// An empty mesh is left out of its scene (glTF forbids zero-count accessors); a file with nothing
-// to show holds a scene without nodes, with the provenance still in asset.extras.
+// TRIANGLES with u16 indices when every index fits below 65535, else u32, or POINTS without indices. Optional
+// compression: KHR_draco_mesh_compression (triangles) or EXT_meshopt_compression + KHR_mesh_quantization. An empty mesh
+// is left out of its scene (glTF forbids zero-count accessors); a file with nothing to show holds a scene without
+// nodes, with the provenance still in asset.extras.
 #include <string>
 
 #include "geometry_view.hpp"

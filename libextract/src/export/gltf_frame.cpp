@@ -9,8 +9,8 @@ namespace isokit {
 
 double metres_per_unit(std::string_view unit) {
     static constexpr std::pair<std::string_view, double> units[] = {
-        {"m", 1.0},     {"cm", 1e-2},     {"mm", 1e-3},    {"um", 1e-6},  {"\xC2\xB5m", 1e-6}, {"micron", 1e-6},
-        {"nm", 1e-9},   {"km", 1e3},      {"in", 0.0254},  {"ft", 0.3048}, {"1", 1.0},
+        {"m", 1.0},   {"cm", 1e-2}, {"mm", 1e-3},   {"um", 1e-6},   {"\xC2\xB5m", 1e-6}, {"micron", 1e-6},
+        {"nm", 1e-9}, {"km", 1e3},  {"in", 0.0254}, {"ft", 0.3048}, {"1", 1.0},
     };
     for (const auto& [name, metres] : units)
         if (unit == name) return metres;

@@ -7,9 +7,9 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <nlohmann/json.hpp>
 
 #include "../io/input_file.hpp"
 #include "draco_encoder.hpp"
@@ -97,7 +97,8 @@ private:
         if (file_.size() < 20) fail("GLB shorter than its header");
         if (get_u32(file_, 4) != 2) fail("GLB version " + std::to_string(get_u32(file_, 4)) + " (only 2 is supported)");
         const std::uint32_t length = get_u32(file_, 8);
-        if (length > file_.size()) fail("GLB header says " + std::to_string(length) + " bytes, the file has " + std::to_string(file_.size()));
+        if (length > file_.size())
+            fail("GLB header says " + std::to_string(length) + " bytes, the file has " + std::to_string(file_.size()));
         std::size_t at = 12;
         bool first = true;
         while (at + 8 <= length) {
@@ -197,8 +198,8 @@ private:
                 fail("buffer " + std::to_string(i) + " has no data (no uri and no GLB BIN chunk)");
             }
             if (out.size() < length)
-                fail("buffer " + std::to_string(i) + " holds " + std::to_string(out.size()) + " bytes, byteLength says " +
-                     std::to_string(length));
+                fail("buffer " + std::to_string(i) + " holds " + std::to_string(out.size()) +
+                     " bytes, byteLength says " + std::to_string(length));
             out.resize(length);
         }
     }
@@ -221,17 +222,21 @@ private:
                 const auto& src = buffer(index_of(e, "buffer"));
                 const std::size_t eo = e.contains("byteOffset") ? index_of(e, "byteOffset") : 0;
                 const std::size_t el = index_of(e, "byteLength");
-                if (eo > src.size() || el > src.size() - eo) fail("bufferView " + std::to_string(i) + ": compressed range outside its buffer");
+                if (eo > src.size() || el > src.size() - eo)
+                    fail("bufferView " + std::to_string(i) + ": compressed range outside its buffer");
                 const std::string mode = e.at("mode").get<std::string>();
                 const std::string filter = e.contains("filter") ? e.at("filter").get<std::string>() : "NONE";
-                auto bytes = meshopt_decode_view(path_, src.data() + eo, el, index_of(e, "count"), index_of(e, "byteStride"), mode, filter);
-                if (bytes.size() < length) fail("bufferView " + std::to_string(i) + ": decoded data shorter than byteLength");
+                auto bytes = meshopt_decode_view(path_, src.data() + eo, el, index_of(e, "count"),
+                                                 index_of(e, "byteStride"), mode, filter);
+                if (bytes.size() < length)
+                    fail("bufferView " + std::to_string(i) + ": decoded data shorter than byteLength");
                 it = decoded_.emplace(i, std::move(bytes)).first;
             }
             return {it->second.data(), length, stride};
         }
         const auto& b = buffer(index_of(v, "buffer"));
-        if (offset > b.size() || length > b.size() - offset) fail("bufferView " + std::to_string(i) + " runs past its buffer");
+        if (offset > b.size() || length > b.size() - offset)
+            fail("bufferView " + std::to_string(i) + " runs past its buffer");
         return {b.data() + offset, length, stride};
     }
 
@@ -245,10 +250,20 @@ private:
         const bool normalized = a.value("normalized", false);
         std::size_t csize = 0;
         switch (ct) {
-            case 5120: case 5121: csize = 1; break;
-            case 5122: case 5123: csize = 2; break;
-            case 5125: case 5126: csize = 4; break;
-            default: fail("accessor " + std::to_string(i) + ": componentType " + std::to_string(ct));
+            case 5120:
+            case 5121:
+                csize = 1;
+                break;
+            case 5122:
+            case 5123:
+                csize = 2;
+                break;
+            case 5125:
+            case 5126:
+                csize = 4;
+                break;
+            default:
+                fail("accessor " + std::to_string(i) + ": componentType " + std::to_string(ct));
         }
         if (!a.contains("bufferView")) fail("accessor " + std::to_string(i) + " has no bufferView");
         const View v = view(index_of(a, "bufferView"));
@@ -265,12 +280,41 @@ private:
                 const std::uint8_t* p = e + c * csize;
                 double x = 0;
                 switch (ct) {
-                    case 5120: { std::int8_t t; std::memcpy(&t, p, 1); x = normalized ? std::max(t / 127.0, -1.0) : t; break; }
-                    case 5121: { std::uint8_t t = *p; x = normalized ? t / 255.0 : t; break; }
-                    case 5122: { std::int16_t t; std::memcpy(&t, p, 2); x = normalized ? std::max(t / 32767.0, -1.0) : t; break; }
-                    case 5123: { std::uint16_t t; std::memcpy(&t, p, 2); x = normalized ? t / 65535.0 : t; break; }
-                    case 5125: { std::uint32_t t; std::memcpy(&t, p, 4); x = t; break; }
-                    case 5126: { float t; std::memcpy(&t, p, 4); x = t; break; }
+                    case 5120: {
+                        std::int8_t t;
+                        std::memcpy(&t, p, 1);
+                        x = normalized ? std::max(t / 127.0, -1.0) : t;
+                        break;
+                    }
+                    case 5121: {
+                        std::uint8_t t = *p;
+                        x = normalized ? t / 255.0 : t;
+                        break;
+                    }
+                    case 5122: {
+                        std::int16_t t;
+                        std::memcpy(&t, p, 2);
+                        x = normalized ? std::max(t / 32767.0, -1.0) : t;
+                        break;
+                    }
+                    case 5123: {
+                        std::uint16_t t;
+                        std::memcpy(&t, p, 2);
+                        x = normalized ? t / 65535.0 : t;
+                        break;
+                    }
+                    case 5125: {
+                        std::uint32_t t;
+                        std::memcpy(&t, p, 4);
+                        x = t;
+                        break;
+                    }
+                    case 5126: {
+                        float t;
+                        std::memcpy(&t, p, 4);
+                        x = t;
+                        break;
+                    }
                 }
                 out[k * components + c] = x;
             }
@@ -278,7 +322,9 @@ private:
         return out;
     }
 
-    int component_type(std::size_t accessor) const { return int_of(array_item("accessors", accessor), "componentType"); }
+    int component_type(std::size_t accessor) const {
+        return int_of(array_item("accessors", accessor), "componentType");
+    }
 
     Matrix local(const json& node) const {
         if (node.contains("matrix")) {
@@ -295,11 +341,24 @@ private:
             for (int k = 0; k < 3; ++k) s[k * 5] = node["scale"].at(k).get<double>();
         if (node.contains("rotation")) {
             const json& q = node["rotation"];
-            const double x = q.at(0).get<double>(), y = q.at(1).get<double>(), z = q.at(2).get<double>(), w = q.at(3).get<double>();
-            r = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w), 0,
-                 2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w), 0,
-                 2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y), 0,
-                 0, 0, 0, 1};
+            const double x = q.at(0).get<double>(), y = q.at(1).get<double>(), z = q.at(2).get<double>(),
+                         w = q.at(3).get<double>();
+            r = {1 - 2 * (y * y + z * z),
+                 2 * (x * y + z * w),
+                 2 * (x * z - y * w),
+                 0,
+                 2 * (x * y - z * w),
+                 1 - 2 * (x * x + z * z),
+                 2 * (y * z + x * w),
+                 0,
+                 2 * (x * z + y * w),
+                 2 * (y * z - x * w),
+                 1 - 2 * (x * x + y * y),
+                 0,
+                 0,
+                 0,
+                 0,
+                 1};
         }
         return multiply(t, multiply(r, s));
     }
@@ -314,16 +373,19 @@ private:
         const Matrix top = depth == 0 ? local(node) : root;
         if (node.contains("mesh")) {
             const json& mesh = array_item("meshes", index_of(node, "mesh"));
-            const std::string name = mesh.contains("name") && mesh["name"].is_string() ? mesh["name"].get<std::string>() : "";
+            const std::string name =
+                mesh.contains("name") && mesh["name"].is_string() ? mesh["name"].get<std::string>() : "";
             for (const json& prim : mesh.at("primitives")) add_primitive(prim, name, top, here, out);
         }
         if (node.contains("children"))
             for (const json& c : node["children"]) visit(index_value(c, "children"), top, here, depth + 1, out);
     }
 
-    void add_primitive(const json& prim, const std::string& name, const Matrix& root, const Matrix& below, MeshFile& out) {
+    void add_primitive(const json& prim, const std::string& name, const Matrix& root, const Matrix& below,
+                       MeshFile& out) {
         const int mode = int_of(prim, "mode", 4);
-        if (mode != 0 && mode != 4) fail("primitive mode " + std::to_string(mode) + " (only POINTS and TRIANGLES are read)");
+        if (mode != 0 && mode != 4)
+            fail("primitive mode " + std::to_string(mode) + " (only POINTS and TRIANGLES are read)");
         const bool points = mode == 0;
         if (seen_primitive_ && points != out.points) fail("the file mixes points and triangles");
         seen_primitive_ = true;
@@ -333,7 +395,8 @@ private:
         piece.name = name;
         TriangleMesh& part = piece.mesh;
         bool unit_normals = true;  // float normals are used as stored
-        const std::size_t expected_texcoords = attrs.contains("TEXCOORD_0"), expected_tangents = attrs.contains("TANGENT");
+        const std::size_t expected_texcoords = attrs.contains("TEXCOORD_0"),
+                          expected_tangents = attrs.contains("TANGENT");
         if (prim.contains("extensions") && prim["extensions"].contains("KHR_draco_mesh_compression")) {
             const json& e = prim["extensions"]["KHR_draco_mesh_compression"];
             const View v = view(index_of(e, "bufferView"));
@@ -352,13 +415,15 @@ private:
             if (expected_texcoords) {
                 const auto t = accessor(index_of(attrs, "TEXCOORD_0"), "VEC2", 2);
                 piece.texcoords.resize(t.size() / 2);
-                for (std::size_t k = 0; k < piece.texcoords.size(); ++k) piece.texcoords[k] = {float(t[2 * k]), float(t[2 * k + 1])};
+                for (std::size_t k = 0; k < piece.texcoords.size(); ++k)
+                    piece.texcoords[k] = {float(t[2 * k]), float(t[2 * k + 1])};
             }
             if (expected_tangents) {
                 const auto t = accessor(index_of(attrs, "TANGENT"), "VEC4", 4);
                 piece.tangents.resize(t.size() / 4);
                 for (std::size_t k = 0; k < piece.tangents.size(); ++k)
-                    piece.tangents[k] = {float(t[4 * k]), float(t[4 * k + 1]), float(t[4 * k + 2]), float(t[4 * k + 3])};
+                    piece.tangents[k] = {float(t[4 * k]), float(t[4 * k + 1]), float(t[4 * k + 2]),
+                                         float(t[4 * k + 3])};
             }
             const auto p = accessor(index_of(attrs, "POSITION"), "VEC3", 3);
             part.positions.resize(p.size() / 3);
@@ -388,19 +453,23 @@ private:
                     part.indices.assign(idx.begin(), idx.end());
                 } else {
                     part.indices.resize(part.positions.size());
-                    for (std::size_t k = 0; k < part.indices.size(); ++k) part.indices[k] = static_cast<std::uint32_t>(k);
+                    for (std::size_t k = 0; k < part.indices.size(); ++k)
+                        part.indices[k] = static_cast<std::uint32_t>(k);
                 }
             }
         }
         if (part.indices.size() % 3) fail("the triangle indices are not a multiple of 3");
         for (auto i : part.indices)
-            if (i >= part.positions.size()) fail("an index refers to vertex " + std::to_string(i) + " of " + std::to_string(part.positions.size()));
+            if (i >= part.positions.size())
+                fail("an index refers to vertex " + std::to_string(i) + " of " + std::to_string(part.positions.size()));
         if (part.normals.empty()) {
             if (points) fail("points without NORMAL");
             part.normals = area_weighted_normals(part.positions, part.indices);
         }
-        if (!piece.texcoords.empty() && piece.texcoords.size() != part.positions.size()) fail("TEXCOORD_0 and POSITION counts differ");
-        if (!piece.tangents.empty() && piece.tangents.size() != part.positions.size()) fail("TANGENT and POSITION counts differ");
+        if (!piece.texcoords.empty() && piece.texcoords.size() != part.positions.size())
+            fail("TEXCOORD_0 and POSITION counts differ");
+        if (!piece.tangents.empty() && piece.tangents.size() != part.positions.size())
+            fail("TANGENT and POSITION counts differ");
         transform(part, below, unit_normals);
         transform_tangents(piece.tangents, below);
         piece.root = root;
@@ -444,15 +513,15 @@ private:
         const bool uniform = b == 0 && c == 0 && d == 0 && f == 0 && g == 0 && h == 0 && a == e && e == i && a > 0;
         if (uniform && unit_normals) return;
         // Cofactor matrix = det * inverse transpose; the det factor vanishes in the normalisation.
-        const double cof[9] = {e * i - f * h, f * g - d * i, d * h - e * g,
-                               c * h - b * i, a * i - c * g, b * g - a * h,
-                               b * f - c * e, c * d - a * f, a * e - b * d};
+        const double cof[9] = {e * i - f * h, f * g - d * i, d * h - e * g, c * h - b * i, a * i - c * g,
+                               b * g - a * h, b * f - c * e, c * d - a * f, a * e - b * d};
         for (auto& n : m.normals) {
             Vec3 v = to_double(n);
             if (!uniform) {
                 // cof is row-major; a mirroring transform (det < 0) must not flip the normals.
                 const double sign = a * cof[0] + b * cof[1] + c * cof[2] < 0 ? -1.0 : 1.0;
-                for (int r = 0; r < 3; ++r) v[r] = sign * (cof[3 * r] * n[0] + cof[3 * r + 1] * n[1] + cof[3 * r + 2] * n[2]);
+                for (int r = 0; r < 3; ++r)
+                    v[r] = sign * (cof[3 * r] * n[0] + cof[3 * r + 1] * n[1] + cof[3 * r + 2] * n[2]);
             }
             const Vec3 u = normalized_or_zero(v);
             n = u == Vec3{0, 0, 0} ? Vec3f{0, 0, 1} : to_float(u);
@@ -467,7 +536,8 @@ private:
                                                     "KHR_mesh_quantization"};
         if (doc_.contains("extensionsRequired"))
             for (const json& e : doc_["extensionsRequired"])
-                if (!known.count(e.get<std::string>())) fail("requires extension " + e.get<std::string>() + ", which isokit does not read");
+                if (!known.count(e.get<std::string>()))
+                    fail("requires extension " + e.get<std::string>() + ", which isokit does not read");
         MeshFile out;
         out.generator = doc_["asset"].value("generator", "");
         load_buffers();

@@ -37,7 +37,8 @@ struct Blob {
     std::vector<std::uint8_t> bytes;
     std::size_t add(const void* data, std::size_t size) {
         const std::size_t at = bytes.size();
-        bytes.insert(bytes.end(), static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + size);
+        bytes.insert(bytes.end(), static_cast<const std::uint8_t*>(data),
+                     static_cast<const std::uint8_t*>(data) + size);
         while (bytes.size() % 4) bytes.push_back(0);
         return at;
     }
@@ -96,7 +97,8 @@ std::vector<V> unit_vectors(const std::string& path, const std::vector<V>& vecto
         const Vec3 n{out[i][0], out[i][1], out[i][2]};
         const double l = length(n);
         if (!(l > 0))
-            throw Error(path + ": vertex " + std::to_string(i) + " has a zero " + what + "; glTF requires unit " + what + "s");
+            throw Error(path + ": vertex " + std::to_string(i) + " has a zero " + what + "; glTF requires unit " +
+                        what + "s");
         if (std::abs(l - 1) > 1e-5)
             for (int a = 0; a < 3; ++a) out[i][a] = static_cast<float>(n[a] / l);
     }
@@ -128,7 +130,8 @@ std::string base64(const std::vector<std::uint8_t>& data) {
     std::string out;
     out.reserve((data.size() + 2) / 3 * 4);
     for (std::size_t i = 0; i < data.size(); i += 3) {
-        const std::uint32_t v = (std::uint32_t(data[i]) << 16) | (i + 1 < data.size() ? std::uint32_t(data[i + 1]) << 8 : 0) |
+        const std::uint32_t v = (std::uint32_t(data[i]) << 16) |
+                                (i + 1 < data.size() ? std::uint32_t(data[i + 1]) << 8 : 0) |
                                 (i + 2 < data.size() ? data[i + 2] : 0);
         out += table[(v >> 18) & 63];
         out += table[(v >> 12) & 63];
@@ -157,7 +160,8 @@ struct Document {
         return push("bufferViews", v);
     }
     void use(const char* extension) {
-        if (std::find(extensions.begin(), extensions.end(), extension) == extensions.end()) extensions.push_back(extension);
+        if (std::find(extensions.begin(), extensions.end(), extension) == extensions.end())
+            extensions.push_back(extension);
     }
 };
 
@@ -167,19 +171,29 @@ void build_plain(const std::string& path, const Part& part, Document& d, json& p
     const std::size_t n = g.vertex_count();
     json& attrs = primitive["attributes"];
     json pos = {{"bufferView", d.view(g.positions->data(), n * sizeof(Vec3f), ARRAY_BUFFER)},
-                {"componentType", GL_FLOAT}, {"count", n}, {"type", "VEC3"}};
+                {"componentType", GL_FLOAT},
+                {"count", n},
+                {"type", "VEC3"}};
     bounds(*g.positions, pos);
     attrs["POSITION"] = d.push("accessors", pos);
     const auto normals = unit_vectors(path, *g.normals, "normal");
     attrs["NORMAL"] = d.push("accessors", {{"bufferView", d.view(normals.data(), n * sizeof(Vec3f), ARRAY_BUFFER)},
-                                           {"componentType", GL_FLOAT}, {"count", n}, {"type", "VEC3"}});
+                                           {"componentType", GL_FLOAT},
+                                           {"count", n},
+                                           {"type", "VEC3"}});
     if (part.texcoords)
-        attrs["TEXCOORD_0"] = d.push("accessors", {{"bufferView", d.view(part.texcoords->data(), n * sizeof(Vec2f), ARRAY_BUFFER)},
-                                                   {"componentType", GL_FLOAT}, {"count", n}, {"type", "VEC2"}});
+        attrs["TEXCOORD_0"] =
+            d.push("accessors", {{"bufferView", d.view(part.texcoords->data(), n * sizeof(Vec2f), ARRAY_BUFFER)},
+                                 {"componentType", GL_FLOAT},
+                                 {"count", n},
+                                 {"type", "VEC2"}});
     if (part.tangents) {
         const auto tangents = unit_vectors(path, *part.tangents, "tangent");
-        attrs["TANGENT"] = d.push("accessors", {{"bufferView", d.view(tangents.data(), n * sizeof(Vec4f), ARRAY_BUFFER)},
-                                                {"componentType", GL_FLOAT}, {"count", n}, {"type", "VEC4"}});
+        attrs["TANGENT"] =
+            d.push("accessors", {{"bufferView", d.view(tangents.data(), n * sizeof(Vec4f), ARRAY_BUFFER)},
+                                 {"componentType", GL_FLOAT},
+                                 {"count", n},
+                                 {"type", "VEC4"}});
     }
     if (g.points()) return;
     // 65535 (0xFFFF) is the primitive-restart value glTF forbids in u16 index data.
@@ -192,8 +206,10 @@ void build_plain(const std::string& path, const Part& part, Document& d, json& p
     } else {
         view = d.view(idx.data(), idx.size() * 4, ELEMENT_ARRAY_BUFFER);
     }
-    primitive["indices"] = d.push("accessors", {{"bufferView", view}, {"componentType", u16 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT},
-                                                {"count", idx.size()}, {"type", "SCALAR"}});
+    primitive["indices"] = d.push("accessors", {{"bufferView", view},
+                                                {"componentType", u16 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT},
+                                                {"count", idx.size()},
+                                                {"type", "SCALAR"}});
 }
 
 void build_draco(const std::string& path, const Part& part, const DracoOptions& o, Document& d, json& primitive) {
@@ -222,7 +238,8 @@ void build_draco(const std::string& path, const Part& part, const DracoOptions& 
     }
     const bool u16 = n <= 0xFFFF;
     primitive["indices"] = d.push("accessors", {{"componentType", u16 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT},
-                                                {"count", dp.decoded.mesh.indices.size()}, {"type", "SCALAR"}});
+                                                {"count", dp.decoded.mesh.indices.size()},
+                                                {"type", "SCALAR"}});
     primitive["extensions"]["KHR_draco_mesh_compression"] = {{"bufferView", view}, {"attributes", ids}};
     d.use("KHR_draco_mesh_compression");
 }
@@ -232,10 +249,13 @@ void build_draco(const std::string& path, const Part& part, const DracoOptions& 
 int meshopt_view(Document& d, const std::vector<std::uint8_t>& packed, std::size_t count, std::size_t stride,
                  const char* mode, const char* filter, int target) {
     const std::size_t at = d.blob.add(packed.data(), packed.size());
-    json ext = {{"buffer", 0}, {"byteOffset", at}, {"byteLength", packed.size()}, {"byteStride", stride},
-                {"count", count}, {"mode", mode}};
+    json ext = {{"buffer", 0},          {"byteOffset", at}, {"byteLength", packed.size()},
+                {"byteStride", stride}, {"count", count},   {"mode", mode}};
     if (filter) ext["filter"] = filter;
-    json v = {{"buffer", 1}, {"byteOffset", d.fallback}, {"byteLength", count * stride}, {"target", target},
+    json v = {{"buffer", 1},
+              {"byteOffset", d.fallback},
+              {"byteLength", count * stride},
+              {"target", target},
               {"extensions", {{"EXT_meshopt_compression", ext}}}};
     if (target == ARRAY_BUFFER) v["byteStride"] = stride;
     d.fallback += (count * stride + 3) / 4 * 4;
@@ -260,8 +280,8 @@ int meshopt_octahedral(const std::string& path, Document& d, const std::vector<V
             }
         }
     }
-    return meshopt_view(d, meshopt_encode_attributes(oct.data(), xyzw.size(), stride), xyzw.size(), stride, "ATTRIBUTES",
-                        "OCTAHEDRAL", ARRAY_BUFFER);
+    return meshopt_view(d, meshopt_encode_attributes(oct.data(), xyzw.size(), stride), xyzw.size(), stride,
+                        "ATTRIBUTES", "OCTAHEDRAL", ARRAY_BUFFER);
 }
 
 // Returns the dequantisation the mesh's node must apply.
@@ -271,52 +291,73 @@ std::array<double, 16> build_meshopt(const std::string& path, const Part& part, 
     const std::size_t n = g.vertex_count();
     json& attrs = primitive["attributes"];
     const QuantizedPositions q = quantize_positions(*g.positions, o.position_bits);
-    const int pv = meshopt_view(d, meshopt_encode_attributes(q.xyzw.data(), n, 8), n, 8, "ATTRIBUTES", nullptr, ARRAY_BUFFER);
-    attrs["POSITION"] = d.push("accessors", {{"bufferView", pv}, {"componentType", GL_UNSIGNED_SHORT}, {"count", n},
-                                             {"type", "VEC3"}, {"min", q.min}, {"max", q.max}});
+    const int pv =
+        meshopt_view(d, meshopt_encode_attributes(q.xyzw.data(), n, 8), n, 8, "ATTRIBUTES", nullptr, ARRAY_BUFFER);
+    attrs["POSITION"] = d.push("accessors", {{"bufferView", pv},
+                                             {"componentType", GL_UNSIGNED_SHORT},
+                                             {"count", n},
+                                             {"type", "VEC3"},
+                                             {"min", q.min},
+                                             {"max", q.max}});
     std::vector<Vec4f> normals(n);
     const auto unit = unit_vectors(path, *g.normals, "normal");
     for (std::size_t i = 0; i < n; ++i) normals[i] = {unit[i][0], unit[i][1], unit[i][2], 0.f};
     std::size_t stride = 0;
     const int nv = meshopt_octahedral(path, d, normals, o.normal_bits, false, stride);
-    attrs["NORMAL"] = d.push("accessors", {{"bufferView", nv}, {"componentType", stride == 4 ? GL_BYTE : GL_SHORT},
-                                           {"normalized", true}, {"count", n}, {"type", "VEC3"}});
+    attrs["NORMAL"] = d.push("accessors", {{"bufferView", nv},
+                                           {"componentType", stride == 4 ? GL_BYTE : GL_SHORT},
+                                           {"normalized", true},
+                                           {"count", n},
+                                           {"type", "VEC3"}});
     if (part.texcoords) {
         // Atlas coordinates lie in [0, 1]: normalized u16 (16 bits). Others keep their floats.
         bool unit_square = true;
-        for (const Vec2f& t : *part.texcoords) unit_square = unit_square && t[0] >= 0 && t[0] <= 1 && t[1] >= 0 && t[1] <= 1;
+        for (const Vec2f& t : *part.texcoords)
+            unit_square = unit_square && t[0] >= 0 && t[0] <= 1 && t[1] >= 0 && t[1] <= 1;
         if (unit_square) {
             std::vector<std::uint16_t> uv(2 * n);
             for (std::size_t i = 0; i < n; ++i)
-                for (int a = 0; a < 2; ++a) uv[2 * i + a] = static_cast<std::uint16_t>(std::lround((*part.texcoords)[i][a] * 65535.0));
-            const int tv = meshopt_view(d, meshopt_encode_attributes(uv.data(), n, 4), n, 4, "ATTRIBUTES", nullptr, ARRAY_BUFFER);
-            attrs["TEXCOORD_0"] = d.push("accessors", {{"bufferView", tv}, {"componentType", GL_UNSIGNED_SHORT},
-                                                       {"normalized", true}, {"count", n}, {"type", "VEC2"}});
+                for (int a = 0; a < 2; ++a)
+                    uv[2 * i + a] = static_cast<std::uint16_t>(std::lround((*part.texcoords)[i][a] * 65535.0));
+            const int tv =
+                meshopt_view(d, meshopt_encode_attributes(uv.data(), n, 4), n, 4, "ATTRIBUTES", nullptr, ARRAY_BUFFER);
+            attrs["TEXCOORD_0"] = d.push("accessors", {{"bufferView", tv},
+                                                       {"componentType", GL_UNSIGNED_SHORT},
+                                                       {"normalized", true},
+                                                       {"count", n},
+                                                       {"type", "VEC2"}});
         } else {
             const int tv = meshopt_view(d, meshopt_encode_attributes(part.texcoords->data(), n, 8), n, 8, "ATTRIBUTES",
                                         nullptr, ARRAY_BUFFER);
-            attrs["TEXCOORD_0"] = d.push("accessors", {{"bufferView", tv}, {"componentType", GL_FLOAT}, {"count", n},
-                                                       {"type", "VEC2"}});
+            attrs["TEXCOORD_0"] =
+                d.push("accessors", {{"bufferView", tv}, {"componentType", GL_FLOAT}, {"count", n}, {"type", "VEC2"}});
         }
     }
     if (part.tangents) {
-        const int tv = meshopt_octahedral(path, d, unit_vectors(path, *part.tangents, "tangent"), o.normal_bits, true, stride);
-        attrs["TANGENT"] = d.push("accessors", {{"bufferView", tv}, {"componentType", stride == 4 ? GL_BYTE : GL_SHORT},
-                                                {"normalized", true}, {"count", n}, {"type", "VEC4"}});
+        const int tv =
+            meshopt_octahedral(path, d, unit_vectors(path, *part.tangents, "tangent"), o.normal_bits, true, stride);
+        attrs["TANGENT"] = d.push("accessors", {{"bufferView", tv},
+                                                {"componentType", stride == 4 ? GL_BYTE : GL_SHORT},
+                                                {"normalized", true},
+                                                {"count", n},
+                                                {"type", "VEC4"}});
     }
     if (!g.points()) {
         const bool u16 = n <= 0xFFFF;
         const auto& idx = *g.indices;
         const int iv = meshopt_view(d, meshopt_encode_triangles(idx, n), idx.size(), u16 ? 2 : 4, "TRIANGLES", nullptr,
                                     ELEMENT_ARRAY_BUFFER);
-        primitive["indices"] = d.push("accessors", {{"bufferView", iv}, {"componentType", u16 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT},
-                                                    {"count", idx.size()}, {"type", "SCALAR"}});
+        primitive["indices"] = d.push("accessors", {{"bufferView", iv},
+                                                    {"componentType", u16 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT},
+                                                    {"count", idx.size()},
+                                                    {"type", "SCALAR"}});
     }
     // The fallback buffer holds no data, so a loader without the extension cannot show anything:
     // both extensions are required.
     d.use("EXT_meshopt_compression");
     d.use("KHR_mesh_quantization");
-    return {q.scale, 0, 0, 0, 0, q.scale, 0, 0, 0, 0, q.scale, 0, q.translation[0], q.translation[1], q.translation[2], 1};
+    return {q.scale,          0, 0, 0, 0, q.scale, 0, 0, 0, 0, q.scale, 0, q.translation[0], q.translation[1],
+            q.translation[2], 1};
 }
 
 bool is_png(const std::vector<std::uint8_t>& b) {
@@ -330,17 +371,20 @@ void check_part(const std::string& path, const Part& p) {
     const std::string who = path + ": mesh '" + p.name + "'";
     if (p.texcoords) {
         if (p.texcoords->size() != n)
-            throw Error(who + ": " + std::to_string(p.texcoords->size()) + " texture coordinates for " + std::to_string(n) + " vertices");
+            throw Error(who + ": " + std::to_string(p.texcoords->size()) + " texture coordinates for " +
+                        std::to_string(n) + " vertices");
         for (const Vec2f& t : *p.texcoords)
             if (!std::isfinite(t[0]) || !std::isfinite(t[1])) throw Error(who + ": a texture coordinate is not finite");
     }
     if (p.tangents) {
         if (p.tangents->size() != n)
-            throw Error(who + ": " + std::to_string(p.tangents->size()) + " tangents for " + std::to_string(n) + " vertices");
+            throw Error(who + ": " + std::to_string(p.tangents->size()) + " tangents for " + std::to_string(n) +
+                        " vertices");
         for (const Vec4f& t : *p.tangents) {
             for (float c : t)
                 if (!std::isfinite(c)) throw Error(who + ": a tangent is not finite");
-            if (t[3] != 1.f && t[3] != -1.f) throw Error(who + ": a tangent's w is " + std::to_string(t[3]) + ", not +1 or -1");
+            if (t[3] != 1.f && t[3] != -1.f)
+                throw Error(who + ": a tangent's w is " + std::to_string(t[3]) + ", not +1 or -1");
         }
     }
     if (p.material && !p.material->normal_texture_png.empty()) {
@@ -350,7 +394,8 @@ void check_part(const std::string& path, const Part& p) {
     if (p.material) {
         for (float c : p.material->base_color)
             if (!(c >= 0 && c <= 1)) throw Error(who + ": base colour components must lie in [0, 1]");
-        if (!(p.material->metallic >= 0 && p.material->metallic <= 1) || !(p.material->roughness >= 0 && p.material->roughness <= 1))
+        if (!(p.material->metallic >= 0 && p.material->metallic <= 1) ||
+            !(p.material->roughness >= 0 && p.material->roughness <= 1))
             throw Error(who + ": metallic and roughness must lie in [0, 1]");
     }
 }
@@ -380,7 +425,8 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         // Refuse before building a buffer of that size: the plain layout's size is known.
         std::uint64_t total = 28;
         for (const Part& p : parts) {
-            const std::uint64_t n = p.geometry.vertex_count(), idx = p.geometry.points() ? 0 : p.geometry.indices->size();
+            const std::uint64_t n = p.geometry.vertex_count(),
+                                idx = p.geometry.points() ? 0 : p.geometry.indices->size();
             total += 24 * n + (n <= 0xFFFF ? 2 : 4) * idx + (p.texcoords ? 8 * n : 0) + (p.tangents ? 16 * n : 0);
             if (p.material) total += p.material->normal_texture_png.size();
         }
@@ -393,7 +439,8 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
     // glTF forbids zero-count accessors and the validator flags empty nodes, so empty parts are
     // left out, and a scene with nothing to show has no nodes at all.
     bool any = false;
-    for (const Part& p : parts) any = any || !(p.geometry.vertex_count() == 0 || (!p.geometry.points() && p.geometry.triangle_count() == 0));
+    for (const Part& p : parts)
+        any = any || !(p.geometry.vertex_count() == 0 || (!p.geometry.points() && p.geometry.triangle_count() == 0));
     if (any) {
         json root_node = {{"name", "isokit"}};
         if (!is_identity(root)) root_node["matrix"] = root;
@@ -421,15 +468,20 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
                 const SceneMaterial& m = *p.material;
                 json mat = {{"name", m.name.empty() ? p.name : m.name},
                             {"pbrMetallicRoughness",
-                             {{"baseColorFactor", m.base_color}, {"metallicFactor", m.metallic}, {"roughnessFactor", m.roughness}}}};
+                             {{"baseColorFactor", m.base_color},
+                              {"metallicFactor", m.metallic},
+                              {"roughnessFactor", m.roughness}}}};
                 if (m.double_sided) mat["doubleSided"] = true;
                 if (!m.normal_texture_png.empty()) {
                     if (!doc.contains("samplers"))
-                        d.push("samplers", {{"magFilter", GL_LINEAR}, {"minFilter", GL_LINEAR_MIPMAP_LINEAR},
-                                            {"wrapS", GL_CLAMP_TO_EDGE}, {"wrapT", GL_CLAMP_TO_EDGE}});
+                        d.push("samplers", {{"magFilter", GL_LINEAR},
+                                            {"minFilter", GL_LINEAR_MIPMAP_LINEAR},
+                                            {"wrapS", GL_CLAMP_TO_EDGE},
+                                            {"wrapT", GL_CLAMP_TO_EDGE}});
                     json image = {{"name", p.name + " normal map"}};
                     if (binary) {
-                        image["bufferView"] = d.view(m.normal_texture_png.data(), m.normal_texture_png.size(), std::nullopt);
+                        image["bufferView"] =
+                            d.view(m.normal_texture_png.data(), m.normal_texture_png.size(), std::nullopt);
                         image["mimeType"] = "image/png";
                     } else if (embed_images) {
                         image["uri"] = "data:image/png;base64," + base64(m.normal_texture_png);
@@ -459,7 +511,8 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
     if (has_bin) {
         doc["buffers"] = json::array({{{"byteLength", d.blob.bytes.size()}}});
         if (o.meshopt.enabled && d.fallback > 0)
-            doc["buffers"].push_back({{"byteLength", d.fallback}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+            doc["buffers"].push_back(
+                {{"byteLength", d.fallback}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
     }
 
     if (binary) {
@@ -527,7 +580,8 @@ void write_gltf_scene(const std::string& path, const Scene& scene, const ExportO
 }
 
 void write_gltf_points(const std::string& path, const GeometryView& points, const ExportOptions& o, bool binary) {
-    write_document(path, {Part{"isokit points", points, nullptr, nullptr, nullptr, std::nullopt}}, o.placement, o, binary);
+    write_document(path, {Part{"isokit points", points, nullptr, nullptr, nullptr, std::nullopt}}, o.placement, o,
+                   binary);
 }
 
 }  // namespace isokit

@@ -23,12 +23,18 @@ std::string lower_extension(const std::string& path) {
 
 const char* name_of(ExportFormat f) {
     switch (f) {
-        case ExportFormat::ply: return "PLY";
-        case ExportFormat::gltf: return ".gltf";
-        case ExportFormat::glb: return "GLB";
-        case ExportFormat::obj: return "OBJ";
-        case ExportFormat::off: return "OFF";
-        case ExportFormat::automatic: break;
+        case ExportFormat::ply:
+            return "PLY";
+        case ExportFormat::gltf:
+            return ".gltf";
+        case ExportFormat::glb:
+            return "GLB";
+        case ExportFormat::obj:
+            return "OBJ";
+        case ExportFormat::off:
+            return "OFF";
+        case ExportFormat::automatic:
+            break;
     }
     return "automatic";
 }
@@ -43,14 +49,14 @@ void check_options(const std::string& path, ExportFormat f, bool points, const E
     const bool gltf = f == ExportFormat::gltf || f == ExportFormat::glb;
     if (o.ascii && f != ExportFormat::ply)
         throw Error(path + ": ASCII output applies to PLY only, not " + std::string(name_of(f)));
-    if (o.draco.enabled && o.meshopt.enabled)
-        throw Error(path + ": choose one of Draco and meshopt compression");
+    if (o.draco.enabled && o.meshopt.enabled) throw Error(path + ": choose one of Draco and meshopt compression");
     if ((o.draco.enabled || o.meshopt.enabled) && !gltf)
-        throw Error(path + ": " + (o.draco.enabled ? "Draco" : "meshopt") + " compression needs a .gltf or .glb output, not " +
-                    name_of(f));
+        throw Error(path + ": " + (o.draco.enabled ? "Draco" : "meshopt") +
+                    " compression needs a .gltf or .glb output, not " + name_of(f));
     if (o.draco.enabled && points)
-        throw Error(path + ": Draco compresses triangle meshes only (KHR_draco_mesh_compression has no points); "
-                           "use meshopt for point clouds");
+        throw Error(path +
+                    ": Draco compresses triangle meshes only (KHR_draco_mesh_compression has no points); "
+                    "use meshopt for point clouds");
     if (o.draco.enabled) {
         check_range(path, "Draco position bits", o.draco.position_bits, 8, 30);
         check_range(path, "Draco normal bits", o.draco.normal_bits, 4, 16);
@@ -69,11 +75,21 @@ void write_any(const std::string& path, const GeometryView& g, const ExportOptio
     const ExportFormat f = export_format_for(path, o.format);
     check_options(path, f, g.points(), o);
     switch (f) {
-        case ExportFormat::ply: write_ply(path, g, o); return;
-        case ExportFormat::gltf: write_gltf_points(path, g, o, false); return;  // meshes go through write_scene
-        case ExportFormat::glb: write_gltf_points(path, g, o, true); return;
-        case ExportFormat::obj: case ExportFormat::off: write_openmesh(path, g, f); return;
-        case ExportFormat::automatic: break;
+        case ExportFormat::ply:
+            write_ply(path, g, o);
+            return;
+        case ExportFormat::gltf:
+            write_gltf_points(path, g, o, false);
+            return;  // meshes go through write_scene
+        case ExportFormat::glb:
+            write_gltf_points(path, g, o, true);
+            return;
+        case ExportFormat::obj:
+        case ExportFormat::off:
+            write_openmesh(path, g, f);
+            return;
+        case ExportFormat::automatic:
+            break;
     }
     throw Error(path + ": no format");
 }
@@ -100,10 +116,12 @@ void write_scene(const std::string& path, const Scene& scene, const ExportOption
     if (!is_identity(o.placement))
         throw Error(path + ": write_scene takes the placement as Scene::root, not ExportOptions::placement");
     const auto& r = scene.root;
-    const double det = r[0] * (r[5] * r[10] - r[9] * r[6]) - r[4] * (r[1] * r[10] - r[9] * r[2]) + r[8] * (r[1] * r[6] - r[5] * r[2]);
+    const double det =
+        r[0] * (r[5] * r[10] - r[9] * r[6]) - r[4] * (r[1] * r[10] - r[9] * r[2]) + r[8] * (r[1] * r[6] - r[5] * r[2]);
     if (!(det > 0))
-        throw Error(path + ": Scene::root must have a positive determinant (a rotation and a scale; a mirrored frame "
-                           "reverses the triangles' winding instead)");
+        throw Error(path +
+                    ": Scene::root must have a positive determinant (a rotation and a scale; a mirrored frame "
+                    "reverses the triangles' winding instead)");
     write_gltf_scene(path, scene, o, f == ExportFormat::glb);
 }
 
@@ -131,8 +149,9 @@ MeshFile read_mesh_file(const std::string& path) {
     if (ext == ".ply") return read_ply(path);
     if (ext == ".gltf" || ext == ".glb") return read_gltf(path);
     if (ext == ".obj" || ext == ".off")
-        throw Error(path + ": isokit writes OBJ/OFF but reads only PLY and glTF/GLB (OpenMesh's OBJ reader is not "
-                           "safe on damaged files)");
+        throw Error(path +
+                    ": isokit writes OBJ/OFF but reads only PLY and glTF/GLB (OpenMesh's OBJ reader is not "
+                    "safe on damaged files)");
     // No telling extension: look at the first bytes.
     std::ifstream in(path, std::ios::binary);
     char magic[4] = {0, 0, 0, 0};

@@ -49,7 +49,8 @@ std::vector<std::uint8_t> meshopt_encode_attributes(const void* data, std::size_
     return out;
 }
 
-std::vector<std::uint8_t> meshopt_encode_triangles(const std::vector<std::uint32_t>& indices, std::size_t vertex_count) {
+std::vector<std::uint8_t> meshopt_encode_triangles(const std::vector<std::uint32_t>& indices,
+                                                   std::size_t vertex_count) {
     std::vector<std::uint8_t> out(meshopt_encodeIndexBufferBound(indices.size(), vertex_count));
     out.resize(meshopt_encodeIndexBuffer(out.data(), out.size(), indices.data(), indices.size()));
     return out;

@@ -49,8 +49,9 @@ void write_openmesh(const std::string& path, const GeometryView& g, ExportFormat
         const auto& idx = *g.indices;
         for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
             if (!m.add_face(vh[idx[t]], vh[idx[t + 1]], vh[idx[t + 2]]).is_valid())
-                throw Error(path + ": triangle " + std::to_string(t / 3) +
-                            " makes the mesh non-manifold, which OpenMesh's OBJ/OFF writer cannot store; use PLY or glTF");
+                throw Error(
+                    path + ": triangle " + std::to_string(t / 3) +
+                    " makes the mesh non-manifold, which OpenMesh's OBJ/OFF writer cannot store; use PLY or glTF");
         }
     }
     std::ostringstream out;

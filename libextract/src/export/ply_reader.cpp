@@ -24,22 +24,33 @@ enum class Scalar { i8, u8, i16, u16, i32, u32, f32, f64 };
 
 std::size_t size_of(Scalar s) {
     switch (s) {
-        case Scalar::i8: case Scalar::u8: return 1;
-        case Scalar::i16: case Scalar::u16: return 2;
-        case Scalar::i32: case Scalar::u32: case Scalar::f32: return 4;
-        case Scalar::f64: return 8;
+        case Scalar::i8:
+        case Scalar::u8:
+            return 1;
+        case Scalar::i16:
+        case Scalar::u16:
+            return 2;
+        case Scalar::i32:
+        case Scalar::u32:
+        case Scalar::f32:
+            return 4;
+        case Scalar::f64:
+            return 8;
     }
     return 0;
 }
 
 bool parse_scalar(const std::string& t, Scalar& s) {
     static const std::pair<const char*, Scalar> names[] = {
-        {"char", Scalar::i8},    {"int8", Scalar::i8},    {"uchar", Scalar::u8},    {"uint8", Scalar::u8},
-        {"short", Scalar::i16},  {"int16", Scalar::i16},  {"ushort", Scalar::u16},  {"uint16", Scalar::u16},
-        {"int", Scalar::i32},    {"int32", Scalar::i32},  {"uint", Scalar::u32},    {"uint32", Scalar::u32},
-        {"float", Scalar::f32},  {"float32", Scalar::f32}, {"double", Scalar::f64}, {"float64", Scalar::f64}};
+        {"char", Scalar::i8},   {"int8", Scalar::i8},     {"uchar", Scalar::u8},   {"uint8", Scalar::u8},
+        {"short", Scalar::i16}, {"int16", Scalar::i16},   {"ushort", Scalar::u16}, {"uint16", Scalar::u16},
+        {"int", Scalar::i32},   {"int32", Scalar::i32},   {"uint", Scalar::u32},   {"uint32", Scalar::u32},
+        {"float", Scalar::f32}, {"float32", Scalar::f32}, {"double", Scalar::f64}, {"float64", Scalar::f64}};
     for (const auto& [n, v] : names)
-        if (t == n) { s = v; return true; }
+        if (t == n) {
+            s = v;
+            return true;
+        }
     return false;
 }
 
@@ -65,14 +76,40 @@ double decode(const char* p, Scalar s, bool swap) {
     std::memcpy(b, p, n);
     if (swap) io::swap_bytes(b, 1, n);
     switch (s) {
-        case Scalar::i8: return static_cast<std::int8_t>(b[0]);
-        case Scalar::u8: return b[0];
-        case Scalar::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-        case Scalar::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-        case Scalar::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-        case Scalar::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-        case Scalar::f32: { float v; std::memcpy(&v, b, 4); return v; }
-        case Scalar::f64: { double v; std::memcpy(&v, b, 8); return v; }
+        case Scalar::i8:
+            return static_cast<std::int8_t>(b[0]);
+        case Scalar::u8:
+            return b[0];
+        case Scalar::i16: {
+            std::int16_t v;
+            std::memcpy(&v, b, 2);
+            return v;
+        }
+        case Scalar::u16: {
+            std::uint16_t v;
+            std::memcpy(&v, b, 2);
+            return v;
+        }
+        case Scalar::i32: {
+            std::int32_t v;
+            std::memcpy(&v, b, 4);
+            return v;
+        }
+        case Scalar::u32: {
+            std::uint32_t v;
+            std::memcpy(&v, b, 4);
+            return v;
+        }
+        case Scalar::f32: {
+            float v;
+            std::memcpy(&v, b, 4);
+            return v;
+        }
+        case Scalar::f64: {
+            double v;
+            std::memcpy(&v, b, 8);
+            return v;
+        }
     }
     return 0;
 }
@@ -93,7 +130,9 @@ public:
     }
 
     bool binary() const { return enc_ != Encoding::ascii; }
-    bool swap() const { return binary() && (enc_ == Encoding::big ? Endian::big : Endian::little) != io::native_endian(); }
+    bool swap() const {
+        return binary() && (enc_ == Encoding::big ? Endian::big : Endian::little) != io::native_endian();
+    }
     // Binary only: the next `n` bytes, which the caller decodes itself; Error if the file is shorter.
     const char* take(std::size_t n) {
         if (data_.size() - pos_ < n) fail("the file ends early (truncated data)");
@@ -318,8 +357,8 @@ bool read_vertices(const Element& e, Body& body, TriangleMesh& mesh) {
     if (e.count > 0xFFFFFFFFull) body.fail("more vertices than u32 indices can address");
     mesh.positions.resize(e.count);
     mesh.normals.assign(vs.normals() ? e.count : 0, Vec3f{0, 0, 0});
-    const bool fixed_records =
-        body.binary() && std::none_of(e.properties.begin(), e.properties.end(), [](const Property& p) { return p.list; });
+    const bool fixed_records = body.binary() && std::none_of(e.properties.begin(), e.properties.end(),
+                                                             [](const Property& p) { return p.list; });
     if (fixed_records) read_vertex_records(e, vs, body, mesh);
     else read_vertex_values(e, vs, body, mesh);
     return vs.normals();
@@ -345,12 +384,14 @@ void read_index_lists(const Element& e, Body& body, TriangleMesh& mesh, std::vec
     const bool swap = body.swap();
     const std::uint64_t nv = mesh.positions.size();
     for (std::uint64_t f = 0; f < e.count; ++f) {
-        const std::uint64_t n = list_length(decode(body.take(cs), p.count_type, swap), body, "face " + std::to_string(f));
+        const std::uint64_t n =
+            list_length(decode(body.take(cs), p.count_type, swap), body, "face " + std::to_string(f));
         if (n < 3) body.fail("face " + std::to_string(f) + " has " + std::to_string(n) + " vertices");
         if (n > body.remaining() / is) body.fail("the file ends early (truncated data)");
         const char* q = body.take(n * is);
         poly.clear();
-        for (std::uint64_t j = 0; j < n; ++j) poly.push_back(vertex_index(decode(q + j * is, p.type, swap), nv, f, body));
+        for (std::uint64_t j = 0; j < n; ++j)
+            poly.push_back(vertex_index(decode(q + j * is, p.type, swap), nv, f, body));
         add_fan(poly, mesh.indices);
     }
 }
@@ -383,7 +424,8 @@ void read_face_values(const Element& e, std::size_t slot, Body& body, TriangleMe
 void read_faces(const Element& e, Body& body, TriangleMesh& mesh) {
     int slot = -1;
     for (std::size_t k = 0; k < e.properties.size(); ++k)
-        if (e.properties[k].list && (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
+        if (e.properties[k].list &&
+            (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
             slot = static_cast<int>(k);
     if (slot < 0) body.fail("face element lacks a vertex_indices list");
     const Scalar it = e.properties[static_cast<std::size_t>(slot)].type;

@@ -44,11 +44,12 @@ AutoFilterChoice choose_filter(const NoiseEstimate& estimate) {
     c.name = filter_name(c.spec);
     c.predicted_error = c.ranking.front().predicted_error;
 
-    std::string why = "noise sigma " + fixed(estimate.sigma, 4) + " (" + fixed(100 * estimate.sigma_fraction, 2) +
-                      " % of the value range), surface slope " + fixed(estimate.surface_slope, 4) +
-                      " per voxel: noise moves the surface by " + fixed(estimate.relative_noise, 3) +
-                      " voxels; detail " + fixed(estimate.detail, 3) + " rad (normals differ by that between the " +
-                      "center difference and goss:4:7, both smoothed across with sigma 1, beyond what noise explains). ";
+    std::string why =
+        "noise sigma " + fixed(estimate.sigma, 4) + " (" + fixed(100 * estimate.sigma_fraction, 2) +
+        " % of the value range), surface slope " + fixed(estimate.surface_slope, 4) +
+        " per voxel: noise moves the surface by " + fixed(estimate.relative_noise, 3) + " voxels; detail " +
+        fixed(estimate.detail, 3) + " rad (normals differ by that between the " +
+        "center difference and goss:4:7, both smoothed across with sigma 1, beyond what noise explains). ";
     if (estimate.crossings == 0) why += "The iso value crosses no grid edge, so the choice rests on the noise alone. ";
     why += "Predicted mean normal error: " + c.name + " " + fixed(c.predicted_error, 2) + " deg";
     for (const char* ref : {"goss:4:7", "goss:16:7", "goss:4:7+s1.2"}) {
@@ -59,10 +60,10 @@ AutoFilterChoice choose_filter(const NoiseEstimate& estimate) {
     if (estimate.relative_noise < 0.05)
         why += "Little noise: the sharpest response that the data's detail rewards wins.";
     else if (c.spec.cross_sigma > 0)
-        why += "Noise dominates: smoothing across the derivative axis removes noise from the tangential components, "
-               "which the Kaiser window (acting along the axis only) cannot.";
-    else
-        why += "Some noise: a larger alpha trades high-frequency response for less noise.";
+        why +=
+            "Noise dominates: smoothing across the derivative axis removes noise from the tangential components, "
+            "which the Kaiser window (acting along the axis only) cannot.";
+    else why += "Some noise: a larger alpha trades high-frequency response for less noise.";
     c.reason = why;
     return c;
 }

@@ -89,12 +89,18 @@ Kernel derivative_kernel(const GradientFilter& f) {
 
 std::string_view kind_name(FilterKind kind) {
     switch (kind) {
-        case FilterKind::central: return "central";
-        case FilterKind::goss: return "goss";
-        case FilterKind::sobel: return "sobel";
-        case FilterKind::zucker_hummel: return "zucker-hummel";
-        case FilterKind::farid5: return "farid5";
-        case FilterKind::farid7: return "farid7";
+        case FilterKind::central:
+            return "central";
+        case FilterKind::goss:
+            return "goss";
+        case FilterKind::sobel:
+            return "sobel";
+        case FilterKind::zucker_hummel:
+            return "zucker-hummel";
+        case FilterKind::farid5:
+            return "farid5";
+        case FilterKind::farid7:
+            return "farid7";
     }
     return "?";
 }
@@ -118,17 +124,21 @@ int GradientFilter::radius() const {
 
 GradientFilter make_filter(const FilterSpec& spec) {
     if (spec.raw && spec.kind != FilterKind::goss)
-        throw Error("filter " + std::string(kind_name(spec.kind)) + ": only the Goss filter has raw (unnormalised) taps");
+        throw Error("filter " + std::string(kind_name(spec.kind)) +
+                    ": only the Goss filter has raw (unnormalised) taps");
     if (!(spec.cross_sigma >= 0) || !std::isfinite(spec.cross_sigma) || spec.cross_sigma > 64)
         throw Error("cross smoothing sigma must be finite, >= 0 and <= 64");
     GradientFilter f;
     f.name = filter_name(spec);
     f.smoothing = identity_kernel();
     switch (spec.kind) {
-        case FilterKind::central: f.derivative = central_difference(); break;
+        case FilterKind::central:
+            f.derivative = central_difference();
+            break;
         case FilterKind::goss:
             if (spec.taps < 3 || spec.taps % 2 == 0 || spec.taps > 257)
-                throw Error("Goss filter: the tap count must be odd, between 3 and 257, got " + std::to_string(spec.taps));
+                throw Error("Goss filter: the tap count must be odd, between 3 and 257, got " +
+                            std::to_string(spec.taps));
             f.derivative = goss(spec.taps - 1, spec.alpha, !spec.raw);
             break;
         case FilterKind::sobel:

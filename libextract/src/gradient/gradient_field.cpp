@@ -106,7 +106,8 @@ Vec3 separable_identity(const VolumeView<T>& v, const Prepared& p, std::size_t i
     const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(p.deriv[0].size() / 2);
     const std::ptrdiff_t c[3] = {static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j),
                                  static_cast<std::ptrdiff_t>(k)};
-    const bool interior[3] = {c[0] >= r && c[0] + r < std::ptrdiff_t(n[0]), c[1] >= r && c[1] + r < std::ptrdiff_t(n[1]),
+    const bool interior[3] = {c[0] >= r && c[0] + r < std::ptrdiff_t(n[0]),
+                              c[1] >= r && c[1] + r < std::ptrdiff_t(n[1]),
                               c[2] >= r && c[2] + r < std::ptrdiff_t(n[2])};
     const std::size_t stride[3] = {1, v.sy, v.sz};
     const std::size_t centre = i + v.sy * j + v.sz * k;
@@ -174,9 +175,9 @@ Vec3 stencil_eval(const VolumeView<T>& v, const Prepared& p, std::size_t i, std:
     for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx)
-                val[dz + 1][dy + 1][dx + 1] = static_cast<double>(
-                    v.raw(clamp_index(std::ptrdiff_t(i) + dx, n[0]), clamp_index(std::ptrdiff_t(j) + dy, n[1]),
-                          clamp_index(std::ptrdiff_t(k) + dz, n[2])));
+                val[dz + 1][dy + 1][dx + 1] = static_cast<double>(v.raw(clamp_index(std::ptrdiff_t(i) + dx, n[0]),
+                                                                        clamp_index(std::ptrdiff_t(j) + dy, n[1]),
+                                                                        clamp_index(std::ptrdiff_t(k) + dz, n[2])));
     // The operator is odd in its own axis: pair each neighbour with its mirror (exact zero on
     // constants). Component a uses the x-operator with axis a in the x role.
     for (int q = 0; q < 3; ++q)
@@ -195,8 +196,8 @@ Vec3 stencil_eval(const VolumeView<T>& v, const Prepared& p, std::size_t i, std:
 // component is sum_m c_m (v(p + m e_a) - v(p - m e_a)), computed for the whole run with x innermost.
 // Points whose stencil would leave the volume fall back to the clamped per-point path.
 template <class T>
-void separable_identity_row(const VolumeView<T>& v, const Prepared& p, std::size_t i0, std::size_t count,
-                            std::size_t j, std::size_t k, double* gx, double* gy, double* gz) {
+void separable_identity_row(const VolumeView<T>& v, const Prepared& p, std::size_t i0, std::size_t count, std::size_t j,
+                            std::size_t k, double* gx, double* gy, double* gz) {
     const std::size_t r = p.deriv[0].size() / 2;
     const bool yz_inside = j >= r && j + r < v.dims[1] && k >= r && k + r < v.dims[2];
     const std::size_t lo = std::max(i0, r), hi = std::min(i0 + count, v.dims[0] >= r ? v.dims[0] - r : 0);
@@ -235,8 +236,8 @@ void generic_row(const VolumeView<T>& v, const Prepared& p, std::size_t i0, std:
 struct GradientField::Impl {
     Prepared prepared;
     Vec3 (*eval)(const Volume&, const Prepared&, std::size_t, std::size_t, std::size_t) = nullptr;
-    void (*row)(const Volume&, const Prepared&, std::size_t, std::size_t, std::size_t, std::size_t, double*,
-                double*, double*) = nullptr;
+    void (*row)(const Volume&, const Prepared&, std::size_t, std::size_t, std::size_t, std::size_t, double*, double*,
+                double*) = nullptr;
 };
 
 namespace {
@@ -244,10 +245,10 @@ template <class T, Vec3 (*F)(const VolumeView<T>&, const Prepared&, std::size_t,
 Vec3 typed_entry(const Volume& vol, const Prepared& p, std::size_t i, std::size_t j, std::size_t k) {
     return F(view_of<T>(vol), p, i, j, k);
 }
-template <class T, void (*F)(const VolumeView<T>&, const Prepared&, std::size_t, std::size_t, std::size_t,
-                             std::size_t, double*, double*, double*)>
-void typed_row(const Volume& vol, const Prepared& p, std::size_t i0, std::size_t count, std::size_t j,
-               std::size_t k, double* gx, double* gy, double* gz) {
+template <class T, void (*F)(const VolumeView<T>&, const Prepared&, std::size_t, std::size_t, std::size_t, std::size_t,
+                             double*, double*, double*)>
+void typed_row(const Volume& vol, const Prepared& p, std::size_t i0, std::size_t count, std::size_t j, std::size_t k,
+               double* gx, double* gy, double* gz) {
     F(view_of<T>(vol), p, i0, count, j, k, gx, gy, gz);
 }
 }  // namespace
@@ -264,7 +265,8 @@ GradientField::GradientField(const Volume& volume, GradientFilter filter)
     if (filter_.separable) {
         const Kernel& d = filter_.derivative;
         for (int m = 0; m <= d.radius(); ++m)
-            if (d.at(m) != -d.at(-m)) throw Error("gradient filter '" + filter_.name + "': derivative taps must be odd-symmetric");
+            if (d.at(m) != -d.at(-m))
+                throw Error("gradient filter '" + filter_.name + "': derivative taps must be odd-symmetric");
         for (int a = 0; a < 3; ++a) p.deriv[a] = fold(filter_.derivative, volume.scale / volume.spacing[a]);
         identity = filter_.smoothing.taps.size() == 1;
         if (!identity) p.smooth = fold(filter_.smoothing, 1.0);

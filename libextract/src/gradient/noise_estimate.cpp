@@ -107,9 +107,8 @@ NoiseEstimate estimate_noise(const Volume& volume, double iso, std::size_t max_c
     NoiseEstimate e;
     const auto range = value_range(volume, volume.source.empty() ? "volume" : volume.source);
     e.value_range = range[1] - range[0];
-    e.sigma = visit(volume, [&](const auto& view) {
-        return residual_sigma_typed(view, std::size_t(1) << 21, e.residual_samples);
-    });
+    e.sigma = visit(
+        volume, [&](const auto& view) { return residual_sigma_typed(view, std::size_t(1) << 21, e.residual_samples); });
     e.sigma_fraction = e.value_range > 0 ? e.sigma / e.value_range : 0.0;
 
     std::vector<std::size_t> pts = visit(volume, [&](const auto& view) { return crossing_points(view, iso); });

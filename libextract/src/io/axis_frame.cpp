@@ -13,7 +13,8 @@ AxisFrame axis_frame(const std::array<Vec3, 3>& steps, const Dims& dims, const s
     std::array<Vec3, 3> unit{};
     for (int a = 0; a < 3; ++a) {
         for (double c : steps[a])
-            if (!std::isfinite(c)) throw Error(context + ": the direction of axis " + std::to_string(a) + " is not finite");
+            if (!std::isfinite(c))
+                throw Error(context + ": the direction of axis " + std::to_string(a) + " is not finite");
         const double len = length(steps[a]);
         if (len > 0) {
             frame.spacing[a] = len;

@@ -10,8 +10,8 @@
 namespace isokit::io {
 
 struct AxisFrame {
-    Vec3 spacing{1, 1, 1};           // length of each axis' step
-    Mat3 directions = identity3();   // column a: unit world direction of index axis a
+    Vec3 spacing{1, 1, 1};          // length of each axis' step
+    Mat3 directions = identity3();  // column a: unit world direction of index axis a
 };
 
 // `steps[a]` is the world vector of one step along index axis a. An axis of size 1 may have a zero

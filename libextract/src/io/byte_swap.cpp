@@ -24,10 +24,17 @@ std::uint64_t bswap64(std::uint64_t u) { return __builtin_bswap64(u); }
 void swap_bytes(void* data, std::size_t count, std::size_t element_size) {
     auto* p = static_cast<unsigned char*>(data);
     switch (element_size) {
-        case 2: swap_all<std::uint16_t, bswap16>(p, count); break;
-        case 4: swap_all<std::uint32_t, bswap32>(p, count); break;
-        case 8: swap_all<std::uint64_t, bswap64>(p, count); break;
-        default: break;  // single bytes have no order
+        case 2:
+            swap_all<std::uint16_t, bswap16>(p, count);
+            break;
+        case 4:
+            swap_all<std::uint32_t, bswap32>(p, count);
+            break;
+        case 8:
+            swap_all<std::uint64_t, bswap64>(p, count);
+            break;
+        default:
+            break;  // single bytes have no order
     }
 }
 

@@ -7,9 +7,7 @@
 
 namespace isokit::io {
 
-constexpr Endian native_endian() {
-    return std::endian::native == std::endian::big ? Endian::big : Endian::little;
-}
+constexpr Endian native_endian() { return std::endian::native == std::endian::big ? Endian::big : Endian::little; }
 
 // Reverses the bytes of each of `count` elements of `element_size` (1, 2, 4 or 8) bytes in place.
 void swap_bytes(void* data, std::size_t count, std::size_t element_size);

@@ -14,8 +14,9 @@ namespace isokit::io {
 void check_inflatable(const std::string& path, std::uint64_t compressed, std::uint64_t promised, const char* what) {
     if (compressed >= std::numeric_limits<std::uint64_t>::max() / max_inflate_ratio) return;
     if (compressed * max_inflate_ratio < promised)
-        throw Error(path + ": " + what + ": " + std::to_string(compressed) + " bytes of gzip data cannot inflate to the " +
-                    std::to_string(promised) + " bytes the header promises (the data is short or the sizes are wrong)");
+        throw Error(path + ": " + what + ": " + std::to_string(compressed) +
+                    " bytes of gzip data cannot inflate to the " + std::to_string(promised) +
+                    " bytes the header promises (the data is short or the sizes are wrong)");
 }
 
 bool starts_with_gzip_magic(InputFile& file, std::uint64_t offset) {
@@ -32,7 +33,8 @@ struct GzipReader::State {
 GzipReader::GzipReader(InputFile& file, std::uint64_t start, std::uint64_t length)
     // The input buffer need not exceed the compressed bytes: a small file (a header, a fuzz input)
     // then costs no 256 KiB allocation and clearing.
-    : file_(file), remaining_(length),
+    : file_(file),
+      remaining_(length),
       in_(static_cast<std::size_t>(std::clamp<std::uint64_t>(length, 64, std::uint64_t{1} << 18))),
       z_(std::make_unique<State>()) {
     file_.seek(start);
@@ -107,8 +109,7 @@ void GzipReader::skip(std::uint64_t n, const char* what) {
 
 std::uint64_t GzipReader::skip_to_end() {
     std::array<unsigned char, 1 << 16> scratch;
-    while (inflate_into(scratch.data(), scratch.size()) > 0) {
-    }
+    while (inflate_into(scratch.data(), scratch.size()) > 0) {}
     return inflated_;
 }
 

@@ -47,7 +47,7 @@ private:
     bool refill();
 
     InputFile& file_;
-    std::uint64_t remaining_;      // compressed bytes not yet read from the file
+    std::uint64_t remaining_;  // compressed bytes not yet read from the file
     std::uint64_t inflated_ = 0;
     std::vector<unsigned char> in_;
     struct State;

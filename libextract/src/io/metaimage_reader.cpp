@@ -26,19 +26,21 @@ struct Entry {
 
 VoxelType metaimage_type(const std::string& spelling, const std::string& context) {
     // MetaIO's element types; its MET_LONG / MET_ULONG are 4 bytes wide.
-    static const std::map<std::string, VoxelType> types{
-        {"MET_UCHAR", VoxelType::u8},   {"MET_CHAR", VoxelType::i8},    {"MET_USHORT", VoxelType::u16},
-        {"MET_SHORT", VoxelType::i16},  {"MET_UINT", VoxelType::u32},   {"MET_INT", VoxelType::i32},
-        {"MET_ULONG", VoxelType::u32},  {"MET_LONG", VoxelType::i32},   {"MET_FLOAT", VoxelType::f32},
-        {"MET_DOUBLE", VoxelType::f64}};
+    static const std::map<std::string, VoxelType> types{{"MET_UCHAR", VoxelType::u8},   {"MET_CHAR", VoxelType::i8},
+                                                        {"MET_USHORT", VoxelType::u16}, {"MET_SHORT", VoxelType::i16},
+                                                        {"MET_UINT", VoxelType::u32},   {"MET_INT", VoxelType::i32},
+                                                        {"MET_ULONG", VoxelType::u32},  {"MET_LONG", VoxelType::i32},
+                                                        {"MET_FLOAT", VoxelType::f32},  {"MET_DOUBLE", VoxelType::f64}};
     std::string name = spelling;
     for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
     // A one-channel *_ARRAY element is the same scalar.
-    const std::string base = name.size() > 6 && name.substr(name.size() - 6) == "_ARRAY" ? name.substr(0, name.size() - 6) : name;
+    const std::string base =
+        name.size() > 6 && name.substr(name.size() - 6) == "_ARRAY" ? name.substr(0, name.size() - 6) : name;
     const auto it = types.find(base);
     if (it != types.end()) return it->second;
     if (base == "MET_LONG_LONG" || base == "MET_ULONG_LONG")
-        throw Error(context + ": '" + spelling + "' (64-bit integers) is not supported: isokit volumes hold at most "
+        throw Error(context + ": '" + spelling +
+                    "' (64-bit integers) is not supported: isokit volumes hold at most "
                     "32-bit integers; convert the volume to MET_INT or MET_DOUBLE");
     throw Error(context + ": unsupported element type '" + spelling +
                 "' (expected MET_UCHAR, MET_CHAR, MET_USHORT, MET_SHORT, MET_UINT, MET_INT, MET_FLOAT or MET_DOUBLE)");
@@ -63,18 +65,21 @@ struct MetaHeader {
 // Step 1: "Key = Value" lines up to ElementDataFile, which ends the header.
 MetaHeader read_header(io::InputFile& file, const std::string& path) {
     std::size_t line_number = 0;
-    const io::HeaderLines header = io::read_header_lines(file, [&](std::string_view line) {
-        ++line_number;
-        const std::size_t eq = line.find('=');
-        if (eq == std::string_view::npos) {
-            if (!io::trim(line).empty())
-                throw Error(path + ": header line " + std::to_string(line_number) + " '" +
-                            std::string(line.substr(0, 60)) + "' is not 'Key = Value'");
-            return false;
-        }
-        // ElementDataFile is the last field of a MetaImage header: the data may follow it.
-        return io::lower(io::trim(line.substr(0, eq))) == "elementdatafile";
-    }, "the ElementDataFile line, which must come last");
+    const io::HeaderLines header = io::read_header_lines(
+        file,
+        [&](std::string_view line) {
+            ++line_number;
+            const std::size_t eq = line.find('=');
+            if (eq == std::string_view::npos) {
+                if (!io::trim(line).empty())
+                    throw Error(path + ": header line " + std::to_string(line_number) + " '" +
+                                std::string(line.substr(0, 60)) + "' is not 'Key = Value'");
+                return false;
+            }
+            // ElementDataFile is the last field of a MetaImage header: the data may follow it.
+            return io::lower(io::trim(line.substr(0, eq))) == "elementdatafile";
+        },
+        "the ElementDataFile line, which must come last");
 
     MetaHeader h;
     h.path = path;
@@ -118,7 +123,9 @@ void read_layout(MetaHeader& h, io::VoxelData& data) {
 // objects and AnatomicalOrientation is derived from the matrix: ITK ignores both for images.
 void read_geometry(const MetaHeader& h, io::VoxelData& data, const ReadOptions& options) {
     const int n = h.ndims;
-    const char* spacing_key = h.has("elementspacing") ? "elementspacing" : h.has("elementsize") ? "elementsize" : nullptr;
+    const char* spacing_key = h.has("elementspacing") ? "elementspacing"
+                              : h.has("elementsize")  ? "elementsize"
+                                                      : nullptr;
     if (spacing_key) {
         const auto words = io::split_words(h.value(spacing_key));
         const auto spacing = io::parse_reals(h.value(spacing_key), n, h.context(spacing_key));
@@ -134,7 +141,8 @@ void read_geometry(const MetaHeader& h, io::VoxelData& data, const ReadOptions& 
         if (!h.has(key)) continue;
         const auto origin = io::parse_reals(h.value(key), n, h.context(key));
         for (int a = 0; a < n; ++a) {
-            if (!std::isfinite(origin[a])) throw Error(h.context(key) + ": value " + std::to_string(a) + " is not finite");
+            if (!std::isfinite(origin[a]))
+                throw Error(h.context(key) + ": value " + std::to_string(a) + " is not finite");
             data.origin[a] = origin[a];
         }
         break;
@@ -167,7 +175,8 @@ void read_encoding(const MetaHeader& h, io::VoxelData& data) {
         throw Error(h.context("binarydata") + ": ASCII data (BinaryData = False) is not supported");
     for (const char* key : {"binarydatabyteordermsb", "elementbyteordermsb"})
         if (h.has(key)) data.endian = io::parse_bool(h.value(key), h.context(key)) ? Endian::big : Endian::little;
-    const bool compressed = h.has("compresseddata") && io::parse_bool(h.value("compresseddata"), h.context("compresseddata"));
+    const bool compressed =
+        h.has("compresseddata") && io::parse_bool(h.value("compresseddata"), h.context("compresseddata"));
     data.encoding = compressed ? io::Encoding::gzip : io::Encoding::raw;
 }
 
@@ -183,7 +192,8 @@ void read_data_location(const MetaHeader& h, io::VoxelData& data) {
         data.file = path;
         start = h.data_offset;
     } else if (words[0] == "LIST" || (words.size() >= 3 && words[0].find('%') != std::string_view::npos)) {
-        throw Error(h.context("elementdatafile") + ": data split over several files (LIST or a pattern) is not "
+        throw Error(h.context("elementdatafile") +
+                    ": data split over several files (LIST or a pattern) is not "
                     "supported; join the files into one");
     } else {
         data.file = io::data_file_path(path, data_file);
@@ -203,7 +213,8 @@ void read_data_location(const MetaHeader& h, io::VoxelData& data) {
         const std::uint64_t available = df.size() > start ? df.size() - start : 0;
         if (csize > available)
             throw Error(h.context("compresseddatasize") + ": data is short: " + std::to_string(csize) +
-                        " compressed bytes promised, the file holds " + std::to_string(available) + " after the header");
+                        " compressed bytes promised, the file holds " + std::to_string(available) +
+                        " after the header");
     }
 }
 

@@ -37,37 +37,67 @@ struct RawHeader {
     }
     std::int16_t dim(int i) const { return at<std::int16_t>(40 + 2 * static_cast<std::size_t>(i)); }
     float pixdim(int i) const { return at<float>(76 + 4 * static_cast<std::size_t>(i)); }
-    float srow(int row, int col) const { return at<float>(280 + 16 * static_cast<std::size_t>(row) + 4 * static_cast<std::size_t>(col)); }
+    float srow(int row, int col) const {
+        return at<float>(280 + 16 * static_cast<std::size_t>(row) + 4 * static_cast<std::size_t>(col));
+    }
 };
 
 // NIfTI-1 datatype codes (nifti1.h DT_*), with names for the refused ones.
 bool nifti_type(int code, VoxelType& type) {
     switch (code) {
-        case 2: type = VoxelType::u8; return true;
-        case 4: type = VoxelType::i16; return true;
-        case 8: type = VoxelType::i32; return true;
-        case 16: type = VoxelType::f32; return true;
-        case 64: type = VoxelType::f64; return true;
-        case 256: type = VoxelType::i8; return true;
-        case 512: type = VoxelType::u16; return true;
-        case 768: type = VoxelType::u32; return true;
-        default: return false;
+        case 2:
+            type = VoxelType::u8;
+            return true;
+        case 4:
+            type = VoxelType::i16;
+            return true;
+        case 8:
+            type = VoxelType::i32;
+            return true;
+        case 16:
+            type = VoxelType::f32;
+            return true;
+        case 64:
+            type = VoxelType::f64;
+            return true;
+        case 256:
+            type = VoxelType::i8;
+            return true;
+        case 512:
+            type = VoxelType::u16;
+            return true;
+        case 768:
+            type = VoxelType::u32;
+            return true;
+        default:
+            return false;
     }
 }
 
 std::string refused_type_name(int code) {
     switch (code) {
-        case 0: return "unknown (0)";
-        case 1: return "binary (1 bit)";
-        case 32: return "complex64";
-        case 128: return "rgb24";
-        case 1024: return "int64";
-        case 1280: return "uint64";
-        case 1536: return "float128";
-        case 1792: return "complex128";
-        case 2048: return "complex256";
-        case 2304: return "rgba32";
-        default: return "code " + std::to_string(code);
+        case 0:
+            return "unknown (0)";
+        case 1:
+            return "binary (1 bit)";
+        case 32:
+            return "complex64";
+        case 128:
+            return "rgb24";
+        case 1024:
+            return "int64";
+        case 1280:
+            return "uint64";
+        case 1536:
+            return "float128";
+        case 1792:
+            return "complex128";
+        case 2048:
+            return "complex256";
+        case 2304:
+            return "rgba32";
+        default:
+            return "code " + std::to_string(code);
     }
 }
 
@@ -99,7 +129,7 @@ struct NiftiHeader {
     std::string path;   // the header file
     std::string image;  // the file holding the voxels (the header itself for n+1)
     bool pair = false;
-    bool gz = false;    // the header file is gzipped
+    bool gz = false;  // the header file is gzipped
 };
 
 NiftiHeader read_header(const std::string& given) {
@@ -131,7 +161,8 @@ NiftiHeader read_header(const std::string& given) {
         h.endian = h.endian == Endian::little ? Endian::big : Endian::little;
         const std::int32_t swapped = h.at<std::int32_t>(0);
         if (swapped == 540 || sizeof_hdr == 540)
-            throw Error(io::field_context(path, "sizeof_hdr") + ": 540 means NIfTI-2, which is not supported (NIfTI-1 only)");
+            throw Error(io::field_context(path, "sizeof_hdr") +
+                        ": 540 means NIfTI-2, which is not supported (NIfTI-1 only)");
         if (swapped != 348)
             throw Error(io::field_context(path, "sizeof_hdr") + ": " + std::to_string(sizeof_hdr) +
                         " in either byte order, expected 348: not a NIfTI-1 file");
@@ -139,13 +170,15 @@ NiftiHeader read_header(const std::string& given) {
     const std::string magic(reinterpret_cast<const char*>(h.bytes + 344), 3);
     n.pair = magic == "ni1" && h.bytes[347] == 0;
     if (!n.pair && (magic != "n+1" || h.bytes[347] != 0))
-        throw Error(io::field_context(path, "magic") + ": neither 'n+1' (one .nii file) nor 'ni1' (a .hdr/.img "
+        throw Error(io::field_context(path, "magic") +
+                    ": neither 'n+1' (one .nii file) nor 'ni1' (a .hdr/.img "
                     "pair): an Analyze 7.5 file or not NIfTI-1");
     n.image = path;
     if (n.pair) {
         const std::optional<std::string> img = pair_image(path);
         if (!img)
-            throw Error(io::field_context(path, "magic") + ": 'ni1' is the header of a .hdr/.img pair, but the file "
+            throw Error(io::field_context(path, "magic") +
+                        ": 'ni1' is the header of a .hdr/.img pair, but the file "
                         "is not named .hdr (or .hdr.gz), so its image cannot be found");
         n.image = *img;
     } else if (header_of_image) {
@@ -168,7 +201,8 @@ void read_layout(const NiftiHeader& n, io::VoxelData& data, const ReadOptions& o
         if (d < 1) throw Error(ctx + ": size " + std::to_string(d) + " must be at least 1");
         if (i <= 3) data.dims[i - 1] = static_cast<std::size_t>(d);
         else if (d != 1)
-            throw Error(ctx + ": size " + std::to_string(d) + " (a 4-D or higher series) is not supported; isokit "
+            throw Error(ctx + ": size " + std::to_string(d) +
+                        " (a 4-D or higher series) is not supported; isokit "
                         "reads one 3-D volume");
     }
 
@@ -248,10 +282,17 @@ void read_geometry(const NiftiHeader& n, io::VoxelData& data) {
         if (!std::isfinite(data.origin[w]))
             throw Error(io::field_context(path, sform_code > 0 ? "srow" : "qoffset") + ": origin is not finite");
     switch (h.bytes[123] & 0x07) {
-        case 1: data.unit = "m"; break;
-        case 2: data.unit = "mm"; break;
-        case 3: data.unit = "um"; break;
-        default: break;  // unknown
+        case 1:
+            data.unit = "m";
+            break;
+        case 2:
+            data.unit = "mm";
+            break;
+        case 3:
+            data.unit = "um";
+            break;
+        default:
+            break;  // unknown
     }
 }
 

@@ -25,11 +25,37 @@ using io::field_context;
 
 // Field names without their spaces, so that "data file" and "datafile" are one field.
 const std::set<std::string>& known_fields() {
-    static const std::set<std::string> fields{
-        "dimension", "type", "sizes", "spacings", "spacedirections", "spaceorigin", "space", "spacedimension",
-        "endian", "encoding", "datafile", "byteskip", "lineskip", "content", "kinds", "centers", "centerings",
-        "labels", "units", "spaceunits", "axismins", "axismaxs", "thicknesses", "measurementframe",
-        "sampleunits", "oldmin", "oldmax", "min", "max", "number", "blocksize"};
+    static const std::set<std::string> fields{"dimension",
+                                              "type",
+                                              "sizes",
+                                              "spacings",
+                                              "spacedirections",
+                                              "spaceorigin",
+                                              "space",
+                                              "spacedimension",
+                                              "endian",
+                                              "encoding",
+                                              "datafile",
+                                              "byteskip",
+                                              "lineskip",
+                                              "content",
+                                              "kinds",
+                                              "centers",
+                                              "centerings",
+                                              "labels",
+                                              "units",
+                                              "spaceunits",
+                                              "axismins",
+                                              "axismaxs",
+                                              "thicknesses",
+                                              "measurementframe",
+                                              "sampleunits",
+                                              "oldmin",
+                                              "oldmax",
+                                              "min",
+                                              "max",
+                                              "number",
+                                              "blocksize"};
     return fields;
 }
 
@@ -107,15 +133,18 @@ struct NrrdHeader {
 // Step 1: the magic line, then every field and key/value pair, each checked against the format.
 NrrdHeader read_header(io::InputFile& file, const std::string& path) {
     bool first = true;
-    const io::HeaderLines header = io::read_header_lines(file, [&](std::string_view line) {
-        if (first) {
-            first = false;
-            if (line.substr(0, 4) != "NRRD")
-                throw Error(path + ": not a NRRD file (the first line must be the magic NRRD0001..NRRD0005)");
-            return false;
-        }
-        return line.empty();
-    }, "the blank line that ends it");
+    const io::HeaderLines header = io::read_header_lines(
+        file,
+        [&](std::string_view line) {
+            if (first) {
+                first = false;
+                if (line.substr(0, 4) != "NRRD")
+                    throw Error(path + ": not a NRRD file (the first line must be the magic NRRD0001..NRRD0005)");
+                return false;
+            }
+            return line.empty();
+        },
+        "the blank line that ends it");
     if (header.lines.empty()) throw Error(path + ": not a NRRD file: it is empty");  // found by fuzz_nrrd
     const std::string& magic = header.lines.at(0);
     if (magic.size() != 8 || magic.substr(0, 7) != "NRRD000" || magic[7] < '1' || magic[7] > '9')
@@ -152,7 +181,8 @@ NrrdHeader read_header(io::InputFile& file, const std::string& path) {
         if (h.fields.count(id)) throw Error(field_context(path, name) + ": given twice");
         // The lines after "data file: LIST" name files, they are not fields.
         if (id == "datafile" && value.rfind("LIST", 0) == 0)
-            throw Error(field_context(path, name) + ": data split over several files (LIST) is not supported; "
+            throw Error(field_context(path, name) +
+                        ": data split over several files (LIST) is not supported; "
                         "join the files into one");
         h.fields[id] = {name, value};
     }
@@ -199,7 +229,8 @@ void read_encoding(const NrrdHeader& h, io::VoxelData& data) {
     } else if (encoding == "hex") {
         data.encoding = io::Encoding::hex;
     } else if (encoding == "bzip2" || encoding == "bz2") {
-        throw Error(h.context("encoding") + ": encoding '" + encoding + "' is not supported (raw, gzip, ascii or hex); "
+        throw Error(h.context("encoding") + ": encoding '" + encoding +
+                    "' is not supported (raw, gzip, ascii or hex); "
                     "unu save -e gzip converts it");
     } else {
         throw Error(h.context("encoding") + ": unknown encoding '" + encoding + "'");
@@ -224,15 +255,24 @@ struct SpaceInfo {
 };
 
 SpaceInfo space_of(const std::string& name, const std::string& context) {
-    static const std::map<std::string, SpaceInfo> spaces{
-        {"right-anterior-superior", {3, "RAS"}}, {"ras", {3, "RAS"}},
-        {"left-anterior-superior", {3, "RAS", true}}, {"las", {3, "RAS", true}},
-        {"left-posterior-superior", {3, "LPS"}}, {"lps", {3, "LPS"}},
-        {"scanner-xyz", {3, "scanner-xyz"}}, {"3d-right-handed", {3, "3D-right-handed"}},
-        {"3d-left-handed", {3, "3D-left-handed"}}, {"right-anterior-superior-time", {4, ""}}, {"rast", {4, ""}},
-        {"left-anterior-superior-time", {4, ""}}, {"last", {4, ""}}, {"left-posterior-superior-time", {4, ""}},
-        {"lpst", {4, ""}}, {"scanner-xyz-time", {4, ""}}, {"3d-right-handed-time", {4, ""}},
-        {"3d-left-handed-time", {4, ""}}};
+    static const std::map<std::string, SpaceInfo> spaces{{"right-anterior-superior", {3, "RAS"}},
+                                                         {"ras", {3, "RAS"}},
+                                                         {"left-anterior-superior", {3, "RAS", true}},
+                                                         {"las", {3, "RAS", true}},
+                                                         {"left-posterior-superior", {3, "LPS"}},
+                                                         {"lps", {3, "LPS"}},
+                                                         {"scanner-xyz", {3, "scanner-xyz"}},
+                                                         {"3d-right-handed", {3, "3D-right-handed"}},
+                                                         {"3d-left-handed", {3, "3D-left-handed"}},
+                                                         {"right-anterior-superior-time", {4, ""}},
+                                                         {"rast", {4, ""}},
+                                                         {"left-anterior-superior-time", {4, ""}},
+                                                         {"last", {4, ""}},
+                                                         {"left-posterior-superior-time", {4, ""}},
+                                                         {"lpst", {4, ""}},
+                                                         {"scanner-xyz-time", {4, ""}},
+                                                         {"3d-right-handed-time", {4, ""}},
+                                                         {"3d-left-handed-time", {4, ""}}};
     const auto it = spaces.find(io::lower(name));
     if (it == spaces.end()) throw Error(context + ": unknown space '" + name + "'");
     return it->second;
@@ -259,8 +299,8 @@ std::string space_unit(const NrrdHeader& h, int space_dim, const ReadOptions& op
             return "";
         }
     static const std::map<std::string, std::string> names{
-        {"millimeter", "mm"}, {"millimeters", "mm"}, {"millimetre", "mm"}, {"meter", "m"}, {"meters", "m"},
-        {"metre", "m"}, {"centimeter", "cm"}, {"micron", "um"}, {"microns", "um"}, {"micrometer", "um"}};
+        {"millimeter", "mm"}, {"millimeters", "mm"}, {"millimetre", "mm"}, {"meter", "m"},    {"meters", "m"},
+        {"metre", "m"},       {"centimeter", "cm"},  {"micron", "um"},     {"microns", "um"}, {"micrometer", "um"}};
     const auto it = names.find(units[0]);
     return it != names.end() ? it->second : units[0];
 }
@@ -314,7 +354,8 @@ void read_geometry(const NrrdHeader& h, io::VoxelData& data, const ReadOptions& 
         const auto sd = io::parse_count(h.value("spacedimension"), h.context("spacedimension"));
         if (space_dim != 0 && static_cast<int>(sd) != space_dim)
             throw Error(h.context("spacedimension") + ": " + std::to_string(sd) + " contradicts field 'space'");
-        if (sd < 1 || sd > 4) throw Error(h.context("spacedimension") + ": " + std::to_string(sd) + " is not supported");
+        if (sd < 1 || sd > 4)
+            throw Error(h.context("spacedimension") + ": " + std::to_string(sd) + " is not supported");
         space_dim = static_cast<int>(sd);
     }
     if (space_dim == 4 || (space_dim != 0 && space_dim < dim))
@@ -335,8 +376,7 @@ void read_geometry(const NrrdHeader& h, io::VoxelData& data, const ReadOptions& 
         }
     }
     if (h.has("spacedirections")) {
-        if (space_dim == 0)
-            throw Error(h.context("spacedirections") + ": given without 'space' or 'space dimension'");
+        if (space_dim == 0) throw Error(h.context("spacedirections") + ": given without 'space' or 'space dimension'");
         const auto words = split_vectors(h.value("spacedirections"));
         if (static_cast<int>(words.size()) != dim)
             throw Error(h.context("spacedirections") + ": expected " + std::to_string(dim) + " vectors, found " +
@@ -367,11 +407,13 @@ void read_geometry(const NrrdHeader& h, io::VoxelData& data, const ReadOptions& 
     if (space_dim != 0) {
         data.space = space.label;
         if (space.mirror_x)
-            io::add_note(options, h.path + ": space left-anterior-superior is read as right-anterior-superior "
-                                           "(x mirrored), a right-handed frame");
+            io::add_note(options, h.path +
+                                      ": space left-anterior-superior is read as right-anterior-superior "
+                                      "(x mirrored), a right-handed frame");
         if (space.label == "3D-left-handed")
-            io::add_note(options, h.path + ": the space is 3D-left-handed; isokit keeps its coordinates, so "
-                                           "right-handed viewers show the mirror image");
+            io::add_note(options, h.path +
+                                      ": the space is 3D-left-handed; isokit keeps its coordinates, so "
+                                      "right-handed viewers show the mirror image");
     }
     if (h.has("spaceunits") && space_dim != 0) data.unit = space_unit(h, space_dim, options);
 }
@@ -396,13 +438,15 @@ void read_data_location(const NrrdHeader& h, io::VoxelData& data) {
         const auto words = io::split_words(value);
         if (words.empty()) throw Error(h.context("datafile") + ": empty file name");
         if (words[0] == "LIST" || (words.size() >= 4 && words[0].find('%') != std::string_view::npos))
-            throw Error(h.context("datafile") + ": data split over several files (LIST or a format string) is not "
+            throw Error(h.context("datafile") +
+                        ": data split over several files (LIST or a format string) is not "
                         "supported; join the files into one");
         data.file = io::data_file_path(path, value);
         start = 0;
     } else {
         if (h.reached_end)
-            throw Error(path + ": the header ends without the blank line that starts attached data, and no "
+            throw Error(path +
+                        ": the header ends without the blank line that starts attached data, and no "
                         "'data file' field names a detached one");
         data.file = path;
     }

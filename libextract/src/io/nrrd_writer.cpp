@@ -56,7 +56,8 @@ std::string nrrd_header(const Volume& v, bool gzip) {
     h += "type: " + std::string(io::nrrd_type_name(v.type())) + "\n";
     h += "dimension: 3\n";
     h += "space: " + nrrd_space(v.space) + "\n";
-    h += "sizes: " + std::to_string(v.dims[0]) + " " + std::to_string(v.dims[1]) + " " + std::to_string(v.dims[2]) + "\n";
+    h += "sizes: " + std::to_string(v.dims[0]) + " " + std::to_string(v.dims[1]) + " " + std::to_string(v.dims[2]) +
+         "\n";
     h += "space directions: " + step_vector(v, 0) + " " + step_vector(v, 1) + " " + step_vector(v, 2) + "\n";
     h += "kinds: domain domain domain\n";
     h += "endian: little\n";
@@ -146,10 +147,8 @@ void write_nrrd(const Volume& volume, const std::string& path, bool gzip) {
 
     AtomicFile out(path);
     out.write(nrrd_header(volume, gzip));
-    if (gzip)
-        write_gzip(out, volume);
-    else
-        little_endian_chunks(volume, [&](const unsigned char* p, std::size_t n) { out.write(p, n); });
+    if (gzip) write_gzip(out, volume);
+    else little_endian_chunks(volume, [&](const unsigned char* p, std::size_t n) { out.write(p, n); });
     out.commit();
 }
 

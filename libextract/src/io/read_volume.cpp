@@ -49,12 +49,17 @@ Volume read_volume(const std::string& path, const std::optional<RawOptions>& raw
     Format format = by_extension(path);
     if (format == Format::unknown) format = by_content(path);
     switch (format) {
-        case Format::nrrd: return read_nrrd(path, options);
-        case Format::metaimage: return read_metaimage(path, options);
-        case Format::nifti: return read_nifti(path, options);
-        case Format::unknown: break;
+        case Format::nrrd:
+            return read_nrrd(path, options);
+        case Format::metaimage:
+            return read_metaimage(path, options);
+        case Format::nifti:
+            return read_nifti(path, options);
+        case Format::unknown:
+            break;
     }
-    throw Error(path + ": unknown volume format (expected .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz or a NIfTI "
+    throw Error(path +
+                ": unknown volume format (expected .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz or a NIfTI "
                 ".hdr/.img pair; a headerless "
                 "raw file needs its dims and type given)");
 }

@@ -28,7 +28,8 @@ SlicePattern parse_slice_pattern(const std::string& pattern) {
         if (found) throw fail("more than one conversion");
         std::size_t j = i + 1;
         std::string spec = "%";
-        while (j < pattern.size() && std::string_view("-+ 0").find(pattern[j]) != std::string_view::npos) spec += pattern[j++];
+        while (j < pattern.size() && std::string_view("-+ 0").find(pattern[j]) != std::string_view::npos)
+            spec += pattern[j++];
         auto digits = [&](const char* what) {
             std::size_t n = 0;
             while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) {

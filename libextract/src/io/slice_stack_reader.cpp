@@ -38,8 +38,8 @@ Volume read_slice_stack(const std::string& pattern, int first, int last, const R
         }
         if (size != expected)
             throw Error(name + ": " + slice_label(number) + " holds " + std::to_string(size) + " bytes, expected " +
-                        std::to_string(raw.header_bytes) + " header + " + std::to_string(slice_bytes) + " data = " +
-                        std::to_string(expected) + " (" +
+                        std::to_string(raw.header_bytes) + " header + " + std::to_string(slice_bytes) +
+                        " data = " + std::to_string(expected) + " (" +
                         (size < expected ? "slice short, " + std::to_string(expected - size) + " missing"
                                          : std::to_string(size - expected) + " extra") +
                         ")");

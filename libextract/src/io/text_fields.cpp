@@ -57,8 +57,7 @@ std::string field_context(const std::string& path, std::string_view field) {
 std::uint64_t parse_count(std::string_view word, const std::string& context) {
     std::uint64_t value = 0;
     const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), value);
-    if (ec == std::errc::result_out_of_range)
-        throw Error(context + ": " + quoted(word) + " is too large");
+    if (ec == std::errc::result_out_of_range) throw Error(context + ": " + quoted(word) + " is too large");
     if (word.empty() || word.front() == '-' || ec != std::errc() || end != word.data() + word.size())
         throw Error(context + ": " + quoted(word) + " is not a whole number >= 0");
     return value;

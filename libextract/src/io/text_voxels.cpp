@@ -72,8 +72,8 @@ void parse_all(Tokens& tokens, std::size_t count, T* out, const std::string& whe
             if (r.ec == std::errc() && r.ptr == last &&
                 (wide < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
                  wide > static_cast<std::int64_t>(std::numeric_limits<T>::max())))
-                throw Error(where + ": value " + std::to_string(i) + " '" + std::string(t) + "' is outside the range of " +
-                            std::string(type_name(voxel_type_of<T>::value)));
+                throw Error(where + ": value " + std::to_string(i) + " '" + std::string(t) +
+                            "' is outside the range of " + std::string(type_name(voxel_type_of<T>::value)));
             v = static_cast<T>(wide);
         } else {
             r = std::from_chars(first, last, v);
@@ -98,14 +98,30 @@ void read_ascii_voxels(InputFile& file, std::uint64_t offset, VoxelType type, st
                        const std::string& where) {
     Tokens tokens(file, offset);
     switch (type) {
-        case VoxelType::u8: parse_all(tokens, count, static_cast<std::uint8_t*>(out), where); break;
-        case VoxelType::i8: parse_all(tokens, count, static_cast<std::int8_t*>(out), where); break;
-        case VoxelType::u16: parse_all(tokens, count, static_cast<std::uint16_t*>(out), where); break;
-        case VoxelType::i16: parse_all(tokens, count, static_cast<std::int16_t*>(out), where); break;
-        case VoxelType::u32: parse_all(tokens, count, static_cast<std::uint32_t*>(out), where); break;
-        case VoxelType::i32: parse_all(tokens, count, static_cast<std::int32_t*>(out), where); break;
-        case VoxelType::f32: parse_all(tokens, count, static_cast<float*>(out), where); break;
-        case VoxelType::f64: parse_all(tokens, count, static_cast<double*>(out), where); break;
+        case VoxelType::u8:
+            parse_all(tokens, count, static_cast<std::uint8_t*>(out), where);
+            break;
+        case VoxelType::i8:
+            parse_all(tokens, count, static_cast<std::int8_t*>(out), where);
+            break;
+        case VoxelType::u16:
+            parse_all(tokens, count, static_cast<std::uint16_t*>(out), where);
+            break;
+        case VoxelType::i16:
+            parse_all(tokens, count, static_cast<std::int16_t*>(out), where);
+            break;
+        case VoxelType::u32:
+            parse_all(tokens, count, static_cast<std::uint32_t*>(out), where);
+            break;
+        case VoxelType::i32:
+            parse_all(tokens, count, static_cast<std::int32_t*>(out), where);
+            break;
+        case VoxelType::f32:
+            parse_all(tokens, count, static_cast<float*>(out), where);
+            break;
+        case VoxelType::f64:
+            parse_all(tokens, count, static_cast<double*>(out), where);
+            break;
     }
 }
 
@@ -124,9 +140,10 @@ void read_hex_bytes(InputFile& file, std::uint64_t offset, std::size_t bytes, vo
             if (high < 0 && separator(c) && c != ',') continue;
             const int d = hex_digit(c);
             if (d < 0)
-                throw Error(where + ": byte " + std::to_string(position) + " of the hex data is '" +
-                            (c >= 32 && c < 127 ? std::string(1, c) : "\\x" + std::to_string(static_cast<unsigned char>(c))) +
-                            "', not a hex digit");
+                throw Error(
+                    where + ": byte " + std::to_string(position) + " of the hex data is '" +
+                    (c >= 32 && c < 127 ? std::string(1, c) : "\\x" + std::to_string(static_cast<unsigned char>(c))) +
+                    "', not a hex digit");
             if (high < 0) {
                 high = d;
             } else {

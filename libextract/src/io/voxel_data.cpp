@@ -27,8 +27,7 @@ void add_note(const ReadOptions& options, const std::string& note) {
 Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
     validate_geometry(data.dims, data.spacing, data.header);
     const std::uint64_t bytes = data_bytes(data.dims, data.type, data.header);
-    const std::string where =
-        data.file == data.header ? data.header : data.header + ": data file '" + data.file + "'";
+    const std::string where = data.file == data.header ? data.header : data.header + ": data file '" + data.file + "'";
 
     InputFile file(data.file, where);
     const std::uint64_t size = file.size();

@@ -16,15 +16,15 @@ namespace isokit::io {
 enum class Encoding { raw, gzip, ascii, hex };
 
 struct VoxelData {
-    std::string header;          // the file the user named (messages, Volume::source)
-    std::string file;            // the file holding the voxels (the header itself when attached)
-    std::uint64_t offset = 0;    // byte of `file` where the voxels (or the gzip stream) start
-    bool from_end = false;       // the voxels are the last bytes of the file (raw) or of the inflated
-                                 // stream (gzip; inflated_skip unused)
-    bool exact = false;          // raw only: refuse bytes after the voxels (headerless formats)
+    std::string header;        // the file the user named (messages, Volume::source)
+    std::string file;          // the file holding the voxels (the header itself when attached)
+    std::uint64_t offset = 0;  // byte of `file` where the voxels (or the gzip stream) start
+    bool from_end = false;     // the voxels are the last bytes of the file (raw) or of the inflated
+                               // stream (gzip; inflated_skip unused)
+    bool exact = false;        // raw only: refuse bytes after the voxels (headerless formats)
     Encoding encoding = Encoding::raw;
-    std::uint64_t inflated_skip = 0;   // gzip: inflated bytes before the voxels
-    bool gzip_must_end = true;         // gzip: refuse a stream holding more than skip + voxels
+    std::uint64_t inflated_skip = 0;  // gzip: inflated bytes before the voxels
+    bool gzip_must_end = true;        // gzip: refuse a stream holding more than skip + voxels
     Endian endian = Endian::little;
     VoxelType type = VoxelType::u8;
     Dims dims{0, 0, 0};

@@ -22,8 +22,8 @@ double median(std::vector<double> v) {
 
 std::vector<FilterSpec> default_benchmark_filters() {
     std::vector<FilterSpec> list;
-    for (FilterKind k : {FilterKind::central, FilterKind::sobel, FilterKind::zucker_hummel, FilterKind::farid5,
-                         FilterKind::farid7}) {
+    for (FilterKind k :
+         {FilterKind::central, FilterKind::sobel, FilterKind::zucker_hummel, FilterKind::farid5, FilterKind::farid7}) {
         FilterSpec s;
         s.kind = k;
         list.push_back(s);

@@ -22,15 +22,14 @@ NormalErrors normal_errors(const std::vector<Vec3f>& positions, const std::vecto
     std::vector<double> angles(positions.size());
     tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
     arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size(), 1024),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                                  const Vec3 g = reference(to_double(positions[i]));
-                                  angles[i] = finite(g) && length(g) > 0
-                                                  ? angle_degrees(to_double(normals[i]), -1.0 * g)
-                                                  : std::numeric_limits<double>::quiet_NaN();
-                              }
-                          });
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, positions.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+                for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                    const Vec3 g = reference(to_double(positions[i]));
+                    angles[i] = finite(g) && length(g) > 0 ? angle_degrees(to_double(normals[i]), -1.0 * g)
+                                                           : std::numeric_limits<double>::quiet_NaN();
+                }
+            });
     });
     NormalErrors out;
     out.degrees.resize(angles.size());

@@ -23,9 +23,13 @@ inline bool face_inside_joined(double f0, double f1, double f2, double f3) {
 inline void clip_sign(double g0, double g1, bool want_inside, double& lo, double& hi) {
     const bool s0 = (g0 >= 0) == want_inside, s1 = (g1 >= 0) == want_inside;
     if (s0 && s1) return;
-    if (!s0 && !s1) { hi = -1; return; }
+    if (!s0 && !s1) {
+        hi = -1;
+        return;
+    }
     const double t = g0 / (g0 - g1);
-    if (s0) hi = std::min(hi, t); else lo = std::max(lo, t);
+    if (s0) hi = std::min(hi, t);
+    else lo = std::max(lo, t);
 }
 
 // Interior test: do the regions of one sign that touch two different corners connect through the

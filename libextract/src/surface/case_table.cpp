@@ -80,7 +80,8 @@ struct Builder {
     }
 
     int new_centre(CellTriangles& out, std::uint16_t mask) {
-        if (out.centres >= out.centre_edges.size()) throw Error("marching cubes case table: too many interior vertices");
+        if (out.centres >= out.centre_edges.size())
+            throw Error("marching cubes case table: too many interior vertices");
         out.centre_edges[out.centres] = mask;
         ++table.centre_cycles;
         return CellTriangles::kCentre + out.centres++;
@@ -108,8 +109,10 @@ struct Builder {
     bool tube_with_centre(const std::vector<int>& a, const std::vector<int>& b, CellTriangles& out) {
         const int n = int(a.size()), m = int(b.size());
         P3 cpos{0, 0, 0};
-        for (int e : a) for (int q = 0; q < 3; ++q) cpos[q] += edge_mid(e)[q] / double(n + m);
-        for (int e : b) for (int q = 0; q < 3; ++q) cpos[q] += edge_mid(e)[q] / double(n + m);
+        for (int e : a)
+            for (int q = 0; q < 3; ++q) cpos[q] += edge_mid(e)[q] / double(n + m);
+        for (int e : b)
+            for (int q = 0; q < 3; ++q) cpos[q] += edge_mid(e)[q] / double(n + m);
         auto to_c = [&](int e) {
             const P3 p = edge_mid(e);
             return std::sqrt((p[0] - cpos[0]) * (p[0] - cpos[0]) + (p[1] - cpos[1]) * (p[1] - cpos[1]) +
@@ -205,7 +208,10 @@ struct Builder {
                     double& cell = d[i * (m + 1) + k];
                     cell = inf;
                     if (!allowed(i, k)) continue;
-                    if (i == 0 && k == 0) { cell = diagonal_weight(aa(0), bb(0)); continue; }
+                    if (i == 0 && k == 0) {
+                        cell = diagonal_weight(aa(0), bb(0));
+                        continue;
+                    }
                     const bool last = i == n && k == m;  // the first diagonal again: no second charge
                     const double w = last ? 0.0 : diagonal_weight(aa(i), bb(k));
                     if (i > 0 && !last) {
@@ -276,7 +282,10 @@ struct Builder {
                 if (ref < 0 || !in(ref)) {
                     ref = -1;
                     for (int c : p)
-                        if (in(c)) { ref = c; break; }
+                        if (in(c)) {
+                            ref = c;
+                            break;
+                        }
                 }
                 const P3 ma = edge_mid(s[0]), mb = edge_mid(s[1]), rc = corner_pos(ref);
                 const P3 dv{mb[0] - ma[0], mb[1] - ma[1], mb[2] - ma[2]};
@@ -316,7 +325,10 @@ struct Builder {
         auto in = [&](int c) { return ((cs >> c) & 1) != 0; };
         std::array<int, 8> parent;
         std::iota(parent.begin(), parent.end(), 0);
-        auto find = [&](int x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
+        auto find = [&](int x) {
+            while (parent[x] != x) x = parent[x] = parent[parent[x]];
+            return x;
+        };
         auto unite = [&](int x, int y) { parent[find(x)] = find(y); };
         for (int e = 0; e < 12; ++e) {
             const EdgeEnds ee = edge_ends(e);
@@ -327,7 +339,8 @@ struct Builder {
             const auto p = face_corners(f);
             const bool diag02_inside = in(p[0]);
             // inside_joined: the inside diagonal is joined, else the outside one.
-            if (inside_joined[f] == diag02_inside) unite(p[0], p[2]); else unite(p[1], p[3]);
+            if (inside_joined[f] == diag02_inside) unite(p[0], p[2]);
+            else unite(p[1], p[3]);
         }
         std::array<int, 8> root_id;
         root_id.fill(-1);

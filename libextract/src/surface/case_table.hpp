@@ -36,13 +36,13 @@ struct CellTriangles {
 };
 
 struct CaseEntry {
-    CellTriangles disks;                       // every cycle closed by its own disk
+    CellTriangles disks;  // every cycle closed by its own disk
     std::uint8_t cycle_count = 0;
-    bool may_tunnel = false;                   // two cycles could be joined by a tube
+    bool may_tunnel = false;                        // two cycles could be joined by a tube
     std::array<std::int8_t, 8> corner_component{};  // component of the corner among the corners of its sign
     // Per component (of each sign): the one cycle bounding it, or -1 if none or several.
     std::array<std::int8_t, 8> inside_cycle{}, outside_cycle{};
-    std::array<std::int16_t, 16> tube{};      // [ci * 4 + cj], ci < cj: index into CaseTable::tubes, or -1
+    std::array<std::int16_t, 16> tube{};  // [ci * 4 + cj], ci < cj: index into CaseTable::tubes, or -1
 };
 
 struct CaseTable {
@@ -51,9 +51,9 @@ struct CaseTable {
     std::array<std::uint32_t, 256> first_entry{};
     std::vector<CaseEntry> entries;  // entries[first_entry[c] + decisions], bit n = n-th ambiguous face
     std::vector<CellTriangles> tubes;
-    int forced_face_diagonals = 0;   // face diagonals left in a triangulation (0: checked by tests)
-    int centre_cycles = 0;           // entries' cycles fanned around an interior vertex
-    int dropped_tubes = 0;           // tubes that could not be triangulated at all (0: checked by tests)
+    int forced_face_diagonals = 0;  // face diagonals left in a triangulation (0: checked by tests)
+    int centre_cycles = 0;          // entries' cycles fanned around an interior vertex
+    int dropped_tubes = 0;          // tubes that could not be triangulated at all (0: checked by tests)
 };
 
 // Builds the table (a few milliseconds). Immutable afterwards.

@@ -85,7 +85,8 @@ Vec3 outward_normal(const detail::TrilinearCell& cell, double u, double v, doubl
     if (unit(cell.derivative(u, v, w), n)) return n;
     Vec3 toward_inside{0, 0, 0};
     for (int c = 0; c < 8; ++c) {
-        const Vec3 corner{static_cast<double>(c & 1) * cell.spacing[0], static_cast<double>((c >> 1) & 1) * cell.spacing[1],
+        const Vec3 corner{static_cast<double>(c & 1) * cell.spacing[0],
+                          static_cast<double>((c >> 1) & 1) * cell.spacing[1],
                           static_cast<double>((c >> 2) & 1) * cell.spacing[2]};
         toward_inside = toward_inside + (inside(cell.value[c], iso) ? 1.0 : -1.0) * corner;
     }
@@ -151,7 +152,8 @@ void run_slab(const VolumeView<T>& view, const Volume& volume, const GradientFie
             for (std::size_t i = 0; i < g.cells[0]; ++i) {
                 load_cell(view, i, j, k, cell.value);
                 if (!straddles(cell.value, iso)) continue;
-                for (int c = 0; c < 8; ++c) cell.gradient[c] = cache.at_grid(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+                for (int c = 0; c < 8; ++c)
+                    cell.gradient[c] = cache.at_grid(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
 
                 std::size_t top = 0;
                 stack[top++] = Box{{0, 0, 0}, {n, n, n}};
@@ -159,8 +161,9 @@ void run_slab(const VolumeView<T>& view, const Volume& volume, const GradientFie
                     const Box b = stack[--top];
                     std::array<double, 8> corner{};
                     for (int c = 0; c < 8; ++c)
-                        corner[c] = cell.at(((c & 1) ? b.hi[0] : b.lo[0]) * inv_n, ((c & 2) ? b.hi[1] : b.lo[1]) * inv_n,
-                                            ((c & 4) ? b.hi[2] : b.lo[2]) * inv_n);
+                        corner[c] =
+                            cell.at(((c & 1) ? b.hi[0] : b.lo[0]) * inv_n, ((c & 2) ? b.hi[1] : b.lo[1]) * inv_n,
+                                    ((c & 4) ? b.hi[2] : b.lo[2]) * inv_n);
                     if (!straddles(corner, iso)) continue;
                     int axis = 0;
                     for (int a = 1; a < 3; ++a)
@@ -226,9 +229,11 @@ PointCloud dividing_cubes(const Volume& volume, double iso, const GradientField&
 
     auto work = [&] {
         visit(volume, [&](auto view) {
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-                for (std::size_t s = r.begin(); s != r.end(); ++s) crossed[s] = count_crossed(view, g, s, iso);
-            });
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs, 1),
+                              [&](const tbb::blocked_range<std::size_t>& r) {
+                                  for (std::size_t s = r.begin(); s != r.end(); ++s)
+                                      crossed[s] = count_crossed(view, g, s, iso);
+                              });
             for (std::size_t c : crossed) total_crossed += c;
             // A plane crosses on average (|n_x| + |n_y| + |n_z|) / h^2 cells of edge h per unit area,
             // so n^2 times as many subcells of edge h / n: about n^2 points per crossed cell.
@@ -244,13 +249,14 @@ PointCloud dividing_cubes(const Volume& volume, double iso, const GradientField&
                   << " MiB; ask for a coarser point spacing";
                 throw Error(m.str());
             }
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-                for (std::size_t s = r.begin(); s != r.end(); ++s) {
-                    parts[s].positions.reserve(crossed[s] * n * n);
-                    parts[s].normals.reserve(crossed[s] * n * n);
-                    run_slab(view, volume, field, g, s, iso, n, options.project, parts[s]);
-                }
-            });
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs, 1),
+                              [&](const tbb::blocked_range<std::size_t>& r) {
+                                  for (std::size_t s = r.begin(); s != r.end(); ++s) {
+                                      parts[s].positions.reserve(crossed[s] * n * n);
+                                      parts[s].normals.reserve(crossed[s] * n * n);
+                                      run_slab(view, volume, field, g, s, iso, n, options.project, parts[s]);
+                                  }
+                              });
         });
     };
     if (options.threads > 0) tbb::task_arena(options.threads).execute(work);

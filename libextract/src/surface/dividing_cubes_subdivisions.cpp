@@ -33,8 +33,8 @@ int dividing_cubes_subdivisions(const Volume& volume, const DividingCubesOptions
     const double n = std::ceil(widest / target * (1 - 1e-12));
     if (!(n <= kMaxSubdivisions)) {
         std::ostringstream m;
-        m << who << ": point spacing " << target << " would split each cell into " << n
-          << "^3 subcells (at most " << kMaxSubdivisions << " per edge); ask for a coarser spacing";
+        m << who << ": point spacing " << target << " would split each cell into " << n << "^3 subcells (at most "
+          << kMaxSubdivisions << " per edge); ask for a coarser spacing";
         throw Error(m.str());
     }
     return std::max(1, static_cast<int>(n));

@@ -12,7 +12,7 @@
 namespace isokit::surface_detail {
 
 struct EdgeRow {
-    std::int32_t lo = 0, hi = -1;          // first and last crossed x-edge; lo > hi when none
+    std::int32_t lo = 0, hi = -1;  // first and last crossed x-edge; lo > hi when none
     bool first_inside = false, last_inside = false;
     std::uint32_t cx = 0, cy = 0, cz = 0;  // crossed x-, y-, z-edges owned by the row
     std::uint32_t centres = 0;             // interior vertices of the cell row (j, k)

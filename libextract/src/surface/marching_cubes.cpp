@@ -86,10 +86,19 @@ public:
     // `view` covers the region only (its dims; the volume's strides); `at` is its first grid point.
     Extractor(const Volume& volume, const VolumeView<T>& view, const Dims& at, double iso,
               std::span<const GradientField* const> fields)
-        : volume_(volume), view_(view), cls_(view, iso), fields_(fields), table_(case_table()), at_(at),
-          nx_(view.dims[0]), ny_(view.dims[1]), nz_(view.dims[2]), rows_(ny_ * nz_) {
+        : volume_(volume),
+          view_(view),
+          cls_(view, iso),
+          fields_(fields),
+          table_(case_table()),
+          at_(at),
+          nx_(view.dims[0]),
+          ny_(view.dims[1]),
+          nz_(view.dims[2]),
+          rows_(ny_ * nz_) {
         for (int cs = 0; cs < 256; ++cs)
-            needs_values_[cs] = table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].cycle_count >= 2;
+            needs_values_[cs] =
+                table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].cycle_count >= 2;
     }
 
     MultiNormalMesh run(int threads, MarchingCubesStats& st) {
@@ -335,7 +344,8 @@ private:
 
     // (D) Triangles of cell row (j, k), with the vertex numbers of its edges followed along x by
     // running counters (Flying Edges' trick: no per-edge index storage).
-    std::size_t emit_triangles(std::size_t j, std::size_t k, MultiNormalMesh& mesh, std::vector<std::uint8_t>& scratch) {
+    std::size_t emit_triangles(std::size_t j, std::size_t k, MultiNormalMesh& mesh,
+                               std::vector<std::uint8_t>& scratch) {
         const EdgeRow &r00 = row(j, k), &r10 = row(j + 1, k), &r01 = row(j, k + 1), &r11 = row(j + 1, k + 1);
         std::uint64_t x00 = r00.first_vertex, x10 = r10.first_vertex, x01 = r01.first_vertex, x11 = r11.first_vertex;
         std::uint64_t y0 = r00.y_base(), y1 = r01.y_base(), z0 = r00.z_base(), z1 = r10.z_base();
@@ -344,7 +354,8 @@ private:
         std::size_t bad = 0;
         for_cells(j, k, scratch, [&](std::size_t i, int cs, const double* f) {
             unsigned cr = 0;  // bit e: edge e crosses
-            for (int e = 0; e < 12; ++e) cr |= unsigned(((cs >> kEdgeCorners.a[e]) ^ (cs >> kEdgeCorners.b[e])) & 1) << e;
+            for (int e = 0; e < 12; ++e)
+                cr |= unsigned(((cs >> kEdgeCorners.a[e]) ^ (cs >> kEdgeCorners.b[e])) & 1) << e;
             auto bit = [&](int e) { return std::uint64_t((cr >> e) & 1); };
             std::uint64_t id[16];
             id[0] = x00;
@@ -444,7 +455,8 @@ MultiNormalMesh marching_cubes_multi(const Volume& volume, double iso, std::span
     Timer total;
     if (!std::isfinite(iso)) throw Error("marching cubes: iso value " + std::to_string(iso) + " is not finite");
     if (options.threads < 0)
-        throw Error("marching cubes: option 'threads' must be >= 0 (0: all cores), got " + std::to_string(options.threads));
+        throw Error("marching cubes: option 'threads' must be >= 0 (0: all cores), got " +
+                    std::to_string(options.threads));
     if (fields.empty()) throw Error("marching cubes: no gradient field given");
     for (const GradientField* field : fields) {
         if (!field) throw Error("marching cubes: a gradient field is missing (null)");

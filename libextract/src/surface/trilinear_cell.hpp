@@ -9,7 +9,7 @@ namespace isokit::detail {
 
 struct TrilinearCell {
     std::array<double, 8> value{};
-    std::array<Vec3, 8> gradient{};   // filter gradients at the corners (physical units)
+    std::array<Vec3, 8> gradient{};  // filter gradients at the corners (physical units)
     Vec3 spacing{1, 1, 1};
 
     // (1 - t) a + t b rather than a + t (b - a): exact at both ends, so a subcell corner that

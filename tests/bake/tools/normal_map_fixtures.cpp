@@ -26,8 +26,11 @@ void write_glb(const std::string& path, const TriangleMesh& m, const std::vector
                const std::vector<Vec4f>* tangents, const std::string& png) {
     std::string bin;
     json doc = {{"asset", {{"version", "2.0"}, {"generator", "isokit normal_map_fixtures"}}},
-                {"scene", 0}, {"scenes", {{{"nodes", {0}}}}}, {"nodes", {{{"mesh", 0}}}},
-                {"bufferViews", json::array()}, {"accessors", json::array()}};
+                {"scene", 0},
+                {"scenes", {{{"nodes", {0}}}}},
+                {"nodes", {{{"mesh", 0}}}},
+                {"bufferViews", json::array()},
+                {"accessors", json::array()}};
     auto view = [&](const void* data, std::size_t bytes, int target) {
         while (bin.size() % 4) bin.push_back('\0');
         json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}};
@@ -36,10 +39,13 @@ void write_glb(const std::string& path, const TriangleMesh& m, const std::vector
         doc["bufferViews"].push_back(v);
         return int(doc["bufferViews"].size() - 1);
     };
-    auto accessor = [&](const void* data, std::size_t count, int components, const char* type, int gl_type, int target) {
+    auto accessor = [&](const void* data, std::size_t count, int components, const char* type, int gl_type,
+                        int target) {
         const std::size_t size = gl_type == 5126 || gl_type == 5125 ? 4 : 2;
-        json a = {{"bufferView", view(data, count * components * size, target)}, {"componentType", gl_type},
-                  {"count", count}, {"type", type}};
+        json a = {{"bufferView", view(data, count * components * size, target)},
+                  {"componentType", gl_type},
+                  {"count", count},
+                  {"type", type}};
         doc["accessors"].push_back(a);
         return int(doc["accessors"].size() - 1);
     };
@@ -53,8 +59,8 @@ void write_glb(const std::string& path, const TriangleMesh& m, const std::vector
     if (uvs) attributes["TEXCOORD_0"] = accessor(uvs->data(), n, 2, "VEC2", 5126, 34962);
     if (tangents) attributes["TANGENT"] = accessor(tangents->data(), n, 4, "VEC4", 5126, 34962);
     const int indices = accessor(m.indices.data(), m.indices.size(), 1, "SCALAR", 5125, 34963);
-    json material = {{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.8, 0.8, 1}}, {"metallicFactor", 0},
-                                               {"roughnessFactor", 0.5}}}};
+    json material = {{"pbrMetallicRoughness",
+                      {{"baseColorFactor", {0.8, 0.8, 0.8, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 0.5}}}};
     if (!png.empty()) {
         doc["images"] = {{{"bufferView", view(png.data(), png.size(), 0)}, {"mimeType", "image/png"}}};
         doc["samplers"] = {{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}};

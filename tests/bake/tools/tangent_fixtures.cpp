@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
         write(dir, "irregular", test::irregular_mesh());
         write(dir, "mirrored", test::mirrored_grid(24));
         write(dir, "torus_atlas", build_atlas(test::sample_surface("sample:torus:64x64x32"), {1024, 1, 2}));
-        write(dir, "marschner_lobb_atlas", build_atlas(test::sample_surface("sample:marschner-lobb:41x41x41"), {1024, 1, 2}));
+        write(dir, "marschner_lobb_atlas",
+              build_atlas(test::sample_surface("sample:marschner-lobb:41x41x41"), {1024, 1, 2}));
         write_file_atomically(dir + "/manifest.json",
                               R"(["uv_sphere", "irregular", "mirrored", "torus_atlas", "marschner_lobb_atlas"])");
     } catch (const Error& e) {

@@ -59,10 +59,12 @@ struct Writer {
             // Tolerances from the documented quantisation (BENCHMARKS.md "Export"): positions half a
             // step along each axis, normals the measured maximum at 12 bits (0.058 deg) with margin.
             if (compression == "draco") {
-                e["position_tolerance"] = std::sqrt(3.0) * extent / ((1 << o.draco.position_bits) - 1) * 0.5 * 1.05 + 1e-6;
+                e["position_tolerance"] =
+                    std::sqrt(3.0) * extent / ((1 << o.draco.position_bits) - 1) * 0.5 * 1.05 + 1e-6;
                 e["normal_tolerance_deg"] = 0.1;
             } else if (compression == "meshopt") {
-                e["position_tolerance"] = std::sqrt(3.0) * extent / ((1 << o.meshopt.position_bits) - 1) * 0.5 * 1.05 + 1e-6;
+                e["position_tolerance"] =
+                    std::sqrt(3.0) * extent / ((1 << o.meshopt.position_bits) - 1) * 0.5 * 1.05 + 1e-6;
                 // Measured maxima on the torus: 8 bits 1.26 deg, 10 bits 0.24, 12 bits 0.058.
                 const int nb = o.meshopt.normal_bits;
                 e["normal_tolerance_deg"] = nb <= 8 ? 1.5 : nb <= 10 ? 0.3 : nb <= 12 ? 0.1 : 0.03;
@@ -71,8 +73,8 @@ struct Writer {
                 e["normal_tolerance_deg"] = 0.01;
             }
             if (scene)  // compared in the root's frame: the unit change scales the tolerance
-                e["position_tolerance"] = e["position_tolerance"].get<double>() *
-                                          std::hypot(scene->root[0], scene->root[1], scene->root[2]);
+                e["position_tolerance"] =
+                    e["position_tolerance"].get<double>() * std::hypot(scene->root[0], scene->root[1], scene->root[2]);
             manifest.push_back(e);
         }
         expected(base, mesh ? mesh->positions : points->positions, mesh ? mesh->normals : points->normals);
@@ -143,7 +145,9 @@ int main(int argc, char** argv) {
                 for (std::size_t i = 0; i < head.dims[0]; ++i) {
                     const Vec3 p = head.position(double(i), double(j), double(k));
                     const double e = 1 - std::pow(p[0] / 75, 2) - std::pow(p[1] / 95, 2) - std::pow(p[2] / 115, 2);
-                    const double nose = 0.6 * std::exp(-(std::pow(p[0] / 8, 2) + std::pow((p[1] + 95) / 8, 2) + std::pow(p[2] / 14, 2)));
+                    const double nose =
+                        0.6 *
+                        std::exp(-(std::pow(p[0] / 8, 2) + std::pow((p[1] + 95) / 8, 2) + std::pow(p[2] / 14, 2)));
                     hv[head.index(i, j, k)] = float(e + nose);
                 }
         const GradientField head_field(head, make_filter(parse_filter("goss:4:7")));
@@ -151,7 +155,8 @@ int main(int argc, char** argv) {
         Scene head_scene;
         head_scene.root = gltf_root(metres_per_unit(head.unit), {0, 0, 1}, forward_axis({0, 0, 1}, head.space));
         head_scene.meshes.push_back({"skin", &skin, nullptr, nullptr, surface_material(skin, palette_color(0)), 0.0});
-        head_scene.meshes.push_back({"shell", &shell, nullptr, nullptr, surface_material(shell, palette_color(1)), 0.5});
+        head_scene.meshes.push_back(
+            {"shell", &shell, nullptr, nullptr, surface_material(shell, palette_color(1)), 0.5});
         TriangleMesh both = skin;  // what a loader must see, in node order
         both.positions.insert(both.positions.end(), shell.positions.begin(), shell.positions.end());
         both.normals.insert(both.normals.end(), shell.normals.begin(), shell.normals.end());
@@ -171,7 +176,8 @@ int main(int argc, char** argv) {
         std::vector<Vec4f> tangents;
         test::sphere_uv_tangents(ts, {1, 2, 3}, uv, tangents);
         Scene textured;
-        textured.meshes.push_back({"textured", &ts, &uv, &tangents, surface_material(ts, palette_color(2)), std::nullopt});
+        textured.meshes.push_back(
+            {"textured", &ts, &uv, &tangents, surface_material(ts, palette_color(2)), std::nullopt});
         textured.meshes[0].material.normal_texture_png = test::flat_normal_map_png();
         w.add("textured", &ts, nullptr, plain, "none", &textured);
         w.add("textured_draco", &ts, nullptr, draco, "draco", &textured);

@@ -15,9 +15,9 @@ inline constexpr int kMinTextureSize = 16;
 inline constexpr int kMaxTextureSize = 16384;
 
 struct AtlasOptions {
-    int texture_size = 0;       // texels per side, a power of two; 0: auto (see build_atlas)
-    double voxel_spacing = 1;   // world units; the auto size aims at two texels per voxel spacing
-    int gutter = 2;             // empty texels between the texel footprints of any two charts
+    int texture_size = 0;      // texels per side, a power of two; 0: auto (see build_atlas)
+    double voxel_spacing = 1;  // world units; the auto size aims at two texels per voxel spacing
+    int gutter = 2;            // empty texels between the texel footprints of any two charts
 };
 
 // A mesh ready for baking: every vertex has one UV. Texel (i, j) of an N x N image (column i, row j

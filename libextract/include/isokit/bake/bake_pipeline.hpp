@@ -16,11 +16,11 @@
 namespace isokit {
 
 struct BakePipelineOptions {
-    FaceTarget faces;                 // default 1 % of the marching-cubes faces
+    FaceTarget faces;  // default 1 % of the marching-cubes faces
     DecimateOptions decimate;
-    int texture_size = 0;             // 0: auto (build_atlas: about two texels per voxel spacing)
+    int texture_size = 0;  // 0: auto (build_atlas: about two texels per voxel spacing)
     int supersample = 2;
-    int threads = 0;                  // 0: all cores; the same output for any count
+    int threads = 0;                       // 0: all cores; the same output for any count
     std::size_t error_samples = 1u << 18;  // texel centres measured for the error figures (at most)
     // The exact unit normal at a world point (samples); adds the truth_* figures.
     std::function<Vec3(const Vec3&)> truth;
@@ -33,14 +33,14 @@ struct BakeStages {
 
 struct BakeResult {
     std::size_t fine_triangles = 0;
-    AtlasMesh atlas;                   // the coarse mesh split at chart borders, with its UVs
-    std::vector<Vec4f> tangents;       // one per atlas vertex (MikkTSpace)
+    AtlasMesh atlas;              // the coarse mesh split at chart borders, with its UVs
+    std::vector<Vec4f> tangents;  // one per atlas vertex (MikkTSpace)
     NormalMap map;
-    std::vector<std::uint8_t> png;     // the map as PNG
-    double search_distance = 0;        // world units (bake_search_distance)
+    std::vector<std::uint8_t> png;  // the map as PNG
+    double search_distance = 0;     // world units (bake_search_distance)
     DecimateStats decimation;
     BakeStats bake;
-    NormalMapError error;              // what a glTF client shows, against the filter (and truth)
+    NormalMapError error;  // what a glTF client shows, against the filter (and truth)
     // The fine mesh as a client shades it (interpolated vertex normals) against truth, at points
     // spread uniformly over its area (when truth is given): the figure coarse + map compares with.
     std::optional<AngularErrorStats> fine_truth_error;

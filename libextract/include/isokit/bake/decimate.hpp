@@ -32,8 +32,7 @@ struct FaceTarget {
 FaceTarget parse_face_target(const std::string& text, const std::string& what = "--faces");
 // The face count asked for on a mesh of `fine_faces` triangles (at least 4 for a percentage).
 // Throws Error naming `what` when an explicit count is 0 or above fine_faces.
-std::size_t resolve_face_target(const FaceTarget& target, std::size_t fine_faces,
-                                const std::string& what = "--faces");
+std::size_t resolve_face_target(const FaceTarget& target, std::size_t fine_faces, const std::string& what = "--faces");
 
 struct DecimateOptions {
     Decimator decimator = Decimator::meshopt;

@@ -31,9 +31,9 @@ struct BakeMesh {
 };
 
 struct BakeOptions {
-    int size = 1024;        // texels per side
-    int supersample = 2;    // K: K x K samples per texel, averaged
-    int threads = 0;        // 0: all cores; the map is the same for any count
+    int size = 1024;      // texels per side
+    int supersample = 2;  // K: K x K samples per texel, averaged
+    int threads = 0;      // 0: all cores; the map is the same for any count
     // How far along the coarse normal the iso-surface is looked for, world units (bake_search_distance).
     double search_distance = 0;
     int dilation_rings = 8;  // rings grown from the charts by neighbour averages; the rest by pull-push

@@ -40,9 +40,9 @@ struct MeshoptOptions {
 // How the file was made, for glTF `extras` (and a PLY comment). Plain values: export knows nothing
 // of gradient filters. Empty / unset fields are left out.
 struct ExportMetadata {
-    std::string volume;              // file name or sample spec
+    std::string volume;  // file name or sample spec
     std::optional<double> iso;
-    std::string filter;              // "central", "goss:4:7", ...
+    std::string filter;  // "central", "goss:4:7", ...
     std::optional<double> alpha;
     std::optional<int> taps;
     // The frame of the vertex data: its length unit ("mm", "1" for unitless) and anatomical space
@@ -57,7 +57,7 @@ struct ExportMetadata {
 
 struct ExportOptions {
     ExportFormat format = ExportFormat::automatic;
-    bool ascii = false;              // PLY only: ASCII instead of binary little-endian
+    bool ascii = false;  // PLY only: ASCII instead of binary little-endian
     DracoOptions draco;
     MeshoptOptions meshopt;
     ExportMetadata metadata;

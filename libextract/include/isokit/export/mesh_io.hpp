@@ -25,10 +25,10 @@ void write_points(const std::string& path, const PointCloud& points, const Expor
 // scene's top-level node applied (for isokit's scenes: the stored floats bit for bit, or the meshopt
 // dequantisation), `root` is that top-level node's matrix (Scene::root).
 struct MeshFilePart {
-    std::string name;                 // glTF mesh name
+    std::string name;  // glTF mesh name
     TriangleMesh mesh;
-    std::vector<Vec2f> texcoords;     // TEXCOORD_0, if present
-    std::vector<Vec4f> tangents;      // TANGENT, if present
+    std::vector<Vec2f> texcoords;  // TEXCOORD_0, if present
+    std::vector<Vec4f> tangents;   // TANGENT, if present
     std::array<double, 16> root{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 };
 
@@ -36,9 +36,9 @@ struct MeshFilePart {
 // for isokit's files with identity placement that is the written positions, bit for bit): all
 // meshes of a scene in one, in node order.
 struct MeshFile {
-    TriangleMesh mesh;       // indices empty for point clouds
-    bool points = false;     // PLY without a face element, glTF mode POINTS
-    std::string generator;   // glTF asset.generator or the PLY "generator" comment, if any
+    TriangleMesh mesh;                // indices empty for point clouds
+    bool points = false;              // PLY without a face element, glTF mode POINTS
+    std::string generator;            // glTF asset.generator or the PLY "generator" comment, if any
     std::vector<MeshFilePart> parts;  // glTF: one per primitive with data; empty for PLY
 };
 

@@ -16,15 +16,15 @@ namespace isokit {
 
 // glTF metallic-roughness material. The defaults are the house look: roughness 0.45 and no metal
 // match the renderer's Blinn-Phong (exponent 40, i.e. a Beckmann slope sqrt(2 / 42) = 0.22 =
-// roughness^2), so three.js and Blender shade a surface as `isokit render` does. A normal map is an 8-bit RGB PNG in tangent space (glTF
-// convention: +Y green, bitangent = cross(N, T) * T.w), sampled with TEXCOORD_0.
+// roughness^2), so three.js and Blender shade a surface as `isokit render` does. A normal map is an 8-bit RGB PNG in
+// tangent space (glTF convention: +Y green, bitangent = cross(N, T) * T.w), sampled with TEXCOORD_0.
 struct SceneMaterial {
     std::string name;
     std::array<float, 4> base_color{0.6724f, 0.6445f, 0.5776f, 1.0f};  // linear RGBA (the renderer's sRGB #D6D2C8)
     float metallic = 0.0f;
     float roughness = 0.45f;
-    bool double_sided = false;                    // true only for open surfaces
-    std::vector<std::uint8_t> normal_texture_png; // empty: no normal map
+    bool double_sided = false;                     // true only for open surfaces
+    std::vector<std::uint8_t> normal_texture_png;  // empty: no normal map
 };
 
 // One mesh of the scene. texcoords and tangents are either empty or one per vertex; tangents are
@@ -58,9 +58,9 @@ SceneMaterial surface_material(const TriangleMesh& mesh, const std::array<float,
 // quantises TEXCOORD_0 to options.draco.texcoord_bits and keeps tangents lossless; meshopt stores
 // [0, 1] texture coordinates as normalized u16 and tangents octahedrally with w exactly +-1.
 // options.placement must be the identity (Scene::root is the placement). An empty mesh is left out
-// (glTF has no empty accessors); a scene of empty meshes has no nodes. Throws Error naming the path and the mesh for a bad mesh, attribute counts
-// that differ, a tangent w other than +-1, a normal map without texture coordinates and tangents or
-// that is not a PNG, a root with a determinant <= 0, or any I/O failure (no file is left behind).
+// (glTF has no empty accessors); a scene of empty meshes has no nodes. Throws Error naming the path and the mesh for a
+// bad mesh, attribute counts that differ, a tangent w other than +-1, a normal map without texture coordinates and
+// tangents or that is not a PNG, a root with a determinant <= 0, or any I/O failure (no file is left behind).
 void write_scene(const std::string& path, const Scene& scene, const ExportOptions& options = {});
 
 }  // namespace isokit

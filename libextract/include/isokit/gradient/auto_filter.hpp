@@ -46,9 +46,9 @@ struct AutoFilterChoice {
     FilterSpec spec;
     std::string name;
     NoiseEstimate estimate;
-    double predicted_error = 0;               // degrees
-    std::vector<AutoFilterCandidate> ranking; // every candidate, best first
-    std::string reason;                       // one paragraph: the estimate, the choice and why
+    double predicted_error = 0;                // degrees
+    std::vector<AutoFilterCandidate> ranking;  // every candidate, best first
+    std::string reason;                        // one paragraph: the estimate, the choice and why
 };
 
 // The choice for an estimate (cheap: no voxels touched).

@@ -21,22 +21,22 @@ enum class FilterKind { central, goss, sobel, zucker_hummel, farid5, farid7 };
 // smoothing of that sigma (voxels) across the derivative axis (isokit's extension for noisy data).
 struct FilterSpec {
     FilterKind kind = FilterKind::central;
-    int taps = 7;          // Goss only: M + 1, odd, >= 3
-    double alpha = 4.0;    // Goss only: Kaiser window parameter, >= 0
-    bool raw = false;      // Goss only: the paper's taps unnormalised
+    int taps = 7;        // Goss only: M + 1, odd, >= 3
+    double alpha = 4.0;  // Goss only: Kaiser window parameter, >= 0
+    bool raw = false;    // Goss only: the paper's taps unnormalised
     double cross_sigma = 0.0;
 };
 
 struct GradientFilter {
-    std::string name;            // canonical compact name, e.g. "goss:4:7", "central", "farid7"
+    std::string name;  // canonical compact name, e.g. "goss:4:7", "central", "farid7"
     bool separable = true;
-    Kernel derivative;           // separable: along the component's axis
-    Kernel smoothing;            // separable: along both other axes
+    Kernel derivative;  // separable: along the component's axis
+    Kernel smoothing;   // separable: along both other axes
     // stencil: weights w[dz][dy][dx] (offsets -1..1) of the x component, applied as
     // g_x(i,j,k) = sum w[dz+1][dy+1][dx+1] v(i+dx, j+dy, k+dz); odd in dx, symmetric in dy and dz.
     // Separable derivative kernels are odd-symmetric (h(-n) = -h(n)), smoothing kernels symmetric.
     std::array<std::array<std::array<double, 3>, 3>, 3> stencil{};
-    int radius() const;          // how far the filter reaches from the centre voxel
+    int radius() const;  // how far the filter reaches from the centre voxel
 };
 
 // Builds the filter. Throws Error for out-of-range parameters (message names the parameter).

@@ -29,13 +29,13 @@ namespace isokit {
 double noise_gain(const GradientFilter& filter);
 
 struct NoiseEstimate {
-    double sigma = 0;               // noise standard deviation, value units
-    double value_range = 0;         // max - min of the values
-    double sigma_fraction = 0;      // sigma / value_range (the samples' --noise)
-    double surface_slope = 0;       // RMS |grad f| at the surface, value units per voxel (noise removed)
-    double relative_noise = 0;      // sigma / surface_slope, voxels
-    double detail = 0;              // radians
-    double detail_raw = 0;          // radians, before removing the noise's share
+    double sigma = 0;                  // noise standard deviation, value units
+    double value_range = 0;            // max - min of the values
+    double sigma_fraction = 0;         // sigma / value_range (the samples' --noise)
+    double surface_slope = 0;          // RMS |grad f| at the surface, value units per voxel (noise removed)
+    double relative_noise = 0;         // sigma / surface_slope, voxels
+    double detail = 0;                 // radians
+    double detail_raw = 0;             // radians, before removing the noise's share
     std::size_t residual_samples = 0;  // voxels the noise estimate used
     std::size_t crossings = 0;         // grid points next to the surface that were used
 };

@@ -69,11 +69,11 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options = {});
 Volume read_metaimage(const std::string& path, const ReadOptions& options = {});
 // NIfTI-1 (.nii, .nii.gz; compression detected from the gzip magic), either byte order (from
 // sizeof_hdr), and .hdr/.img pairs (magic "ni1"; `path` names either file, the other has the same
-// name; either may be gzipped as .hdr.gz/.img.gz). scl_slope/scl_inter become Volume::scale/offset (slope 0 or non-finite: none).
-// Geometry as the standard orders it: the sform when sform_code > 0, else the qform when
-// qform_code > 0 (quaternion, qfac = sign of pixdim[0], pixdim, qoffset), both RAS (Volume::space
-// "RAS"), else pixdim alone (method 1: identity directions, origin 0, no space). xyzt_units gives
-// Volume::unit (m, mm, um). 4-D files with more than one volume are refused.
+// name; either may be gzipped as .hdr.gz/.img.gz). scl_slope/scl_inter become Volume::scale/offset (slope 0 or
+// non-finite: none). Geometry as the standard orders it: the sform when sform_code > 0, else the qform when qform_code
+// > 0 (quaternion, qfac = sign of pixdim[0], pixdim, qoffset), both RAS (Volume::space "RAS"), else pixdim alone
+// (method 1: identity directions, origin 0, no space). xyzt_units gives Volume::unit (m, mm, um). 4-D files with more
+// than one volume are refused.
 Volume read_nifti(const std::string& path, const ReadOptions& options = {});
 // Headerless raw file described by `raw`; the file must hold exactly header_bytes + data bytes.
 Volume read_raw(const std::string& path, const RawOptions& raw, const ReadOptions& options = {});

@@ -19,8 +19,8 @@
 namespace isokit {
 
 struct FilterBenchmarkOptions {
-    int repeat = 3;   // runs per filter (>= 1); times are the median over the runs
-    int threads = 0;  // marching cubes threads, 0: all cores
+    int repeat = 3;              // runs per filter (>= 1); times are the median over the runs
+    int threads = 0;             // marching cubes threads, 0: all cores
     Frame frame = Frame::world;  // where the surface is placed; errors are measured in that frame
     // Called before each filter is run: (index, count, filter name). For progress display.
     std::function<void(std::size_t, std::size_t, const std::string&)> on_filter;
@@ -28,15 +28,15 @@ struct FilterBenchmarkOptions {
 
 struct FilterBenchmarkRow {
     FilterSpec spec;
-    std::string name;              // filter_name(spec)
-    double seconds = 0;            // median: gradient field set-up + marching cubes, normals included
-    double normals_seconds = 0;    // median MarchingCubesStats::normals_seconds
+    std::string name;            // filter_name(spec)
+    double seconds = 0;          // median: gradient field set-up + marching cubes, normals included
+    double normals_seconds = 0;  // median MarchingCubesStats::normals_seconds
     std::size_t vertices = 0, triangles = 0;
-    std::size_t gradient_points = 0;     // grid points whose gradient was computed
-    double vertices_per_second = 0;      // vertices / seconds
+    std::size_t gradient_points = 0;         // grid points whose gradient was computed
+    double vertices_per_second = 0;          // vertices / seconds
     std::optional<AngularErrorStats> error;  // vertex normals vs the exact normal (when known, and
                                              // when the surface has a vertex to measure)
-    bool pareto = false;           // no other row is both faster and more accurate (needs error)
+    bool pareto = false;                     // no other row is both faster and more accurate (needs error)
 };
 
 struct FilterBenchmark {

@@ -39,18 +39,18 @@ struct MarchingCubesStats {
     std::size_t gradient_points = 0;       // grid points whose gradient was computed
     std::size_t gradient_cache_bytes = 0;  // sum over slabs of each slab's peak cache size
     std::size_t vertices = 0, triangles = 0;
-    std::size_t interior_vertices = 0;     // MC33-style vertices inside a cell (not on an edge)
-    std::size_t tunnels = 0;               // cells whose interior test joined two contours by a tube
-    std::size_t unresolved_tunnels = 0;    // cells with an interior tunnel left as two disks (no tube)
-    std::size_t fallback_normals = 0;      // vertices given the area-weighted face normal
+    std::size_t interior_vertices = 0;   // MC33-style vertices inside a cell (not on an edge)
+    std::size_t tunnels = 0;             // cells whose interior test joined two contours by a tube
+    std::size_t unresolved_tunnels = 0;  // cells with an interior tunnel left as two disks (no tube)
+    std::size_t fallback_normals = 0;    // vertices given the area-weighted face normal
 };
 
 // Extracts the iso-surface value == iso as a closed, crack-free indexed mesh (open only where it
 // leaves the volume), on the topology of the trilinear interpolant (asymptotic decider on faces, a
 // tunnel test inside cells). Vertices lie on grid edges, one per crossed edge, in physical
 // coordinates of options.frame (world by default), except for rare cell-interior vertices where a
-// contour cannot be triangulated on edge vertices alone (stats->interior_vertices). The normal is -(interpolated gradient)/|..|, or the
-// area-weighted face normal where that vanishes. Voxels equal to the iso value count as inside
+// contour cannot be triangulated on edge vertices alone (stats->interior_vertices). The normal is -(interpolated
+// gradient)/|..|, or the area-weighted face normal where that vanishes. Voxels equal to the iso value count as inside
 // (value >= iso), and a vertex stays at least 1/256 of its edge from either grid point, so there are
 // no duplicate vertices and no zero-area triangles. NaN voxels count as outside.
 // An iso outside the value range gives an empty mesh (no error). Throws Error for a non-finite iso,

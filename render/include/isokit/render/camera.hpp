@@ -10,11 +10,11 @@
 namespace isokit::render {
 
 struct CameraOptions {
-    double azimuth = 30;     // degrees
-    double elevation = 25;   // degrees, -90..90
-    double zoom = 1;         // > 0
-    double fov = 30;         // vertical field of view of the perspective camera, degrees (0, 180)
-    bool ortho = false;      // orthographic projection
+    double azimuth = 30;    // degrees
+    double elevation = 25;  // degrees, -90..90
+    double zoom = 1;        // > 0
+    double fov = 30;        // vertical field of view of the perspective camera, degrees (0, 180)
+    bool ortho = false;     // orthographic projection
 };
 
 struct Camera {
@@ -30,8 +30,8 @@ struct Ray {
 };
 
 // Fits the camera so that the box `bounds`, seen from the chosen direction, fills the view (with a
-// 4% margin; zoom magnifies) of an image of width x height pixels. Empty bounds fit the unit cube. Throws Error naming the
-// option for a non-finite or out-of-range azimuth, elevation, zoom or fov.
+// 4% margin; zoom magnifies) of an image of width x height pixels. Empty bounds fit the unit cube. Throws Error naming
+// the option for a non-finite or out-of-range azimuth, elevation, zoom or fov.
 Camera fit_camera(const Bounds& bounds, const CameraOptions& options, int width, int height);
 
 // The ray through image position (px, py), in pixels from the top-left corner of the image

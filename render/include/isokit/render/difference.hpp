@@ -8,8 +8,8 @@
 namespace isokit::render {
 
 struct DifferenceStats {
-    int max_delta = 0;               // largest |a - b| of any channel, 0..255
-    double mean_delta = 0;           // mean over pixels of the largest channel difference
+    int max_delta = 0;      // largest |a - b| of any channel, 0..255
+    double mean_delta = 0;  // mean over pixels of the largest channel difference
     std::size_t differing_pixels = 0;
 };
 

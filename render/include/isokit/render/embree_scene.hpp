@@ -49,11 +49,11 @@ public:
     // Must be called after the last add and before rendering.
     void commit(int threads = 0);
 
-    Bounds bounds() const;                 // of everything added (discs included)
-    bool has_scalars() const;              // some geometry carries scalars
-    float scalar_max() const;              // largest finite scalar (0 if none)
-    std::size_t primitive_count() const;   // triangles + points
-    double build_seconds() const;          // time of the last commit()
+    Bounds bounds() const;                // of everything added (discs included)
+    bool has_scalars() const;             // some geometry carries scalars
+    float scalar_max() const;             // largest finite scalar (0 if none)
+    std::size_t primitive_count() const;  // triangles + points
+    double build_seconds() const;         // time of the last commit()
     bool committed() const;
 
     struct Impl;

@@ -16,12 +16,12 @@ struct GridCell {
 };
 
 struct GridOptions {
-    int columns = 0;                 // 0: all cells in one row
-    int padding = 12;                // pixels around and between cells
+    int columns = 0;   // 0: all cells in one row
+    int padding = 12;  // pixels around and between cells
     Rgb8 background{255, 255, 255};
     Rgb8 text{20, 20, 20};
-    double font_size = 20;           // pixel height of the label's first line; later lines 0.8x
-    std::string title;               // drawn above the grid when not empty
+    double font_size = 20;  // pixel height of the label's first line; later lines 0.8x
+    std::string title;      // drawn above the grid when not empty
 };
 
 // Lays out the cells (each in a slot as large as the largest image, centred). Throws Error for

@@ -8,9 +8,9 @@
 namespace isokit::render {
 
 struct ReportFigure {
-    std::string src;        // path relative to the page
+    std::string src;  // path relative to the page
     std::string caption;
-    int width = 0;          // display width in CSS pixels; 0: natural size, capped at the page width
+    int width = 0;  // display width in CSS pixels; 0: natural size, capped at the page width
 };
 
 struct ReportTable {

@@ -9,7 +9,7 @@
 namespace isokit::render {
 
 struct Material {
-    double ambient = 0.06;   // fraction of the albedo seen without any light
+    double ambient = 0.06;  // fraction of the albedo seen without any light
     double diffuse = 0.85;
     double specular = 0.25;  // white highlight strength
     double shininess = 40;   // Blinn-Phong exponent

@@ -23,11 +23,11 @@ enum class SampleKind { sphere, torus, marschner_lobb };
 
 struct SampleSpec {
     SampleKind kind = SampleKind::sphere;
-    Dims dims{0, 0, 0};                     // 0: the sample's default size
-    std::optional<VoxelType> type;          // default f32
-    double noise = 0.0;                     // Gaussian noise sigma, fraction of the value range
+    Dims dims{0, 0, 0};             // 0: the sample's default size
+    std::optional<VoxelType> type;  // default f32
+    double noise = 0.0;             // Gaussian noise sigma, fraction of the value range
     std::uint64_t seed = 1;
-    std::size_t max_bytes = 0;              // voxel memory limit (0: physical memory)
+    std::size_t max_bytes = 0;  // voxel memory limit (0: physical memory)
 };
 
 // The continuous function the volume samples, in physical coordinates.
