@@ -6,6 +6,7 @@
 # Scripted tests labelled browser, validator or slow (headless Chromium, glTF-Validator under
 # Node) exercise file formats, not our memory safety, and are left to the plain configuration, as
 # are those labelled install (they install the whole build, which this one builds only in part).
+# The Python module is off here: an ASan-built extension cannot load into an uninstrumented python3.
 #
 # With clang available the build is clang's and also has ISOKIT_FUZZ=ON (coverage
 # instrumentation, harmless without libFuzzer), so that tests/fuzz/run_fuzzers.sh can reuse its
@@ -23,7 +24,8 @@ fuzz=OFF
 [[ "$(basename "$cxx")" == clang++* ]] && fuzz=ON
 
 cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DISOKIT_SANITIZE=ON -DISOKIT_FUZZ="$fuzz" -DISOKIT_BUILD_TESTS=ON >/dev/null
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DISOKIT_SANITIZE=ON -DISOKIT_FUZZ="$fuzz" -DISOKIT_BUILD_TESTS=ON \
+  -DISOKIT_PYTHON=OFF >/dev/null
 # The test executables (one per module with sources), the fixture writers that scripted tests run
 # (export_fixtures), and the CLI they drive; not benchmarks.
 mapfile -t targets < <(cmake --build "$build" --target help | sed -n 's/^\.\.\. \(test_[a-z_]*\|[a-z_]*_fixtures\)$/\1/p')
