@@ -131,7 +131,7 @@ if(ISOKIT_NODE)
   add_test(NAME "bake: normal map in three.js" COMMAND ${ISOKIT_NODE} ${ISOKIT_JS_DIR}/normal_map_three.mjs
     ${ISOKIT_NORMAL_MAP_FIXTURES})
   set_tests_properties("bake: normal map in three.js" PROPERTIES FIXTURES_REQUIRED isokit_normal_map_files
-    SKIP_RETURN_CODE 77 TIMEOUT 300)
+    SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
 endif()
 find_program(ISOKIT_BLENDER blender)
 if(ISOKIT_BLENDER)

@@ -79,6 +79,7 @@ int rect_side(double extent, double s, int gutter) { return int(std::ceil(extent
 // Packs the charts into size x size at density s; fills rects and returns whether all fit.
 bool pack(const std::vector<Chart>& charts, double s, int size, int gutter, std::vector<stbrp_rect>& rects) {
     rects.resize(charts.size());
+    if (charts.empty()) return true;  // an empty surface: nothing to pack (stb would qsort a null array)
     for (std::size_t c = 0; c < charts.size(); ++c) {
         const double w = rect_side(charts[c].hi[0] - charts[c].lo[0], s, gutter);
         const double h = rect_side(charts[c].hi[1] - charts[c].lo[1], s, gutter);
