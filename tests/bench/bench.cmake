@@ -28,4 +28,5 @@ isokit_benchmark(bench_export export_formats.cpp isokit::export isokit::surface 
 isokit_benchmark(bench_render render_throughput.cpp isokit::render isokit::surface isokit::samples)
 # --- end renderer ---
 # --- normal-map bake: fidelity and speed figures (bake) ---
+find_package(nlohmann_json REQUIRED)
 isokit_benchmark(bench_bake bake_figures.cpp isokit::bake isokit::io isokit::samples nlohmann_json::nlohmann_json)

@@ -7,11 +7,15 @@
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <array>
 #include <cfloat>
 #include <charconv>
 #include <cmath>
+#include <iterator>
 #include <unordered_map>
 
 #include "isokit/error.hpp"
@@ -107,24 +111,43 @@ std::size_t repair_flips(TriangleMesh& m) {
 // meshopt_simplify has no topology test of its own (its collapses may pinch a thin part into a
 // non-manifold edge) and its flip test is against the current, not the fine, surface. So its result
 // is checked; faces on the wrong side are repaired by edge flips, and a result that still fails
-// is redone at nearby face counts. Returns an empty mesh when no pass passes.
-TriangleMesh decimate_meshopt(const TriangleMesh& fine, std::size_t target, int& passes) {
-    const MeshTopology want = mesh_topology(fine);
-    std::vector<std::uint32_t> out(fine.indices.size());
-    const double factors[] = {1.0, 0.9, 1.1, 0.8, 1.25, 0.7};
-    passes = 0;
-    for (const double factor : factors) {
-        ++passes;
+// is redone at nearby face counts. The passes run in rounds of as many as there are threads (the
+// first round beside the fine mesh's own topology); the first in factor order that passes is
+// taken, so the result is the same for any thread count. Returns an empty mesh when none passes.
+TriangleMesh decimate_meshopt(const TriangleMesh& fine, std::size_t target, int threads, int& passes) {
+    constexpr double factors[] = {1.0, 0.9, 1.1, 0.8, 1.25, 0.7};
+    constexpr std::size_t kPasses = std::size(factors);
+    const std::size_t width = std::size_t(std::max(1, threads));
+    MeshTopology want;
+    auto pass = [&](std::size_t k) {
         const auto goal =
-            std::min(fine.triangle_count(), std::max<std::size_t>(4, std::size_t(factor * double(target))));
+            std::min(fine.triangle_count(), std::max<std::size_t>(4, std::size_t(factors[k] * double(target))));
+        std::vector<std::uint32_t> out(fine.indices.size());
         const std::size_t n = meshopt_simplify(out.data(), fine.indices.data(), fine.indices.size(),
                                                fine.positions[0].data(), fine.vertex_count(), sizeof(Vec3f), 3 * goal,
                                                FLT_MAX, meshopt_SimplifyLockBorder, nullptr);
-        TriangleMesh m = compact(fine, std::vector<std::uint32_t>(out.begin(), out.begin() + n));
-        const MeshTopology got = mesh_topology(m);
-        if (got.euler != want.euler || got.manifold != want.manifold) continue;
-        if (repair_flips(m) == 0) return m;
+        out.resize(n);
+        return compact(fine, std::move(out));
+    };
+    for (std::size_t first = 0; first < kPasses; first += width) {
+        const std::size_t count = std::min(width, kPasses - first);
+        std::vector<TriangleMesh> round(count);
+        tbb::parallel_for(std::size_t(0), count + (first == 0), [&](std::size_t i) {
+            if (i == count) want = mesh_topology(fine);
+            else round[i] = pass(first + i);
+        });
+        std::vector<char> ok(count, 0);
+        tbb::parallel_for(std::size_t(0), count, [&](std::size_t i) {
+            const MeshTopology got = mesh_topology(round[i]);
+            ok[i] = got.euler == want.euler && got.manifold == want.manifold && repair_flips(round[i]) == 0;
+        });
+        for (std::size_t i = 0; i < count; ++i)
+            if (ok[i]) {
+                passes = int(first + i + 1);
+                return std::move(round[i]);
+            }
     }
+    passes = int(kPasses);
     return {};
 }
 
@@ -285,7 +308,8 @@ TriangleMesh decimate(const TriangleMesh& fine, std::size_t target_faces, const 
     TriangleMesh out;
     if (fine.triangle_count() == 0 || target_faces >= fine.triangle_count()) out = fine;
     else if (options.decimator == Decimator::meshopt) {
-        out = decimate_meshopt(fine, target_faces, passes);
+        const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+        tbb::task_arena(threads).execute([&] { out = decimate_meshopt(fine, target_faces, threads, passes); });
         // No meshopt pass kept the topology: OpenMesh's collapses test the link condition.
         if (out.triangle_count() == 0) out = decimate_openmesh(fine, target_faces), fallback = true;
     } else out = decimate_openmesh(fine, target_faces);

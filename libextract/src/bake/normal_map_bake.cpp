@@ -344,14 +344,25 @@ NormalMap bake_normal_map(const BakeMesh& m, const GradientField& field, double 
         using T = std::decay_t<decltype(view.raw(0, 0, 0))>;
         const TrilinearValue<T> f{view, vol.origin, vol.spacing};
         tbb::enumerable_thread_specific<GradientCache> caches([&] { return GradientCache(field); });
+        // Each band's sample buffers, kept per thread: fresh ones per band cost page faults.
+        struct Samples {
+            std::vector<double> dist;
+            std::vector<std::uint32_t> owner;
+            std::vector<float> bary;
+        };
+        tbb::enumerable_thread_specific<Samples> buffers;
         run_parallel(o.threads, [&] {
             tbb::parallel_for(std::size_t(0), bins.size(), [&](std::size_t band) {
                 GradientCache& cache = caches.local();
                 const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
                 const std::size_t per_row = std::size_t(size) * K * K;
-                std::vector<double> dist(std::size_t(y1 - y0) * per_row, std::numeric_limits<double>::infinity());
-                std::vector<std::uint32_t> owner(dist.size(), ~0u);
-                std::vector<float> bary(dist.size() * 3);
+                Samples& buffer = buffers.local();
+                std::vector<double>& dist = buffer.dist;
+                std::vector<std::uint32_t>& owner = buffer.owner;
+                std::vector<float>& bary = buffer.bary;
+                dist.assign(std::size_t(y1 - y0) * per_row, std::numeric_limits<double>::infinity());
+                owner.assign(dist.size(), ~0u);
+                bary.resize(dist.size() * 3);
                 for (const std::uint32_t tri : bins[band]) {
                     double uv[3][2], lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
                     for (int c = 0; c < 3; ++c)

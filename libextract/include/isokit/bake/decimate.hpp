@@ -36,6 +36,8 @@ std::size_t resolve_face_target(const FaceTarget& target, std::size_t fine_faces
 
 struct DecimateOptions {
     Decimator decimator = Decimator::meshopt;
+    int threads =
+        0;  // meshopt's passes at nearby face counts run side by side; 0: all cores. Same result for any count.
 };
 
 struct DecimateStats {
