@@ -1,5 +1,6 @@
-// isokit bake VOLUME -o OUT.glb|OUT.gltf: a decimated mesh carrying the filter's normals in a
-// tangent-space normal map (the library's bake_surface), written as a glTF scene.
+// isokit bake VOLUME [--iso V1,V2,...] -o OUT.glb|OUT.gltf: per iso value a decimated mesh carrying
+// the filter's normals in a tangent-space normal map (the library's bake_surface), written as one
+// glTF scene (a named mesh, its own atlas, tangents and material per surface).
 #include <filesystem>
 #include <memory>
 
@@ -24,9 +25,8 @@ struct BakeCliOptions {
     GradientOptions gradient;
     ExportCliOptions output;
     OutputOptions report;
-    SceneOptions scene;  // --unit, --up, --colors (the material's base colour)
+    SceneOptions scene;  // --iso list, --unit, --up, --colors, --region, --largest, --min-triangles
     DecimateCliOptions decimate;
-    std::optional<double> iso;
     std::string texture_size = "auto";
     int supersample = 2;
     int threads = 0;
@@ -34,10 +34,35 @@ struct BakeCliOptions {
 
 nlohmann::json stats_json(const AngularErrorStats& s) { return {{"mean", s.mean}, {"p95", s.p95}}; }
 
+// One surface's figures: the JSON keys of issue 18 (one iso: also the top level of the report).
+nlohmann::json surface_json(double iso, const BakeResult& r, bool components) {
+    nlohmann::json j;
+    j["iso"] = iso;
+    j["faces"] = r.atlas.mesh.triangle_count();
+    j["vertices"] = r.atlas.mesh.vertex_count();
+    j["fine_triangles"] = r.fine_triangles;
+    if (components) j["components"] = {{"before", r.components_before}, {"after", r.components_after}};
+    j["texture_size"] = r.atlas.texture_size;
+    j["charts"] = r.atlas.charts;
+    j["atlas_fill"] = r.atlas.fill;
+    j["search_distance"] = r.search_distance;
+    j["max_offset"] = r.bake.max_offset;
+    j["misses"] = r.bake.misses;
+    j["error_samples"] = r.error.samples;
+    const bool measured = r.error.samples > 0;
+    j["error"] = measured ? stats_json(r.error.error) : nlohmann::json(nullptr);
+    j["error_without_map"] = measured ? stats_json(r.error.error_without_map) : nlohmann::json(nullptr);
+    if (r.error.truth_error && measured) {
+        j["truth_error"] = stats_json(*r.error.truth_error);
+        j["truth_error_without_map"] = stats_json(*r.error.truth_error_without_map);
+    }
+    if (r.fine_truth_error) j["fine_truth_error"] = stats_json(*r.fine_truth_error);
+    return j;
+}
+
 void run_bake(const BakeCliOptions& o) {
-    require_iso_for_files(o.iso, o.volume);
+    check_extraction_usage(first_iso(o.scene), o.volume, o.gradient);
     check_frame_options(o.scene);
-    if (!is_auto_gradient(o.gradient)) (void)build_filter(o.gradient);
     ExportOptions exp = resolve_export(o.output, false, o.report.json);
     if (exp.format != ExportFormat::glb && exp.format != ExportFormat::gltf)
         throw CLI::ValidationError("--output", "bake writes glTF: use .glb or .gltf");
@@ -52,12 +77,15 @@ void run_bake(const BakeCliOptions& o) {
     }
     bo.supersample = o.supersample;
     bo.threads = o.threads;
+    bo.components = o.scene.components;
 
     const Timer total;
     Progress progress(o.report);
-    const ExtractionInput in =
-        read_extraction_input(o.volume, o.iso, o.gradient, o.report.quiet, progress, "the surface is empty");
+    const ExtractionInput in = read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress,
+                                                     "the surface is empty");
     const Volume& v = in.loaded.volume;
+    const std::vector<double> isos = resolve_isos(o.scene, in.loaded);
+    bo.region = resolve_region(o.scene.region, v.dims);
     if (in.loaded.truth) {
         const AnalyticField truth = *in.loaded.truth;
         bo.truth = [truth](const Vec3& p) {
@@ -66,97 +94,111 @@ void run_bake(const BakeCliOptions& o) {
             return l > 0 ? (-1.0 / l) * g : Vec3{0, 0, 0};
         };
     }
-    progress.stage("baking, " + in.chosen.filter.name);
     const GradientField field(v, in.chosen.filter);
-    BakeResult r;
-    try {
-        r = bake_surface(v, in.iso, field, bo);
-    } catch (const Error& e) {
-        const std::string m = e.what();
-        if (m.starts_with("--")) throw CLI::ValidationError(m);  // an option that does not fit the surface
-        throw;
+    std::vector<BakeResult> baked(isos.size());
+    for (std::size_t k = 0; k < isos.size(); ++k) {
+        progress.stage("baking iso " + format_number(isos[k]) + ", " + in.chosen.filter.name);
+        try {
+            baked[k] = bake_surface(v, isos[k], field, bo);
+        } catch (const Error& e) {
+            const std::string m = e.what();
+            if (m.starts_with("--")) throw CLI::ValidationError(m);  // an option that does not fit the surface
+            throw;
+        }
+        if (baked[k].fine_triangles == 0 && !o.report.quiet)
+            warn("the surface at iso " + format_number(isos[k]) + " is empty: its mesh is left out of the scene");
     }
-    if (r.fine_triangles == 0 && !o.report.quiet) warn("the surface is empty: writing an empty scene");
 
     progress.stage("writing " + o.output.output);
     Timer t;
-    record_extraction(exp, v.source, in.iso, in.chosen);
+    record_extraction(exp, v.source, isos[0], in.chosen);
+    if (isos.size() > 1) exp.metadata.iso.reset();  // each mesh carries its own
     exp.metadata.unit = world_unit(o.scene, in.loaded, o.volume);
     exp.metadata.space = v.space;
     auto& fig = exp.metadata.figures;
-    fig = {{"fine_triangles", double(r.fine_triangles)},
-           {"faces", double(r.atlas.mesh.triangle_count())},
-           {"texture_size", double(r.atlas.texture_size)},
-           {"supersample", double(o.supersample)}};
-    if (r.error.samples) {
-        fig.push_back({"bake_error_mean", r.error.error.mean});
-        fig.push_back({"bake_error_p95", r.error.error.p95});
-        fig.push_back({"bake_error_without_map_mean", r.error.error_without_map.mean});
-        fig.push_back({"bake_error_without_map_p95", r.error.error_without_map.p95});
-    }
+    fig = {{"supersample", double(o.supersample)}};
     Scene scene;
     scene.root = scene_root(o.scene, in.loaded, o.volume);
-    SceneMesh sm;
-    sm.name = "iso " + format_number(in.iso);
-    sm.mesh = &r.atlas.mesh;
-    sm.iso = in.iso;
-    if (r.atlas.mesh.triangle_count()) {
-        sm.texcoords = &r.atlas.uvs;
-        sm.tangents = &r.tangents;
-        sm.material = surface_material(r.atlas.mesh, surface_color(o.scene, 0), "baked normals");
-        sm.material.normal_texture_png = r.png;
+    for (std::size_t k = 0; k < isos.size(); ++k) {
+        const BakeResult& r = baked[k];
+        // One iso keeps the plain names; a list numbers them per surface.
+        const std::string at = isos.size() > 1 ? "_" + std::to_string(k) : std::string();
+        fig.push_back({"fine_triangles" + at, double(r.fine_triangles)});
+        fig.push_back({"faces" + at, double(r.atlas.mesh.triangle_count())});
+        fig.push_back({"texture_size" + at, double(r.atlas.texture_size)});
+        if (r.error.samples) {
+            fig.push_back({"bake_error_mean" + at, r.error.error.mean});
+            fig.push_back({"bake_error_p95" + at, r.error.error.p95});
+            fig.push_back({"bake_error_without_map_mean" + at, r.error.error_without_map.mean});
+            fig.push_back({"bake_error_without_map_p95" + at, r.error.error_without_map.p95});
+        }
+        SceneMesh sm;
+        sm.name = "iso " + format_number(isos[k]);
+        sm.mesh = &r.atlas.mesh;
+        sm.iso = isos[k];
+        if (r.atlas.mesh.triangle_count()) {
+            sm.texcoords = &r.atlas.uvs;
+            sm.tangents = &r.tangents;
+            sm.material = surface_material(r.atlas.mesh, surface_color(o.scene, k), "baked normals " + sm.name);
+            sm.material.normal_texture_png = r.png;
+        }
+        scene.meshes.push_back(sm);
     }
-    scene.meshes.push_back(sm);
     write_scene(o.output.output, scene, exp);
     const double write_seconds = t.seconds();
     progress.finish();
 
-    const std::size_t faces = r.atlas.mesh.triangle_count();
+    const bool components = o.scene.components.active();
     if (o.report.json) {
         nlohmann::json j;
+        if (isos.size() == 1) {
+            j = surface_json(isos[0], baked[0], components);
+        } else {
+            // Sums over the surfaces; the per-surface figures (maps, errors) are in `surfaces`.
+            std::size_t faces = 0, vertices = 0, fine = 0, charts = 0;
+            for (const BakeResult& r : baked)
+                faces += r.atlas.mesh.triangle_count(), vertices += r.atlas.mesh.vertex_count(),
+                    fine += r.fine_triangles, charts += std::size_t(r.atlas.charts);
+            j = {{"iso", isos}, {"faces", faces}, {"vertices", vertices}, {"fine_triangles", fine}, {"charts", charts}};
+        }
+        nlohmann::json list = nlohmann::json::array();
+        for (std::size_t k = 0; k < isos.size(); ++k) list.push_back(surface_json(isos[k], baked[k], components));
+        j["surfaces"] = list;
         j["output"] = o.output.output;
         j["volume"] = v.source;
-        j["iso"] = in.iso;
         j["filter"] = in.chosen.filter.name;
         j["decimator"] = o.decimate.decimator;
-        j["faces"] = faces;
-        j["vertices"] = r.atlas.mesh.vertex_count();
-        j["fine_triangles"] = r.fine_triangles;
-        j["texture_size"] = r.atlas.texture_size;
         j["supersample"] = o.supersample;
-        j["charts"] = r.atlas.charts;
-        j["atlas_fill"] = r.atlas.fill;
-        j["search_distance"] = r.search_distance;
-        j["max_offset"] = r.bake.max_offset;
-        j["misses"] = r.bake.misses;
-        j["error_samples"] = r.error.samples;
         j["read_seconds"] = in.read_seconds;
         j["seconds"] = total.seconds();
-        j["stages"] = {{"extract", r.seconds.extract}, {"decimate", r.seconds.decimate},
-                       {"atlas", r.seconds.atlas},     {"tangents", r.seconds.tangents},
-                       {"bake", r.seconds.bake},       {"measure", r.seconds.measure},
+        BakeStages sum;
+        for (const BakeResult& r : baked)
+            sum.extract += r.seconds.extract, sum.decimate += r.seconds.decimate, sum.atlas += r.seconds.atlas,
+                sum.tangents += r.seconds.tangents, sum.bake += r.seconds.bake, sum.measure += r.seconds.measure;
+        j["stages"] = {{"extract", sum.extract},   {"decimate", sum.decimate}, {"atlas", sum.atlas},
+                       {"tangents", sum.tangents}, {"bake", sum.bake},         {"measure", sum.measure},
                        {"write", write_seconds}};
-        const bool measured = r.error.samples > 0;
-        j["error"] = measured ? stats_json(r.error.error) : nlohmann::json(nullptr);
-        j["error_without_map"] = measured ? stats_json(r.error.error_without_map) : nlohmann::json(nullptr);
-        if (r.error.truth_error && measured) {
-            j["truth_error"] = stats_json(*r.error.truth_error);
-            j["truth_error_without_map"] = stats_json(*r.error.truth_error_without_map);
-        }
-        if (r.fine_truth_error) j["fine_truth_error"] = stats_json(*r.fine_truth_error);
         print_json(j);
         return;
     }
     if (is_stdout_path(o.output.output)) return;
     print_field("output", o.output.output);
-    print_field("mesh", std::to_string(faces) + " faces, " + std::to_string(r.atlas.mesh.vertex_count()) +
-                            " vertices (from " + std::to_string(r.fine_triangles) + " triangles)");
-    print_field("texture", std::to_string(r.atlas.texture_size) + "^2, " + std::to_string(r.atlas.charts) +
-                               " charts, " + format_number(100 * r.atlas.fill) + " % filled");
-    if (r.error.samples) {
-        print_field("error", format_number(r.error.error.mean) + " deg mean, " + format_number(r.error.error.p95) +
-                                 " p95 (without the map " + format_number(r.error.error_without_map.mean) + ", " +
-                                 format_number(r.error.error_without_map.p95) + ")");
+    for (std::size_t k = 0; k < isos.size(); ++k) {
+        const BakeResult& r = baked[k];
+        const std::size_t faces = r.atlas.mesh.triangle_count();
+        print_field("mesh", std::to_string(faces) + " faces, " + std::to_string(r.atlas.mesh.vertex_count()) +
+                                " vertices (from " + std::to_string(r.fine_triangles) + " triangles) at iso " +
+                                format_number(isos[k]) +
+                                (components ? ", " + std::to_string(r.components_after) + " of " +
+                                                  std::to_string(r.components_before) + " pieces kept"
+                                            : std::string()));
+        print_field("texture", std::to_string(r.atlas.texture_size) + "^2, " + std::to_string(r.atlas.charts) +
+                                   " charts, " + format_number(100 * r.atlas.fill) + " % filled");
+        if (r.error.samples) {
+            print_field("error", format_number(r.error.error.mean) + " deg mean, " + format_number(r.error.error.p95) +
+                                     " p95 (without the map " + format_number(r.error.error_without_map.mean) + ", " +
+                                     format_number(r.error.error_without_map.p95) + ")");
+        }
     }
     print_field("seconds", format_number(total.seconds()));
 }
@@ -168,11 +210,12 @@ void register_bake(CLI::App& app) {
     auto* cmd =
         app.add_subcommand("bake", "decimated mesh + tangent-space normal map of the filter's normals, to glTF");
     add_volume_options(*cmd, o->volume);
-    add_iso_option(*cmd, o->iso);
+    add_iso_list_option(*cmd, o->scene.isos);
     add_gradient_options(*cmd, o->gradient);
     add_export_options(*cmd, o->output, false);
     add_threads_option(*cmd, o->threads);
     add_frame_options(*cmd, o->scene);
+    add_surface_filter_options(*cmd, o->scene);
     add_decimate_options(*cmd, o->decimate, "1%");
     cmd->add_option("--texture-size", o->texture_size,
                     "normal map side in texels: a power of two, or auto (about two texels per voxel spacing)")

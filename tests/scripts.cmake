@@ -117,27 +117,30 @@ if(ISOKIT_NODE)
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
-# Real clients. normal_map_fixtures writes a fine mesh and the bake pipeline's coarse mesh without
-# and with its normal map (GLB of its own until `isokit bake` writes them); the clients render the
-# per-pixel shading normals of each under one camera.
-find_package(meshoptimizer REQUIRED)
-add_executable(normal_map_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/bake/tools/normal_map_fixtures.cpp)
-target_link_libraries(normal_map_fixtures PRIVATE isokit::bake isokit::surface isokit::samples
-  nlohmann_json::nlohmann_json)
-set(ISOKIT_NORMAL_MAP_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/normal-map-fixtures)
-add_test(NAME "bake: write normal-map fixtures" COMMAND normal_map_fixtures ${ISOKIT_NORMAL_MAP_FIXTURES})
-set_tests_properties("bake: write normal-map fixtures" PROPERTIES FIXTURES_SETUP isokit_normal_map_files TIMEOUT 300)
+# Files of `isokit bake` itself (tests/bake/bake_files.sh: GLB, .gltf + .png, Draco, meshopt, two
+# iso values, an empty surface, and the fine mesh by `isokit extract`): the Khronos glTF-Validator
+# must report 0 errors, warnings and infos on each; the real clients render the per-pixel shading
+# normals of the fine mesh, of the baked file and of the baked file with its map turned off or its
+# green channel flipped inside the client, under one camera.
+set(ISOKIT_BAKED_FILES ${CMAKE_CURRENT_BINARY_DIR}/baked-files)
+add_test(NAME "bake: write baked files" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bake/bake_files.sh
+  $<TARGET_FILE:isokit> ${ISOKIT_BAKED_FILES})
+set_tests_properties("bake: write baked files" PROPERTIES FIXTURES_SETUP isokit_baked_files TIMEOUT 300)
 if(ISOKIT_NODE)
+  add_test(NAME "bake: baked files pass the glTF-Validator" COMMAND ${ISOKIT_NODE} ${ISOKIT_JS_DIR}/validate.mjs
+    ${ISOKIT_BAKED_FILES})
+  set_tests_properties("bake: baked files pass the glTF-Validator" PROPERTIES FIXTURES_REQUIRED isokit_baked_files
+    SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS validator)
   add_test(NAME "bake: normal map in three.js" COMMAND ${ISOKIT_NODE} ${ISOKIT_JS_DIR}/normal_map_three.mjs
-    ${ISOKIT_NORMAL_MAP_FIXTURES})
-  set_tests_properties("bake: normal map in three.js" PROPERTIES FIXTURES_REQUIRED isokit_normal_map_files
+    ${ISOKIT_BAKED_FILES})
+  set_tests_properties("bake: normal map in three.js" PROPERTIES FIXTURES_REQUIRED isokit_baked_files
     SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
 endif()
 find_program(ISOKIT_BLENDER blender)
 if(ISOKIT_BLENDER)
   add_test(NAME "bake: normal map in Blender" COMMAND ${ISOKIT_BLENDER} -b --factory-startup -noaudio
-    --python ${CMAKE_CURRENT_SOURCE_DIR}/bake/blender_normal_pass.py -- ${ISOKIT_NORMAL_MAP_FIXTURES} 256)
-  set_tests_properties("bake: normal map in Blender" PROPERTIES FIXTURES_REQUIRED isokit_normal_map_files
-    TIMEOUT 300)
+    --python ${CMAKE_CURRENT_SOURCE_DIR}/bake/blender_normal_pass.py -- ${ISOKIT_BAKED_FILES} 256)
+  set_tests_properties("bake: normal map in Blender" PROPERTIES FIXTURES_REQUIRED isokit_baked_files
+    TIMEOUT 300 LABELS blender)
 endif()
 # --- end bake ---

@@ -1,13 +1,13 @@
-# Blender as a real client of normal-mapped glTF: imports the fine mesh, the coarse mesh with its
-# normal map, the coarse mesh without it, and the coarse mesh with the map's green channel flipped
-# inside Blender's material; renders Cycles' Normal pass (the per-pixel shading normal after the
+# Blender as a real client of normal-mapped glTF: imports the fine mesh (isokit extract), the coarse
+# mesh with its normal map (isokit bake), the same with the map disconnected inside Blender's
+# material (the coarse mesh's own normals), and with the map's green channel flipped there; renders Cycles' Normal pass (the per-pixel shading normal after the
 # normal map, world space) of each under one camera through a compositor File Output node as 32-bit
 # EXR, and measures the per-pixel angle to the fine mesh's pass over pixels fully covered by both.
 # Blender recomputes MikkTSpace tangents itself (it ignores TANGENT), so this checks that the map
 # was baked in the frame every MikkTSpace client builds.
 #
 # Usage: blender -b --factory-startup -noaudio --python blender_normal_pass.py -- DIR [SIZE]
-#   DIR holds fine.glb, coarse.glb and coarse_map.glb. Prints one JSON object and exits 1 unless
+#   DIR holds fine.glb and coarse_map.glb. Prints one JSON object and exits 1 unless
 #   coarse + map at least halves the mean angle of coarse without map and flipped green is worse.
 import json
 import math
@@ -41,6 +41,22 @@ def bounds(objects):
     lo = Vector([min(c[i] for c in corners) for i in range(3)])
     hi = Vector([max(c[i] for c in corners) for i in range(3)])
     return (lo + hi) / 2, (hi - lo).length / 2
+
+
+def normal_map_nodes(objects):
+    nodes = [n for o in objects for slot in o.material_slots for n in slot.material.node_tree.nodes
+             if n.type == 'NORMAL_MAP']
+    if not nodes:
+        print('coarse_map.glb: Blender made no Normal Map node from the material', file=sys.stderr)
+        os._exit(1)
+    return nodes
+
+
+def drop_map(objects):
+    for normal_map in normal_map_nodes(objects):
+        tree = normal_map.id_data
+        for link in list(normal_map.outputs['Normal'].links):
+            tree.links.remove(link)
 
 
 def flip_green(objects):
@@ -119,7 +135,7 @@ def render_normals(label, centre, radius):
 objects = load('fine.glb')
 centre, radius = bounds(objects)
 passes = {'fine': render_normals('fine', centre, radius)}
-load('coarse.glb')
+drop_map(load('coarse_map.glb'))
 passes['coarse'] = render_normals('coarse', centre, radius)
 load('coarse_map.glb')
 passes['coarse_map'] = render_normals('coarse_map', centre, radius)

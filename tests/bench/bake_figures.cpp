@@ -1,5 +1,6 @@
 // bench_bake: the figures of issue 18 for one volume, from the library's bake_surface.
 //   bench_bake VOLUME FILTER FACES TEXTURE [iso=V] [noise=S] [runs=N] [decimator=meshopt|openmesh] [threads=N]
+//              [min_triangles=N] [largest=1]
 // VOLUME is a file or a sample spec; FACES is N or P%. Prints one JSON object: counts, the error
 // figures (the map's and the coarse mesh's without it, and against the analytic gradient for
 // samples, with the fine mesh's own), the stage seconds of every run and their median total.
@@ -22,7 +23,8 @@ int main(int argc, char** argv) {
     if (argc < 5) {
         std::fprintf(
             stderr,
-            "usage: bench_bake VOLUME FILTER FACES TEXTURE [iso=V] [noise=S] [runs=N] [decimator=D] [threads=N]\n");
+            "usage: bench_bake VOLUME FILTER FACES TEXTURE [iso=V] [noise=S] [runs=N] [decimator=D] [threads=N] "
+            "[min_triangles=N] [largest=1]\n");
         return 2;
     }
     double iso = 0, noise = 0;
@@ -39,6 +41,8 @@ int main(int argc, char** argv) {
         else if (s.starts_with("runs=")) runs = std::stoi(value);
         else if (s.starts_with("decimator=")) o.decimate.decimator = parse_decimator(value);
         else if (s.starts_with("threads=")) o.threads = std::stoi(value);
+        else if (s.starts_with("min_triangles=")) o.components.min_triangles = std::stoul(value);
+        else if (s.starts_with("largest=")) o.components.largest = value == "1";
         else return std::fprintf(stderr, "bench_bake: unknown argument %s\n", s.c_str()), 2;
     }
     Volume volume;
@@ -78,6 +82,7 @@ int main(int argc, char** argv) {
     j["fine_triangles"] = r.fine_triangles;
     j["faces"] = r.atlas.mesh.triangle_count();
     j["vertices"] = r.atlas.mesh.vertex_count();
+    if (o.components.active()) j["components"] = {{"before", r.components_before}, {"after", r.components_after}};
     j["decimator_passes"] = r.decimation.passes;
     j["openmesh_fallback"] = r.decimation.openmesh_fallback;
     j["texture_size"] = r.atlas.texture_size;

@@ -1,9 +1,10 @@
 // three.js as a real client of normal-mapped glTF (it uses the file's TANGENT, unlike Blender):
-// loads fine.glb, coarse.glb and coarse_map.glb from DIR in headless Chromium (WebGL through
-// SwiftShader), renders each with MeshNormalMaterial (the per-pixel shading normal after the normal
-// map) into a float target under one camera (512 x 512: the map's mipmaps then blur little), the map also with its green channel flipped in the
-// client (normalScale.y = -1), and measures the per-pixel angle to the fine mesh over pixels covered
-// by both. Fails unless the file carries uv, tangents and the map, coarse + map at least halves the
+// loads fine.glb (isokit extract) and coarse_map.glb (isokit bake) from DIR in headless Chromium
+// (WebGL through SwiftShader), renders each with MeshNormalMaterial (the per-pixel shading normal
+// after the normal map) into a float target under one camera (512 x 512: the map's mipmaps then
+// blur little): the baked file as it is, with its map turned off in the client (the coarse mesh's
+// vertex normals alone) and with its green channel flipped in the client (normalScale.y = -1), and
+// measures the per-pixel angle to the fine mesh over pixels covered by both. Fails unless the file carries uv, tangents and the map, coarse + map at least halves the
 // mean angle of coarse without it, and flipped green is worse. Prints one JSON line of figures.
 import fs from 'node:fs';
 import { need, servePage } from './common.mjs';
@@ -34,7 +35,7 @@ renderer.setSize(size, size);
 const target = new THREE.WebGLRenderTarget(size, size, { type: THREE.FloatType });
 const loader = new GLTFLoader();
 let camera = null, fine = null;
-window.shade = async (url, flipGreen) => {
+window.shade = async (url, mode) => {
   const gltf = await loader.loadAsync(url);
   const scene = gltf.scene;
   scene.updateMatrixWorld(true);
@@ -46,8 +47,9 @@ window.shade = async (url, flipGreen) => {
     info.uvs ||= !!o.geometry.attributes.uv;
     const m = o.material;
     if (m.normalMap) info.normalMap = { width: m.normalMap.image.width, height: m.normalMap.image.height };
-    const material = new THREE.MeshNormalMaterial({ normalMap: m.normalMap ?? null });
-    if (m.normalMap) material.normalScale.set(m.normalScale.x, flipGreen ? -m.normalScale.y : m.normalScale.y);
+    const map = mode === 'no map' ? null : m.normalMap ?? null;
+    const material = new THREE.MeshNormalMaterial({ normalMap: map });
+    if (map) material.normalScale.set(m.normalScale.x, mode === 'flip green' ? -m.normalScale.y : m.normalScale.y);
     o.material = material;
   });
   if (!camera) {  // fitted to the first file (the fine mesh), then kept
@@ -105,10 +107,10 @@ try {
   await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
   await page.goto(`${base}/page.html`);
   await page.waitForFunction(() => window.ready === true, null, { timeout: 30000 });
-  const shade = (file, flip = false) => page.evaluate(([u, f]) => window.shade(u, f), [`/files/${file}`, flip]);
+  const shade = (file, mode = '') => page.evaluate(([u, f]) => window.shade(u, f), [`/files/${file}`, mode]);
   await shade('fine.glb');
-  const passes = { coarse: await shade('coarse.glb'), coarse_map: await shade('coarse_map.glb'),
-    coarse_map_flipped_green: await shade('coarse_map.glb', true) };
+  const passes = { coarse: await shade('coarse_map.glb', 'no map'), coarse_map: await shade('coarse_map.glb'),
+    coarse_map_flipped_green: await shade('coarse_map.glb', 'flip green') };
   const map = passes.coarse_map;
   if (!map.tangents) problems.push('coarse_map.glb: three.js made no tangent attribute');
   if (!map.uvs) problems.push('coarse_map.glb: three.js made no uv attribute');

@@ -63,14 +63,19 @@ BakeResult bake_surface(const Volume& volume, double iso, const GradientField& f
     // The bake samples the field on the index grid, so the surface is baked in the index frame and
     // moved into the world at the end.
     mc.frame = Frame::index;
-    const TriangleMesh fine = marching_cubes(volume, iso, field, mc);
+    mc.region = o.region;
+    TriangleMesh fine = marching_cubes(volume, iso, field, mc);
+    // Specks go before the decimation: each closed speck keeps at least a tetrahedron there, and
+    // thousands of them would hold the face count and the atlas's charts.
+    if (o.components.active()) fine = filter_components(fine, o.components, &r.components_before, &r.components_after);
     r.fine_triangles = fine.triangle_count();
     r.seconds.extract = t.seconds();
 
     t.reset();
     TriangleMesh coarse;
-    if (r.fine_triangles)
-        coarse = decimate(fine, resolve_face_target(o.faces, r.fine_triangles), o.decimate, &r.decimation);
+    DecimateOptions dec = o.decimate;
+    dec.threads = o.threads;
+    if (r.fine_triangles) coarse = decimate(fine, resolve_face_target(o.faces, r.fine_triangles), dec, &r.decimation);
     r.seconds.decimate = t.seconds();
     if (o.truth && r.fine_triangles) {
         r.fine_truth_error = shaded_truth_error(fine, o.truth, o.error_samples);

@@ -11,12 +11,16 @@
 #include "isokit/bake/decimate.hpp"
 #include "isokit/bake/normal_map_bake.hpp"
 #include "isokit/gradient/gradient_field.hpp"
+#include "isokit/mesh_components.hpp"
+#include "isokit/surface/marching_cubes.hpp"
 #include "isokit/volume.hpp"
 
 namespace isokit {
 
 struct BakePipelineOptions {
-    FaceTarget faces;  // default 1 % of the marching-cubes faces
+    IndexRegion region;          // the grid points to extract (default: all)
+    ComponentFilter components;  // specks dropped before decimation (--largest, --min-triangles)
+    FaceTarget faces;            // default 1 % of the kept marching-cubes faces
     DecimateOptions decimate;
     int texture_size = 0;  // 0: auto (build_atlas: about two texels per voxel spacing)
     int supersample = 2;
@@ -32,9 +36,10 @@ struct BakeStages {
 };
 
 struct BakeResult {
-    std::size_t fine_triangles = 0;
-    AtlasMesh atlas;              // the coarse mesh split at chart borders, with its UVs
-    std::vector<Vec4f> tangents;  // one per atlas vertex (MikkTSpace)
+    std::size_t fine_triangles = 0;                           // after the component filter: what was decimated
+    std::size_t components_before = 0, components_after = 0;  // when options.components is active
+    AtlasMesh atlas;                                          // the coarse mesh split at chart borders, with its UVs
+    std::vector<Vec4f> tangents;                              // one per atlas vertex (MikkTSpace)
     NormalMap map;
     std::vector<std::uint8_t> png;  // the map as PNG
     double search_distance = 0;     // world units (bake_search_distance)
