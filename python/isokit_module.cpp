@@ -20,7 +20,10 @@
 #include <utility>
 #include <vector>
 
+#include "isokit/bake/bake_pipeline.hpp"
+#include "isokit/export/gltf_frame.hpp"
 #include "isokit/export/mesh_io.hpp"
+#include "isokit/export/scene.hpp"
 #include "isokit/gradient/auto_filter.hpp"
 #include "isokit/gradient/filter.hpp"
 #include "isokit/gradient/frequency_response.hpp"
@@ -407,6 +410,139 @@ void write_mesh_py(const std::string& path, const py::handle& verts, const py::o
     write_mesh(path, mesh, options);
 }
 
+// The bake of one surface, as the library returns it (isokit's x, y, z), with what the module needs
+// to hand it out in array-axis order and to write it.
+struct Baked {
+    BakeResult result;
+    bool reversed = true;
+    double iso = 0;
+    std::string filter;
+};
+
+py::dict stats_dict(const AngularErrorStats& s) {
+    py::dict d;
+    d["mean"] = s.mean;
+    d["p95"] = s.p95;
+    return d;
+}
+
+// The report figures of `isokit bake --json` for one surface.
+py::dict baked_figures(const Baked& b) {
+    const BakeResult& r = b.result;
+    py::dict d;
+    d["iso"] = b.iso;
+    d["filter"] = b.filter;
+    d["faces"] = r.atlas.mesh.triangle_count();
+    d["vertices"] = r.atlas.mesh.vertex_count();
+    d["fine_triangles"] = r.fine_triangles;
+    d["components"] = py::make_tuple(r.components_before, r.components_after);
+    d["texture_size"] = r.atlas.texture_size;
+    d["charts"] = r.atlas.charts;
+    d["atlas_fill"] = r.atlas.fill;
+    d["search_distance"] = r.search_distance;
+    d["misses"] = r.bake.misses;
+    d["error_samples"] = r.error.samples;
+    const bool measured = r.error.samples > 0;
+    d["error"] = measured ? py::object(stats_dict(r.error.error)) : py::object(py::none());
+    d["error_without_map"] = measured ? py::object(stats_dict(r.error.error_without_map)) : py::object(py::none());
+    py::dict stages;
+    stages["extract"] = r.seconds.extract, stages["decimate"] = r.seconds.decimate, stages["atlas"] = r.seconds.atlas;
+    stages["tangents"] = r.seconds.tangents, stages["bake"] = r.seconds.bake, stages["measure"] = r.seconds.measure;
+    d["stages"] = stages;
+    return d;
+}
+
+Baked bake_py(const py::handle& volume, std::optional<double> level, const Triple& spacing, const std::string& gradient,
+              const py::object& faces, const std::string& decimator, const py::object& texture_size, int supersample,
+              bool largest, std::size_t min_triangles, int threads) {
+    check_threads(threads);
+    const ArrayVolume in = array_volume(volume, spacing, "volume", 2);
+    BakePipelineOptions o;
+    o.faces = parse_face_target(text_of(faces), "faces");
+    o.decimate.decimator = parse_decimator(decimator, "decimator");
+    o.texture_size = parse_texture_size(text_of(texture_size), "texture_size");
+    o.supersample = supersample;
+    o.threads = threads;
+    o.components.largest = largest;
+    o.components.min_triangles = min_triangles;
+    Baked b;
+    b.reversed = in.reversed;
+    {
+        py::gil_scoped_release release;
+        b.iso = resolve_level(in.volume, level);
+        const GradientFilter filter = filter_for(in.volume, gradient, b.iso);
+        b.filter = filter.name;
+        const GradientField field(in.volume, filter);
+        b.result = bake_surface(in.volume, b.iso, field, o);
+    }
+    return b;
+}
+
+// The coarse mesh in array-axis order: a C-order volume's (z, y, x) mirrors isokit's (x, y, z), so
+// the winding turns to stay counter-clockwise seen from the normal, and the tangents' w changes
+// sign so that cross(N, T) * w is still the bitangent the map was baked in.
+py::tuple baked_mesh(const Baked& b) {
+    const AtlasMesh& a = b.result.atlas;
+    std::vector<Vec3f> positions = a.mesh.positions, normals = a.mesh.normals;
+    std::vector<std::uint32_t> indices = a.mesh.indices;
+    std::vector<Vec4f> tangents = b.result.tangents;
+    to_array_axes(positions, b.reversed);
+    to_array_axes(normals, b.reversed);
+    if (b.reversed) {
+        for (std::size_t t = 0; t < indices.size() / 3; ++t) std::swap(indices[3 * t + 1], indices[3 * t + 2]);
+        for (Vec4f& t : tangents) t = {t[2], t[1], t[0], -t[3]};
+    }
+    std::vector<float> uv(2 * a.uvs.size()), tg(4 * tangents.size());
+    for (std::size_t i = 0; i < a.uvs.size(); ++i) uv[2 * i] = a.uvs[i][0], uv[2 * i + 1] = a.uvs[i][1];
+    for (std::size_t i = 0; i < tangents.size(); ++i)
+        for (int c = 0; c < 4; ++c) tg[4 * i + std::size_t(c)] = tangents[i][c];
+    const auto n = static_cast<py::ssize_t>(positions.size());
+    return py::make_tuple(rows_of_three<float>(std::move(positions)), face_rows(std::move(indices)),
+                          rows_of_three<float>(std::move(normals)),
+                          flat_array(std::move(uv)).reshape({n, py::ssize_t(2)}),
+                          flat_array(std::move(tg)).reshape({n, py::ssize_t(4)}));
+}
+
+// The map as (H, W, 3) uint8, row 0 at v = 0 (the first row of the PNG, as glTF samples it).
+py::array baked_map(const Baked& b) {
+    const NormalMap& m = b.result.map;
+    std::vector<std::uint8_t> rgb = m.rgb;
+    return flat_array(std::move(rgb)).reshape({py::ssize_t(m.size), py::ssize_t(m.size), py::ssize_t(3)});
+}
+
+void write_baked_py(const Baked& b, const std::string& path, bool draco, bool meshopt, const std::string& unit) {
+    const BakeResult& r = b.result;
+    ExportOptions options;
+    options.draco.enabled = draco;
+    options.meshopt.enabled = meshopt;
+    options.metadata.iso = b.iso;
+    options.metadata.filter = b.filter;
+    options.metadata.unit = unit;
+    options.metadata.figures = {{"fine_triangles", double(r.fine_triangles)},
+                                {"faces", double(r.atlas.mesh.triangle_count())},
+                                {"texture_size", double(r.atlas.texture_size)}};
+    if (r.error.samples) {
+        options.metadata.figures.push_back({"bake_error_mean", r.error.error.mean});
+        options.metadata.figures.push_back({"bake_error_p95", r.error.error.p95});
+    }
+    Scene scene;
+    const Vec3 up{0, 0, 1};
+    scene.root = gltf_root(metres_per_unit(unit), up, forward_axis(up, ""));
+    SceneMesh sm;
+    sm.name = "iso " + py::str(py::float_(b.iso)).cast<std::string>();
+    sm.mesh = &r.atlas.mesh;
+    sm.iso = b.iso;
+    if (r.atlas.mesh.triangle_count()) {
+        sm.texcoords = &r.atlas.uvs;
+        sm.tangents = &r.tangents;
+        sm.material = surface_material(r.atlas.mesh, palette_color(0), "baked normals");
+        sm.material.normal_texture_png = r.png;
+    }
+    scene.meshes.push_back(sm);
+    py::gil_scoped_release release;
+    write_scene(path, scene, options);
+}
+
 }  // namespace
 }  // namespace isokit::python
 
@@ -476,4 +612,36 @@ raw: Goss's taps as the paper prints them, not normalised to the exact slope of 
 .obj, .off (or `format`). axes "zyx" (default): verts and normals are in marching_cubes' order for a
 C-order volume and are written as (x, y, z); "xyz": written as given. ascii (PLY), draco or meshopt
 (glTF/GLB) with position_bits / normal_bits (0: isokit's defaults), as the CLI's options.)");
+
+    py::class_<Baked>(m, "BakedSurface",
+                      R"(The result of isokit.bake: a decimated mesh with a tangent-space normal map.
+
+mesh: (verts (V, 3) float32, faces (F, 3) int32, normals (V, 3) float32, texcoords (V, 2) float32,
+tangents (V, 4) float32), in array-axis order like marching_cubes; tangents are MikkTSpace with
+w = +-1 (bitangent = cross(normal, tangent) * w, as glTF defines it). normal_map: (H, W, 3) uint8,
+tangent space, +Y green (glTF), row 0 at v = 0. figures: the report of `isokit bake --json`.)")
+        .def_property_readonly("mesh", &baked_mesh)
+        .def_property_readonly("normal_map", &baked_map)
+        .def_property_readonly("png",
+                               [](const Baked& b) {
+                                   return py::bytes(reinterpret_cast<const char*>(b.result.png.data()),
+                                                    b.result.png.size());
+                               })
+        .def_property_readonly("figures", &baked_figures)
+        .def("write", &write_baked_py, py::arg("path"), py::kw_only(), py::arg("draco") = false,
+             py::arg("meshopt") = false, py::arg("unit") = "1",
+             R"(Writes the mesh, its material and the map as .glb (map embedded) or .gltf (+ .bin and the PNG
+beside it), atomically. The root node maps `unit` to metres and isokit's +z (array axis 0 of a C-order
+volume) to glTF's +Y. draco / meshopt compress as the CLI's --draco / --meshopt.)");
+
+    m.def("bake", &bake_py, py::arg("volume"), py::arg("level") = py::none(), py::kw_only(),
+          py::arg("spacing") = Triple{1, 1, 1}, py::arg("gradient") = "central", py::arg("faces") = "1%",
+          py::arg("decimator") = "meshopt", py::arg("texture_size") = "auto", py::arg("supersample") = 2,
+          py::arg("largest") = false, py::arg("min_triangles") = 0, py::arg("threads") = 0,
+          R"(Bakes the iso-surface of `volume` at `level` as `isokit bake` does: marching cubes, the component
+filter (largest, min_triangles), decimation to `faces` (a count or "P%"), an atlas of texture_size
+("auto" or a power of two), MikkTSpace tangents and the filter's normals in a normal map
+(supersample K x K per texel). Returns a BakedSurface. level, spacing, gradient and threads as
+for marching_cubes; bad options raise isokit.Error (a ValueError) naming the argument. The GIL is
+released while the bake runs; the output does not depend on threads.)");
 }
