@@ -2,6 +2,8 @@
 // tangent-space normal map (the library's bake_surface), written as a glTF scene.
 #include <filesystem>
 #include <memory>
+#include <string_view>
+#include <utility>
 
 #include "auto_gradient.hpp"
 #include "commands.hpp"
@@ -32,6 +34,10 @@ struct BakeCliOptions {
     int threads = 0;
 };
 
+// BakePipelineOptions fields and the flags that set them.
+constexpr std::pair<std::string_view, std::string_view> kBakeFlags[] = {
+    {"faces", "--faces"}, {"texture_size", "--texture-size"}, {"supersample", "--supersample"}};
+
 nlohmann::json stats_json(const AngularErrorStats& s) { return {{"mean", s.mean}, {"p95", s.p95}}; }
 
 void run_bake(const BakeCliOptions& o) {
@@ -43,10 +49,9 @@ void run_bake(const BakeCliOptions& o) {
         throw CLI::ValidationError("--output", "bake writes glTF: use .glb or .gltf");
     BakePipelineOptions bo;
     try {
-        bo.faces = parse_face_target(o.decimate.faces);
-        bo.decimate.decimator = parse_decimator(o.decimate.decimator);
-        bo.texture_size = parse_texture_size(o.texture_size);
-        if (bo.texture_size) check_texture_size(bo.texture_size, 80);
+        bo.faces = parse_face_target(o.decimate.faces, "--faces");
+        bo.decimate.decimator = parse_decimator(o.decimate.decimator, "--decimator");
+        bo.texture_size = parse_texture_size(o.texture_size, "--texture-size");
     } catch (const Error& e) {
         throw CLI::ValidationError(e.what());
     }
@@ -72,8 +77,12 @@ void run_bake(const BakeCliOptions& o) {
     try {
         r = bake_surface(v, in.iso, field, bo);
     } catch (const Error& e) {
+        // An option that does not fit the surface or the machine: the library names its field, the
+        // user typed the flag.
         const std::string m = e.what();
-        if (m.starts_with("--")) throw CLI::ValidationError(m);  // an option that does not fit the surface
+        for (const auto& [name, flag] : kBakeFlags)
+            if (m.starts_with(std::string(name) + ": "))
+                throw CLI::ValidationError(std::string(flag) + m.substr(name.size()));
         throw;
     }
     if (r.fine_triangles == 0 && !o.report.quiet) warn("the surface is empty: writing an empty scene");

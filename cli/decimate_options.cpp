@@ -12,7 +12,7 @@ void add_decimate_options(CLI::App& cmd, DecimateCliOptions& o, const std::strin
                       ->check(CLI::Validator(
                           [](std::string& s) -> std::string {
                               try {
-                                  (void)parse_face_target(s);
+                                  (void)parse_face_target(s, "--faces");
                               } catch (const Error& e) {  // CLI11 names the option itself
                                   const std::string m = e.what(), prefix = "--faces: ";
                                   return m.starts_with(prefix) ? m.substr(prefix.size()) : m;
@@ -30,9 +30,9 @@ void add_decimate_options(CLI::App& cmd, DecimateCliOptions& o, const std::strin
 
 std::size_t resolve_faces(const DecimateCliOptions& o, std::size_t fine_faces) {
     try {
-        return resolve_face_target(parse_face_target(o.faces), fine_faces);
+        return resolve_face_target(parse_face_target(o.faces, "--faces"), fine_faces, "--faces");
     } catch (const Error& e) {
-        throw CLI::ValidationError("--faces", e.what());
+        throw CLI::ValidationError(e.what());
     }
 }
 

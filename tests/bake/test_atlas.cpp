@@ -212,7 +212,8 @@ TEST_CASE("parse_texture_size") {
     CHECK(parse_texture_size("auto") == 0);
     CHECK(parse_texture_size("2048") == 2048);
     CHECK(parse_texture_size("16") == 16);
-    CHECK_THROWS_WITH(parse_texture_size("1000"), Catch::Contains("--texture-size") && Catch::Contains("power of two"));
+    CHECK_THROWS_WITH(parse_texture_size("1000"),
+                      Catch::StartsWith("texture_size: ") && Catch::Contains("power of two"));
     CHECK_THROWS_WITH(parse_texture_size("32768"), Catch::Contains("outside"));
     CHECK_THROWS_WITH(parse_texture_size("8"), Catch::Contains("outside"));
     CHECK_THROWS_WITH(parse_texture_size("big", "--size"), Catch::Contains("--size") && Catch::Contains("'big'"));

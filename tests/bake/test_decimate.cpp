@@ -93,8 +93,8 @@ TEST_CASE("face targets: counts, percentages, bad values", "[decimate]") {
     CHECK(parse_face_target("2.5%").percent == 2.5);
     CHECK(resolve_face_target(parse_face_target("1%"), 100000) == 1000);
     CHECK(resolve_face_target(parse_face_target("1%"), 10) == 4);
-    CHECK_THROWS_WITH(parse_face_target("0"), Catch::Contains("--faces") && Catch::Contains("at least 1"));
-    CHECK_THROWS_WITH(parse_face_target("ten"), Catch::Contains("--faces"));
+    CHECK_THROWS_WITH(parse_face_target("0"), Catch::StartsWith("faces: ") && Catch::Contains("at least 1"));
+    CHECK_THROWS_WITH(parse_face_target("ten", "--faces"), Catch::StartsWith("--faces: "));
     CHECK_THROWS_AS(parse_face_target("0%"), Error);
     CHECK_THROWS_AS(parse_face_target("101%"), Error);
     CHECK_THROWS_AS(parse_face_target("-5"), Error);

@@ -97,7 +97,7 @@ TEST_CASE("bake: bad options are refused", "[bake]") {
     CHECK_THROWS_AS(bake_normal_map(bm, field, s.iso, o), Error);
     o.size = 64;
     o.supersample = 0;
-    CHECK_THROWS_WITH(bake_normal_map(bm, field, s.iso, o), Catch::Contains("--supersample"));
+    CHECK_THROWS_WITH(bake_normal_map(bm, field, s.iso, o), Catch::Contains("supersample 0 is outside 1..8"));
     o.supersample = 2;
     o.search_distance = 0;
     CHECK_THROWS_AS(bake_normal_map(bm, field, s.iso, o), Error);
@@ -131,5 +131,8 @@ TEST_CASE("bake_surface: figures on a sample, and an empty surface", "[bake]") {
     CHECK(empty.error.samples == 0);
     CHECK(empty.png.size() > 0);
     o.texture_size = 1000;
-    CHECK_THROWS_WITH(bake_surface(s.volume, s.iso, field, o), Catch::Contains("--texture-size"));
+    CHECK_THROWS_WITH(bake_surface(s.volume, s.iso, field, o), Catch::StartsWith("texture_size: "));
+    o.texture_size = 0;
+    o.supersample = 9;
+    CHECK_THROWS_WITH(bake_surface(s.volume, s.iso, field, o), Catch::StartsWith("supersample: 9 is outside"));
 }

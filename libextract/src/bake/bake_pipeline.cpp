@@ -55,7 +55,8 @@ constexpr double kBakeBytesPerTexel = 80;
 
 BakeResult bake_surface(const Volume& volume, double iso, const GradientField& field, const BakePipelineOptions& o) {
     if (o.texture_size) check_texture_size(o.texture_size, kBakeBytesPerTexel);
-    if (o.supersample < 1 || o.supersample > 8) throw Error("--supersample: K must be in 1..8");
+    if (o.supersample < 1 || o.supersample > 8)
+        throw Error("supersample: " + std::to_string(o.supersample) + " is outside 1..8");
     BakeResult r;
     Timer t;
     MarchingCubesOptions mc;

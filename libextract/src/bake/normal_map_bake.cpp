@@ -203,6 +203,22 @@ void check_mesh(const BakeMesh& m) {
         throw Error("bake: positions, normals, uvs and tangents must have one entry per vertex");
 }
 
+// A triangle's UVs in texel units (texel x covers [x, x + 1)) and their bounding box.
+struct TexelTriangle {
+    double uv[3][2];
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+};
+
+TexelTriangle texel_triangle(const BakeMesh& m, std::size_t tri, int size) {
+    TexelTriangle t;
+    for (int c = 0; c < 3; ++c)
+        for (int a = 0; a < 2; ++a) {
+            t.uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
+            t.lo[a] = std::min(t.lo[a], t.uv[c][a]), t.hi[a] = std::max(t.hi[a], t.uv[c][a]);
+        }
+    return t;
+}
+
 template <class Work>
 void run_parallel(int threads, Work&& work) {
     if (threads < 0) throw Error("bake: threads must be >= 0");
@@ -215,13 +231,9 @@ std::vector<std::vector<std::uint32_t>> bin_triangles(const BakeMesh& m, int siz
     const int bands = (size + kBand - 1) / kBand;
     std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(bands));
     for (std::size_t t = 0; t < m.mesh->triangle_count(); ++t) {
-        double lo = 1e300, hi = -1e300;
-        for (int c = 0; c < 3; ++c) {
-            const double y = double((*m.uvs)[m.mesh->indices[3 * t + c]][1]) * size;
-            lo = std::min(lo, y), hi = std::max(hi, y);
-        }
-        const int b0 = std::clamp(int(std::floor((lo - reach) / kBand)), 0, bands - 1);
-        const int b1 = std::clamp(int(std::floor((hi + reach) / kBand)), 0, bands - 1);
+        const TexelTriangle tt = texel_triangle(m, t, size);
+        const int b0 = std::clamp(int(std::floor((tt.lo[1] - reach) / kBand)), 0, bands - 1);
+        const int b1 = std::clamp(int(std::floor((tt.hi[1] + reach) / kBand)), 0, bands - 1);
         for (int b = b0; b <= b1; ++b) bins[std::size_t(b)].push_back(std::uint32_t(t));
     }
     return bins;
@@ -321,7 +333,8 @@ NormalMap bake_normal_map(const BakeMesh& m, const GradientField& field, double 
                           BakeStats* stats) {
     check_mesh(m);
     if (o.size < 1 || (o.size & (o.size - 1))) throw Error("bake: the texture size must be a power of two");
-    if (o.supersample < 1 || o.supersample > 8) throw Error("--supersample: K must be in 1..8");
+    if (o.supersample < 1 || o.supersample > 8)
+        throw Error("bake: supersample " + std::to_string(o.supersample) + " is outside 1..8");
     if (!(o.search_distance > 0) || !std::isfinite(o.search_distance))
         throw Error("bake: the search distance must be finite and > 0");
     const Timer timer;
@@ -353,12 +366,9 @@ NormalMap bake_normal_map(const BakeMesh& m, const GradientField& field, double 
                 std::vector<std::uint32_t> owner(dist.size(), ~0u);
                 std::vector<float> bary(dist.size() * 3);
                 for (const std::uint32_t tri : bins[band]) {
-                    double uv[3][2], lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-                    for (int c = 0; c < 3; ++c)
-                        for (int a = 0; a < 2; ++a) {
-                            uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
-                            lo[a] = std::min(lo[a], uv[c][a]), hi[a] = std::max(hi[a], uv[c][a]);
-                        }
+                    const TexelTriangle tt = texel_triangle(m, tri, size);
+                    const auto& uv = tt.uv;
+                    const double *lo = tt.lo, *hi = tt.hi;
                     const int x0 = std::max(0, int(std::floor(lo[0] - kCover))),
                               x1 = std::min(size - 1, int(std::floor(hi[0] + kCover)));
                     const int ya = std::max(y0, int(std::floor(lo[1] - kCover))),
@@ -478,12 +488,9 @@ NormalMapError normal_map_error(const BakeMesh& m, const NormalMap& map, const G
                 const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
                 std::vector<char> done(std::size_t(y1 - y0) * size, 0);
                 for (const std::uint32_t tri : bins[band]) {
-                    double uv[3][2], lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-                    for (int c = 0; c < 3; ++c)
-                        for (int a = 0; a < 2; ++a) {
-                            uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
-                            lo[a] = std::min(lo[a], uv[c][a]), hi[a] = std::max(hi[a], uv[c][a]);
-                        }
+                    const TexelTriangle tt = texel_triangle(m, tri, size);
+                    const auto& uv = tt.uv;
+                    const double *lo = tt.lo, *hi = tt.hi;
                     const int st = int(stride);
                     const int xa = std::max(0, int(std::floor(lo[0])) / st * st), xb = std::min(size - 1, int(hi[0]));
                     const int ya = std::max(y0, int(std::floor(lo[1]))), yb = std::min(y1 - 1, int(hi[1]));

@@ -55,13 +55,13 @@ struct AtlasMesh {
 // non-positive voxel_spacing with texture_size 0, or positions that are not finite.
 AtlasMesh build_atlas(const TriangleMesh& mesh, const AtlasOptions& options = {});
 
-// Parses the value of `--texture-size`: "auto" gives 0, otherwise a checked size (check_texture_size).
-// Throws Error naming `option` for anything else ("--texture-size: '1000' is not a power of two").
-int parse_texture_size(const std::string& text, const std::string& option = "--texture-size");
+// Parses a texture size: "auto" gives 0, otherwise a checked size (check_texture_size).
+// Throws Error naming `option` for anything else ("texture_size: '1000' is not a power of two").
+int parse_texture_size(const std::string& text, const std::string& option = "texture_size");
 
 // Throws Error naming `option` unless size is a power of two in [kMinTextureSize, kMaxTextureSize]
 // and size^2 * bytes_per_texel (the caller's working memory per texel) fits in half the machine's
 // physical memory.
-void check_texture_size(int size, double bytes_per_texel, const std::string& option = "--texture-size");
+void check_texture_size(int size, double bytes_per_texel, const std::string& option = "texture_size");
 
 }  // namespace isokit

@@ -19,7 +19,7 @@ enum class Decimator {
 };
 
 // "meshopt" | "openmesh"; throws Error naming `what` for anything else.
-Decimator parse_decimator(const std::string& name, const std::string& what = "--decimator");
+Decimator parse_decimator(const std::string& name, const std::string& what = "decimator");
 std::string decimator_name(Decimator d);
 
 // A face count: either `count` faces, or `percent` % of the fine mesh's faces.
@@ -29,10 +29,10 @@ struct FaceTarget {
 };
 
 // Parses "N" (a positive integer) or "P%" (0 < P <= 100); throws Error naming `what` otherwise.
-FaceTarget parse_face_target(const std::string& text, const std::string& what = "--faces");
+FaceTarget parse_face_target(const std::string& text, const std::string& what = "faces");
 // The face count asked for on a mesh of `fine_faces` triangles (at least 4 for a percentage).
 // Throws Error naming `what` when an explicit count is 0 or above fine_faces.
-std::size_t resolve_face_target(const FaceTarget& target, std::size_t fine_faces, const std::string& what = "--faces");
+std::size_t resolve_face_target(const FaceTarget& target, std::size_t fine_faces, const std::string& what = "faces");
 
 struct DecimateOptions {
     Decimator decimator = Decimator::meshopt;
