@@ -64,10 +64,15 @@ WrittenFile write_extraction(const std::string& path, ExportOptions& exp, const 
     write(exp);
     WrittenFile file{path, t.seconds(), std::nullopt};
     progress.finish();
+    file.bytes = file_bytes(path);
+    return file;
+}
+
+std::optional<std::uintmax_t> file_bytes(const std::string& path) {
     std::error_code ec;
     const auto bytes = std::filesystem::file_size(path, ec);
-    if (!ec) file.bytes = bytes;
-    return file;
+    if (ec) return std::nullopt;
+    return bytes;
 }
 
 nlohmann::json extraction_json(const ExtractionInput& in, const WrittenFile& file, double extract_seconds,

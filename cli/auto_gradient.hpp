@@ -67,6 +67,10 @@ struct WrittenFile {
 WrittenFile write_extraction(const std::string& path, ExportOptions& exp, const ExtractionInput& in, Progress& progress,
                              const std::function<void(const ExportOptions&)>& write);
 
+// The size of the file at `path`; none when there is no such regular file (a device such as
+// /dev/stdout, a %d pattern).
+std::optional<std::uintmax_t> file_bytes(const std::string& path);
+
 // The JSON keys extract and points share: seconds, output, volume, iso, filter, read_seconds,
 // write_seconds, total_seconds, bytes.
 nlohmann::json extraction_json(const ExtractionInput& in, const WrittenFile& file, double extract_seconds,

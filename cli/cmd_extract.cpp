@@ -1,7 +1,7 @@
 // isokit extract VOLUME --iso V[,V2,...] -o OUT: marching cubes with normals from the chosen gradient
 // filter, exported as PLY or a glTF/GLB scene (one named mesh per iso value).
-#include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "auto_gradient.hpp"
 #include "commands.hpp"
@@ -63,7 +63,6 @@ void run_extract(const ExtractOptions& o) {
     const ExtractionInput in = read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress,
                                                      "the surface is empty");
     const Volume& v = in.loaded.volume;
-    const double read_seconds = in.read_seconds;
     const ChosenFilter& chosen = in.chosen;
     const GradientFilter& filter = chosen.filter;
     const std::vector<double> isos = resolve_isos(o.scene, in.loaded);
@@ -94,7 +93,7 @@ void run_extract(const ExtractOptions& o) {
         if (!o.decimate.faces.empty() && s.mesh.triangle_count() > 0) {
             progress.stage("decimating to " + o.decimate.faces + " faces");
             DecimateOptions d;
-            d.decimator = parse_decimator(o.decimate.decimator);
+            d.decimator = parse_decimator(o.decimate.decimator, "--decimator");
             DecimateStats ds;
             s.mesh = decimate(s.mesh, resolve_faces(o.decimate, s.mesh.triangle_count()), d, &ds);
             decimate_seconds += ds.seconds;
@@ -103,57 +102,56 @@ void run_extract(const ExtractOptions& o) {
     }
     const double extract_seconds = t.seconds();
 
-    progress.stage("writing " + o.output.output);
-    t.reset();
-    record_extraction(exp, v.source, isos[0], chosen);
     exp.metadata.unit = world_unit(o.scene, in.loaded, o.volume);
     exp.metadata.space = v.space;
-    if (gltf && !per_file) {
-        if (isos.size() > 1) exp.metadata.iso.reset();  // each mesh carries its own
-        Scene scene;
-        scene.root = root;
-        for (std::size_t k = 0; k < surfaces.size(); ++k) {
-            const std::string name = "iso " + format_number(surfaces[k].iso);
-            scene.meshes.push_back({name, &surfaces[k].mesh, nullptr, nullptr,
-                                    surface_material(surfaces[k].mesh, surface_color(o.scene, k)), surfaces[k].iso});
-            surfaces[k].output = o.output.output;
+    // Surface k as a named mesh of a scene, in its own colour.
+    auto scene_mesh = [&](std::size_t k) {
+        return SceneMesh{"iso " + format_number(surfaces[k].iso),
+                         &surfaces[k].mesh,
+                         nullptr,
+                         nullptr,
+                         surface_material(surfaces[k].mesh, surface_color(o.scene, k)),
+                         surfaces[k].iso};
+    };
+    WrittenFile file = write_extraction(o.output.output, exp, in, progress, [&](const ExportOptions& e) {
+        if (gltf && !per_file) {
+            ExportOptions all = e;
+            if (isos.size() > 1) all.metadata.iso.reset();  // each mesh carries its own
+            Scene scene;
+            scene.root = root;
+            for (std::size_t k = 0; k < surfaces.size(); ++k) {
+                scene.meshes.push_back(scene_mesh(k));
+                surfaces[k].output = o.output.output;
+            }
+            write_scene(o.output.output, scene, all);
+            return;
         }
-        write_scene(o.output.output, scene, exp);
-    } else {
         for (std::size_t k = 0; k < surfaces.size(); ++k) {
-            ExportOptions one = exp;
+            ExportOptions one = e;
             one.metadata.iso = surfaces[k].iso;
             surfaces[k].output = output_of(o.output.output, k);
             if (gltf) {
                 Scene scene;
                 scene.root = root;
-                scene.meshes.push_back({"iso " + format_number(surfaces[k].iso), &surfaces[k].mesh, nullptr, nullptr,
-                                        surface_material(surfaces[k].mesh, surface_color(o.scene, k)),
-                                        surfaces[k].iso});
+                scene.meshes.push_back(scene_mesh(k));
                 write_scene(surfaces[k].output, scene, one);
             } else {
                 write_mesh(surfaces[k].output, surfaces[k].mesh, one);
             }
         }
-    }
-    const double write_seconds = t.seconds();
-    progress.finish();
+    });
+    // A %d pattern names no file: the size is that of the one file written, if only one was.
+    if (per_file) file.bytes = surfaces.size() == 1 ? file_bytes(surfaces[0].output) : std::nullopt;
 
     std::size_t vertices = 0, triangles = 0, before = 0, after = 0;
     for (const Surface& s : surfaces)
         vertices += s.mesh.vertex_count(), triangles += s.mesh.triangle_count(), before += s.components_before,
             after += s.components_after;
-    std::error_code ec;
-    const auto bytes = std::filesystem::file_size(surfaces[0].output, ec);
     if (o.report.json) {
-        nlohmann::json j;
+        nlohmann::json j = extraction_json(in, file, extract_seconds, total.seconds());
         j["vertices"] = vertices;
         j["triangles"] = triangles;
-        j["seconds"] = extract_seconds;
-        j["output"] = o.output.output;
-        j["volume"] = v.source;
         j["iso"] = isos.size() == 1 ? nlohmann::json(isos[0]) : nlohmann::json(isos);
-        j["filter"] = filter.name;
         j["unit"] = exp.metadata.unit;
         j["root"] = gltf ? nlohmann::json(root) : nlohmann::json(nullptr);
         nlohmann::json list = nlohmann::json::array();
@@ -173,21 +171,17 @@ void run_extract(const ExtractOptions& o) {
                            {"end",
                             {std::min(mc.region.end[0], v.dims[0]), std::min(mc.region.end[1], v.dims[1]),
                              std::min(mc.region.end[2], v.dims[2])}}};
-        j["read_seconds"] = read_seconds;
         j["normals_seconds"] = sum.normals_seconds;
-        j["write_seconds"] = write_seconds;
-        j["total_seconds"] = total.seconds();
         j["gradient_points"] = sum.gradient_points;
         if (!o.decimate.faces.empty()) {
             j["fine_triangles"] = fine_triangles;
             j["decimate_seconds"] = decimate_seconds;
         }
-        j["bytes"] = ec || (per_file && surfaces.size() > 1) ? nlohmann::json(nullptr) : nlohmann::json(bytes);
         print_json(j);
         return;
     }
     if (is_stdout_path(o.output.output)) return;  // the file itself is on stdout
-    print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
+    print_output_field(file);
     for (const Surface& s : surfaces)
         print_field("surface",
                     std::to_string(s.mesh.vertex_count()) + " vertices, " + std::to_string(s.mesh.triangle_count()) +
@@ -197,8 +191,8 @@ void run_extract(const ExtractOptions& o) {
                                                      : std::string()));
     print_field("filter", filter.name);
     print_field("seconds", format_number(extract_seconds) + " extract (" + format_number(sum.normals_seconds) +
-                               " normals), " + format_number(read_seconds) + " read, " + format_number(write_seconds) +
-                               " write");
+                               " normals), " + format_number(in.read_seconds) + " read, " +
+                               format_number(file.seconds) + " write");
 }
 
 }  // namespace

@@ -4,9 +4,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace isokit::test {
@@ -55,6 +57,15 @@ inline RunResult run_cli(const std::string& args) {
     r.out = read_text(out);
     r.err = read_text(err);
     return r;
+}
+
+// run_cli for a command that must succeed: its one JSON object on stdout (the command, its stdout
+// and stderr are shown when it fails).
+inline nlohmann::json run_cli_json(const std::string& args) {
+    const RunResult r = run_cli(args);
+    INFO(args << "\nstdout: " << r.out << "\nstderr: " << r.err);
+    REQUIRE(r.code == 0);
+    return nlohmann::json::parse(r.out);
 }
 
 inline std::string source_path(const std::string& relative) { return std::string(ISOKIT_SOURCE_DIR) + "/" + relative; }

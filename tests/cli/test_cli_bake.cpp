@@ -8,14 +8,13 @@
 
 using isokit::test::read_text;
 using isokit::test::run_cli;
+using isokit::test::run_cli_json;
 using isokit::test::TempDir;
 
 TEST_CASE("bake writes a GLB and reports its figures", "[cli][bake]") {
     TempDir dir;
     const auto out = (dir.path / "s.glb").string();
-    const auto r = run_cli("bake sample:torus:96x96x48 -g goss:4 --faces 2% --texture-size 512 --json -o " + out);
-    REQUIRE(r.code == 0);
-    const auto j = nlohmann::json::parse(r.out);
+    const auto j = run_cli_json("bake sample:torus:96x96x48 -g goss:4 --faces 2% --texture-size 512 --json -o " + out);
     for (const char* key : {"faces", "vertices", "fine_triangles", "texture_size", "charts", "atlas_fill", "seconds",
                             "stages", "error", "error_without_map", "truth_error", "truth_error_without_map"})
         CHECK(j.contains(key));

@@ -6,14 +6,13 @@
 #include "cli_runner.hpp"
 
 using isokit::test::run_cli;
+using isokit::test::run_cli_json;
 using isokit::test::TempDir;
 
 TEST_CASE("extract --faces decimates the export", "[cli][decimate]") {
     TempDir dir;
     const auto out = (dir.path / "t.ply").string();
-    const auto r = run_cli("extract sample:sphere:48x48x48 --faces 2% --json -o " + out);
-    REQUIRE(r.code == 0);
-    const auto j = nlohmann::json::parse(r.out);
+    const auto j = run_cli_json("extract sample:sphere:48x48x48 --faces 2% --json -o " + out);
     const std::size_t fine = j["fine_triangles"], faces = j["triangles"];
     CHECK(faces <= fine / 40);
     CHECK(faces >= fine / 100);

@@ -13,12 +13,7 @@ using nlohmann::json;
 
 namespace {
 
-json run_json(const std::string& args) {
-    const auto r = run_cli(args);
-    INFO(args << "\nstdout: " << r.out << "\nstderr: " << r.err);
-    REQUIRE(r.code == 0);
-    return json::parse(r.out);
-}
+json run_json(const std::string& args) { return isokit::test::run_cli_json(args); }
 
 }  // namespace
 

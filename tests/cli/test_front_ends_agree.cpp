@@ -14,12 +14,7 @@ using isokit::test::TempDir;
 
 namespace {
 
-nlohmann::json json_of(const std::string& args) {
-    const auto r = run_cli(args + " --json");
-    INFO(args << "\n" << r.err);
-    REQUIRE(r.code == 0);
-    return nlohmann::json::parse(r.out);
-}
+nlohmann::json json_of(const std::string& args) { return isokit::test::run_cli_json(args + " --json"); }
 
 std::size_t count(const std::string& text, const std::string& what) {
     std::size_t n = 0;

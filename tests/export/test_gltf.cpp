@@ -15,16 +15,6 @@ using json = nlohmann::json;
 
 namespace {
 
-json glb_json(const std::string& path) {
-    const std::string b = slurp(path);
-    REQUIRE(b.substr(0, 4) == "glTF");
-    std::uint32_t len;
-    std::memcpy(&len, b.data() + 12, 4);
-    return json::parse(b.substr(20, len));
-}
-
-json document(const std::string& path) { return path.ends_with(".glb") ? glb_json(path) : json::parse(slurp(path)); }
-
 double max_angle(const TriangleMesh& a, const TriangleMesh& b) {
     double worst = 0;
     for (std::size_t i = 0; i < a.normals.size(); ++i) worst = std::max(worst, angle_deg(a.normals[i], b.normals[i]));
@@ -64,7 +54,7 @@ TEST_CASE("glTF plain: GLB and .gltf + .bin round trip exactly", "[gltf]") {
         CHECK(std::memcmp(f.mesh.positions.data(), m.positions.data(), m.positions.size() * 12) == 0);
         CHECK(std::memcmp(f.mesh.normals.data(), m.normals.data(), m.normals.size() * 12) == 0);
         CHECK(f.mesh.indices == m.indices);
-        const json d = document(path);
+        const json d = gltf_json(path);
         CHECK(d["asset"]["version"] == "2.0");
         CHECK(d["asset"]["extras"]["filter"] == "goss");
         CHECK(d["asset"]["extras"]["taps"] == 7);
@@ -78,7 +68,7 @@ TEST_CASE("glTF plain: GLB and .gltf + .bin round trip exactly", "[gltf]") {
         CHECK_FALSE(d.contains("extensionsUsed"));
     }
     CHECK(std::filesystem::exists(dir + "/m.bin"));
-    CHECK(document(dir + "/m.gltf")["buffers"][0]["uri"] == "m.bin");
+    CHECK(gltf_json(dir + "/m.gltf")["buffers"][0]["uri"] == "m.bin");
     // tinygltf (the project's one compiled copy) reads both as well.
     tinygltf::TinyGLTF loader;
     tinygltf::Model model;
@@ -94,8 +84,8 @@ TEST_CASE("glTF indices switch to u32 only when u16 cannot hold them", "[gltf]")
     const TriangleMesh big = grid(257);    // 66049 vertices
     write_mesh(dir + "/s.glb", small);
     write_mesh(dir + "/b.glb", big);
-    CHECK(glb_json(dir + "/s.glb")["accessors"][2]["componentType"] == 5123);
-    CHECK(glb_json(dir + "/b.glb")["accessors"][2]["componentType"] == 5125);
+    CHECK(gltf_json(dir + "/s.glb")["accessors"][2]["componentType"] == 5123);
+    CHECK(gltf_json(dir + "/b.glb")["accessors"][2]["componentType"] == 5125);
     CHECK(read_mesh(dir + "/b.glb").indices == big.indices);
 }
 
@@ -108,7 +98,7 @@ TEST_CASE("glTF points: mode POINTS without indices, GLB and .gltf", "[gltf]") {
         CHECK(f.points);
         CHECK(f.mesh.positions == p.positions);
         CHECK(f.mesh.normals == p.normals);
-        const json d = document(dir + name);
+        const json d = gltf_json(dir + name);
         CHECK(d["meshes"][0]["primitives"][0]["mode"] == 0);
         CHECK_FALSE(d["meshes"][0]["primitives"][0].contains("indices"));
     }
@@ -121,7 +111,7 @@ TEST_CASE("glTF placement becomes the node matrix and readers apply it", "[gltf]
     // Mirror x, scale by 2, translate: normals must follow the inverse transpose without flipping.
     o.placement = {-2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 10, 20, 30, 1};
     write_mesh(dir + "/m.glb", m, o);
-    CHECK(glb_json(dir + "/m.glb")["nodes"][0]["matrix"][12] == 10);
+    CHECK(gltf_json(dir + "/m.glb")["nodes"][0]["matrix"][12] == 10);
     const TriangleMesh r = read_mesh(dir + "/m.glb");
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
         CHECK(r.positions[i][0] == Approx(10 - 2 * m.positions[i][0]));
@@ -138,7 +128,7 @@ TEST_CASE("Draco: KHR_draco_mesh_compression, decoded by draco and by tinygltf",
     for (const char* name : {"/d.glb", "/d.gltf"}) {
         INFO(name);
         write_mesh(dir + name, m, o);
-        const json d = document(dir + name);
+        const json d = gltf_json(dir + name);
         CHECK(d["extensionsUsed"] == json::array({"KHR_draco_mesh_compression"}));
         CHECK(d["extensionsRequired"] == json::array({"KHR_draco_mesh_compression"}));
         CHECK(d["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"].contains(
@@ -175,7 +165,7 @@ TEST_CASE("meshopt: EXT_meshopt_compression + KHR_mesh_quantization for meshes a
     for (const char* name : {"/m.glb", "/m.gltf"}) {
         INFO(name);
         write_mesh(dir + name, m, o);
-        const json d = document(dir + name);
+        const json d = gltf_json(dir + name);
         CHECK(d["extensionsRequired"] == json::array({"EXT_meshopt_compression", "KHR_mesh_quantization"}));
         CHECK(d["accessors"][0]["componentType"] == 5123);
         CHECK(d["accessors"][1]["componentType"] == 5122);  // 12 normal bits: int16
@@ -203,7 +193,7 @@ TEST_CASE("meshopt: EXT_meshopt_compression + KHR_mesh_quantization for meshes a
     p8.meshopt.normal_bits = 8;
     const PointCloud pc = sphere_points(3);
     write_points(dir + "/p.glb", pc, p8);
-    const json d = glb_json(dir + "/p.glb");
+    const json d = gltf_json(dir + "/p.glb");
     CHECK(d["meshes"][0]["primitives"][0]["mode"] == 0);
     CHECK(d["accessors"][1]["componentType"] == 5120);  // int8
     const MeshFile f = read_mesh_file(dir + "/p.glb");
@@ -224,7 +214,7 @@ TEST_CASE("glTF empty mesh and points: a scene without nodes, read back as empty
     for (const char* name : {"/e.glb", "/e.gltf"}) {
         for (const ExportOptions& o : {ExportOptions{}, draco, meshopt}) {
             write_mesh(dir + name, TriangleMesh{}, o);
-            const json d = document(dir + name);
+            const json d = gltf_json(dir + name);
             CHECK_FALSE(d.contains("accessors"));
             CHECK_FALSE(d.contains("nodes"));  // the validator flags empty nodes
             CHECK_FALSE(d.contains("extensionsUsed"));

@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,6 +55,16 @@ inline std::string slurp(const std::string& path) {
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
+}
+
+// The JSON of a .gltf file, or the JSON chunk of a .glb.
+inline nlohmann::json gltf_json(const std::string& path) {
+    const std::string s = slurp(path);
+    if (!path.ends_with(".glb")) return nlohmann::json::parse(s);
+    if (s.substr(0, 4) != "glTF") throw std::runtime_error(path + ": no GLB magic");
+    std::uint32_t n = 0;
+    std::memcpy(&n, s.data() + 12, 4);
+    return nlohmann::json::parse(s.substr(20, n));
 }
 
 inline void spit(const std::string& path, const std::string& text) {

@@ -18,14 +18,6 @@ using json = nlohmann::json;
 
 namespace {
 
-json json_of(const std::string& path) {
-    const std::string s = slurp(path);
-    if (!path.ends_with(".glb")) return json::parse(s);
-    std::uint32_t n = 0;
-    std::memcpy(&n, s.data() + 12, 4);
-    return json::parse(s.substr(20, n));
-}
-
 // An LPS head frame in mm: +Y up, anterior (-y) to +Z, 1 mm = 0.001 m.
 std::array<double, 16> head_root() {
     const Vec3 up{0, 0, 1};
@@ -44,7 +36,7 @@ TEST_CASE("write_scene: two named meshes under the root, stored floats read back
     for (const char* name : {"/s.glb", "/s.gltf"}) {
         INFO(name);
         write_scene(dir + name, scene);
-        const json d = json_of(dir + name);
+        const json d = gltf_json(dir + name);
         REQUIRE(d["scenes"][0]["nodes"] == json::array({0}));
         CHECK(d["nodes"][0]["children"] == json::array({1, 2}));
         CHECK(d["nodes"][0]["matrix"] == json(scene.root));
@@ -102,7 +94,7 @@ TEST_CASE("write_scene: TEXCOORD_0, TANGENT and a normal map, plain, Draco and m
             const std::string path = dir + "/" + kind + ext;
             INFO(path);
             write_scene(path, scene, o);
-            const json d = json_of(path);
+            const json d = gltf_json(path);
             const json& mt = d["materials"][0];
             CHECK(mt["normalTexture"]["index"] == 0);
             CHECK(mt["normalTexture"]["texCoord"] == 0);

@@ -170,3 +170,35 @@ export async function servePage(html, dir) {
   await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
   return { base: `http://127.0.0.1:${server.address().port}`, close: () => server.close() };
 }
+
+// Headless Chromium driven by playwright-core: Debian's chromium, or the one CHROMIUM names; exit 77
+// (skipped) when there is none. `args` join the flags that keep it offline.
+export async function launchChromium(args = ['--disable-gpu']) {
+  await need('playwright-core');
+  const chromiumPath = process.env.CHROMIUM ?? '/usr/bin/chromium';
+  if (!fs.existsSync(chromiumPath)) {
+    console.error(`no Chromium at ${chromiumPath}: install the Debian package chromium (scripts/setup.sh --test)`);
+    process.exit(77);
+  }
+  const { chromium } = await import('playwright-core');
+  return chromium.launch({
+    executablePath: chromiumPath,
+    headless: true,
+    args: ['--headless', '--no-sandbox', ...args, '--disable-background-networking', '--disable-component-update',
+      '--no-first-run'],
+  });
+}
+
+// A new page of `browser` at `${base}/page.html` (a servePage server), once it sets window.ready.
+// It may reach only that server: any other request is aborted. `errors` collects the page's
+// uncaught errors and console errors.
+export async function openPage(browser, base) {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
+  await page.goto(`${base}/page.html`);
+  await page.waitForFunction(() => window.ready === true, null, { timeout: 30000 });
+  return { page, errors };
+}

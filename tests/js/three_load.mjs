@@ -3,21 +3,12 @@
 // The page reports per file the kind of object, vertex and triangle counts and every position and
 // normal in world space; this script compares them with what isokit wrote. The page may only
 // reach this server: any other request is aborted, so nothing is fetched from the network.
-import fs from 'node:fs';
-import http from 'node:http';
-import path from 'node:path';
-import { need, here, manifest, expected, compare } from './common.mjs';
+import { need, manifest, expected, compare, servePage, launchChromium, openPage } from './common.mjs';
 
 await need('three', 'playwright-core');
-const { chromium } = await import('playwright-core');
 
 const dir = process.argv[2];
 const entries = manifest(dir);
-const chromiumPath = process.env.CHROMIUM ?? '/usr/bin/chromium';
-if (!fs.existsSync(chromiumPath)) {
-  console.error(`no Chromium at ${chromiumPath}: install the Debian package chromium (scripts/setup.sh --test)`);
-  process.exit(77);
-}
 
 const page_html = `<!doctype html><html><head><meta charset="utf-8"><title>isokit export check</title>
 <script type="importmap">{"imports": {"three": "/three/build/three.module.js", "three/addons/": "/three/examples/jsm/"}}</script>
@@ -57,48 +48,17 @@ window.loadOne = async (url) => {
 window.ready = true;
 </script></body></html>`;
 
-const threeDir = path.join(here, 'node_modules', 'three');
-const types = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.html': 'text/html',
-  '.glb': 'model/gltf-binary', '.gltf': 'model/gltf+json', '.bin': 'application/octet-stream' };
-const server = http.createServer((req, res) => {
-  const url = decodeURIComponent(new URL(req.url, 'http://localhost').pathname);
-  let file = null;
-  if (url === '/page.html') {
-    res.writeHead(200, { 'content-type': 'text/html' });
-    return res.end(page_html);
-  }
-  if (url.startsWith('/three/')) file = path.join(threeDir, url.slice('/three/'.length));
-  if (url.startsWith('/fixtures/')) file = path.join(dir, url.slice('/fixtures/'.length));
-  if (!file || file.includes('..') || !fs.existsSync(file) || !fs.statSync(file).isFile()) {
-    res.writeHead(404);
-    return res.end();
-  }
-  res.writeHead(200, { 'content-type': types[path.extname(file)] ?? 'application/octet-stream' });
-  fs.createReadStream(file).pipe(res);
-});
-await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
-const base = `http://127.0.0.1:${server.address().port}`;
+const server = await servePage(page_html, dir);
 
-const browser = await chromium.launch({
-  executablePath: chromiumPath,
-  headless: true,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-    '--no-first-run'],
-});
+const browser = await launchChromium();
 let failed = 0;
 try {
-  const page = await browser.newPage();
-  const pageErrors = [];
-  page.on('pageerror', (e) => pageErrors.push(String(e)));
-  page.on('console', (m) => m.type() === 'error' && pageErrors.push(m.text()));
-  await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
-  await page.goto(`${base}/page.html`);
-  await page.waitForFunction(() => window.ready === true, null, { timeout: 30000 });
+  const { page, errors: pageErrors } = await openPage(browser, server.base);
   for (const entry of entries) {
     const problems = [];
     let r = null;
     try {
-      r = await page.evaluate((url) => window.loadOne(url), `/fixtures/${entry.file}`);
+      r = await page.evaluate((url) => window.loadOne(url), `/files/${entry.file}`);
     } catch (e) {
       problems.push(`three.js could not load it: ${e.message.split('\n')[0]}`);
     }

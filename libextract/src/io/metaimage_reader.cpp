@@ -99,16 +99,8 @@ MetaHeader read_header(io::InputFile& file, const std::string& path) {
 void read_layout(MetaHeader& h, io::VoxelData& data) {
     if (h.has("objecttype") && io::lower(h.value("objecttype")) != "image")
         throw Error(h.context("objecttype") + ": '" + h.value("objecttype") + "' is not an Image");
-    const std::uint64_t ndims = io::parse_count(h.require("ndims", "NDims"), h.context("ndims"));
-    if (ndims != 2 && ndims != 3)
-        throw Error(h.context("ndims") + ": " + std::to_string(ndims) +
-                    " is not supported (isokit reads 3-D volumes; 2-D reads as one slice)");
-    h.ndims = static_cast<int>(ndims);
-    const int n = h.ndims;
-    const auto sizes = io::parse_counts(h.require("dimsize", "DimSize"), n, h.context("dimsize"));
-    for (int a = 0; a < 3; ++a) data.dims[a] = a < n ? sizes[a] : 1;
-    for (int a = 0; a < n; ++a)
-        if (sizes[a] == 0) throw Error(h.context("dimsize") + ": size of axis " + std::to_string(a) + " is 0");
+    h.ndims = io::parse_dimension(h.require("ndims", "NDims"), h.context("ndims"));
+    io::parse_sizes(h.require("dimsize", "DimSize"), h.ndims, h.context("dimsize"), data.dims);
     data.type = metaimage_type(h.require("elementtype", "ElementType"), h.context("elementtype"));
     if (h.has("elementnumberofchannels") &&
         io::parse_count(h.value("elementnumberofchannels"), h.context("elementnumberofchannels")) != 1)

@@ -191,16 +191,9 @@ NrrdHeader read_header(io::InputFile& file, const std::string& path) {
 
 // Step 2: dimension, sizes, type and kinds.
 void read_layout(NrrdHeader& h, io::VoxelData& data) {
-    const std::uint64_t dimension = io::parse_count(h.require("dimension", "dimension"), h.context("dimension"));
-    if (dimension != 2 && dimension != 3)
-        throw Error(h.context("dimension") + ": " + std::to_string(dimension) +
-                    " is not supported (isokit reads 3-D scalar volumes; 2-D reads as one slice)");
-    h.dim = static_cast<int>(dimension);
+    h.dim = io::parse_dimension(h.require("dimension", "dimension"), h.context("dimension"));
+    io::parse_sizes(h.require("sizes", "sizes"), h.dim, h.context("sizes"), data.dims);
     const int dim = h.dim;
-    const auto sizes = io::parse_counts(h.require("sizes", "sizes"), dim, h.context("sizes"));
-    for (int a = 0; a < 3; ++a) data.dims[a] = a < dim ? sizes[a] : 1;
-    for (int a = 0; a < dim; ++a)
-        if (sizes[a] == 0) throw Error(h.context("sizes") + ": size of axis " + std::to_string(a) + " is 0");
     data.type = io::parse_nrrd_type(h.require("type", "type"), h.context("type"));
 
     if (h.has("kinds")) {

@@ -108,4 +108,19 @@ std::vector<double> parse_reals(std::string_view text, std::size_t count, const 
     return values;
 }
 
+int parse_dimension(std::string_view text, const std::string& context) {
+    const std::uint64_t n = parse_count(text, context);
+    if (n != 2 && n != 3)
+        throw Error(context + ": " + std::to_string(n) +
+                    " is not supported (isokit reads 3-D scalar volumes; 2-D reads as one slice)");
+    return static_cast<int>(n);
+}
+
+void parse_sizes(std::string_view text, int dimension, const std::string& context, Dims& dims) {
+    const auto values = parse_counts(text, static_cast<std::size_t>(dimension), context);
+    for (int a = 0; a < 3; ++a) dims[a] = a < dimension ? values[a] : 1;
+    for (int a = 0; a < dimension; ++a)
+        if (values[a] == 0) throw Error(context + ": size of axis " + std::to_string(a) + " is 0");
+}
+
 }  // namespace isokit::io

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "isokit/volume.hpp"
+
 namespace isokit::io {
 
 std::string_view trim(std::string_view text);
@@ -27,5 +29,11 @@ bool parse_bool(std::string_view word, const std::string& context);
 // Exactly `count` whitespace-separated values.
 std::vector<std::uint64_t> parse_counts(std::string_view text, std::size_t count, const std::string& context);
 std::vector<double> parse_reals(std::string_view text, std::size_t count, const std::string& context);
+
+// The dimension field of a volume header: 3, or 2 (an image reads as one slice).
+int parse_dimension(std::string_view text, const std::string& context);
+// The sizes field of a volume header of `dimension` axes as dims (1 for an absent third axis);
+// refuses a size of 0.
+void parse_sizes(std::string_view text, int dimension, const std::string& context, Dims& dims);
 
 }  // namespace isokit::io
