@@ -88,15 +88,20 @@ endif()
 # `blender -b` (Debian's blender, scripts/setup.sh --test) and checks bounds, height and facing.
 # Without Blender the test is skipped, saying so.
 find_program(ISOKIT_BLENDER blender)
-if(ISOKIT_BLENDER)
-  add_test(NAME "scene: blender import" COMMAND ${ISOKIT_BLENDER} -b --factory-startup --python-exit-code 1
-    --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/import_scene.py -- ${ISOKIT_EXPORT_FIXTURES})
-else()
-  add_test(NAME "scene: blender import" COMMAND sh -c
-    "echo 'blender not found: install the Debian package blender (scripts/setup.sh --test)'; exit 77")
-endif()
-set_tests_properties("scene: blender import" PROPERTIES FIXTURES_REQUIRED isokit_export_files
-  SKIP_RETURN_CODE 77 TIMEOUT 300)
+# isokit_blender_test(NAME SCRIPT ARGS...): `blender -b` runs SCRIPT with ARGS after "--"; without
+# Blender the test is skipped, saying how to get it.
+function(isokit_blender_test name script)
+  if(ISOKIT_BLENDER)
+    add_test(NAME "${name}" COMMAND ${ISOKIT_BLENDER} -b --factory-startup --python-exit-code 1 --python ${script}
+      -- ${ARGN})
+  else()
+    add_test(NAME "${name}" COMMAND sh -c
+      "echo 'blender not found: install the Debian package blender (scripts/setup.sh --test)'; exit 77")
+  endif()
+  set_tests_properties("${name}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endfunction()
+isokit_blender_test("scene: blender import" ${CMAKE_CURRENT_SOURCE_DIR}/blender/import_scene.py ${ISOKIT_EXPORT_FIXTURES})
+set_tests_properties("scene: blender import" PROPERTIES FIXTURES_REQUIRED isokit_export_files)
 # --- end scene ---
 # --- bake (bake): MikkTSpace against the reference implementation ---
 # tangent_fixtures writes meshes with isokit's tangents (a UV sphere with seams and degenerate pole
@@ -141,3 +146,27 @@ if(ISOKIT_BLENDER)
     TIMEOUT 300)
 endif()
 # --- end bake ---
+# --- head scan (export): a real MR head scan upright in Blender and three.js ---
+# `isokit extract` of samples/data/MRbrain_lps.nhdr (the MRbrain scan with its anatomical frame,
+# LPS, mm) to GLB; tests/blender/head_scan.py imports it in `blender -b` and checks that it stands
+# on Blender's +Z facing -Y at its size in metres; tests/js/three_bounds.mjs checks that three.js
+# gives the bounds the file declares, which Blender is held to as well; the glTF-Validator passes
+# it. Without Blender, node packages or Chromium the tests are skipped, saying so.
+set(ISOKIT_HEAD_SCAN_DIR ${CMAKE_CURRENT_BINARY_DIR}/head-scan)
+add_test(NAME "head scan: extract" COMMAND sh -c
+  "mkdir -p \"$1\" && \"$0\" extract \"$2\" --iso 1300 --largest --quiet -o \"$1/head.glb\" && echo '[{\"file\": \"head.glb\", \"compression\": \"none\"}]' > \"$1/manifest.json\""
+  $<TARGET_FILE:isokit> ${ISOKIT_HEAD_SCAN_DIR} ${PROJECT_SOURCE_DIR}/samples/data/MRbrain_lps.nhdr)
+set_tests_properties("head scan: extract" PROPERTIES FIXTURES_SETUP isokit_head_scan TIMEOUT 300)
+isokit_blender_test("head scan: upright in blender" ${CMAKE_CURRENT_SOURCE_DIR}/blender/head_scan.py
+  ${ISOKIT_HEAD_SCAN_DIR}/head.glb)
+set_tests_properties("head scan: upright in blender" PROPERTIES FIXTURES_REQUIRED isokit_head_scan)
+if(ISOKIT_NODE)
+  add_test(NAME "head scan: three.js bounds" COMMAND ${ISOKIT_NODE} ${ISOKIT_JS_DIR}/three_bounds.mjs
+    ${ISOKIT_HEAD_SCAN_DIR}/head.glb)
+  add_test(NAME "head scan: glTF-Validator" COMMAND ${ISOKIT_NODE} ${ISOKIT_JS_DIR}/validate.mjs ${ISOKIT_HEAD_SCAN_DIR})
+  set_tests_properties("head scan: three.js bounds" "head scan: glTF-Validator" PROPERTIES
+    FIXTURES_REQUIRED isokit_head_scan SKIP_RETURN_CODE 77 TIMEOUT 300)
+  set_tests_properties("head scan: three.js bounds" PROPERTIES LABELS browser)
+  set_tests_properties("head scan: glTF-Validator" PROPERTIES LABELS validator)
+endif()
+# --- end head scan ---

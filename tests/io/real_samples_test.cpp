@@ -60,6 +60,22 @@ TEST_CASE("MRbrain.nhdr: uint16 big endian 256x256x109, spacing 1 1 2", "[sample
     CHECK(wrong[1] == 65299);
 }
 
+TEST_CASE("MRbrain_lps.nhdr: the same voxels in their anatomical frame (LPS, mm)", "[samples][nrrd]") {
+    const Volume v = read_volume(sample("MRbrain_lps.nhdr"));
+    check_volume(v, {256, 256, 109}, VoxelType::u16, {1, 1, 2}, 1026, 5119);
+    CHECK(std::memcmp(read_volume(sample("MRbrain.nhdr")).data(), v.data(), v.byte_size()) == 0);
+    CHECK(v.space == "LPS");
+    CHECK(v.unit == "mm");
+    // Sagittal slices: i runs to posterior, j to inferior, k to the right; a right-handed frame
+    // centred on the volume.
+    const Vec3 first = v.world(0, 0, 0), last = v.world(255, 255, 108);
+    CHECK(first == Vec3{108, -127.5, 127.5});
+    CHECK(last == Vec3{-108, 127.5, -127.5});
+    CHECK(v.world(1, 0, 0) - first == Vec3{0, 1, 0});
+    CHECK(v.world(0, 1, 0) - first == Vec3{0, 0, -1});
+    CHECK(v.world(0, 0, 1) - first == Vec3{-2, 0, 0});
+}
+
 TEST_CASE("BrainProtonDensity3Slices.mha: MetaImage with a separate data file", "[samples][metaimage]") {
     const Volume v = read_volume(sample("BrainProtonDensity3Slices.mha"));
     check_volume(v, {181, 217, 3}, VoxelType::u8, {1, 1, 1}, 0, 250);
