@@ -226,6 +226,21 @@ void run_parallel(int threads, Work&& work) {
     else work();
 }
 
+// work(band, f, cache) for every band in 0..bands, in parallel on `threads` (0: all cores): f is
+// the trilinear value field of the field's volume, cache a gradient cache of the running thread.
+template <class Work>
+void for_each_band(const GradientField& field, std::size_t bands, int threads, Work&& work) {
+    const Volume& vol = field.volume();
+    visit(vol, [&](auto view) {
+        using T = std::decay_t<decltype(view.raw(0, 0, 0))>;
+        const TrilinearValue<T> f{view, vol.origin, vol.spacing};
+        tbb::enumerable_thread_specific<GradientCache> caches([&] { return GradientCache(field); });
+        run_parallel(threads, [&] {
+            tbb::parallel_for(std::size_t(0), bands, [&](std::size_t band) { work(band, f, caches.local()); });
+        });
+    });
+}
+
 // Triangles per band of kBand rows, in triangle order, over texel rows touched within `reach` texels.
 std::vector<std::vector<std::uint32_t>> bin_triangles(const BakeMesh& m, int size, double reach) {
     const int bands = (size + kBand - 1) / kBand;
@@ -353,68 +368,60 @@ NormalMap bake_normal_map(const BakeMesh& m, const GradientField& field, double 
     };
     std::vector<Counts> band_counts(bins.size());
 
-    visit(vol, [&](auto view) {
-        using T = std::decay_t<decltype(view.raw(0, 0, 0))>;
-        const TrilinearValue<T> f{view, vol.origin, vol.spacing};
-        tbb::enumerable_thread_specific<GradientCache> caches([&] { return GradientCache(field); });
-        run_parallel(o.threads, [&] {
-            tbb::parallel_for(std::size_t(0), bins.size(), [&](std::size_t band) {
-                GradientCache& cache = caches.local();
-                const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
-                const std::size_t per_row = std::size_t(size) * K * K;
-                std::vector<double> dist(std::size_t(y1 - y0) * per_row, std::numeric_limits<double>::infinity());
-                std::vector<std::uint32_t> owner(dist.size(), ~0u);
-                std::vector<float> bary(dist.size() * 3);
-                for (const std::uint32_t tri : bins[band]) {
-                    const TexelTriangle tt = texel_triangle(m, tri, size);
-                    const auto& uv = tt.uv;
-                    const double *lo = tt.lo, *hi = tt.hi;
-                    const int x0 = std::max(0, int(std::floor(lo[0] - kCover))),
-                              x1 = std::min(size - 1, int(std::floor(hi[0] + kCover)));
-                    const int ya = std::max(y0, int(std::floor(lo[1] - kCover))),
-                              yb = std::min(y1 - 1, int(std::floor(hi[1] + kCover)));
-                    for (int y = ya; y <= yb; ++y)
-                        for (int x = x0; x <= x1; ++x) {
-                            double b[3];
-                            const double centre[2] = {x + 0.5, y + 0.5};
-                            if (nearest_in_triangle(centre, uv[0], uv[1], uv[2], b) > kCover) continue;
-                            for (int s = 0; s < K * K; ++s) {
-                                const double q[2] = {x + (s % K + 0.5) / K, y + (s / K + 0.5) / K};
-                                const double d = nearest_in_triangle(q, uv[0], uv[1], uv[2], b);
-                                const std::size_t i = std::size_t(y - y0) * per_row + std::size_t(x) * K * K + s;
-                                if (d < dist[i]) {
-                                    dist[i] = d, owner[i] = tri;
-                                    for (int c = 0; c < 3; ++c) bary[3 * i + c] = float(b[c]);
-                                }
-                            }
+    for_each_band(field, bins.size(), o.threads, [&](std::size_t band, const auto& f, GradientCache& cache) {
+        const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
+        const std::size_t per_row = std::size_t(size) * K * K;
+        std::vector<double> dist(std::size_t(y1 - y0) * per_row, std::numeric_limits<double>::infinity());
+        std::vector<std::uint32_t> owner(dist.size(), ~0u);
+        std::vector<float> bary(dist.size() * 3);
+        for (const std::uint32_t tri : bins[band]) {
+            const TexelTriangle tt = texel_triangle(m, tri, size);
+            const auto& uv = tt.uv;
+            const double *lo = tt.lo, *hi = tt.hi;
+            const int x0 = std::max(0, int(std::floor(lo[0] - kCover))),
+                      x1 = std::min(size - 1, int(std::floor(hi[0] + kCover)));
+            const int ya = std::max(y0, int(std::floor(lo[1] - kCover))),
+                      yb = std::min(y1 - 1, int(std::floor(hi[1] + kCover)));
+            for (int y = ya; y <= yb; ++y)
+                for (int x = x0; x <= x1; ++x) {
+                    double b[3];
+                    const double centre[2] = {x + 0.5, y + 0.5};
+                    if (nearest_in_triangle(centre, uv[0], uv[1], uv[2], b) > kCover) continue;
+                    for (int s = 0; s < K * K; ++s) {
+                        const double q[2] = {x + (s % K + 0.5) / K, y + (s / K + 0.5) / K};
+                        const double d = nearest_in_triangle(q, uv[0], uv[1], uv[2], b);
+                        const std::size_t i = std::size_t(y - y0) * per_row + std::size_t(x) * K * K + s;
+                        if (d < dist[i]) {
+                            dist[i] = d, owner[i] = tri;
+                            for (int c = 0; c < 3; ++c) bary[3 * i + c] = float(b[c]);
                         }
-                }
-                Counts& counts = band_counts[band];
-                for (int y = y0; y < y1; ++y)
-                    for (int x = 0; x < size; ++x) {
-                        Vec3 sum{0, 0, 0};
-                        bool any = false;
-                        for (int s = 0; s < K * K; ++s) {
-                            const std::size_t i = std::size_t(y - y0) * per_row + std::size_t(x) * K * K + s;
-                            if (owner[i] == ~0u) continue;
-                            const double b[3] = {bary[3 * i], bary[3 * i + 1], bary[3 * i + 2]};
-                            const Frame fr = frame_at(m, owner[i], b);
-                            const SurfaceHit hit = find_surface(f, fr.p, fr.n, o.search_distance, step, iso);
-                            ++counts.samples;
-                            if (!hit.found) ++counts.misses;
-                            counts.max_offset = std::max(counts.max_offset, std::abs(hit.offset));
-                            sum = sum + to_tangent_space(fr, filter_normal(cache, hit.point, fr.n));
-                            any = true;
-                        }
-                        if (!any) continue;
-                        const std::size_t t = std::size_t(y) * size + x;
-                        value[t] = normalized(sum);
-                        if (value[t] == Vec3{0, 0, 0}) value[t] = {0, 0, 1};
-                        mask[t] = 1;
-                        ++counts.texels;
                     }
-            });
-        });
+                }
+        }
+        Counts& counts = band_counts[band];
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < size; ++x) {
+                Vec3 sum{0, 0, 0};
+                bool any = false;
+                for (int s = 0; s < K * K; ++s) {
+                    const std::size_t i = std::size_t(y - y0) * per_row + std::size_t(x) * K * K + s;
+                    if (owner[i] == ~0u) continue;
+                    const double b[3] = {bary[3 * i], bary[3 * i + 1], bary[3 * i + 2]};
+                    const Frame fr = frame_at(m, owner[i], b);
+                    const SurfaceHit hit = find_surface(f, fr.p, fr.n, o.search_distance, step, iso);
+                    ++counts.samples;
+                    if (!hit.found) ++counts.misses;
+                    counts.max_offset = std::max(counts.max_offset, std::abs(hit.offset));
+                    sum = sum + to_tangent_space(fr, filter_normal(cache, hit.point, fr.n));
+                    any = true;
+                }
+                if (!any) continue;
+                const std::size_t t = std::size_t(y) * size + x;
+                value[t] = normalized(sum);
+                if (value[t] == Vec3{0, 0, 0}) value[t] = {0, 0, 1};
+                mask[t] = 1;
+                ++counts.texels;
+            }
     });
 
     BakeStats st;
@@ -477,48 +484,40 @@ NormalMapError normal_map_error(const BakeMesh& m, const NormalMap& map, const G
         std::vector<double> map, plain, truth_map, truth_plain;
     };
     std::vector<Angles> per_band(bins.size());
-    visit(vol, [&](auto view) {
-        using T = std::decay_t<decltype(view.raw(0, 0, 0))>;
-        const TrilinearValue<T> f{view, vol.origin, vol.spacing};
-        tbb::enumerable_thread_specific<GradientCache> caches([&] { return GradientCache(field); });
-        run_parallel(o.threads, [&] {
-            tbb::parallel_for(std::size_t(0), bins.size(), [&](std::size_t band) {
-                GradientCache& cache = caches.local();
-                Angles& out = per_band[band];
-                const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
-                std::vector<char> done(std::size_t(y1 - y0) * size, 0);
-                for (const std::uint32_t tri : bins[band]) {
-                    const TexelTriangle tt = texel_triangle(m, tri, size);
-                    const auto& uv = tt.uv;
-                    const double *lo = tt.lo, *hi = tt.hi;
-                    const int st = int(stride);
-                    const int xa = std::max(0, int(std::floor(lo[0])) / st * st), xb = std::min(size - 1, int(hi[0]));
-                    const int ya = std::max(y0, int(std::floor(lo[1]))), yb = std::min(y1 - 1, int(hi[1]));
-                    for (int y = ya; y <= yb; ++y) {
-                        if (y % st) continue;
-                        for (int x = xa; x <= xb; x += st) {
-                            const std::size_t i = std::size_t(y - y0) * size + x;
-                            double b[3];
-                            const double q[2] = {x + 0.5, y + 0.5};
-                            if (done[i] || nearest_in_triangle(q, uv[0], uv[1], uv[2], b) > 0) continue;
-                            done[i] = 1;
-                            const Frame fr = frame_at(m, tri, b);
-                            const SurfaceHit hit = find_surface(f, fr.p, fr.n, o.search_distance, step, iso);
-                            const Vec3 want = filter_normal(cache, hit.point, fr.n);
-                            const Vec3 t = fetch(q[0] / size, q[1] / size);
-                            const Vec3 shown = normalized(t[0] * fr.t + t[1] * fr.b + t[2] * fr.n);
-                            out.map.push_back(angle_degrees(shown, want));
-                            out.plain.push_back(angle_degrees(fr.n, want));
-                            if (o.truth) {
-                                const Vec3 truth = o.truth(hit.point);
-                                out.truth_map.push_back(angle_degrees(shown, truth));
-                                out.truth_plain.push_back(angle_degrees(fr.n, truth));
-                            }
-                        }
+    for_each_band(field, bins.size(), o.threads, [&](std::size_t band, const auto& f, GradientCache& cache) {
+        Angles& out = per_band[band];
+        const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
+        std::vector<char> done(std::size_t(y1 - y0) * size, 0);
+        for (const std::uint32_t tri : bins[band]) {
+            const TexelTriangle tt = texel_triangle(m, tri, size);
+            const auto& uv = tt.uv;
+            const double *lo = tt.lo, *hi = tt.hi;
+            const int st = int(stride);
+            const int xa = std::max(0, int(std::floor(lo[0])) / st * st), xb = std::min(size - 1, int(hi[0]));
+            const int ya = std::max(y0, int(std::floor(lo[1]))), yb = std::min(y1 - 1, int(hi[1]));
+            for (int y = ya; y <= yb; ++y) {
+                if (y % st) continue;
+                for (int x = xa; x <= xb; x += st) {
+                    const std::size_t i = std::size_t(y - y0) * size + x;
+                    double b[3];
+                    const double q[2] = {x + 0.5, y + 0.5};
+                    if (done[i] || nearest_in_triangle(q, uv[0], uv[1], uv[2], b) > 0) continue;
+                    done[i] = 1;
+                    const Frame fr = frame_at(m, tri, b);
+                    const SurfaceHit hit = find_surface(f, fr.p, fr.n, o.search_distance, step, iso);
+                    const Vec3 want = filter_normal(cache, hit.point, fr.n);
+                    const Vec3 t = fetch(q[0] / size, q[1] / size);
+                    const Vec3 shown = normalized(t[0] * fr.t + t[1] * fr.b + t[2] * fr.n);
+                    out.map.push_back(angle_degrees(shown, want));
+                    out.plain.push_back(angle_degrees(fr.n, want));
+                    if (o.truth) {
+                        const Vec3 truth = o.truth(hit.point);
+                        out.truth_map.push_back(angle_degrees(shown, truth));
+                        out.truth_plain.push_back(angle_degrees(fr.n, truth));
                     }
                 }
-            });
-        });
+            }
+        }
     });
     Angles all;
     for (Angles& a : per_band) {
