@@ -3,6 +3,8 @@
 // glTF scene (a named mesh, its own atlas, tangents and material per surface).
 #include <filesystem>
 #include <memory>
+#include <string_view>
+#include <utility>
 
 #include "auto_gradient.hpp"
 #include "commands.hpp"
@@ -31,6 +33,10 @@ struct BakeCliOptions {
     int supersample = 2;
     int threads = 0;
 };
+
+// BakePipelineOptions fields and the flags that set them.
+constexpr std::pair<std::string_view, std::string_view> kBakeFlags[] = {
+    {"faces", "--faces"}, {"texture_size", "--texture-size"}, {"supersample", "--supersample"}};
 
 nlohmann::json stats_json(const AngularErrorStats& s) { return {{"mean", s.mean}, {"p95", s.p95}}; }
 
@@ -68,10 +74,9 @@ void run_bake(const BakeCliOptions& o) {
         throw CLI::ValidationError("--output", "bake writes glTF: use .glb or .gltf");
     BakePipelineOptions bo;
     try {
-        bo.faces = parse_face_target(o.decimate.faces);
-        bo.decimate.decimator = parse_decimator(o.decimate.decimator);
-        bo.texture_size = parse_texture_size(o.texture_size);
-        if (bo.texture_size) check_texture_size(bo.texture_size, 80);
+        bo.faces = parse_face_target(o.decimate.faces, "--faces");
+        bo.decimate.decimator = parse_decimator(o.decimate.decimator, "--decimator");
+        bo.texture_size = parse_texture_size(o.texture_size, "--texture-size");
     } catch (const Error& e) {
         throw CLI::ValidationError(e.what());
     }
@@ -101,8 +106,12 @@ void run_bake(const BakeCliOptions& o) {
         try {
             baked[k] = bake_surface(v, isos[k], field, bo);
         } catch (const Error& e) {
+            // An option that does not fit the surface or the machine: the library names its field,
+            // the user typed the flag.
             const std::string m = e.what();
-            if (m.starts_with("--")) throw CLI::ValidationError(m);  // an option that does not fit the surface
+            for (const auto& [name, flag] : kBakeFlags)
+                if (m.starts_with(std::string(name) + ": "))
+                    throw CLI::ValidationError(std::string(flag) + m.substr(name.size()));
             throw;
         }
         if (baked[k].fine_triangles == 0 && !o.report.quiet)

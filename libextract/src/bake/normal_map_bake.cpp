@@ -203,6 +203,22 @@ void check_mesh(const BakeMesh& m) {
         throw Error("bake: positions, normals, uvs and tangents must have one entry per vertex");
 }
 
+// A triangle's UVs in texel units (texel x covers [x, x + 1)) and their bounding box.
+struct TexelTriangle {
+    double uv[3][2];
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+};
+
+TexelTriangle texel_triangle(const BakeMesh& m, std::size_t tri, int size) {
+    TexelTriangle t;
+    for (int c = 0; c < 3; ++c)
+        for (int a = 0; a < 2; ++a) {
+            t.uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
+            t.lo[a] = std::min(t.lo[a], t.uv[c][a]), t.hi[a] = std::max(t.hi[a], t.uv[c][a]);
+        }
+    return t;
+}
+
 template <class Work>
 void run_parallel(int threads, Work&& work) {
     if (threads < 0) throw Error("bake: threads must be >= 0");
@@ -210,18 +226,29 @@ void run_parallel(int threads, Work&& work) {
     else work();
 }
 
+// work(band, f, cache) for every band in 0..bands, in parallel on `threads` (0: all cores): f is
+// the trilinear value field of the field's volume, cache a gradient cache of the running thread.
+template <class Work>
+void for_each_band(const GradientField& field, std::size_t bands, int threads, Work&& work) {
+    const Volume& vol = field.volume();
+    visit(vol, [&](auto view) {
+        using T = std::decay_t<decltype(view.raw(0, 0, 0))>;
+        const TrilinearValue<T> f{view, vol.origin, vol.spacing};
+        tbb::enumerable_thread_specific<GradientCache> caches([&] { return GradientCache(field); });
+        run_parallel(threads, [&] {
+            tbb::parallel_for(std::size_t(0), bands, [&](std::size_t band) { work(band, f, caches.local()); });
+        });
+    });
+}
+
 // Triangles per band of kBand rows, in triangle order, over texel rows touched within `reach` texels.
 std::vector<std::vector<std::uint32_t>> bin_triangles(const BakeMesh& m, int size, double reach) {
     const int bands = (size + kBand - 1) / kBand;
     std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(bands));
     for (std::size_t t = 0; t < m.mesh->triangle_count(); ++t) {
-        double lo = 1e300, hi = -1e300;
-        for (int c = 0; c < 3; ++c) {
-            const double y = double((*m.uvs)[m.mesh->indices[3 * t + c]][1]) * size;
-            lo = std::min(lo, y), hi = std::max(hi, y);
-        }
-        const int b0 = std::clamp(int(std::floor((lo - reach) / kBand)), 0, bands - 1);
-        const int b1 = std::clamp(int(std::floor((hi + reach) / kBand)), 0, bands - 1);
+        const TexelTriangle tt = texel_triangle(m, t, size);
+        const int b0 = std::clamp(int(std::floor((tt.lo[1] - reach) / kBand)), 0, bands - 1);
+        const int b1 = std::clamp(int(std::floor((tt.hi[1] + reach) / kBand)), 0, bands - 1);
         for (int b = b0; b <= b1; ++b) bins[std::size_t(b)].push_back(std::uint32_t(t));
     }
     return bins;
@@ -321,7 +348,8 @@ NormalMap bake_normal_map(const BakeMesh& m, const GradientField& field, double 
                           BakeStats* stats) {
     check_mesh(m);
     if (o.size < 1 || (o.size & (o.size - 1))) throw Error("bake: the texture size must be a power of two");
-    if (o.supersample < 1 || o.supersample > 8) throw Error("--supersample: K must be in 1..8");
+    if (o.supersample < 1 || o.supersample > 8)
+        throw Error("bake: supersample " + std::to_string(o.supersample) + " is outside 1..8");
     if (!(o.search_distance > 0) || !std::isfinite(o.search_distance))
         throw Error("bake: the search distance must be finite and > 0");
     const Timer timer;
@@ -340,82 +368,71 @@ NormalMap bake_normal_map(const BakeMesh& m, const GradientField& field, double 
     };
     std::vector<Counts> band_counts(bins.size());
 
-    visit(vol, [&](auto view) {
-        using T = std::decay_t<decltype(view.raw(0, 0, 0))>;
-        const TrilinearValue<T> f{view, vol.origin, vol.spacing};
-        tbb::enumerable_thread_specific<GradientCache> caches([&] { return GradientCache(field); });
-        // Each band's sample buffers, kept per thread: fresh ones per band cost page faults.
-        struct Samples {
-            std::vector<double> dist;
-            std::vector<std::uint32_t> owner;
-            std::vector<float> bary;
-        };
-        tbb::enumerable_thread_specific<Samples> buffers;
-        run_parallel(o.threads, [&] {
-            tbb::parallel_for(std::size_t(0), bins.size(), [&](std::size_t band) {
-                GradientCache& cache = caches.local();
-                const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
-                const std::size_t per_row = std::size_t(size) * K * K;
-                Samples& buffer = buffers.local();
-                std::vector<double>& dist = buffer.dist;
-                std::vector<std::uint32_t>& owner = buffer.owner;
-                std::vector<float>& bary = buffer.bary;
-                dist.assign(std::size_t(y1 - y0) * per_row, std::numeric_limits<double>::infinity());
-                owner.assign(dist.size(), ~0u);
-                bary.resize(dist.size() * 3);
-                for (const std::uint32_t tri : bins[band]) {
-                    double uv[3][2], lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-                    for (int c = 0; c < 3; ++c)
-                        for (int a = 0; a < 2; ++a) {
-                            uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
-                            lo[a] = std::min(lo[a], uv[c][a]), hi[a] = std::max(hi[a], uv[c][a]);
+    // Each band's sample buffers, kept per thread: fresh ones per band cost page faults.
+    struct Samples {
+        std::vector<double> dist;
+        std::vector<std::uint32_t> owner;
+        std::vector<float> bary;
+    };
+    tbb::enumerable_thread_specific<Samples> buffers;
+    for_each_band(field, bins.size(), o.threads, [&](std::size_t band, const auto& f, GradientCache& cache) {
+        const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
+        const std::size_t per_row = std::size_t(size) * K * K;
+        Samples& buffer = buffers.local();
+        std::vector<double>& dist = buffer.dist;
+        std::vector<std::uint32_t>& owner = buffer.owner;
+        std::vector<float>& bary = buffer.bary;
+        dist.assign(std::size_t(y1 - y0) * per_row, std::numeric_limits<double>::infinity());
+        owner.assign(dist.size(), ~0u);
+        bary.resize(dist.size() * 3);
+        for (const std::uint32_t tri : bins[band]) {
+            const TexelTriangle tt = texel_triangle(m, tri, size);
+            const auto& uv = tt.uv;
+            const double *lo = tt.lo, *hi = tt.hi;
+            const int x0 = std::max(0, int(std::floor(lo[0] - kCover))),
+                      x1 = std::min(size - 1, int(std::floor(hi[0] + kCover)));
+            const int ya = std::max(y0, int(std::floor(lo[1] - kCover))),
+                      yb = std::min(y1 - 1, int(std::floor(hi[1] + kCover)));
+            for (int y = ya; y <= yb; ++y)
+                for (int x = x0; x <= x1; ++x) {
+                    double b[3];
+                    const double centre[2] = {x + 0.5, y + 0.5};
+                    if (nearest_in_triangle(centre, uv[0], uv[1], uv[2], b) > kCover) continue;
+                    for (int s = 0; s < K * K; ++s) {
+                        const double q[2] = {x + (s % K + 0.5) / K, y + (s / K + 0.5) / K};
+                        const double d = nearest_in_triangle(q, uv[0], uv[1], uv[2], b);
+                        const std::size_t i = std::size_t(y - y0) * per_row + std::size_t(x) * K * K + s;
+                        if (d < dist[i]) {
+                            dist[i] = d, owner[i] = tri;
+                            for (int c = 0; c < 3; ++c) bary[3 * i + c] = float(b[c]);
                         }
-                    const int x0 = std::max(0, int(std::floor(lo[0] - kCover))),
-                              x1 = std::min(size - 1, int(std::floor(hi[0] + kCover)));
-                    const int ya = std::max(y0, int(std::floor(lo[1] - kCover))),
-                              yb = std::min(y1 - 1, int(std::floor(hi[1] + kCover)));
-                    for (int y = ya; y <= yb; ++y)
-                        for (int x = x0; x <= x1; ++x) {
-                            double b[3];
-                            const double centre[2] = {x + 0.5, y + 0.5};
-                            if (nearest_in_triangle(centre, uv[0], uv[1], uv[2], b) > kCover) continue;
-                            for (int s = 0; s < K * K; ++s) {
-                                const double q[2] = {x + (s % K + 0.5) / K, y + (s / K + 0.5) / K};
-                                const double d = nearest_in_triangle(q, uv[0], uv[1], uv[2], b);
-                                const std::size_t i = std::size_t(y - y0) * per_row + std::size_t(x) * K * K + s;
-                                if (d < dist[i]) {
-                                    dist[i] = d, owner[i] = tri;
-                                    for (int c = 0; c < 3; ++c) bary[3 * i + c] = float(b[c]);
-                                }
-                            }
-                        }
-                }
-                Counts& counts = band_counts[band];
-                for (int y = y0; y < y1; ++y)
-                    for (int x = 0; x < size; ++x) {
-                        Vec3 sum{0, 0, 0};
-                        bool any = false;
-                        for (int s = 0; s < K * K; ++s) {
-                            const std::size_t i = std::size_t(y - y0) * per_row + std::size_t(x) * K * K + s;
-                            if (owner[i] == ~0u) continue;
-                            const double b[3] = {bary[3 * i], bary[3 * i + 1], bary[3 * i + 2]};
-                            const Frame fr = frame_at(m, owner[i], b);
-                            const SurfaceHit hit = find_surface(f, fr.p, fr.n, o.search_distance, step, iso);
-                            ++counts.samples;
-                            if (!hit.found) ++counts.misses;
-                            counts.max_offset = std::max(counts.max_offset, std::abs(hit.offset));
-                            sum = sum + to_tangent_space(fr, filter_normal(cache, hit.point, fr.n));
-                            any = true;
-                        }
-                        if (!any) continue;
-                        const std::size_t t = std::size_t(y) * size + x;
-                        value[t] = normalized(sum);
-                        if (value[t] == Vec3{0, 0, 0}) value[t] = {0, 0, 1};
-                        mask[t] = 1;
-                        ++counts.texels;
                     }
-            });
-        });
+                }
+        }
+        Counts& counts = band_counts[band];
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < size; ++x) {
+                Vec3 sum{0, 0, 0};
+                bool any = false;
+                for (int s = 0; s < K * K; ++s) {
+                    const std::size_t i = std::size_t(y - y0) * per_row + std::size_t(x) * K * K + s;
+                    if (owner[i] == ~0u) continue;
+                    const double b[3] = {bary[3 * i], bary[3 * i + 1], bary[3 * i + 2]};
+                    const Frame fr = frame_at(m, owner[i], b);
+                    const SurfaceHit hit = find_surface(f, fr.p, fr.n, o.search_distance, step, iso);
+                    ++counts.samples;
+                    if (!hit.found) ++counts.misses;
+                    counts.max_offset = std::max(counts.max_offset, std::abs(hit.offset));
+                    sum = sum + to_tangent_space(fr, filter_normal(cache, hit.point, fr.n));
+                    any = true;
+                }
+                if (!any) continue;
+                const std::size_t t = std::size_t(y) * size + x;
+                value[t] = normalized(sum);
+                if (value[t] == Vec3{0, 0, 0}) value[t] = {0, 0, 1};
+                mask[t] = 1;
+                ++counts.texels;
+            }
     });
 
     BakeStats st;
@@ -478,51 +495,40 @@ NormalMapError normal_map_error(const BakeMesh& m, const NormalMap& map, const G
         std::vector<double> map, plain, truth_map, truth_plain;
     };
     std::vector<Angles> per_band(bins.size());
-    visit(vol, [&](auto view) {
-        using T = std::decay_t<decltype(view.raw(0, 0, 0))>;
-        const TrilinearValue<T> f{view, vol.origin, vol.spacing};
-        tbb::enumerable_thread_specific<GradientCache> caches([&] { return GradientCache(field); });
-        run_parallel(o.threads, [&] {
-            tbb::parallel_for(std::size_t(0), bins.size(), [&](std::size_t band) {
-                GradientCache& cache = caches.local();
-                Angles& out = per_band[band];
-                const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
-                std::vector<char> done(std::size_t(y1 - y0) * size, 0);
-                for (const std::uint32_t tri : bins[band]) {
-                    double uv[3][2], lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-                    for (int c = 0; c < 3; ++c)
-                        for (int a = 0; a < 2; ++a) {
-                            uv[c][a] = double((*m.uvs)[m.mesh->indices[3 * tri + c]][a]) * size;
-                            lo[a] = std::min(lo[a], uv[c][a]), hi[a] = std::max(hi[a], uv[c][a]);
-                        }
-                    const int st = int(stride);
-                    const int xa = std::max(0, int(std::floor(lo[0])) / st * st), xb = std::min(size - 1, int(hi[0]));
-                    const int ya = std::max(y0, int(std::floor(lo[1]))), yb = std::min(y1 - 1, int(hi[1]));
-                    for (int y = ya; y <= yb; ++y) {
-                        if (y % st) continue;
-                        for (int x = xa; x <= xb; x += st) {
-                            const std::size_t i = std::size_t(y - y0) * size + x;
-                            double b[3];
-                            const double q[2] = {x + 0.5, y + 0.5};
-                            if (done[i] || nearest_in_triangle(q, uv[0], uv[1], uv[2], b) > 0) continue;
-                            done[i] = 1;
-                            const Frame fr = frame_at(m, tri, b);
-                            const SurfaceHit hit = find_surface(f, fr.p, fr.n, o.search_distance, step, iso);
-                            const Vec3 want = filter_normal(cache, hit.point, fr.n);
-                            const Vec3 t = fetch(q[0] / size, q[1] / size);
-                            const Vec3 shown = normalized(t[0] * fr.t + t[1] * fr.b + t[2] * fr.n);
-                            out.map.push_back(angle_degrees(shown, want));
-                            out.plain.push_back(angle_degrees(fr.n, want));
-                            if (o.truth) {
-                                const Vec3 truth = o.truth(hit.point);
-                                out.truth_map.push_back(angle_degrees(shown, truth));
-                                out.truth_plain.push_back(angle_degrees(fr.n, truth));
-                            }
-                        }
+    for_each_band(field, bins.size(), o.threads, [&](std::size_t band, const auto& f, GradientCache& cache) {
+        Angles& out = per_band[band];
+        const int y0 = int(band) * kBand, y1 = std::min(size, y0 + kBand);
+        std::vector<char> done(std::size_t(y1 - y0) * size, 0);
+        for (const std::uint32_t tri : bins[band]) {
+            const TexelTriangle tt = texel_triangle(m, tri, size);
+            const auto& uv = tt.uv;
+            const double *lo = tt.lo, *hi = tt.hi;
+            const int st = int(stride);
+            const int xa = std::max(0, int(std::floor(lo[0])) / st * st), xb = std::min(size - 1, int(hi[0]));
+            const int ya = std::max(y0, int(std::floor(lo[1]))), yb = std::min(y1 - 1, int(hi[1]));
+            for (int y = ya; y <= yb; ++y) {
+                if (y % st) continue;
+                for (int x = xa; x <= xb; x += st) {
+                    const std::size_t i = std::size_t(y - y0) * size + x;
+                    double b[3];
+                    const double q[2] = {x + 0.5, y + 0.5};
+                    if (done[i] || nearest_in_triangle(q, uv[0], uv[1], uv[2], b) > 0) continue;
+                    done[i] = 1;
+                    const Frame fr = frame_at(m, tri, b);
+                    const SurfaceHit hit = find_surface(f, fr.p, fr.n, o.search_distance, step, iso);
+                    const Vec3 want = filter_normal(cache, hit.point, fr.n);
+                    const Vec3 t = fetch(q[0] / size, q[1] / size);
+                    const Vec3 shown = normalized(t[0] * fr.t + t[1] * fr.b + t[2] * fr.n);
+                    out.map.push_back(angle_degrees(shown, want));
+                    out.plain.push_back(angle_degrees(fr.n, want));
+                    if (o.truth) {
+                        const Vec3 truth = o.truth(hit.point);
+                        out.truth_map.push_back(angle_degrees(shown, truth));
+                        out.truth_plain.push_back(angle_degrees(fr.n, truth));
                     }
                 }
-            });
-        });
+            }
+        }
     });
     Angles all;
     for (Angles& a : per_band) {
