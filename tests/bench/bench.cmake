@@ -2,6 +2,7 @@
 # (`cmake --build build --target benchmarks`), never by ctest. Each prints its figures;
 # BENCHMARKS.md records them with the machine and the command.
 find_package(benchmark REQUIRED)
+find_package(nlohmann_json REQUIRED)  # bench_bake
 add_custom_target(benchmarks)
 
 # isokit_benchmark(NAME SOURCE LIBS...): one program, excluded from the default build.

@@ -9,6 +9,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -33,6 +34,19 @@ std::size_t status_kb(const char* key) {
     while (std::getline(in, line))
         if (line.rfind(key, 0) == 0) return std::strtoull(line.c_str() + std::strlen(key), nullptr, 10);
     return 0;
+}
+
+// FNV-1a of the mesh arrays: equal across builds and thread counts exactly when the bytes are.
+std::uint64_t mesh_hash(const TriangleMesh& m) {
+    std::uint64_t h = 1469598103934665603ull;
+    auto eat = [&](const void* data, std::size_t bytes) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t q = 0; q < bytes; ++q) h = (h ^ b[q]) * 1099511628211ull;
+    };
+    eat(m.positions.data(), m.positions.size() * sizeof(Vec3f));
+    eat(m.normals.data(), m.normals.size() * sizeof(Vec3f));
+    eat(m.indices.data(), m.indices.size() * sizeof(std::uint32_t));
+    return h;
 }
 
 double cpu_seconds() {
@@ -107,7 +121,8 @@ int main(int argc, char** argv) {
                       << ", \"gradient_cache_bytes\": " << st.gradient_cache_bytes
                       << ", \"interior_vertices\": " << st.interior_vertices << ", \"tunnels\": " << st.tunnels
                       << ", \"volume_bytes\": " << v.byte_size() << ", \"mesh_bytes\": " << mesh_bytes
-                      << ", \"peak_bytes\": " << peak << "}" << std::endl;
+                      << ", \"peak_bytes\": " << peak << ", \"mesh_hash\": \"" << std::hex << mesh_hash(mesh)
+                      << std::dec << "\"}" << std::endl;
         }
         return 0;
     } catch (const std::exception& e) {

@@ -224,6 +224,60 @@ void separable_identity_row(const VolumeView<T>& v, const Prepared& p, std::size
     }
 }
 
+// Scattered points of one row for the same filters: the dispatch, the border test of y and z and the
+// row pointer are paid once per row; R > 0 fixes the radius at compile time (7 taps: R = 3) so the
+// tap loops unroll. The sums are those of separable_identity, term by term, so the values agree.
+template <class T, std::size_t R>
+void separable_identity_points_r(const VolumeView<T>& v, const Prepared& p, const std::uint32_t* is, std::size_t n,
+                                 std::size_t j, std::size_t k, Vec3* out) {
+    const std::size_t r = R > 0 ? R : p.deriv[0].size() / 2;
+    const bool yz_inside = j >= r && j + r < v.dims[1] && k >= r && k + r < v.dims[2];
+    const T* row = v.data + v.sy * j + v.sz * k;
+    const std::ptrdiff_t stride[3] = {1, static_cast<std::ptrdiff_t>(v.sy), static_cast<std::ptrdiff_t>(v.sz)};
+    const double* taps[3] = {p.deriv[0].data() + r, p.deriv[1].data() + r, p.deriv[2].data() + r};
+    for (std::size_t q = 0; q < n; ++q) {
+        const std::size_t i = is[q];
+        if (!yz_inside || i < r || i + r >= v.dims[0]) {
+            out[q] = separable_identity(v, p, i, j, k);
+            continue;
+        }
+        const T* mid = row + i;
+        for (int a = 0; a < 3; ++a) {
+            const std::ptrdiff_t st = stride[a];
+            double s = 0;
+            for (std::size_t m = 1; m <= r; ++m) {
+                const std::ptrdiff_t o = static_cast<std::ptrdiff_t>(m) * st;
+                s += taps[a][m] * (static_cast<double>(mid[o]) - static_cast<double>(mid[-o]));
+            }
+            out[q][a] = s;
+        }
+    }
+}
+
+template <class T>
+void separable_identity_points(const VolumeView<T>& v, const Prepared& p, const std::uint32_t* is, std::size_t n,
+                               std::size_t j, std::size_t k, Vec3* out) {
+    switch (p.deriv[0].size() / 2) {
+        case 1:
+            return separable_identity_points_r<T, 1>(v, p, is, n, j, k, out);
+        case 2:
+            return separable_identity_points_r<T, 2>(v, p, is, n, j, k, out);
+        case 3:
+            return separable_identity_points_r<T, 3>(v, p, is, n, j, k, out);
+        case 4:
+            return separable_identity_points_r<T, 4>(v, p, is, n, j, k, out);
+        default:
+            return separable_identity_points_r<T, 0>(v, p, is, n, j, k, out);
+    }
+}
+
+template <class T>
+void generic_points(const VolumeView<T>& v, const Prepared& p, const std::uint32_t* is, std::size_t n, std::size_t j,
+                    std::size_t k, Vec3* out) {
+    for (std::size_t q = 0; q < n; ++q)
+        out[q] = p.separable ? separable_general(v, p, is[q], j, k) : stencil_eval(v, p, is[q], j, k);
+}
+
 template <class T>
 void generic_row(const VolumeView<T>& v, const Prepared& p, std::size_t i0, std::size_t count, std::size_t j,
                  std::size_t k, double* gx, double* gy, double* gz) {
@@ -238,6 +292,8 @@ struct GradientField::Impl {
     Vec3 (*eval)(const Volume&, const Prepared&, std::size_t, std::size_t, std::size_t) = nullptr;
     void (*row)(const Volume&, const Prepared&, std::size_t, std::size_t, std::size_t, std::size_t, double*, double*,
                 double*) = nullptr;
+    void (*points)(const Volume&, const Prepared&, const std::uint32_t*, std::size_t, std::size_t, std::size_t,
+                   Vec3*) = nullptr;
 };
 
 namespace {
@@ -250,6 +306,12 @@ template <class T, void (*F)(const VolumeView<T>&, const Prepared&, std::size_t,
 void typed_row(const Volume& vol, const Prepared& p, std::size_t i0, std::size_t count, std::size_t j, std::size_t k,
                double* gx, double* gy, double* gz) {
     F(view_of<T>(vol), p, i0, count, j, k, gx, gy, gz);
+}
+template <class T, void (*F)(const VolumeView<T>&, const Prepared&, const std::uint32_t*, std::size_t, std::size_t,
+                             std::size_t, Vec3*)>
+void typed_points(const Volume& vol, const Prepared& p, const std::uint32_t* is, std::size_t n, std::size_t j,
+                  std::size_t k, Vec3* out) {
+    F(view_of<T>(vol), p, is, n, j, k, out);
 }
 }  // namespace
 
@@ -287,6 +349,8 @@ GradientField::GradientField(const Volume& volume, GradientFilter filter)
             else impl->eval = &typed_entry<T, &separable_general<T>>;
             impl->row = identity && filter_.separable ? &typed_row<T, &separable_identity_row<T>>
                                                       : &typed_row<T, &generic_row<T>>;
+            impl->points = identity && filter_.separable ? &typed_points<T, &separable_identity_points<T>>
+                                                         : &typed_points<T, &generic_points<T>>;
         },
         volume.voxels);
     impl_ = std::move(impl);
@@ -301,6 +365,13 @@ void GradientField::at_row(std::size_t i0, std::size_t count, std::size_t j, std
     if (i0 + count > volume_->dims[0] || j >= volume_->dims[1] || k >= volume_->dims[2])
         throw Error("gradient row outside the volume");
     impl_->row(*volume_, impl_->prepared, i0, count, j, k, gx, gy, gz);
+}
+
+void GradientField::at_points(const std::uint32_t* is, std::size_t n, std::size_t j, std::size_t k, Vec3* out) const {
+    if (j >= volume_->dims[1] || k >= volume_->dims[2]) throw Error("gradient points outside the volume");
+    for (std::size_t q = 0; q < n; ++q)
+        if (is[q] >= volume_->dims[0]) throw Error("gradient points outside the volume");
+    impl_->points(*volume_, impl_->prepared, is, n, j, k, out);
 }
 
 namespace {

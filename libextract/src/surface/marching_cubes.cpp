@@ -8,6 +8,7 @@
 #include "isokit/surface/marching_cubes.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -20,7 +21,9 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "case_table.hpp"
 #include "cell_config.hpp"
@@ -138,32 +141,31 @@ public:
         allocate(mesh.indices, 3 * nt);
         st.allocate_seconds = timer.seconds();
 
-        // (C) vertices, in z-slabs so that each slab's gradient cache sweeps upwards and frees what
-        // it has passed. Slabs are a work split only: the output does not depend on them.
+        // (C) vertices, in z-slabs; each slab sweeps along y holding the gradients of two columns.
+        // Slabs are a work split only: the output does not depend on them.
         timer.reset();
         const std::size_t slab = std::max<std::size_t>(8, (nz_ + 4 * threads - 1) / (4 * std::size_t(threads)));
         const std::size_t nslabs = (nz_ + slab - 1) / slab;
         std::atomic<std::size_t> grad_points{0}, flagged{0}, cache_bytes{0};
+        tbb::enumerable_thread_specific<std::pair<ColumnGradients, ColumnGradients>> columns(
+            [&] { return std::pair(ColumnGradients(fields_.size()), ColumnGradients(fields_.size())); });
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nslabs, 1), [&](const auto& r) {
+            auto& [cur, next] = columns.local();
             for (std::size_t s = r.begin(); s != r.end(); ++s) {
-                std::vector<GradientCache> caches;
-                caches.reserve(fields_.size());
-                for (const GradientField* f : fields_) caches.emplace_back(*f);
-                std::size_t bad = 0, peak = 0;
-                for (std::size_t k = s * slab; k < std::min(nz_, (s + 1) * slab); ++k) {
-                    for (std::size_t j = 0; j < ny_; ++j) bad += emit_vertices(j, k, caches, mesh);
-                    std::size_t bytes = 0;
-                    for (GradientCache& c : caches) {
-                        bytes += c.bytes();
-                        c.release_below(at_[2] + k + 1);
-                    }
-                    peak = std::max(peak, bytes);
+                const std::size_t k0 = s * slab, k1 = std::min(nz_, (s + 1) * slab);
+                std::size_t bad = 0, points = 0;
+                prepare_column(cur, 0, k0, k1);
+                for (std::size_t j = 0; j < ny_; ++j) {
+                    if (j + 1 < ny_) prepare_column(next, j + 1, k0, k1);
+                    for (std::size_t k = k0; k < k1; ++k) bad += emit_vertices(j, k, cur, next, mesh);
+                    points += cur.g[0].size() * fields_.size();
+                    std::swap(cur, next);
                 }
-                for (const GradientCache& c : caches) grad_points += c.computed_points();
+                grad_points += points;
                 flagged += bad;
-                cache_bytes += peak;
             }
         });
+        for (const auto& [a, b] : columns) cache_bytes += a.bytes() + b.bytes();
         st.normals_seconds = timer.seconds();
         st.gradient_points = grad_points;
         st.gradient_cache_bytes = cache_bytes;
@@ -295,26 +297,94 @@ private:
         }
     }
 
-    // One vertex on the edge from grid point (i, j, k) along `axis`; returns the number of fields
-    // whose gradient vanished there.
+    // Gradients of one column of rows (j, k), k = k0 .. k1 of a slab, at the grid points that the
+    // slab's vertices need (the ends of its crossed edges), computed on first use and kept in that
+    // order; each row has a dense run of slots over the stretch where such points can lie, naming
+    // the point's place. A look-up is an index, each point is computed once per slab, and the
+    // arrays are reused from column to column (and slab to slab on a worker), so they stay in cache
+    // and fault no fresh pages. Sweeping a slab column by column keeps the voxel rows the filter
+    // reads (j +- M/2, k0 - M/2 .. k1 + M/2) in cache while they are used.
+    struct ColumnGradients {
+        static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+        explicit ColumnGradients(std::size_t fields) : g(fields) {}
+        std::size_t j = 0, k0 = 0;         // the column and its first row
+        std::vector<std::int64_t> lo;      // per row k - k0: first point of its run
+        std::vector<std::size_t> first;    // per row: offset of point lo in `place`
+        std::vector<std::uint32_t> place;  // per slot: index in g[f], kNone until computed
+        std::vector<std::vector<Vec3>> g;  // per field, in the order computed
+        std::size_t slot(std::size_t k, std::size_t i) const {
+            return first[k - k0] + std::size_t(std::int64_t(i) - lo[k - k0]);
+        }
+        std::size_t bytes() const {
+            return place.capacity() * sizeof(std::uint32_t) + g.size() * g[0].capacity() * sizeof(Vec3);
+        }
+    };
+
+    // Sets `cg` up for column j of the slab of rows k0 .. k1 - 1: the ends of the x- and y-edges and
+    // the upward z-edges of its rows, the tops of the y-edges of column j - 1, and row k1 (when
+    // inside the volume) for the tops of the last z-edges.
+    void prepare_column(ColumnGradients& cg, std::size_t j, std::size_t k0, std::size_t k1) {
+        const std::size_t last = std::min(k1, nz_ - 1);
+        cg.j = j;
+        cg.k0 = k0;
+        cg.lo.resize(last - k0 + 1);
+        cg.first.resize(last - k0 + 1);
+        std::size_t total = 0;
+        for (std::size_t k = k0; k <= last; ++k) {
+            const EdgeRow& r = row(j, k);
+            std::int64_t lo = std::int64_t(nx_), hi = -1;
+            auto add = [&](Span sp) {
+                lo = std::min(lo, sp.lo);
+                hi = std::max(hi, sp.hi);
+            };
+            if (k < k1) {
+                if (r.cx) add({r.lo, std::int64_t(r.hi) + 1});
+                if (r.cy) add(span_of({&r, &row(j + 1, k)}, nx_));
+                if (j > 0 && row(j - 1, k).cy) add(span_of({&row(j - 1, k), &r}, nx_));
+                if (r.cz) add(span_of({&r, &row(j, k + 1)}, nx_));
+            }
+            if (k > k0 && row(j, k - 1).cz) add(span_of({&row(j, k - 1), &r}, nx_));
+            if (lo > hi) lo = 0, hi = -1;
+            cg.lo[k - k0] = lo;
+            cg.first[k - k0] = total;
+            total += std::size_t(hi - lo + 1);
+        }
+        cg.place.assign(total, ColumnGradients::kNone);
+        for (auto& g : cg.g) g.clear();
+    }
+
+    // Index in cg.g[f] of the gradients of grid point (i, cg.j, k), computed on first use.
+    std::size_t gradient_slot(ColumnGradients& cg, std::size_t i, std::size_t k) {
+        std::uint32_t& q = cg.place[cg.slot(k, i)];
+        if (q == ColumnGradients::kNone) {
+            q = std::uint32_t(cg.g[0].size());
+            const std::uint32_t gi = std::uint32_t(at_[0] + i);
+            for (std::size_t f = 0; f < fields_.size(); ++f) {
+                Vec3 g;
+                fields_[f]->at_points(&gi, 1, at_[1] + cg.j, at_[2] + k, &g);
+                cg.g[f].push_back(g);
+            }
+        }
+        return q;
+    }
+
+    // One vertex on the edge from grid point (i, j, k) along `axis`, whose ends have the gradients
+    // of slot qa of plane pa and slot qb of plane pb; returns the number of fields whose gradient
+    // vanished there.
     std::size_t vertex(MultiNormalMesh& mesh, std::uint64_t id, int axis, std::size_t i, std::size_t j, std::size_t k,
-                       double fa, double fb, std::vector<GradientCache>& caches) {
+                       double fa, double fb, const ColumnGradients& pa, std::size_t qa, const ColumnGradients& pb,
+                       std::size_t qb) {
         double t = fa / (fa - fb);
         t = std::isnan(t) ? 0.5 : std::clamp(t, kMinT, 1.0 - kMinT);
-        i += at_[0];
-        j += at_[1];
-        k += at_[2];
-        const std::size_t idx[3] = {i, j, k};
+        const std::size_t idx[3] = {i + at_[0], j + at_[1], k + at_[2]};
         Vec3 pos;
         for (int a = 0; a < 3; ++a)
             pos[a] = volume_.origin[a] + (double(idx[a]) + (a == axis ? t : 0.0)) * volume_.spacing[a];
         mesh.positions[id] = to_float(pos);
         std::size_t bad = 0;
-        for (std::size_t f = 0; f < caches.size(); ++f) {
-            const Vec3 ga = caches[f].at_grid(i, j, k);
-            const Vec3 gb = caches[f].at_grid(i + (axis == 0), j + (axis == 1), k + (axis == 2));
+        for (std::size_t f = 0; f < fields_.size(); ++f) {
             // The trilinear interpolant of the grid gradients, restricted to the edge, is linear.
-            const Vec3 g = (1.0 - t) * ga + t * gb;
+            const Vec3 g = (1.0 - t) * pa.g[f][qa] + t * pb.g[f][qb];
             const Vec3f n = unit_or_zero(g);
             mesh.normals[f][id] = n;
             bad += n == Vec3f{0.f, 0.f, 0.f};
@@ -322,23 +392,41 @@ private:
         return bad;
     }
 
-    // (C) The vertices row (j, k) owns, in the order of edge_rows.hpp.
-    std::size_t emit_vertices(std::size_t j, std::size_t k, std::vector<GradientCache>& caches, MultiNormalMesh& mesh) {
+    // (C) The vertices row (j, k) owns, in the order of edge_rows.hpp; `cur` holds column j, `next`
+    // column j + 1.
+    std::size_t emit_vertices(std::size_t j, std::size_t k, ColumnGradients& cur, ColumnGradients& next,
+                              MultiNormalMesh& mesh) {
         EdgeRow& r = row(j, k);
         std::uint64_t id = r.first_vertex;
         std::size_t bad = 0;
         const T* p = row_ptr(j, k);
         if (r.cx)
             for (std::int64_t i = r.lo; i <= r.hi; ++i)
-                if (cls_.inside(p[i]) != cls_.inside(p[i + 1]))
-                    bad += vertex(mesh, id++, 0, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(p[i + 1]), caches);
-        auto across = [&](const T* q, Span s, int axis) {
+                if (cls_.inside(p[i]) != cls_.inside(p[i + 1])) {
+                    const std::size_t u = std::size_t(i);
+                    const std::size_t qa = gradient_slot(cur, u, k), qb = gradient_slot(cur, u + 1, k);
+                    bad += vertex(mesh, id++, 0, u, j, k, cls_.f(p[i]), cls_.f(p[i + 1]), cur, qa, cur, qb);
+                }
+        if (r.cy) {
+            const T* q = row_ptr(j + 1, k);
+            const Span s = span_of({&r, &row(j + 1, k)}, nx_);
             for (std::int64_t i = s.lo; i <= s.hi; ++i)
-                if (cls_.inside(p[i]) != cls_.inside(q[i]))
-                    bad += vertex(mesh, id++, axis, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(q[i]), caches);
-        };
-        if (r.cy) across(row_ptr(j + 1, k), span_of({&r, &row(j + 1, k)}, nx_), 1);
-        if (r.cz) across(row_ptr(j, k + 1), span_of({&r, &row(j, k + 1)}, nx_), 2);
+                if (cls_.inside(p[i]) != cls_.inside(q[i])) {
+                    const std::size_t u = std::size_t(i);
+                    const std::size_t qa = gradient_slot(cur, u, k), qb = gradient_slot(next, u, k);
+                    bad += vertex(mesh, id++, 1, u, j, k, cls_.f(p[i]), cls_.f(q[i]), cur, qa, next, qb);
+                }
+        }
+        if (r.cz) {
+            const T* q = row_ptr(j, k + 1);
+            const Span s = span_of({&r, &row(j, k + 1)}, nx_);
+            for (std::int64_t i = s.lo; i <= s.hi; ++i)
+                if (cls_.inside(p[i]) != cls_.inside(q[i])) {
+                    const std::size_t u = std::size_t(i);
+                    const std::size_t qa = gradient_slot(cur, u, k), qb = gradient_slot(cur, u, k + 1);
+                    bad += vertex(mesh, id++, 2, u, j, k, cls_.f(p[i]), cls_.f(q[i]), cur, qa, cur, qb);
+                }
+        }
         return bad;
     }
 

@@ -30,6 +30,10 @@ public:
     void at_row(std::size_t i0, std::size_t count, std::size_t j, std::size_t k, double* gx, double* gy,
                 double* gz) const;
 
+    // Gradients of the grid points (is[q], j, k), q < n, into out[q]: the same values as at_grid, for
+    // the scattered points of one row a surface needs (one dispatch per row, not per point).
+    void at_points(const std::uint32_t* is, std::size_t n, std::size_t j, std::size_t k, Vec3* out) const;
+
     // Trilinear interpolation of the grid gradients at a physical position (clamped to the grid).
     // Uncached: for random access. Hot loops use GradientCache.
     Vec3 interpolate(const Vec3& position) const;

@@ -37,7 +37,7 @@ struct MarchingCubesStats {
     double triangles_seconds = 0;  // triangle indices (and any fallback normals)
     double total_seconds = 0;
     std::size_t gradient_points = 0;       // grid points whose gradient was computed
-    std::size_t gradient_cache_bytes = 0;  // sum over slabs of each slab's peak cache size
+    std::size_t gradient_cache_bytes = 0;  // sum over workers of their gradient planes' peak size
     std::size_t vertices = 0, triangles = 0;
     std::size_t interior_vertices = 0;   // MC33-style vertices inside a cell (not on an edge)
     std::size_t tunnels = 0;             // cells whose interior test joined two contours by a tube
