@@ -49,6 +49,12 @@ std::uint64_t mesh_hash(const TriangleMesh& m) {
     return h;
 }
 
+long minor_faults() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_minflt;
+}
+
 double cpu_seconds() {
     timespec ts{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -101,6 +107,7 @@ int main(int argc, char** argv) {
         for (int r = 0; r < repeat; ++r) {
             Timer t;
             const double cpu0 = cpu_seconds();
+            const long faults0 = minor_faults();
             const GradientField field(v, make_filter(parse_filter(filter)));
             const double field_s = t.seconds();
             MarchingCubesOptions opt;
@@ -108,6 +115,7 @@ int main(int argc, char** argv) {
             MarchingCubesStats st;
             TriangleMesh mesh = marching_cubes(v, iso, field, opt, &st);
             const double cpu = cpu_seconds() - cpu0;
+            const long faults = minor_faults() - faults0;
             const std::size_t mesh_bytes = mesh.positions.size() * sizeof(Vec3f) * 2 + mesh.indices.size() * 4;
             const std::size_t peak = (status_kb("VmHWM:") - base_kb) * 1024;
             std::cout << "{\"tool\": \"isokit\", \"filter\": \"" << filter << "\", \"threads\": " << threads
@@ -121,8 +129,8 @@ int main(int argc, char** argv) {
                       << ", \"gradient_cache_bytes\": " << st.gradient_cache_bytes
                       << ", \"interior_vertices\": " << st.interior_vertices << ", \"tunnels\": " << st.tunnels
                       << ", \"volume_bytes\": " << v.byte_size() << ", \"mesh_bytes\": " << mesh_bytes
-                      << ", \"peak_bytes\": " << peak << ", \"mesh_hash\": \"" << std::hex << mesh_hash(mesh)
-                      << std::dec << "\"}" << std::endl;
+                      << ", \"peak_bytes\": " << peak << ", \"page_faults\": " << faults << ", \"mesh_hash\": \""
+                      << std::hex << mesh_hash(mesh) << std::dec << "\"}" << std::endl;
         }
         return 0;
     } catch (const std::exception& e) {

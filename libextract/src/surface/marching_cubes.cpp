@@ -56,18 +56,34 @@ struct EdgeCornerTable {
 constexpr EdgeCornerTable kEdgeCorners{};
 
 // Sizes an output array. First-touch page faults are a large share of the run time on virtual
-// machines (about 10 us per 4 KiB page here), so the array asks for huge pages where it spans
-// one, and all workers fault its pages in (one byte a page) before the value-initialising resize,
-// which then only writes. Touching the reserved bytes early is fine: no object lives there yet.
+// machines (about 10 us per 4 KiB page here, far more under load), so the array lives on huge
+// pages, and all workers fault its pages in (one byte a page) before the value-initialising
+// resize, which then only writes. Touching the reserved bytes early is fine: no object lives there.
+// glibc serves a large block from a mapping of its own, the data 16 bytes after its start, and
+// Linux places an anonymous mapping whose length is a multiple of 2 MiB on a 2 MiB boundary: so
+// the capacity is chosen to make the mapping such a multiple (the spare end is never touched).
+// Where that does not hold (other allocators, kernels), the advice covers the huge pages inside
+// the block, as it always did.
 template <class V>
 void allocate(V& v, std::size_t n) {
-    v.reserve(n);
-    const std::size_t bytes = n * sizeof(typename V::value_type);
+    using T = typename V::value_type;
+    const std::size_t bytes = n * sizeof(T);
 #ifdef __linux__
-    constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(v.data()) + bytes) & ~(kHuge - 1);
+    constexpr std::size_t kHuge = std::size_t(2) << 20, kHeader = 16;
+    constexpr int kMadvCollapse = 25;      // Linux >= 6.1 (MADV_COLLAPSE; older kernels refuse it)
+    const bool huge = bytes >= kHuge / 2;  // worth a huge page (at most 1 MiB spare)
+    if (huge) v.reserve((((bytes + 2 * kHeader + kHuge - 1) & ~(kHuge - 1)) - 2 * kHeader) / sizeof(T));
+    else v.reserve(n);
+    const std::uintptr_t data = reinterpret_cast<std::uintptr_t>(v.data());
+    const bool whole = huge && data % kHuge == kHeader;  // its mapping starts on a boundary
+    const std::uintptr_t begin = whole ? data - kHeader : (data + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t end = (data + v.capacity() * sizeof(T) + (whole ? kHuge - 1 : 0)) & ~(kHuge - 1);
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+    // malloc wrote the block's header before the advice, so the first 2 MiB would fault page by
+    // page; collapsing it into a huge page now costs less than those 512 faults.
+    if (whole) madvise(reinterpret_cast<void*>(begin), kHuge, kMadvCollapse);
+#else
+    v.reserve(n);
 #endif
     constexpr std::size_t kChunk = std::size_t(1) << 20;
     if (bytes >= 2 * kChunk) {
@@ -98,7 +114,8 @@ public:
           nx_(view.dims[0]),
           ny_(view.dims[1]),
           nz_(view.dims[2]),
-          rows_(ny_ * nz_) {
+          rows_() {
+        allocate(rows_, ny_ * nz_);
         for (int cs = 0; cs < 256; ++cs)
             needs_values_[cs] =
                 table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].cycle_count >= 2;
