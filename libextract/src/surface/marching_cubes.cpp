@@ -347,6 +347,7 @@ private:
         cg.lo.resize(last - k0 + 1);
         cg.first.resize(last - k0 + 1);
         std::size_t total = 0;
+        std::int64_t col_lo = std::int64_t(nx_), col_hi = -1;
         for (std::size_t k = k0; k <= last; ++k) {
             const EdgeRow& r = row(j, k);
             std::int64_t lo = std::int64_t(nx_), hi = -1;
@@ -362,12 +363,26 @@ private:
             }
             if (k > k0 && row(j, k - 1).cz) add(span_of({&row(j, k - 1), &r}, nx_));
             if (lo > hi) lo = 0, hi = -1;
+            col_lo = std::min(col_lo, lo);
+            col_hi = std::max(col_hi, hi);
             cg.lo[k - k0] = lo;
             cg.first[k - k0] = total;
             total += std::size_t(hi - lo + 1);
         }
         cg.place.assign(total, ColumnGradients::kNone);
         for (auto& g : cg.g) g.clear();
+        // The column's points read voxel rows up to j + M/2, touched here for the first time in the
+        // sweep: ask for them all at once (7 taps: M/2 = 3) rather than miss on each in turn.
+        constexpr std::size_t kAhead = 3, kLine = 64 / sizeof(T);
+        if (j + kAhead < ny_ && col_lo <= col_hi) {
+            const std::size_t x0 = std::size_t(std::max<std::int64_t>(0, col_lo - std::int64_t(kAhead)));
+            const std::size_t x1 = std::min(nx_ - 1, std::size_t(col_hi) + kAhead);
+            for (std::size_t k = k0 >= kAhead ? k0 - kAhead : 0; k <= std::min(nz_ - 1, last + kAhead); ++k) {
+                const T* p = row_ptr(j + kAhead, k);
+                for (std::size_t x = x0; x <= x1; x += kLine) __builtin_prefetch(p + x);
+                __builtin_prefetch(p + x1);
+            }
+        }
     }
 
     // Index in cg.g[f] of the gradients of grid point (i, cg.j, k), computed on first use.

@@ -1,6 +1,7 @@
 #include "isokit/surface/triangle_cells.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -56,11 +57,11 @@ TriangleMesh keep_masked_cells(const TriangleMesh& mesh, const Volume& volume, c
 }
 
 std::vector<float> cell_value_spread(const TriangleMesh& mesh, const Volume& volume) {
-    // Each triangle's spread in parallel, then a serial max into its vertices: the same result for
-    // any thread count.
-    std::vector<float> per_triangle(mesh.triangle_count());
+    // Each triangle's spread goes straight into its vertices, in parallel: a maximum does not
+    // depend on the order it is taken in, so the result is the same for any thread count.
+    std::vector<float> spread(mesh.vertex_count(), 0.0f);
     visit(volume, [&](auto view) {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, per_triangle.size(), 4096), [&](const auto& range) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangle_count(), 4096), [&](const auto& range) {
             for (std::size_t t = range.begin(); t != range.end(); ++t) {
                 const Dims c = triangle_cell(volume, mesh, t);
                 double lo = view.value(c[0], c[1], c[2]), hi = lo;
@@ -72,16 +73,15 @@ std::vector<float> cell_value_spread(const TriangleMesh& mesh, const Volume& vol
                     lo = std::min(lo, value);
                     hi = std::max(hi, value);
                 }
-                per_triangle[t] = static_cast<float>(hi - lo);
+                const float s = static_cast<float>(hi - lo);
+                for (int q = 0; q < 3; ++q) {
+                    std::atomic_ref<float> slot(spread[mesh.indices[3 * t + q]]);
+                    float old = slot.load(std::memory_order_relaxed);
+                    while (s > old && !slot.compare_exchange_weak(old, s, std::memory_order_relaxed)) {}
+                }
             }
         });
     });
-    std::vector<float> spread(mesh.vertex_count(), 0.0f);
-    for (std::size_t t = 0; t < per_triangle.size(); ++t)
-        for (int k = 0; k < 3; ++k) {
-            float& slot = spread[mesh.indices[3 * t + k]];
-            slot = std::max(slot, per_triangle[t]);
-        }
     return spread;
 }
 
