@@ -80,8 +80,10 @@ void allocate(V& v, std::size_t n) {
     const std::uintptr_t end = (data + v.capacity() * sizeof(T) + (whole ? kHuge - 1 : 0)) & ~(kHuge - 1);
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
     // malloc wrote the block's header before the advice, so the first 2 MiB would fault page by
-    // page; collapsing it into a huge page now costs less than those 512 faults.
-    if (whole) madvise(reinterpret_cast<void*>(begin), kHuge, kMadvCollapse);
+    // page. For arrays of a few huge pages, collapsing it into a huge page now costs less than
+    // those 512 faults (torus output: allocation 96 -> 17 ms under load); for larger ones it
+    // measured slower than the faults (ML 512^3: 0.14-0.25 s -> 0.55-0.77 s), so they keep them.
+    if (whole && bytes <= 4 * kHuge) madvise(reinterpret_cast<void*>(begin), kHuge, kMadvCollapse);
 #else
     v.reserve(n);
 #endif
