@@ -9,6 +9,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -33,6 +34,25 @@ std::size_t status_kb(const char* key) {
     while (std::getline(in, line))
         if (line.rfind(key, 0) == 0) return std::strtoull(line.c_str() + std::strlen(key), nullptr, 10);
     return 0;
+}
+
+// FNV-1a of the mesh arrays: equal across builds and thread counts exactly when the bytes are.
+std::uint64_t mesh_hash(const TriangleMesh& m) {
+    std::uint64_t h = 1469598103934665603ull;
+    auto eat = [&](const void* data, std::size_t bytes) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t q = 0; q < bytes; ++q) h = (h ^ b[q]) * 1099511628211ull;
+    };
+    eat(m.positions.data(), m.positions.size() * sizeof(Vec3f));
+    eat(m.normals.data(), m.normals.size() * sizeof(Vec3f));
+    eat(m.indices.data(), m.indices.size() * sizeof(std::uint32_t));
+    return h;
+}
+
+long minor_faults() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_minflt;
 }
 
 double cpu_seconds() {
@@ -87,6 +107,7 @@ int main(int argc, char** argv) {
         for (int r = 0; r < repeat; ++r) {
             Timer t;
             const double cpu0 = cpu_seconds();
+            const long faults0 = minor_faults();
             const GradientField field(v, make_filter(parse_filter(filter)));
             const double field_s = t.seconds();
             MarchingCubesOptions opt;
@@ -94,6 +115,7 @@ int main(int argc, char** argv) {
             MarchingCubesStats st;
             TriangleMesh mesh = marching_cubes(v, iso, field, opt, &st);
             const double cpu = cpu_seconds() - cpu0;
+            const long faults = minor_faults() - faults0;
             const std::size_t mesh_bytes = mesh.positions.size() * sizeof(Vec3f) * 2 + mesh.indices.size() * 4;
             const std::size_t peak = (status_kb("VmHWM:") - base_kb) * 1024;
             std::cout << "{\"tool\": \"isokit\", \"filter\": \"" << filter << "\", \"threads\": " << threads
@@ -107,7 +129,8 @@ int main(int argc, char** argv) {
                       << ", \"gradient_cache_bytes\": " << st.gradient_cache_bytes
                       << ", \"interior_vertices\": " << st.interior_vertices << ", \"tunnels\": " << st.tunnels
                       << ", \"volume_bytes\": " << v.byte_size() << ", \"mesh_bytes\": " << mesh_bytes
-                      << ", \"peak_bytes\": " << peak << "}" << std::endl;
+                      << ", \"peak_bytes\": " << peak << ", \"page_faults\": " << faults << ", \"mesh_hash\": \""
+                      << std::hex << mesh_hash(mesh) << std::dec << "\"}" << std::endl;
         }
         return 0;
     } catch (const std::exception& e) {
