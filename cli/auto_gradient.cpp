@@ -37,7 +37,9 @@ VolumeInput read_volume_input(const VolumeOptions& volume, const std::optional<d
     VolumeInput in{load_volume(volume), 0, 0};
     in.iso = resolve_iso(iso, in.loaded);
     progress.end_stage();
-    check_iso_in_range(in.loaded.volume, in.iso, if_empty);  // also refuses NaN/Inf voxels
+    // The one pass over the voxels before extraction: range and NaN/Inf check together, counted
+    // in read_seconds; nothing later repeats it.
+    check_iso_in_range(in.loaded.volume, in.iso, if_empty);
     in.read_seconds = t.seconds();
     return in;
 }

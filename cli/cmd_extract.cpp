@@ -1,5 +1,7 @@
 // isokit extract VOLUME --iso V[,V2,...] -o OUT: marching cubes with normals from the chosen gradient
 // filter, exported as PLY or a glTF/GLB scene (one named mesh per iso value).
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <memory>
 
@@ -38,6 +40,14 @@ struct Surface {
     std::size_t components_before = 0, components_after = 0;
     std::string output;
 };
+
+// Minor + major page faults of the process so far (getrusage): on virtual machines each costs
+// about 10 us, so a regression in how memory is touched shows up here before it shows in seconds.
+long page_faults() {
+    struct rusage u {};
+    if (::getrusage(RUSAGE_SELF, &u) != 0) return -1;
+    return u.ru_minflt + u.ru_majflt;
+}
 
 // The file of surface k: OUT with its printf-style %d replaced by k, or OUT itself.
 std::string output_of(const std::string& pattern, std::size_t k) {
@@ -177,6 +187,7 @@ void run_extract(const ExtractOptions& o) {
         j["normals_seconds"] = sum.normals_seconds;
         j["write_seconds"] = write_seconds;
         j["total_seconds"] = total.seconds();
+        j["page_faults"] = page_faults();
         j["gradient_points"] = sum.gradient_points;
         if (!o.decimate.faces.empty()) {
             j["fine_triangles"] = fine_triangles;

@@ -1,7 +1,10 @@
 // The isokit command: wires readers, gradient filters, extraction and export together; it holds no
 // algorithm. Exit codes: 0 success, 1 bad data or failure (isokit::Error or anything else), 2 bad
 // usage (CLI11's message). It never lets an exception escape.
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
+#include <csignal>
 
 #include <cstdio>
 #include <exception>
@@ -20,7 +23,22 @@ int fail(const char* message) {
     return 1;
 }
 
+// Volume files are memory-mapped (isokit::ReadOptions::map). The readers check the size once the
+// pages are in, but a file truncated by another program later still loses its pages, and touching
+// one raises SIGBUS. That is reported as an error like any other bad input: a message and exit 1,
+// no output renamed into place (an unfinished temporary file may remain beside it).
+void on_lost_mapping(int) {
+    static const char message[] =
+        "isokit: error: an input file shrank or became unreadable while isokit was using it (another program "
+        "truncated or replaced it); no output was completed\n";
+    [[maybe_unused]] const auto n = ::write(STDERR_FILENO, message, sizeof message - 1);
+    ::_exit(1);
+}
+
 int run(int argc, char** argv) {
+    struct sigaction bus {};
+    bus.sa_handler = on_lost_mapping;
+    ::sigaction(SIGBUS, &bus, nullptr);
     using namespace isokit::cli;
     CLI::App app{"isokit: iso-surfaces from volume data, with normals from Goss's adjustable gradient filter",
                  "isokit"};

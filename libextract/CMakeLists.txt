@@ -18,10 +18,13 @@ isokit_module(core
   src/mesh.cpp
   src/otsu_threshold.cpp
   src/mesh_components.cpp
+  src/uninitialized_buffer.cpp
   src/volume.cpp
   src/world_frame.cpp)
 configure_file(include/isokit/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/isokit/version.hpp @ONLY)
 target_include_directories(isokit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+find_package(TBB REQUIRED)
+target_link_libraries(isokit_core PRIVATE TBB::tbb)  # value_range's parallel pass
 
 find_package(ZLIB REQUIRED)
 isokit_module(io
@@ -43,7 +46,7 @@ isokit_module(io
   src/io/text_fields.cpp
   src/io/text_voxels.cpp
   src/io/voxel_data.cpp)
-target_link_libraries(isokit_io PUBLIC isokit::core PRIVATE ZLIB::ZLIB)
+target_link_libraries(isokit_io PUBLIC isokit::core PRIVATE ZLIB::ZLIB TBB::tbb)
 
 isokit_module(gradient
   src/gradient/auto_filter.cpp
@@ -57,7 +60,6 @@ isokit_module(gradient
   src/gradient/noise_estimate.cpp)
 target_link_libraries(isokit_gradient PUBLIC isokit::core)
 
-find_package(TBB REQUIRED)
 isokit_module(surface
   src/surface/case_table.cpp
   src/surface/dividing_cubes.cpp

@@ -284,6 +284,7 @@ py::object read_volume_py(const std::string& path, const std::optional<std::arra
     const Vec3 sp = v.spacing, origin = v.origin;
     const Mat3 dir = v.directions;
     const std::string space = v.space, unit = v.unit, source = v.source;
+    const bool read_only = v.external != nullptr;
     auto* owned = new Volume(std::move(v));
     py::capsule free_it(owned, [](void* p) { delete static_cast<Volume*>(p); });
     static const char* formats[] = {"u1", "i1", "<u2", "<i2", "<u4", "<i4", "<f4", "<f8"};
@@ -292,6 +293,9 @@ py::object read_volume_py(const std::string& path, const std::optional<std::arra
     const std::vector<py::ssize_t> shape{py::ssize_t(d[2]), py::ssize_t(d[1]), py::ssize_t(d[0])};
     const std::vector<py::ssize_t> strides{py::ssize_t(d[0] * d[1]) * item, py::ssize_t(d[0]) * item, item};
     py::array array(dtype, shape, strides, static_cast<const Volume*>(owned)->data(), free_it);
+    // Voxels a reader produced are a read-only mapping of the file (or its buffer, treated alike):
+    // writing through numpy would fault, so the array says so; copy() gives a writable one.
+    if (read_only) array.attr("flags").attr("writeable") = false;
     // directions in array-axis order on both sides: row r = world axis 2 - r, column c = index axis 2 - c.
     py::array_t<double> directions({3, 3});
     auto m = directions.mutable_unchecked<2>();
@@ -452,7 +456,8 @@ trilinear surface. level, spacing, gradient and threads as for marching_cubes.)"
           py::arg("header_bytes") = 0,
           R"(Reads NRRD, MetaImage, NIfTI-1, a raw file (dims and type given) or a sample spec
 ("sample:torus:256x256x256"). Returns a namespace with `array` (C-order (nz, ny, nx), the stored
-voxels without a copy), `spacing`, `origin` and `directions` (3x3, column c = unit world direction
+voxels without a copy: a read-only view of the mapped file or of the reader's buffer; copy() to
+modify), `spacing`, `origin` and `directions` (3x3, column c = unit world direction
 of array axis c) in array-axis order (z, y, x), `space` ("LPS", "RAS", ""), `unit`, `scale` and
 `offset` (value = scale * stored + offset), `source`, `iso` (a sample's natural iso value, else
 None) and `notes` (what the reader dropped or ignored). Raw files: dims (nx, ny, nz), type ("u16",

@@ -24,6 +24,7 @@ function(isokit_test name)
 endfunction()
 
 isokit_test(io
+  mapped_read_test.cpp
   metaimage_reader_test.cpp
   nifti_reader_test.cpp
   nrrd_reader_test.cpp
@@ -33,7 +34,7 @@ isokit_test(io
   real_samples_test.cpp
   teem_files_test.cpp
   test_regression_fuzz.cpp
-  LIBS isokit::io isokit::samples)
+  LIBS isokit::io isokit::samples TBB::tbb)
 isokit_test(samples
   test_analytic_gradients.cpp
   test_noise.cpp

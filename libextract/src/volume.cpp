@@ -1,7 +1,10 @@
 #include "isokit/volume.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -100,7 +103,7 @@ void validate_geometry(const Dims& dims, const Vec3& spacing, std::string_view w
     }
 }
 
-Volume make_volume(Dims dims, VoxelType type, std::string_view what, std::size_t max_bytes) {
+std::size_t check_voxel_budget(Dims dims, VoxelType type, std::string_view what, std::size_t max_bytes) {
     validate_geometry(dims, {1, 1, 1}, what);
     const std::size_t count = dims[0] * dims[1] * dims[2];
     const std::size_t size = type_size(type);
@@ -114,6 +117,12 @@ Volume make_volume(Dims dims, VoxelType type, std::string_view what, std::size_t
           << (machine_limit ? " (this machine's memory; --max-memory sets the limit)" : " (--max-memory)");
         throw Error(m.str());
     }
+    return count * size;
+}
+
+Volume make_volume(Dims dims, VoxelType type, std::string_view what, std::size_t max_bytes) {
+    check_voxel_budget(dims, type, what, max_bytes);
+    const std::size_t count = dims[0] * dims[1] * dims[2];
     Volume v;
     v.dims = dims;
     switch (type) {
@@ -169,42 +178,107 @@ template Volume external_volume(const std::int32_t*, Dims, std::shared_ptr<const
 template Volume external_volume(const float*, Dims, std::shared_ptr<const void>, std::string_view);
 template Volume external_volume(const double*, Dims, std::shared_ptr<const void>, std::string_view);
 
-namespace {
-template <class T>
-void check_finite_typed(const VolumeView<T>& view, std::string_view what) {
-    if constexpr (std::is_floating_point_v<T>) {
-        const std::size_t n = view.dims[0] * view.dims[1] * view.dims[2];
-        for (std::size_t idx = 0; idx < n; ++idx) {
-            if (!std::isfinite(view.data[idx])) {
-                const std::size_t i = idx % view.dims[0], j = (idx / view.dims[0]) % view.dims[1],
-                                  k = idx / (view.dims[0] * view.dims[1]);
-                std::ostringstream m;
-                m << what << ": voxel (" << i << ", " << j << ", " << k << ") is " << view.data[idx]
-                  << "; isokit needs finite values (replace NaN/Inf before extracting)";
-                throw Error(m.str());
-            }
-        }
+Volume external_volume(VoxelType type, const void* data, Dims dims, std::shared_ptr<const void> owner,
+                       std::string_view what) {
+    switch (type) {
+        case VoxelType::u8:
+            return external_volume(static_cast<const std::uint8_t*>(data), dims, std::move(owner), what);
+        case VoxelType::i8:
+            return external_volume(static_cast<const std::int8_t*>(data), dims, std::move(owner), what);
+        case VoxelType::u16:
+            return external_volume(static_cast<const std::uint16_t*>(data), dims, std::move(owner), what);
+        case VoxelType::i16:
+            return external_volume(static_cast<const std::int16_t*>(data), dims, std::move(owner), what);
+        case VoxelType::u32:
+            return external_volume(static_cast<const std::uint32_t*>(data), dims, std::move(owner), what);
+        case VoxelType::i32:
+            return external_volume(static_cast<const std::int32_t*>(data), dims, std::move(owner), what);
+        case VoxelType::f32:
+            return external_volume(static_cast<const float*>(data), dims, std::move(owner), what);
+        case VoxelType::f64:
+            return external_volume(static_cast<const double*>(data), dims, std::move(owner), what);
     }
+    throw Error(std::string(what) + ": unknown voxel type");
 }
+
+namespace {
+
+// The first non-finite voxel in index order (the message names it); only called once one is known
+// to exist, so its serial scan costs nothing on good data.
+template <class T>
+[[noreturn]] void throw_first_non_finite(const VolumeView<T>& view, std::string_view what) {
+    const std::size_t n = view.dims[0] * view.dims[1] * view.dims[2];
+    std::size_t idx = 0;
+    while (idx + 1 < n && std::isfinite(view.data[idx])) ++idx;
+    const std::size_t i = idx % view.dims[0], j = (idx / view.dims[0]) % view.dims[1],
+                      k = idx / (view.dims[0] * view.dims[1]);
+    std::ostringstream m;
+    m << what << ": voxel (" << i << ", " << j << ", " << k << ") is " << view.data[idx]
+      << "; isokit needs finite values (replace NaN/Inf before extracting)";
+    throw Error(m.str());
+}
+
+template <class T>
+struct StoredRange {
+    T lo, hi;
+    bool finite;
+};
+
+// Min, max and finiteness of data[begin, end) in one sweep. Independent lanes let the compiler
+// vectorise without reassociating floats; x - x is 0 for every finite float and NaN for NaN and
+// Inf, so one accumulated flag catches both without a branch (NaN never wins a comparison).
+template <class T>
+StoredRange<T> stored_range(const T* data, std::size_t begin, std::size_t end) {
+    constexpr std::size_t kLanes = 16;
+    T lo[kLanes], hi[kLanes], flag[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) lo[l] = hi[l] = data[begin], flag[l] = 0;
+    auto step = [&](std::size_t l, T x) {
+        lo[l] = x < lo[l] ? x : lo[l];
+        hi[l] = x > hi[l] ? x : hi[l];
+        if constexpr (std::is_floating_point_v<T>) flag[l] += x - x;
+    };
+    std::size_t idx = begin;
+    for (; idx + kLanes <= end; idx += kLanes)
+        for (std::size_t l = 0; l < kLanes; ++l) step(l, data[idx + l]);
+    for (std::size_t l = 0; idx < end; ++idx, ++l) step(l, data[idx]);
+    StoredRange<T> r{lo[0], hi[0], true};
+    for (std::size_t l = 0; l < kLanes; ++l) {
+        r.lo = lo[l] < r.lo ? lo[l] : r.lo;
+        r.hi = hi[l] > r.hi ? hi[l] : r.hi;
+        r.finite = r.finite && flag[l] == 0;
+    }
+    return r;
+}
+
+// The sweep in parallel over blocks of the voxel array; min and max do not depend on how the
+// blocks are split, so neither does the result.
+template <class T>
+StoredRange<T> parallel_stored_range(const VolumeView<T>& view) {
+    const std::size_t n = view.dims[0] * view.dims[1] * view.dims[2];
+    constexpr std::size_t kBlock = std::size_t(1) << 16;
+    if (n <= kBlock) return stored_range(view.data, 0, n);
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, (n + kBlock - 1) / kBlock), stored_range(view.data, 0, 1),
+        [&](const tbb::blocked_range<std::size_t>& r, StoredRange<T> acc) {
+            const StoredRange<T> b = stored_range(view.data, r.begin() * kBlock, std::min(n, r.end() * kBlock));
+            return StoredRange<T>{b.lo < acc.lo ? b.lo : acc.lo, b.hi > acc.hi ? b.hi : acc.hi, acc.finite && b.finite};
+        },
+        [](const StoredRange<T>& a, const StoredRange<T>& b) {
+            return StoredRange<T>{b.lo < a.lo ? b.lo : a.lo, b.hi > a.hi ? b.hi : a.hi, a.finite && b.finite};
+        });
+}
+
 }  // namespace
 
-void check_finite(const Volume& v, std::string_view what) {
-    visit(v, [&](auto view) { check_finite_typed(view, what); });
-}
+void check_finite(const Volume& v, std::string_view what) { (void)value_range(v, what); }
 
 std::array<double, 2> value_range(const Volume& v, std::string_view what) {
-    check_finite(v, what);
     return visit(v, [&](auto view) {
-        using T = std::remove_cv_t<std::remove_reference_t<decltype(*view.data)>>;
-        const std::size_t n = view.dims[0] * view.dims[1] * view.dims[2];
-        if (n == 0) return std::array<double, 2>{0, 0};
-        T lo = view.data[0], hi = view.data[0];
-        for (std::size_t idx = 1; idx < n; ++idx) {
-            lo = view.data[idx] < lo ? view.data[idx] : lo;
-            hi = view.data[idx] > hi ? view.data[idx] : hi;
-        }
-        double a = view.scale * static_cast<double>(lo) + view.offset;
-        double b = view.scale * static_cast<double>(hi) + view.offset;
+        if (v.voxel_count() == 0) return std::array<double, 2>{0, 0};
+        const auto r = parallel_stored_range(view);
+        if (!r.finite) throw_first_non_finite(view, what);
+        double a = view.scale * static_cast<double>(r.lo) + view.offset;
+        double b = view.scale * static_cast<double>(r.hi) + view.offset;
         if (a > b) std::swap(a, b);
         return std::array<double, 2>{a, b};
     });

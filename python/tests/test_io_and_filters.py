@@ -34,6 +34,10 @@ def test_read_nrrd_in_array_axis_order():
     sizes = [int(s) for s in nrrd_header(path)["sizes"].split()]
     assert v.array.shape == tuple(reversed(sizes))  # (nz, ny, nx)
     assert v.array.flags.c_contiguous and not v.array.flags.owndata  # the volume's own voxels
+    assert not v.array.flags.writeable  # a read-only view of the mapped file
+    with pytest.raises(ValueError, match="read-only"):
+        v.array[0, 0, 0] = 0  # numpy refuses instead of faulting on the mapping
+    assert v.array.copy().flags.writeable
     assert len(v.spacing) == 3 and len(v.origin) == 3 and v.directions.shape == (3, 3)
     assert v.source == path
 

@@ -82,7 +82,10 @@ void check_volume(const Volume& v) {
         if (!(std::isfinite(v.spacing[a]) && v.spacing[a] > 0)) fail("volume with non-positive or non-finite spacing");
         if (!std::isfinite(v.origin[a])) fail("volume with a non-finite origin");
     }
-    const std::size_t stored = std::visit([](const auto& vec) { return vec.size(); }, v.voxels);
+    // Readers hand out volumes over their own buffer or a mapping of the file (Volume::external),
+    // samples own a vector.
+    const std::size_t stored =
+        v.external ? v.voxel_count() : std::visit([](const auto& vec) { return vec.size(); }, v.voxels);
     if (stored != v.dims[0] * v.dims[1] * v.dims[2]) fail("voxel storage does not match the dims");
     if (stored * type_size(v.type()) > max_bytes) fail("reader allocated beyond ReadOptions::max_bytes");
     if (!std::isfinite(v.scale) || !std::isfinite(v.offset)) fail("non-finite value scale/offset");

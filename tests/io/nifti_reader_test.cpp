@@ -151,7 +151,7 @@ TEST_CASE("NIfTI-1 scl_slope and scl_inter apply through Volume::value, slope 0 
     Volume v = read_nifti(dir.file("scaled.nii"));
     CHECK(v.scale == 0.5);
     CHECK(v.offset == -3);
-    CHECK(std::get<std::vector<std::int16_t>>(v.voxels)[11] == 600);  // stored values are untouched
+    CHECK(view_of<std::int16_t>(v).data[11] == 600);  // stored values are untouched
     CHECK(v.value(2, 1, 1) == 0.5 * 600 - 3);
     CHECK(value_range(v) == std::array<double, 2>{-253, 297});
     h.scl_slope = -2;  // a negative slope flips the range

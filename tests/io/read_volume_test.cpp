@@ -34,7 +34,8 @@ TEST_CASE("read_volume dispatches by extension, then by content", "[dispatch]") 
     const Volume single = read_volume(dir.file("anatomical.img")), paired = read_volume(dir.file("pair.img"));
     CHECK(paired.dims == Dims{33, 41, 25});
     CHECK(paired.source == dir.file("pair.hdr"));
-    CHECK(paired.voxels == single.voxels);
+    REQUIRE(paired.type() == single.type());
+    CHECK(test::bytes_of(paired.data(), paired.byte_size()) == test::bytes_of(single.data(), single.byte_size()));
     CHECK(paired.spacing == single.spacing);
     write_file(dir.file("mystery.bin"), "no format at all");
     require_error([&] { read_volume(dir.file("mystery.bin")); }, {"mystery.bin", "unknown volume format"});

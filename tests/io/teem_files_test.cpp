@@ -20,8 +20,8 @@ void check_geometry(const Volume& v, VoxelType type) {
 TEST_CASE("teem's gzip big-endian float NRRD", "[nrrd][teem]") {
     const Volume v = read_volume(fixture("teem_f32_gz_be.nrrd"));
     check_geometry(v, VoxelType::f32);
-    const auto& f = std::get<std::vector<float>>(v.voxels);
-    for (std::size_t i = 0; i < f.size(); ++i) CHECK(f[i] == static_cast<float>(i) * 0.5f - 7);
+    const float* f = view_of<float>(v).data;
+    for (std::size_t i = 0; i < v.voxel_count(); ++i) CHECK(f[i] == static_cast<float>(i) * 0.5f - 7);
 }
 
 TEST_CASE("teem's detached big-endian uint16 NRRD", "[nrrd][teem]") {
@@ -38,7 +38,7 @@ TEST_CASE("teem's detached big-endian uint16 NRRD", "[nrrd][teem]") {
 TEST_CASE("teem's attached signed char NRRD without endian field", "[nrrd][teem]") {
     const Volume v = read_volume(fixture("teem_i8_attached.nrrd"));
     check_geometry(v, VoxelType::i8);
-    const auto& c = std::get<std::vector<std::int8_t>>(v.voxels);
-    for (std::size_t i = 0; i < c.size(); ++i)
+    const std::int8_t* c = view_of<std::int8_t>(v).data;
+    for (std::size_t i = 0; i < v.voxel_count(); ++i)
         CHECK(static_cast<unsigned char>(c[i]) == static_cast<unsigned char>(i * 37 + 11));
 }

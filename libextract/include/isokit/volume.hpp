@@ -85,10 +85,11 @@ struct Volume {
     // Length unit of spacing and origin as the file declares it ("mm", "m", "um"); "" unknown.
     std::string unit;
     Storage voxels;
-    // Voxels in memory the volume does not own (a numpy array, a mapped file), or null. When set,
-    // `voxels` holds an empty vector of the stored type (so type() and visit() still dispatch) and
-    // view_of / visit / data() read the external memory, laid out as above (x fastest, no padding).
-    // The shared_ptr keeps the memory's owner alive as long as any copy of the volume.
+    // Voxels in memory held by a shared owner instead of `voxels`, or null: a numpy array, a
+    // read-only mapping of the volume file, or a reader's buffer (filled once, never zeroed). When
+    // set, `voxels` holds an empty vector of the stored type (so type() and visit() still dispatch)
+    // and view_of / visit / data() read the external memory, laid out as above (x fastest, no
+    // padding). The shared_ptr keeps the memory's owner alive as long as any copy of the volume.
     std::shared_ptr<const void> external;
     std::string source;  // file path or sample spec, for messages and export metadata
 
@@ -115,10 +116,17 @@ struct Volume {
 // (validate_geometry) and that `data` is non-null and aligned for T; throws Error naming `what`.
 template <class T>
 Volume external_volume(const T* data, Dims dims, std::shared_ptr<const void> owner, std::string_view what = "volume");
+// The same for a type known at run time (readers): `data` holds nx*ny*nz voxels of `type`.
+Volume external_volume(VoxelType type, const void* data, Dims dims, std::shared_ptr<const void> owner,
+                       std::string_view what = "volume");
 
 // Allocates a zero-filled volume. Checks that nx*ny*nz does not overflow and that the bytes fit in
 // `max_bytes` (0: the machine's physical memory) before allocating; throws Error naming `what`.
 Volume make_volume(Dims dims, VoxelType type, std::string_view what = "volume", std::size_t max_bytes = 0);
+
+// The checks of make_volume without the allocation: returns the voxels' bytes, or throws Error
+// naming `what` when nx*ny*nz overflows or the bytes exceed `max_bytes` (0: physical memory).
+std::size_t check_voxel_budget(Dims dims, VoxelType type, std::string_view what, std::size_t max_bytes = 0);
 
 // Checks dims and spacing: every dim >= 1, product without overflow, spacing finite and > 0.
 // Throws Error prefixed with `what` (usually the file name).
@@ -129,6 +137,8 @@ std::size_t physical_memory_bytes();
 
 // Min and max of the values (scale and offset applied). Throws Error naming `what` and the first
 // non-finite voxel (i, j, k) if a float volume holds NaN or Inf: isokit never extracts from those.
+// One parallel pass over the voxels (the finiteness check rides along); the result does not
+// depend on the thread count. Front ends call it once after reading and pass the range on.
 std::array<double, 2> value_range(const Volume& v, std::string_view what = "volume");
 
 // Throws Error naming the first NaN/Inf voxel; no-op for integer volumes.

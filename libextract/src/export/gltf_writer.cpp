@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "draco_encoder.hpp"
 #include "gltf.hpp"
@@ -33,14 +34,51 @@ constexpr int ARRAY_BUFFER = 34962, ELEMENT_ARRAY_BUFFER = 34963;
 constexpr int GL_LINEAR = 9729, GL_LINEAR_MIPMAP_LINEAR = 9987, GL_CLAMP_TO_EDGE = 33071;
 
 // Binary data of one glTF buffer; every piece starts 4-byte aligned as vertex attributes require.
+// Pieces are borrowed where the caller's arrays outlive the write (the mesh's positions and
+// indices) and kept alive here where they are made for the file (u16 indices, renormalised
+// vectors, compressed streams), so the arrays go to the file as they are, without a copy into
+// one big buffer: large writes, no fresh pages to fault in.
 struct Blob {
-    std::vector<std::uint8_t> bytes;
-    std::size_t add(const void* data, std::size_t size) {
-        const std::size_t at = bytes.size();
-        bytes.insert(bytes.end(), static_cast<const std::uint8_t*>(data),
-                     static_cast<const std::uint8_t*>(data) + size);
-        while (bytes.size() % 4) bytes.push_back(0);
+    struct Piece {
+        const std::uint8_t* data;
+        std::size_t size;
+    };
+    std::vector<Piece> pieces;
+    std::vector<std::shared_ptr<const void>> kept;
+    std::size_t size = 0;  // bytes with padding
+
+    // Borrows `data`: it must stay valid until the document is written.
+    std::size_t add(const void* data, std::size_t n) {
+        const std::size_t at = size;
+        pieces.push_back({static_cast<const std::uint8_t*>(data), n});
+        size += (n + 3) / 4 * 4;
         return at;
+    }
+    template <class T>
+    std::size_t keep(std::vector<T> v) {
+        auto owned = std::make_shared<const std::vector<T>>(std::move(v));
+        const std::size_t at = add(owned->data(), owned->size() * sizeof(T));
+        kept.push_back(std::move(owned));
+        return at;
+    }
+    bool empty() const { return size == 0; }
+    // Calls sink(data, n) for every piece and its zero padding, in order.
+    template <class Sink>
+    void each(Sink&& sink) const {
+        static const std::uint8_t zeros[4] = {};
+        for (const Piece& p : pieces) {
+            sink(p.data, p.size);
+            if (p.size % 4) sink(zeros, 4 - p.size % 4);
+        }
+    }
+    std::vector<std::uint8_t> flatten() const {
+        std::vector<std::uint8_t> out;
+        out.reserve(size);
+        each([&](const std::uint8_t* d, std::size_t n) { out.insert(out.end(), d, d + n); });
+        return out;
+    }
+    void write_to(AtomicFile& file) const {
+        each([&](const std::uint8_t* d, std::size_t n) { file.write(d, n); });
     }
 };
 
@@ -88,21 +126,39 @@ json extras(const std::vector<Part>& parts, const ExportOptions& o) {
 }
 
 // The spec requires unit NORMALs and unit TANGENT xyz; isokit's are unit to float precision
-// already, anything else is renormalised (not exact, but what every consumer would do) and a zero
-// vector is refused.
+// already, so they are written as they are, and only a set holding another length is copied and
+// renormalised (not exact, but what every consumer would do); a zero vector is refused. Returns
+// the copy, or nothing when `vectors` can be written as they are.
 template <class V>
-std::vector<V> unit_vectors(const std::string& path, const std::vector<V>& vectors, const char* what) {
-    std::vector<V> out(vectors);
-    for (std::size_t i = 0; i < out.size(); ++i) {
-        const Vec3 n{out[i][0], out[i][1], out[i][2]};
+std::optional<std::vector<V>> renormalized(const std::string& path, const std::vector<V>& vectors, const char* what) {
+    std::optional<std::vector<V>> out;
+    for (std::size_t i = 0; i < vectors.size(); ++i) {
+        const Vec3 n{vectors[i][0], vectors[i][1], vectors[i][2]};
         const double l = length(n);
         if (!(l > 0))
             throw Error(path + ": vertex " + std::to_string(i) + " has a zero " + what + "; glTF requires unit " +
                         what + "s");
-        if (std::abs(l - 1) > 1e-5)
-            for (int a = 0; a < 3; ++a) out[i][a] = static_cast<float>(n[a] / l);
+        if (std::abs(l - 1) > 1e-5) {
+            if (!out) out = vectors;
+            for (int a = 0; a < 3; ++a) (*out)[i][a] = static_cast<float>(n[a] / l);
+        }
     }
     return out;
+}
+
+// The vectors as written: renormalised where needed (kept by the caller in `copy`).
+template <class V>
+const std::vector<V>& unit_vectors(const std::string& path, const std::vector<V>& vectors, const char* what,
+                                   std::optional<std::vector<V>>& copy) {
+    copy = renormalized(path, vectors, what);
+    return copy ? *copy : vectors;
+}
+
+// The vectors as a copy to encode (meshopt quantises them anyway).
+template <class V>
+std::vector<V> unit_vectors(const std::string& path, const std::vector<V>& vectors, const char* what) {
+    auto copy = renormalized(path, vectors, what);
+    return copy ? std::move(*copy) : vectors;
 }
 
 void bounds(const std::vector<Vec3f>& p, json& accessor) {
@@ -153,8 +209,17 @@ struct Document {
         doc[array].push_back(std::move(item));
         return static_cast<int>(doc[array].size() - 1);
     }
+    // A view of `data` (borrowed: valid until the document is written).
     int view(const void* data, std::size_t size, std::optional<int> target) {
-        const std::size_t at = blob.add(data, size);
+        return view_at(blob.add(data, size), size, target);
+    }
+    // A view of a vector made for the file (kept by the blob).
+    template <class T>
+    int view_kept(std::vector<T> v, std::optional<int> target) {
+        const std::size_t size = v.size() * sizeof(T);
+        return view_at(blob.keep(std::move(v)), size, target);
+    }
+    int view_at(std::size_t at, std::size_t size, std::optional<int> target) {
         json v = {{"buffer", 0}, {"byteOffset", at}, {"byteLength", size}};
         if (target) v["target"] = *target;
         return push("bufferViews", v);
@@ -176,11 +241,12 @@ void build_plain(const std::string& path, const Part& part, Document& d, json& p
                 {"type", "VEC3"}};
     bounds(*g.positions, pos);
     attrs["POSITION"] = d.push("accessors", pos);
-    const auto normals = unit_vectors(path, *g.normals, "normal");
-    attrs["NORMAL"] = d.push("accessors", {{"bufferView", d.view(normals.data(), n * sizeof(Vec3f), ARRAY_BUFFER)},
-                                           {"componentType", GL_FLOAT},
-                                           {"count", n},
-                                           {"type", "VEC3"}});
+    std::optional<std::vector<Vec3f>> renormed;
+    const auto& normals = unit_vectors(path, *g.normals, "normal", renormed);
+    const int normal_view = renormed ? d.view_kept(std::move(*renormed), ARRAY_BUFFER)
+                                     : d.view(normals.data(), n * sizeof(Vec3f), ARRAY_BUFFER);
+    attrs["NORMAL"] =
+        d.push("accessors", {{"bufferView", normal_view}, {"componentType", GL_FLOAT}, {"count", n}, {"type", "VEC3"}});
     if (part.texcoords)
         attrs["TEXCOORD_0"] =
             d.push("accessors", {{"bufferView", d.view(part.texcoords->data(), n * sizeof(Vec2f), ARRAY_BUFFER)},
@@ -188,12 +254,12 @@ void build_plain(const std::string& path, const Part& part, Document& d, json& p
                                  {"count", n},
                                  {"type", "VEC2"}});
     if (part.tangents) {
-        const auto tangents = unit_vectors(path, *part.tangents, "tangent");
-        attrs["TANGENT"] =
-            d.push("accessors", {{"bufferView", d.view(tangents.data(), n * sizeof(Vec4f), ARRAY_BUFFER)},
-                                 {"componentType", GL_FLOAT},
-                                 {"count", n},
-                                 {"type", "VEC4"}});
+        std::optional<std::vector<Vec4f>> renormed_t;
+        const auto& tangents = unit_vectors(path, *part.tangents, "tangent", renormed_t);
+        const int tangent_view = renormed_t ? d.view_kept(std::move(*renormed_t), ARRAY_BUFFER)
+                                            : d.view(tangents.data(), n * sizeof(Vec4f), ARRAY_BUFFER);
+        attrs["TANGENT"] = d.push(
+            "accessors", {{"bufferView", tangent_view}, {"componentType", GL_FLOAT}, {"count", n}, {"type", "VEC4"}});
     }
     if (g.points()) return;
     // 65535 (0xFFFF) is the primitive-restart value glTF forbids in u16 index data.
@@ -201,8 +267,7 @@ void build_plain(const std::string& path, const Part& part, Document& d, json& p
     const auto& idx = *g.indices;
     int view;
     if (u16) {
-        std::vector<std::uint16_t> small(idx.begin(), idx.end());
-        view = d.view(small.data(), small.size() * 2, ELEMENT_ARRAY_BUFFER);
+        view = d.view_kept(std::vector<std::uint16_t>(idx.begin(), idx.end()), ELEMENT_ARRAY_BUFFER);
     } else {
         view = d.view(idx.data(), idx.size() * 4, ELEMENT_ARRAY_BUFFER);
     }
@@ -213,13 +278,14 @@ void build_plain(const std::string& path, const Part& part, Document& d, json& p
 }
 
 void build_draco(const std::string& path, const Part& part, const DracoOptions& o, Document& d, json& primitive) {
-    const auto normals = unit_vectors(path, *part.geometry.normals, "normal");
-    std::vector<Vec4f> tangents;
-    if (part.tangents) tangents = unit_vectors(path, *part.tangents, "tangent");
+    std::optional<std::vector<Vec3f>> renormed;
+    std::optional<std::vector<Vec4f>> renormed_t;
     GeometryView g = part.geometry;
-    g.normals = &normals;
-    const DracoPayload dp = encode_draco(path, g, part.texcoords, part.tangents ? &tangents : nullptr, o);
-    const int view = d.view(dp.bytes.data(), dp.bytes.size(), std::nullopt);
+    g.normals = &unit_vectors(path, *part.geometry.normals, "normal", renormed);
+    const std::vector<Vec4f>* tangents =
+        part.tangents ? &unit_vectors(path, *part.tangents, "tangent", renormed_t) : nullptr;
+    DracoPayload dp = encode_draco(path, g, part.texcoords, tangents, o);
+    const int view = d.view_kept(std::move(dp.bytes), std::nullopt);
     const std::size_t n = dp.decoded.mesh.positions.size();
     // The accessors describe the decoded data, which is what a loader sees.
     json& attrs = primitive["attributes"];
@@ -248,7 +314,7 @@ void build_draco(const std::string& path, const Part& part, const DracoOptions& 
 // fallback buffer (1).
 int meshopt_view(Document& d, const std::vector<std::uint8_t>& packed, std::size_t count, std::size_t stride,
                  const char* mode, const char* filter, int target) {
-    const std::size_t at = d.blob.add(packed.data(), packed.size());
+    const std::size_t at = d.blob.keep(packed);
     json ext = {{"buffer", 0},          {"byteOffset", at}, {"byteLength", packed.size()},
                 {"byteStride", stride}, {"count", count},   {"mode", mode}};
     if (filter) ext["filter"] = filter;
@@ -507,9 +573,9 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         doc["extensionsUsed"] = d.extensions;
         doc["extensionsRequired"] = d.extensions;
     }
-    const bool has_bin = !d.blob.bytes.empty();
+    const bool has_bin = !d.blob.empty();
     if (has_bin) {
-        doc["buffers"] = json::array({{{"byteLength", d.blob.bytes.size()}}});
+        doc["buffers"] = json::array({{{"byteLength", d.blob.size}}});
         if (o.meshopt.enabled && d.fallback > 0)
             doc["buffers"].push_back(
                 {{"byteLength", d.fallback}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
@@ -518,7 +584,7 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
     if (binary) {
         std::string head;
         const std::string text = padded(doc.dump(), ' ');
-        const std::uint64_t total = 12 + 8 + text.size() + (has_bin ? 8 + d.blob.bytes.size() : 0);
+        const std::uint64_t total = 12 + 8 + text.size() + (has_bin ? 8 + d.blob.size : 0);
         check_glb_size(path, total);
         put_u32(head, 0x46546C67);  // "glTF"
         put_u32(head, 2);
@@ -530,17 +596,17 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         file.write(text);
         if (has_bin) {
             std::string chunk;
-            put_u32(chunk, static_cast<std::uint32_t>(d.blob.bytes.size()));
+            put_u32(chunk, static_cast<std::uint32_t>(d.blob.size));
             put_u32(chunk, 0x004E4942);  // "BIN\0"
             file.write(chunk);
-            file.write(d.blob.bytes.data(), d.blob.bytes.size());
+            d.blob.write_to(file);
         }
         file.commit();
         return;
     }
     if (is_device(path)) {
         // No folder to put a .bin in beside a device: embed the buffer.
-        if (has_bin) doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(d.blob.bytes);
+        if (has_bin) doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(d.blob.flatten());
         write_file_atomically(path, doc.dump(2) + "\n");
         return;
     }
@@ -552,7 +618,7 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         bin.replace_extension(".bin");
         doc["buffers"][0]["uri"] = percent_encode(bin.filename().string());
         files.push_back(std::make_unique<AtomicFile>(bin.string()));
-        files.back()->write(d.blob.bytes.data(), d.blob.bytes.size());
+        d.blob.write_to(*files.back());
     }
     for (std::size_t k = 0; k < images.size(); ++k) {
         std::filesystem::path png = target;

@@ -1,5 +1,10 @@
 // PLY as Blender, MeshLab and OpenMesh read it: `float x y z nx ny nz` per vertex and
 // `list uchar uint vertex_indices` per face (Turk's original property names).
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cstring>
@@ -7,6 +12,7 @@
 #include <vector>
 
 #include "isokit/atomic_file.hpp"
+#include "isokit/uninitialized_buffer.hpp"
 #include "ply.hpp"
 
 namespace isokit {
@@ -50,20 +56,62 @@ std::string header(const GeometryView& g, const ExportOptions& o) {
     return h;
 }
 
-// Little-endian bytes of a 32-bit value whatever the host order.
-void put32(std::string& out, std::uint32_t v) {
-    if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap32(v);
-    char b[4];
-    std::memcpy(b, &v, 4);
-    out.append(b, 4);
-}
-void put_float(std::string& out, float f) { put32(out, std::bit_cast<std::uint32_t>(f)); }
-
 void put_text(std::string& out, float f) {
     char buf[32];
     // Shortest representation that reads back to the same float: ASCII round trips are exact.
     const auto r = std::to_chars(buf, buf + sizeof buf, f);
     out.append(buf, r.ptr);
+}
+
+// The binary body: vertex records (x y z nx ny nz, 24 bytes) then face records (count byte 3 and
+// three u32 indices, 13 bytes), little-endian. Records are interleaved, so the arrays cannot go to
+// the file as they are; they are packed block by block into two reused buffers, each block filled
+// on all cores while the previous one is being written: large writes, no per-record appends, and
+// a few huge-page faults for the buffers. The bytes depend on the record layout only.
+void write_binary_body(AtomicFile& file, const GeometryView& g) {
+    constexpr std::size_t kVertex = 24, kFace = 13, kBlockBytes = std::size_t(1) << 20, kTask = 1 << 12;
+    const std::size_t nv = g.vertex_count(), nt = g.triangle_count();
+    const std::size_t vblock = kBlockBytes / kVertex, fblock = kBlockBytes / kFace;
+    const std::size_t vblocks = (nv + vblock - 1) / vblock, blocks = vblocks + (nt + fblock - 1) / fblock;
+    if (blocks == 0) return;
+    const std::shared_ptr<void> memory = uninitialized_buffer(2 * kBlockBytes);
+    unsigned char* buffers[2] = {static_cast<unsigned char*>(memory.get()),
+                                 static_cast<unsigned char*>(memory.get()) + kBlockBytes};
+    const Vec3f* pos = g.positions->data();
+    const Vec3f* nor = g.normals->data();
+    const std::uint32_t* idx = g.points() ? nullptr : g.indices->data();
+    auto put = [](unsigned char* out, const void* src, std::size_t n) {
+        std::memcpy(out, src, n);
+        if constexpr (std::endian::native == std::endian::big)
+            for (std::size_t k = 0; k < n; k += 4) std::reverse(out + k, out + k + 4);
+    };
+    // Fills block b into `out`; returns its bytes.
+    auto fill = [&](std::size_t b, unsigned char* out) {
+        const bool faces = b >= vblocks;
+        const std::size_t first = faces ? (b - vblocks) * fblock : b * vblock;
+        const std::size_t count = faces ? std::min(nt - first, fblock) : std::min(nv - first, vblock);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kTask), [&](const auto& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                if (faces) {
+                    unsigned char* rec = out + i * kFace;
+                    rec[0] = 3;
+                    put(rec + 1, idx + 3 * (first + i), 12);
+                } else {
+                    unsigned char* rec = out + i * kVertex;
+                    put(rec, &pos[first + i], 12);
+                    put(rec + 12, &nor[first + i], 12);
+                }
+            }
+        });
+        return count * (faces ? kFace : kVertex);
+    };
+    std::size_t ready = fill(0, buffers[0]);
+    for (std::size_t b = 1; b < blocks; ++b) {
+        std::size_t next = 0;
+        tbb::parallel_invoke([&] { file.write(buffers[(b - 1) % 2], ready); }, [&] { next = fill(b, buffers[b % 2]); });
+        ready = next;
+    }
+    file.write(buffers[(blocks - 1) % 2], ready);
 }
 
 }  // namespace
@@ -72,6 +120,11 @@ void write_ply(const std::string& path, const GeometryView& g, const ExportOptio
     check_geometry(path, g);
     AtomicFile file(path);
     file.write(header(g, o));
+    if (!o.ascii) {
+        write_binary_body(file, g);
+        file.commit();
+        return;
+    }
     // Chunks keep memory flat for any mesh size.
     constexpr std::size_t flush_at = 1 << 20;
     std::string chunk;
@@ -79,26 +132,16 @@ void write_ply(const std::string& path, const GeometryView& g, const ExportOptio
     const auto& p = *g.positions;
     const auto& n = *g.normals;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        if (o.ascii) {
-            for (int a = 0; a < 3; ++a) put_text(chunk, p[i][a]), chunk += ' ';
-            for (int a = 0; a < 3; ++a) put_text(chunk, n[i][a]), chunk += a < 2 ? ' ' : '\n';
-        } else {
-            for (int a = 0; a < 3; ++a) put_float(chunk, p[i][a]);
-            for (int a = 0; a < 3; ++a) put_float(chunk, n[i][a]);
-        }
+        for (int a = 0; a < 3; ++a) put_text(chunk, p[i][a]), chunk += ' ';
+        for (int a = 0; a < 3; ++a) put_text(chunk, n[i][a]), chunk += a < 2 ? ' ' : '\n';
         if (chunk.size() >= flush_at) file.write(chunk), chunk.clear();
     }
     if (!g.points()) {
         const auto& idx = *g.indices;
         for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
-            if (o.ascii) {
-                chunk += '3';
-                for (int k = 0; k < 3; ++k) chunk += ' ', chunk += std::to_string(idx[t + k]);
-                chunk += '\n';
-            } else {
-                chunk += static_cast<char>(3);
-                for (int k = 0; k < 3; ++k) put32(chunk, idx[t + k]);
-            }
+            chunk += '3';
+            for (int k = 0; k < 3; ++k) chunk += ' ', chunk += std::to_string(idx[t + k]);
+            chunk += '\n';
             if (chunk.size() >= flush_at) file.write(chunk), chunk.clear();
         }
     }

@@ -1,5 +1,9 @@
 #include "byte_swap.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -36,6 +40,16 @@ void swap_bytes(void* data, std::size_t count, std::size_t element_size) {
         default:
             break;  // single bytes have no order
     }
+}
+
+void parallel_to_native(void* data, std::size_t count, std::size_t element_size, Endian file) {
+    if (file == native_endian() || element_size == 1) return;
+    constexpr std::size_t kBlock = std::size_t(1) << 18;  // elements a task
+    auto* p = static_cast<unsigned char*>(data);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (count + kBlock - 1) / kBlock), [&](const auto& r) {
+        const std::size_t begin = r.begin() * kBlock, end = std::min(count, r.end() * kBlock);
+        swap_bytes(p + begin * element_size, end - begin, element_size);
+    });
 }
 
 }  // namespace isokit::io

@@ -17,4 +17,7 @@ inline void to_native(void* data, std::size_t count, std::size_t element_size, E
     if (file != native_endian()) swap_bytes(data, count, element_size);
 }
 
+// to_native over blocks of the array on all cores (the same bytes for any thread count).
+void parallel_to_native(void* data, std::size_t count, std::size_t element_size, Endian file);
+
 }  // namespace isokit::io

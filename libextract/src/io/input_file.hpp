@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,19 @@ public:
     std::size_t read_some(void* out, std::size_t n);
     // Exactly `n` bytes or Error "<path>: <what> ends after k of n bytes".
     void read_exact(void* out, std::size_t n, const char* what);
+    // Exactly `n` bytes from byte `offset` (pread: safe from several threads at once, the read
+    // position is untouched), or Error naming `what` and the file as changed while being read
+    // (callers check the size before, so a short read means the file shrank).
+    void read_at(void* out, std::size_t n, std::uint64_t offset, const char* what) const;
+
+    // Bytes [offset, offset + n) of the file mapped read-only and faulted in (MAP_POPULATE), the
+    // owner unmapping them; null where mapping is not safe or not possible: a filesystem other than
+    // the local ones isokit knows (on NFS, SMB, FUSE a failed page read would raise SIGBUS instead
+    // of a read error), or mmap refused. Only the size read at open is mapped, and the size is
+    // checked again once the pages are in: a file shrunk by then gives Error naming it as changed
+    // while being read. A shrink later still raises SIGBUS at the first access of a lost page (the
+    // kernel drops even private pages on truncation), which the isokit command reports as an error.
+    std::shared_ptr<const void> map(std::uint64_t offset, std::size_t n) const;
 
 private:
     std::string path_;

@@ -131,7 +131,9 @@ void write_gzip(AtomicFile& out, const Volume& v) {
 
 void write_nrrd(const Volume& volume, const std::string& path, bool gzip) {
     validate_geometry(volume.dims, volume.spacing, path + ": volume to write");
-    const std::size_t stored = std::visit([](const auto& vec) { return vec.size(); }, volume.voxels);
+    // A volume over external memory (a mapped file, numpy) holds its voxels there, not in `voxels`.
+    const std::size_t stored =
+        volume.external ? volume.voxel_count() : std::visit([](const auto& vec) { return vec.size(); }, volume.voxels);
     if (stored != volume.voxel_count())
         throw Error(path + ": volume to write holds " + std::to_string(stored) + " voxels, its dims say " +
                     std::to_string(volume.voxel_count()));

@@ -7,6 +7,7 @@
 #include "input_file.hpp"
 #include "isokit/error.hpp"
 #include "isokit/io/read_volume.hpp"
+#include "isokit/uninitialized_buffer.hpp"
 #include "slice_pattern.hpp"
 #include "voxel_data.hpp"
 
@@ -46,17 +47,17 @@ Volume read_slice_stack(const std::string& pattern, int first, int last, const R
         names.push_back(name);
     }
 
-    Volume volume = make_volume(dims, raw.type, what, options.max_bytes);
-    volume.spacing = raw.spacing;
-    volume.origin = raw.origin;
-    volume.source = pattern;
-    auto* out = static_cast<unsigned char*>(volume.data());
+    const std::size_t bytes = check_voxel_budget(dims, raw.type, what, options.max_bytes);
+    const std::shared_ptr<void> buffer = uninitialized_buffer(bytes);
+    auto* out = static_cast<unsigned char*>(buffer.get());
     for (std::size_t k = 0; k < names.size(); ++k) {
         io::InputFile slice(names[k]);
-        slice.seek(raw.header_bytes);
-        slice.read_exact(out + k * slice_bytes, slice_bytes, "slice");
+        slice.read_at(out + k * slice_bytes, slice_bytes, raw.header_bytes, "slice");
     }
-    io::to_native(out, volume.voxel_count(), type_size(raw.type), raw.endian);
+    io::parallel_to_native(out, bytes / type_size(raw.type), type_size(raw.type), raw.endian);
+    Volume volume = external_volume(raw.type, out, dims, buffer, pattern);
+    volume.spacing = raw.spacing;
+    volume.origin = raw.origin;
     return volume;
 }
 

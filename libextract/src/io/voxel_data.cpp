@@ -1,9 +1,15 @@
 #include "voxel_data.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
 #include "byte_swap.hpp"
 #include "gzip_inflate.hpp"
 #include "input_file.hpp"
 #include "isokit/error.hpp"
+#include "isokit/uninitialized_buffer.hpp"
 #include "text_voxels.hpp"
 
 namespace isokit::io {
@@ -19,6 +25,26 @@ std::uint64_t data_bytes(const Dims& dims, VoxelType type, const std::string& co
     }
     return bytes;
 }
+
+namespace {
+
+// Uncompressed voxels read in blocks on all cores, each swapped to native order while it is still
+// in cache: one pass over the memory. Blocks are whole elements, so the bytes are the same for any
+// thread count.
+void read_native(const InputFile& file, std::uint64_t offset, std::size_t bytes, std::size_t element, Endian endian,
+                 void* out) {
+    constexpr std::size_t kBlock = std::size_t(4) << 20;  // a multiple of every element size
+    auto* p = static_cast<unsigned char*>(out);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (bytes + kBlock - 1) / kBlock, 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b) {
+            const std::size_t begin = b * kBlock, n = std::min(bytes, begin + kBlock) - begin;
+            file.read_at(p + begin, n, offset + begin, "voxel data");
+            to_native(p + begin, n / element, element, endian);
+        }
+    });
+}
+
+}  // namespace
 
 void add_note(const ReadOptions& options, const std::string& note) {
     if (options.notes) options.notes->push_back(note);
@@ -76,31 +102,40 @@ Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
         inflated_skip = total - bytes;
     }
 
-    Volume volume = make_volume(data.dims, data.type, data.header, options.max_bytes);
+    check_voxel_budget(data.dims, data.type, data.header, options.max_bytes);
+    const std::size_t element = type_size(data.type);
+    std::shared_ptr<const void> voxels;
+    if (options.map && data.encoding == Encoding::raw && data.endian == native_endian() && offset % element == 0)
+        voxels = file.map(offset, bytes);
+    if (!voxels) {
+        const std::shared_ptr<void> buffer = uninitialized_buffer(bytes);
+        void* out = buffer.get();
+        const std::size_t count = bytes / element;
+        if (data.encoding == Encoding::raw) {
+            read_native(file, offset, bytes, element, data.endian, out);
+        } else if (data.encoding == Encoding::ascii) {
+            // Parsed into native values: no byte order to fix.
+            read_ascii_voxels(file, offset, data.type, count, out, where);
+        } else if (data.encoding == Encoding::hex) {
+            read_hex_bytes(file, offset, bytes, out, where);
+            parallel_to_native(out, count, element, data.endian);
+        } else {
+            GzipReader gz(file, offset, size - offset);
+            gz.skip(inflated_skip, "bytes before the voxels");
+            gz.read_exact(out, bytes, "voxel data");
+            if (data.gzip_must_end && !gz.at_end())
+                throw Error(where + ": gzip data holds more than the " + std::to_string(inflated_skip + bytes) +
+                            " bytes the header promises; the sizes or type are wrong");
+            parallel_to_native(out, count, element, data.endian);
+        }
+        voxels = buffer;
+    }
+    Volume volume = external_volume(data.type, voxels.get(), data.dims, voxels, data.header);
     volume.spacing = data.spacing;
     volume.origin = data.origin;
     volume.directions = data.directions;
     volume.space = data.space;
     volume.unit = data.unit;
-    volume.source = data.header;
-    void* out = volume.data();
-    if (data.encoding == Encoding::raw) {
-        file.seek(offset);
-        file.read_exact(out, bytes, "voxel data");
-    } else if (data.encoding == Encoding::ascii) {
-        read_ascii_voxels(file, offset, data.type, volume.voxel_count(), out, where);
-        return volume;  // parsed into native values: no byte order to fix
-    } else if (data.encoding == Encoding::hex) {
-        read_hex_bytes(file, offset, bytes, out, where);
-    } else {
-        GzipReader gz(file, offset, size - offset);
-        gz.skip(inflated_skip, "bytes before the voxels");
-        gz.read_exact(out, bytes, "voxel data");
-        if (data.gzip_must_end && !gz.at_end())
-            throw Error(where + ": gzip data holds more than the " + std::to_string(inflated_skip + bytes) +
-                        " bytes the header promises; the sizes or type are wrong");
-    }
-    to_native(out, volume.voxel_count(), type_size(data.type), data.endian);
     return volume;
 }
 

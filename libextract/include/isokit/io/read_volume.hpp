@@ -3,7 +3,9 @@
 // allocating: dims whose product overflows or exceeds the memory limit, data shorter than promised,
 // unknown types, bad gzip, non-finite or non-positive spacing all throw Error naming the file and
 // field. Voxels keep their stored type, byte-swapped to native order; float volumes may hold NaN or
-// Inf (callers run check_finite before extracting).
+// Inf (callers run value_range or check_finite before extracting). Voxel memory is never zeroed:
+// uncompressed native-order data are a read-only mapping of the file (ReadOptions::map), the rest
+// is read into uninitialised memory, byte-swapped in parallel block by block as it arrives.
 //
 // Policies shared by the readers:
 // - Orientation: readers fill Volume::directions (unit direction of each index axis in the file's
@@ -42,6 +44,10 @@ struct ReadOptions {
     // When set, readers append one line per thing the user should know but that is not an error
     // (orientation dropped, a header field ignored). Each note starts with the file name.
     std::vector<std::string>* notes = nullptr;
+    // Uncompressed voxels in native byte order, aligned for their type in the file, are mapped
+    // read-only instead of copied (Volume::external holds the mapping), on local filesystems;
+    // false reads them into memory, for files another program may truncate during the run.
+    bool map = true;
 };
 
 // NRRD (.nrrd, .nhdr; NRRD0001..NRRD0005): attached or detached data (`data file:` / `datafile:`,
