@@ -25,7 +25,7 @@ ChosenFilter filter_for_volume(const GradientOptions& o, const LoadedVolume& loa
     if (!is_auto_gradient(o)) return {resolve_filter(o), build_filter(o)};
     const AutoFilterChoice c = choose_auto_filter(loaded, iso);
     if (!quiet)
-        std::fprintf(stderr, "isokit: --gradient auto chose %s (predicted mean normal error %.1f deg)\n",
+        std::fprintf(stderr, "isokit: --gradient auto chose %s (estimated mean normal error %.1f deg)\n",
                      c.name.c_str(), c.predicted_error);
     return {c.spec, make_filter(c.spec)};
 }
@@ -99,39 +99,40 @@ void record_extraction(ExportOptions& exp, const std::string& volume, double iso
     }
 }
 
+nlohmann::json auto_candidate_json(const AutoFilterCandidate& c) {
+    return {{"name", c.name},
+            {"predicted_error", c.predicted_error},
+            {"bias_error", c.bias_error},
+            {"noise_error", c.noise_error}};
+}
+
 nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
     nlohmann::json j;
     j["name"] = c.name;
     j["spec"] = {{"taps", c.spec.taps}, {"alpha", c.spec.alpha}, {"cross_sigma", c.spec.cross_sigma}};
     j["predicted_error"] = c.predicted_error;
-    const NoiseEstimate& e = c.estimate;
     j["estimate"] = {{"iso", iso},
-                     {"sigma", e.sigma},
-                     {"sigma_fraction", e.sigma_fraction},
-                     {"surface_slope", e.surface_slope},
-                     {"relative_noise", e.relative_noise},
-                     {"detail", e.detail},
-                     {"detail_raw", e.detail_raw},
-                     {"residual_samples", e.residual_samples},
-                     {"crossings", e.crossings}};
-    nlohmann::json ranking = nlohmann::json::array();
-    for (std::size_t i = 0; i < c.ranking.size() && i < 10; ++i)
-        ranking.push_back({{"name", c.ranking[i].name}, {"predicted_error", c.ranking[i].predicted_error}});
-    j["ranking"] = ranking;
+                     {"sigma", c.sigma},
+                     {"sigma_fraction", c.sigma_fraction},
+                     {"surface_slope", c.surface_slope},
+                     {"relative_noise", c.relative_noise},
+                     {"vertices", c.vertices},
+                     {"residual_samples", c.residual_samples}};
+    nlohmann::json candidates = nlohmann::json::array();
+    for (const auto& r : c.ranking) candidates.push_back(auto_candidate_json(r));
+    j["candidates"] = candidates;  // every candidate weighed, best first
     j["reason"] = c.reason;
     return j;
 }
 
 void print_auto_choice(const AutoFilterChoice& c, double iso) {
-    const NoiseEstimate& e = c.estimate;
     print_field("iso", format_number(iso));
-    print_field("noise sigma", format_number(e.sigma) + " (" + format_number(100 * e.sigma_fraction) +
+    print_field("noise sigma", format_number(c.sigma) + " (" + format_number(100 * c.sigma_fraction) +
                                    " % of the value range; 3-D Immerkaer residual, MAD)");
-    print_field("surface slope", format_number(e.surface_slope) + " per voxel at " + std::to_string(e.crossings) +
-                                     " points next to the surface");
-    print_field("relative noise", format_number(e.relative_noise) + " voxels");
-    print_field("detail", format_number(e.detail) + " rad");
-    print_field("choice", c.name + "  (predicted mean normal error " + format_number(c.predicted_error) + " deg)");
+    print_field("surface slope",
+                format_number(c.surface_slope) + " (median at " + std::to_string(c.vertices) + " surface vertices)");
+    print_field("relative noise", format_number(c.relative_noise) + " voxels");
+    print_field("choice", c.name + "  (estimated mean normal error " + format_number(c.predicted_error) + " deg)");
     std::string next;
     for (std::size_t i = 1; i < c.ranking.size() && i < 5; ++i) {
         char buf[128];
@@ -141,6 +142,9 @@ void print_auto_choice(const AutoFilterChoice& c, double iso) {
     }
     print_field("runners-up", next);
     print_field("why", c.reason);
+    std::printf("\n%-20s %10s %10s %10s\n", "candidate", "error", "bias", "noise");
+    for (const auto& r : c.ranking)
+        std::printf("%-20s %10.2f %10.2f %10.2f\n", r.name.c_str(), r.predicted_error, r.bias_error, r.noise_error);
     std::fflush(stdout);
 }
 

@@ -151,6 +151,10 @@ nlohmann::json compare_json(const FilterComparison& c, const std::vector<Compare
                                               {"p95", r.error->p95},
                                               {"max", r.error->max}}
                              : nlohmann::json(nullptr);
+        if (r.is_auto) {
+            f["auto_candidates"] = nlohmann::json::array();
+            for (const auto& k : r.auto_candidates) f["auto_candidates"].push_back(auto_candidate_json(k));
+        }
         j["filters"].push_back(f);
     }
     j["difference"] = {{"a", c.filters[report.difference_a].filter.name},
@@ -191,12 +195,14 @@ void run_compare(const CompareOptions& o) {
     // the choice); it is then compared like any other, under its own name.
     std::vector<FilterSpec> specs;
     std::string auto_reason;
+    std::vector<AutoFilterCandidate> auto_candidates;
     for (FilterRequest& r : requests) {
         if (r.is_auto) {
             progress.stage("choosing the auto filter");
             const AutoFilterChoice choice = choose_auto_filter(in.loaded, in.iso);
             r.spec = choice.spec;
             auto_reason = choice.reason;
+            auto_candidates = choice.ranking;
         }
         specs.push_back(r.spec);
     }
@@ -214,7 +220,7 @@ void run_compare(const CompareOptions& o) {
         view_i.is_auto = requests[i].is_auto;
         view_i.label = (view_i.is_auto ? "auto: " : "") + describe(f);
         view_i.file = (view_i.is_auto ? "auto_" : "") + slug(f.filter.name) + ".png";
-        if (view_i.is_auto) view_i.auto_reason = auto_reason;
+        if (view_i.is_auto) view_i.auto_reason = auto_reason, view_i.auto_candidates = auto_candidates;
         if (f.error && f.error->stats.count > 0) view_i.error = f.error->stats;
         if (view_i.error) worst = std::max(worst, view_i.error->p95);
     }

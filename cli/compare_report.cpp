@@ -84,8 +84,14 @@ render::Report report_page(const FilterComparison& c, const std::vector<CompareV
     render::ReportSection per{"Per filter", {}, {}, {}, {}};
     for (std::size_t i = 0; i < views.size(); ++i) {
         per.figures.push_back({views[i].file, views[i].label + " (" + c.filters[i].filter.name + ")", 360});
-        if (views[i].is_auto)
+        if (views[i].is_auto) {
             per.paragraphs.push_back("Why auto chose " + c.filters[i].filter.name + ": " + views[i].auto_reason);
+            render::ReportTable t{{"candidate auto weighed", "estimated mean error", "bias alone", "noise alone"}, {}};
+            for (const auto& k : views[i].auto_candidates)
+                t.rows.push_back(
+                    {k.name, fixed(k.predicted_error, 2), fixed(k.bias_error, 2), fixed(k.noise_error, 2)});
+            per.tables.push_back(t);
+        }
     }
     rep.sections.push_back(per);
     if (c.measured()) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "isokit/gradient/auto_filter.hpp"
 #include "isokit/metrics/filter_comparison.hpp"
 #include "isokit/render/difference.hpp"
 #include "isokit/render/image.hpp"
@@ -21,7 +22,8 @@ struct CompareView {
     std::string file, error_file;  // its render and error map, relative to the folder
     bool is_auto = false;          // chosen by "auto" for this volume
     std::string auto_reason;
-    std::optional<AngularErrorStats> error;  // none for an empty or unmeasured surface
+    std::vector<AutoFilterCandidate> auto_candidates;  // what auto weighed, best first
+    std::optional<AngularErrorStats> error;            // none for an empty or unmeasured surface
     double render_seconds = 0;
     render::Image image, error_image;
 };

@@ -47,15 +47,15 @@ target_link_libraries(isokit_io PUBLIC isokit::core PRIVATE ZLIB::ZLIB)
 
 isokit_module(gradient
   src/gradient/auto_filter.cpp
-  src/gradient/auto_filter_model.cpp
   src/gradient/bessel_i0.cpp
   src/gradient/filter.cpp
+  src/gradient/filter_risk.cpp
   src/gradient/frequency_response.cpp
   src/gradient/gradient_field.cpp
   src/gradient/kaiser_window.cpp
   src/gradient/kernel_designs.cpp
   src/gradient/noise_estimate.cpp)
-target_link_libraries(isokit_gradient PUBLIC isokit::core)
+target_link_libraries(isokit_gradient PUBLIC isokit::core PRIVATE TBB::tbb)
 
 find_package(TBB REQUIRED)
 isokit_module(surface

@@ -47,7 +47,7 @@ isokit_test(gradient
   test_kernels.cpp
   test_normal_errors.cpp
   test_torus_accuracy.cpp
-  LIBS isokit::gradient isokit::samples isokit::surface isokit::metrics)
+  LIBS isokit::gradient isokit::samples isokit::surface isokit::metrics TBB::tbb)
 isokit_test(surface
   test_dividing_cubes.cpp
   test_dividing_cubes_export.cpp

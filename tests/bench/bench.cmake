@@ -2,6 +2,7 @@
 # (`cmake --build build --target benchmarks`), never by ctest. Each prints its figures;
 # BENCHMARKS.md records them with the machine and the command.
 find_package(benchmark REQUIRED)
+find_package(nlohmann_json REQUIRED)  # bench_bake
 add_custom_target(benchmarks)
 
 # isokit_benchmark(NAME SOURCE LIBS...): one program, excluded from the default build.
@@ -16,8 +17,8 @@ endfunction()
 isokit_benchmark(bench_gradient gradient_throughput.cpp isokit::gradient isokit::samples benchmark::benchmark)
 isokit_benchmark(bench_gradient_memory gradient_memory.cpp isokit::gradient isokit::samples)
 # --- other modules add their programs below, one block each ---
-# --- filter benchmark and `--gradient auto` calibration ---
-isokit_benchmark(calibrate_auto_filter calibrate_auto_filter.cpp isokit::extract isokit::samples)
+# --- `--gradient auto` against the best fixed filter, case by case ---
+isokit_benchmark(evaluate_auto_filter evaluate_auto_filter.cpp isokit::extract isokit::samples)
 # --- dividing cubes ---
 isokit_benchmark(bench_dividing_cubes dividing_cubes_torus.cpp isokit::surface isokit::samples)
 # --- marching cubes ---

@@ -26,10 +26,12 @@ TEST_CASE("extract --gradient auto chooses a real filter, smoother for noisier d
     const json noisy = extract_auto("sample:torus:128x128x64 --noise 0.05 --seed 3", dir, "noisy.ply");
     const std::string a = clean["filter"], b = noisy["filter"];
     CHECK(a.rfind("goss:", 0) == 0);
-    CHECK(b.rfind("goss:", 0) == 0);
-    // The noisy choice carries cross smoothing (+s...) the clean one does not need as much of.
+    CHECK(a.find("+s") == std::string::npos);  // clean detail: sharp, no smoothing across
+    // The noisy choice smooths across the axis: cross smoothing (+s...) or a filter built to.
     CHECK(a != b);
-    CHECK(b.find("+s") != std::string::npos);
+    const bool smooths =
+        b.find("+s") != std::string::npos || b == "sobel" || b == "zucker-hummel" || b == "farid5" || b == "farid7";
+    CHECK(smooths);
     CHECK(clean["vertices"].get<long>() > 0);
 }
 

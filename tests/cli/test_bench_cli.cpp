@@ -1,6 +1,8 @@
 // `isokit bench` end to end: the JSON contract of DESIGN.md, the CSV and SVG outputs, usage errors.
 #include <catch2/catch.hpp>
+
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -120,10 +122,40 @@ TEST_CASE("filter --gradient auto prints the estimate and smooths more for a noi
     const auto a = nlohmann::json::parse(clean.out), b = nlohmann::json::parse(noisy.out);
     CHECK(a["estimate"]["sigma"].get<double>() < 1e-3);
     CHECK(b["estimate"]["relative_noise"].get<double>() > 0.3);
-    CHECK(b["spec"]["cross_sigma"].get<double>() > a["spec"]["cross_sigma"].get<double>());
+    // The clean choice would let more noise through on the noisy volume than the noisy choice does.
+    CHECK(a["name"] != b["name"]);
+    for (const auto& k : b["candidates"])
+        if (k["name"] == a["name"])
+            CHECK(k["noise_error"].get<double>() > b["candidates"][0]["noise_error"].get<double>());
     CHECK_FALSE(b["reason"].get<std::string>().empty());
     CHECK(run("filter --gradient auto").code == 2);                  // needs a VOLUME
     CHECK(run("filter --gradient central sample:torus").code == 2);  // only auto reads one
+}
+
+TEST_CASE("filter --gradient auto --json lists every candidate weighed with its estimated error", "[cli][auto]") {
+    const Run r = run("filter --gradient auto sample:sphere:48x48x48 --noise 0.02 --seed 5 --json");
+    REQUIRE(r.code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    const auto& c = j["candidates"];
+    REQUIRE(c.size() > 100);
+    CHECK(c[0]["name"] == j["name"]);
+    CHECK(c[0]["predicted_error"].get<double>() == j["predicted_error"].get<double>());
+    std::set<std::string> kinds;
+    double last = 0;
+    for (const auto& k : c) {
+        const double e = k["predicted_error"], b = k["bias_error"], n = k["noise_error"];
+        CHECK(e >= last);      // best first
+        CHECK(e >= b - 1e-9);  // the whole error is at least either share alone
+        CHECK(e >= n - 1e-9);
+        last = e;
+        const std::string name = k["name"];
+        kinds.insert(name.substr(0, name.find_first_of(":+")));
+    }
+    CHECK(kinds == std::set<std::string>{"central", "goss", "sobel", "zucker-hummel", "farid5", "farid7"});
+    CHECK(j["estimate"]["vertices"].get<int>() > 1000);
+    // A fraction of the noisy value range, which the noise itself widens.
+    CHECK(j["estimate"]["sigma_fraction"].get<double>() > 0.014);
+    CHECK(j["estimate"]["sigma_fraction"].get<double>() < 0.022);
 }
 
 TEST_CASE("bench of an empty surface reports no error values, not zeros", "[cli][bench]") {

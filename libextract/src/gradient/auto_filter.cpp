@@ -1,11 +1,10 @@
 #include "isokit/gradient/auto_filter.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <numbers>
 
-#include "isokit/error.hpp"
+#include "isokit/gradient/filter_risk.hpp"
+#include "isokit/gradient/noise_estimate.hpp"
 
 namespace isokit {
 
@@ -17,57 +16,98 @@ std::string fixed(double v, int digits) {
     return buf;
 }
 
-const AutoFilterModelEntry* find_entry(std::span<const AutoFilterModelEntry> model, std::string_view name) {
-    for (const auto& e : model)
-        if (name == e.filter) return &e;
-    return nullptr;
-}
-
 }  // namespace
 
-double predicted_error(const AutoFilterModelEntry& e, const NoiseEstimate& est) {
-    const double d2 = est.detail * est.detail, n2 = est.relative_noise * est.relative_noise;
-    return std::atan(std::sqrt(std::max(0.0, e.c0 + e.c_detail * d2 + e.c_noise * n2))) * 180.0 / std::numbers::pi;
+std::vector<FilterSpec> auto_filter_candidates() {
+    std::vector<FilterSpec> out;
+    for (FilterKind k :
+         {FilterKind::central, FilterKind::sobel, FilterKind::zucker_hummel, FilterKind::farid5, FilterKind::farid7}) {
+        FilterSpec s;
+        s.kind = k;
+        out.push_back(s);
+    }
+    for (double sigma : {0.0, 0.5, 0.8, 1.2, 1.6, 2.0}) {
+        if (sigma > 0) {
+            FilterSpec c;
+            c.cross_sigma = sigma;
+            out.push_back(c);
+        }
+        for (int taps : {5, 7, 9, 11})
+            for (double alpha : {0.0, 2.0, 4.0, 8.0, 16.0}) {
+                if (alpha == 0 && ((taps - 1) / 2) % 2 == 0) continue;  // not normalisable
+                FilterSpec g;
+                g.kind = FilterKind::goss;
+                g.taps = taps;
+                g.alpha = alpha;
+                g.cross_sigma = sigma;
+                out.push_back(g);
+            }
+    }
+    return out;
 }
 
-AutoFilterChoice choose_filter(const NoiseEstimate& estimate) {
-    const auto model = auto_filter_model();
-    if (model.empty()) throw Error("automatic filter choice: no calibrated model is compiled in");
+AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max_vertices) {
     AutoFilterChoice c;
-    c.estimate = estimate;
-    for (const auto& e : model) c.ranking.push_back({e.filter, predicted_error(e, estimate)});
-    // Ties (equal predictions) go to the earlier, cheaper entry: the table lists small filters first.
-    std::stable_sort(c.ranking.begin(), c.ranking.end(),
-                     [](const auto& a, const auto& b) { return a.predicted_error < b.predicted_error; });
+    const auto range = value_range(volume, volume.source.empty() ? "volume" : volume.source);
+    std::size_t residual_samples = 0;
+    c.sigma = residual_noise_sigma(volume, std::size_t(1) << 21, &residual_samples);
+    c.residual_samples = residual_samples;
+    c.sigma_fraction = range[1] > range[0] ? c.sigma / (range[1] - range[0]) : 0.0;
+
+    const std::vector<FilterSpec> specs = auto_filter_candidates();
+    std::vector<GradientFilter> filters;
+    for (const FilterSpec& s : specs) filters.push_back(make_filter(s));
+    const std::vector<SurfaceVertex> vertices = sample_surface_vertices(volume, iso, max_vertices);
+    const RiskEstimate risk = estimate_filter_risks(volume, vertices, filters, c.sigma);
+    c.vertices = risk.vertices;
+    c.surface_slope = risk.surface_slope;
+    c.relative_noise = risk.relative_noise;
+
+    if (vertices.empty()) {
+        FilterSpec paper;
+        paper.kind = FilterKind::goss;
+        c.spec = paper;
+        c.name = filter_name(paper);
+        c.reason =
+            "The iso value crosses no grid edge: there is no surface to estimate errors on, so auto takes "
+            "the paper's filter " +
+            c.name + ".";
+        return c;
+    }
+    for (std::size_t i = 0; i < specs.size(); ++i)
+        c.ranking.push_back(
+            {filter_name(specs[i]), risk.risks[i].error, risk.risks[i].bias_error, risk.risks[i].noise_error});
+    // Ties go to the earlier, cheaper candidate: the list starts with the small filters.
+    std::vector<std::size_t> order(specs.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return risk.risks[a].error < risk.risks[b].error; });
+    std::vector<AutoFilterCandidate> ranked;
+    for (std::size_t i : order) ranked.push_back(c.ranking[i]);
+    c.ranking.swap(ranked);
+    c.spec = specs[order.front()];
     c.name = c.ranking.front().name;
-    c.spec = parse_filter(c.name);
-    c.name = filter_name(c.spec);
     c.predicted_error = c.ranking.front().predicted_error;
 
-    std::string why =
-        "noise sigma " + fixed(estimate.sigma, 4) + " (" + fixed(100 * estimate.sigma_fraction, 2) +
-        " % of the value range), surface slope " + fixed(estimate.surface_slope, 4) +
-        " per voxel: noise moves the surface by " + fixed(estimate.relative_noise, 3) + " voxels; detail " +
-        fixed(estimate.detail, 3) + " rad (normals differ by that between the " +
-        "center difference and goss:4:7, both smoothed across with sigma 1, beyond what noise explains). ";
-    if (estimate.crossings == 0) why += "The iso value crosses no grid edge, so the choice rests on the noise alone. ";
-    why += "Predicted mean normal error: " + c.name + " " + fixed(c.predicted_error, 2) + " deg";
-    for (const char* ref : {"goss:4:7", "goss:16:7", "goss:4:7+s1.2"}) {
-        if (const auto* e = find_entry(model, ref); e && c.name != ref)
-            why += ", " + std::string(ref) + " " + fixed(predicted_error(*e, estimate), 2) + " deg";
-    }
+    const AutoFilterCandidate& best = c.ranking.front();
+    std::string why = "Noise sigma " + fixed(c.sigma, 4) + " (" + fixed(100 * c.sigma_fraction, 2) +
+                      " % of the value range) moves the surface by " + fixed(c.relative_noise, 3) + " voxels. At " +
+                      std::to_string(c.vertices) + " surface vertices each of the " + std::to_string(specs.size()) +
+                      " candidates was compared with the derivative of the sinc interpolant, its known noise "
+                      "share removed: " +
+                      c.name + " has the least estimated mean normal error, " + fixed(best.predicted_error, 2) +
+                      " deg (bias alone " + fixed(best.bias_error, 2) + ", noise alone " + fixed(best.noise_error, 2) +
+                      ")";
+    for (std::size_t i = 1; i < c.ranking.size() && i < 4; ++i)
+        why += "; " + c.ranking[i].name + " " + fixed(c.ranking[i].predicted_error, 2);
     why += ". ";
-    if (estimate.relative_noise < 0.05)
-        why += "Little noise: the sharpest response that the data's detail rewards wins.";
-    else if (c.spec.cross_sigma > 0)
-        why +=
-            "Noise dominates: smoothing across the derivative axis removes noise from the tangential components, "
-            "which the Kaiser window (acting along the axis only) cannot.";
-    else why += "Some noise: a larger alpha trades high-frequency response for less noise.";
+    if (best.noise_error > 2 * best.bias_error)
+        why += "Noise dominates: the choice smooths until the detail it loses costs more than the noise it removes.";
+    else if (best.bias_error > 2 * best.noise_error)
+        why += "Detail dominates: the choice keeps the high frequencies the data has.";
+    else why += "Bias and noise balance at this choice.";
     c.reason = why;
     return c;
 }
-
-AutoFilterChoice choose_filter(const Volume& volume, double iso) { return choose_filter(estimate_noise(volume, iso)); }
 
 }  // namespace isokit

@@ -98,9 +98,11 @@ double noise_gain(const GradientFilter& f) {
     return sum_squares(f.derivative.taps) * cross * cross;
 }
 
-double residual_noise_sigma(const Volume& volume, std::size_t max_samples) {
-    std::size_t used = 0;
-    return visit(volume, [&](const auto& view) { return residual_sigma_typed(view, max_samples, used); });
+double residual_noise_sigma(const Volume& volume, std::size_t max_samples, std::size_t* used) {
+    std::size_t n = 0;
+    const double sigma = visit(volume, [&](const auto& view) { return residual_sigma_typed(view, max_samples, n); });
+    if (used) *used = n;
+    return sigma;
 }
 
 NoiseEstimate estimate_noise(const Volume& volume, double iso, std::size_t max_crossings) {

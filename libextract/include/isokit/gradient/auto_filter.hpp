@@ -3,57 +3,51 @@
 //
 // Goss leaves alpha to the user's eye, "if the noise and aliasing characteristics of the data can be
 // estimated, a value of alpha can be selected to optimize the gradient filter response". isokit
-// estimates them (noise_estimate.hpp) and picks, from one family with three knobs -- Goss taps and
-// alpha along the derivative axis, Gaussian smoothing cross_sigma across it -- the member with the
-// least predicted mean angular error of the vertex normals.
-//
-// The prediction is a per-filter model calibrated on the built-in samples at known noise levels
-// (tests/bench/calibrate_auto_filter.cpp measures and fits; bench/calibration holds the data):
-//     tan^2(E[mean error]) = c0 + c_detail * detail^2 + c_noise * relative_noise^2
-// The tangent is the ratio of the perpendicular error of the gradient to its length; the squares
-// add because bias (how the filter treats the data's own high frequencies, which `detail` measures)
-// and noise (whose perpendicular share grows with sigma / slope) are independent, and the tangent
-// lets the angle saturate towards 90 degrees as noise drowns the slope. The noise coefficient tracks
-// the filter's noise gain, the detail coefficient its departure from the ideal derivative.
-// Coefficients are fitted by non-negative least squares on relative residuals.
-#include <span>
+// estimates, from the voxels alone, each candidate's mean normal error at the surface
+// (filter_risk.hpp: the difference from a sinc-interpolant reference at sampled vertices, with its
+// exactly known noise share removed, plus the candidate's own noise) and picks the least. The
+// candidates span every family: central, Sobel, Zucker-Hummel, Farid 5/7, and Goss with taps 5-11
+// and alpha 0-16, central and Goss also with Gaussian smoothing across the axis (sigma 0.5-2).
+// No table calibrated on isokit's samples enters the choice.
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include "isokit/gradient/filter.hpp"
-#include "isokit/gradient/noise_estimate.hpp"
 #include "isokit/volume.hpp"
 
 namespace isokit {
 
-struct AutoFilterModelEntry {
-    const char* filter;  // compact name, e.g. "goss:4:7+s0.8"
-    double c0, c_detail, c_noise;
-};
-
-// The calibrated table (auto_filter_model.cpp, written by the calibration program).
-std::span<const AutoFilterModelEntry> auto_filter_model();
-
-// Predicted mean angular error, degrees, of a model entry for an estimate.
-double predicted_error(const AutoFilterModelEntry& entry, const NoiseEstimate& estimate);
-
 struct AutoFilterCandidate {
     std::string name;
-    double predicted_error = 0;  // degrees
+    double predicted_error = 0;  // estimated mean angular error of the vertex normals, degrees
+    double bias_error = 0;       // its share from the filter's bias alone, degrees
+    double noise_error = 0;      // its share from noise alone, degrees
 };
 
 struct AutoFilterChoice {
     FilterSpec spec;
     std::string name;
-    NoiseEstimate estimate;
     double predicted_error = 0;                // degrees
+    double sigma = 0;                          // noise sigma, value units (robust residual estimate)
+    double sigma_fraction = 0;                 // sigma / value range (the samples' --noise)
+    double surface_slope = 0;                  // median |grad f| at the sampled vertices, value units per physical unit
+    double relative_noise = 0;                 // voxels noise moves the surface (sigma / slope per voxel)
+    std::size_t vertices = 0;                  // surface vertices the estimate used
+    std::size_t residual_samples = 0;          // voxels the noise estimate used
     std::vector<AutoFilterCandidate> ranking;  // every candidate, best first
-    std::string reason;                        // one paragraph: the estimate, the choice and why
+    std::string reason;                        // one paragraph: the evidence, the choice and why
 };
 
-// The choice for an estimate (cheap: no voxels touched).
-AutoFilterChoice choose_filter(const NoiseEstimate& estimate);
-// estimate_noise(volume, iso) then choose_filter.
-AutoFilterChoice choose_filter(const Volume& volume, double iso);
+// The filters auto weighs, cheapest first (ties in the estimate go to the earlier one).
+std::vector<FilterSpec> auto_filter_candidates();
+
+// Surface vertices the estimate samples at most (spread over the whole surface).
+inline constexpr std::size_t kAutoFilterVertices = 3000;
+
+// Estimates every candidate's error on the volume's surface at `iso` and picks the least. With no
+// surface at `iso` the choice is the paper's goss:4:7. Deterministic for any thread count. Throws
+// Error for NaN/Inf voxels (naming volume.source).
+AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max_vertices = kAutoFilterVertices);
 
 }  // namespace isokit

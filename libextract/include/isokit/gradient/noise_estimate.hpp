@@ -41,8 +41,10 @@ struct NoiseEstimate {
 };
 
 // The robust residual estimate of sigma alone (value units). Volumes under 3 voxels along any axis
-// give 0. Uses at most `max_samples` voxels, spread evenly (deterministic).
-double residual_noise_sigma(const Volume& volume, std::size_t max_samples = std::size_t(1) << 21);
+// give 0. Uses at most `max_samples` voxels, spread evenly (deterministic); `used`, if given, receives
+// how many.
+double residual_noise_sigma(const Volume& volume, std::size_t max_samples = std::size_t(1) << 21,
+                            std::size_t* used = nullptr);
 
 // The whole estimate for the surface at `iso`. With no crossing of iso, surface_slope, relative_noise
 // and detail are 0. Uses at most `max_crossings` surface points, spread evenly (deterministic).

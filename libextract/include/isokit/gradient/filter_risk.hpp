@@ -1,0 +1,62 @@
+#pragma once
+// How wrong each gradient filter's vertex normals are on one volume, estimated from the voxels
+// alone (no truth): the risk estimate behind `--gradient auto` (auto_filter.hpp).
+//
+// At a deterministic spread of marching-cubes vertices (iso crossings of grid edges) every filter's
+// gradient is evaluated exactly as extraction does it -- at the edge's two grid points, linearly
+// interpolated to the vertex -- and compared with a reference: the derivative of the 8-lobe Lanczos
+// (windowed sinc) interpolant of the voxels, evaluated at the vertex itself. For band-limited data
+// that is the gradient there, so the difference is the filter's own bias (its departure from the
+// ideal derivative, its smoothing, and the error of interpolating gradients linearly) plus noise.
+// The noise part of |difference|^2 is known for a linear filter: sigma^2 times the squared norm
+// of the difference's voxel weights, perpendicular to the surface. Subtracting it leaves an
+// estimate of the squared bias, as in Stein's unbiased risk estimate:
+//     bias^2 ~ mean over vertices of |(g_F - g_R) perp|^2 - sigma^2 |w_F - w_R|^2 perp
+//     risk_F = mean over vertices of h((bias^2 + sigma^2 |w_F|^2 perp) / |grad f|^2)
+// with h(T) the mean angle between a unit vector and itself plus a Gaussian error of total
+// perpendicular variance T (tabulated). sigma starts from the robust residual estimate
+// (noise_estimate.hpp) and is refitted within +-15 % to what the differences show (the lower
+// quartile over the candidates of |difference|^2 / its noise gain). The surface direction and
+// slope |grad f| (noise share removed) come from Farid7 first, then from the best-ranked filter.
+#include <cstddef>
+#include <vector>
+
+#include "isokit/gradient/filter.hpp"
+#include "isokit/volume.hpp"
+
+namespace isokit {
+
+// One marching-cubes vertex: the grid edge from (i, j, k) to its neighbour along `axis`, crossed
+// at fraction t (0..1) from (i, j, k).
+struct SurfaceVertex {
+    std::size_t i = 0, j = 0, k = 0;
+    int axis = 0;
+    double t = 0;
+};
+
+// Up to `max_vertices` iso crossings spread over the whole surface: grid lines along each axis on
+// a lattice whose stride halves until enough crossings are found, then every n-th one.
+// Deterministic (no thread or visiting-order dependence).
+std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double iso, std::size_t max_vertices);
+
+struct FilterRisk {
+    double error = 0;        // predicted mean angular error of the vertex normals, degrees
+    double bias_error = 0;   // the same with the noise left out, degrees
+    double noise_error = 0;  // the same with the bias left out, degrees
+    double bias2 = 0;        // mean squared perpendicular bias, (value units per physical unit)^2
+};
+
+struct RiskEstimate {
+    std::vector<FilterRisk> risks;  // one per filter, in the order given
+    double sigma = 0;               // noise sigma used, value units
+    double surface_slope = 0;       // median |grad f| at the vertices, value units per physical unit
+    double relative_noise = 0;      // sigma / (slope in value units per voxel): voxels noise moves the surface
+    std::size_t vertices = 0;       // surface vertices the estimate used
+};
+
+// The risk of each filter at the vertices, for noise of standard deviation `sigma` (value units).
+// With no vertex, every risk is 0. Results do not depend on the thread count.
+RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<SurfaceVertex>& vertices,
+                                   const std::vector<GradientFilter>& filters, double sigma);
+
+}  // namespace isokit

@@ -1,0 +1,540 @@
+#include "isokit/gradient/filter_risk.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "isokit/error.hpp"
+
+namespace isokit {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Every evaluation at a vertex reads one box of voxels around its edge, in the edge's own frame:
+// local axis 0 runs along the edge (offsets -7..8 from its lower end), axes 1 and 2 across it
+// (offsets -7..7). The reference needs all of it; a filter may reach 7 voxels each way.
+constexpr int kReach = 7;
+constexpr int kAlong = 2 * kReach + 2;   // offsets -7 .. 8
+constexpr int kAcross = 2 * kReach + 1;  // offsets -7 .. 7
+constexpr int kLobes = 8;                // Lanczos window: sinc(x) sinc(x / 8), |x| < 8
+// Relative uncertainty of the noise variance sigma^2 from the residual estimate (its MAD scale
+// meets structure and non-Gaussian noise, such as quantisation, as well as noise).
+constexpr double kSigmaUncertainty = 0.15;
+
+struct Box {
+    std::array<double, kAlong * kAcross * kAcross> v;
+    double& at(int x, int y, int z) { return v[((x + kReach) * kAcross + (y + kReach)) * kAcross + (z + kReach)]; }
+    double at(int x, int y, int z) const { return v[((x + kReach) * kAcross + (y + kReach)) * kAcross + (z + kReach)]; }
+};
+
+double sinc(double x) { return x == 0 ? 1.0 : std::sin(kPi * x) / (kPi * x); }
+double sinc_derivative(double x) { return x == 0 ? 0.0 : (std::cos(kPi * x) - sinc(x)) / x; }
+double lanczos(double x) { return std::abs(x) >= kLobes ? 0.0 : sinc(x) * sinc(x / kLobes); }
+double lanczos_derivative(double x) {
+    if (std::abs(x) >= kLobes) return 0.0;
+    return sinc_derivative(x) * sinc(x / kLobes) + sinc(x) * sinc_derivative(x / kLobes) / kLobes;
+}
+
+// The reference at fraction t along the edge: interpolation weights St(x) and derivative weights
+// Dt(x) for x = -7..8 along the edge (a partition of unity, and exact on linear ramps), and the
+// derivative weights D0(m), m = -7..7, across it at the grid line.
+struct Reference {
+    std::array<double, kAlong> st{}, dt{};
+};
+
+std::array<double, kAcross> reference_across() {
+    std::array<double, kAcross> d{};
+    double slope = 0;
+    for (int m = -kReach; m <= kReach; ++m) {
+        d[static_cast<std::size_t>(m + kReach)] = lanczos_derivative(-m);
+        slope += m * lanczos_derivative(-m);
+    }
+    for (double& w : d) w /= slope;
+    return d;
+}
+
+Reference reference_along(double t) {
+    Reference r;
+    double sum = 0, dsum = 0;
+    for (int x = -kReach; x <= kReach + 1; ++x) {
+        const std::size_t i = static_cast<std::size_t>(x + kReach);
+        r.st[i] = lanczos(t - x);
+        r.dt[i] = lanczos_derivative(t - x);
+        sum += r.st[i];
+    }
+    for (double& w : r.st) w /= sum;
+    for (double w : r.dt) dsum += w;
+    double slope = 0;
+    for (int x = -kReach; x <= kReach + 1; ++x) {
+        const std::size_t i = static_cast<std::size_t>(x + kReach);
+        r.dt[i] -= dsum * r.st[i];  // no response to a constant
+        slope += r.dt[i] * x;
+    }
+    for (double& w : r.dt) w /= slope;  // the exact slope of a ramp
+    return r;
+}
+
+double tap(const Kernel& k, int n) { return std::abs(n) > k.radius() ? 0.0 : k.at(n); }
+
+double sum_squares(const Kernel& k) {
+    double s = 0;
+    for (double t : k.taps) s += t * t;
+    return s;
+}
+double lag_one(const Kernel& k) {
+    double s = 0;
+    for (int n = -k.radius(); n < k.radius(); ++n) s += k.at(n) * k.at(n + 1);
+    return s;
+}
+
+// What each filter needs at every vertex, computed once per filter.
+struct Prepared {
+    const GradientFilter* filter;
+    int smoothing = -1;                                 // index into the distinct smoothing kernels (separable filters)
+    double h0 = 0, h1 = 0, s0 = 0, s1 = 0, centre = 0;  // sum h^2, sum h(n)h(n+1), same for s, s(0)
+    double across_inner = 0;                            // sum_m h(-m) D0(m)
+};
+
+// Gradient components (local axes) at the vertex and the two squared weight norms of each: the
+// filter's own (noise of the filter) and the difference with the reference (noise of the difference).
+struct Evaluation {
+    std::array<double, 3> g{};
+    double own_along = 0, own_across = 0, diff_along = 0, diff_across = 0;
+};
+
+// Mean angle (radians) between a unit vector and itself plus an isotropic Gaussian error whose two
+// perpendicular components have total variance T: tabulated in log T, interpolated.
+class MeanAngleTable {
+public:
+    MeanAngleTable() {
+        for (int i = 0; i < kEntries; ++i) {
+            const double T = std::pow(10.0, kLogMin + i * kStep);
+            const double s = std::sqrt(T / 2);
+            double sum = 0, weights = 0;
+            for (int a = -60; a <= 60; ++a) {
+                const double x = 0.1 * a, w = std::exp(-0.5 * x * x);
+                for (int b = 0; b < kRadii; ++b) {
+                    const double u = (b + 0.5) / kRadii;
+                    const double r = s * std::sqrt(-2.0 * std::log(1.0 - u));
+                    sum += w * std::atan2(r, 1.0 + s * x);
+                }
+                weights += w * kRadii;
+            }
+            table_[static_cast<std::size_t>(i)] = sum / weights;
+        }
+    }
+    double operator()(double T) const {
+        if (!(T > 0)) return 0.0;
+        const double p = (std::log10(T) - kLogMin) / kStep;
+        if (p <= 0) return table_[0] * std::sqrt(T / std::pow(10.0, kLogMin));  // proportional to sqrt(T)
+        if (p >= kEntries - 1) return table_.back();
+        const int i = static_cast<int>(p);
+        const double f = p - i;
+        return (1 - f) * table_[static_cast<std::size_t>(i)] + f * table_[static_cast<std::size_t>(i + 1)];
+    }
+
+private:
+    static constexpr int kEntries = 161, kRadii = 48;
+    static constexpr double kLogMin = -10.0, kStep = 0.1;
+    std::array<double, kEntries> table_{};
+};
+
+const MeanAngleTable& mean_angle() {
+    static const MeanAngleTable table;  // immutable once built
+    return table;
+}
+
+template <class T>
+void scan_lines(const VolumeView<T>& v, double iso, std::size_t stride, std::vector<SurfaceVertex>& out) {
+    const Dims& d = v.dims;
+    const std::size_t strides[3] = {1, v.sy, v.sz};
+    const std::size_t start = stride / 2;
+    for (int e = 0; e < 3; ++e) {
+        const int a1 = (e + 1) % 3, a2 = (e + 2) % 3;
+        if (d[e] < 2) continue;
+        for (std::size_t c2 = start; c2 < d[a2]; c2 += stride)
+            for (std::size_t c1 = start; c1 < d[a1]; c1 += stride) {
+                std::size_t c[3];
+                c[a1] = c1, c[a2] = c2, c[e] = 0;
+                const std::size_t base = c[0] + v.sy * c[1] + v.sz * c[2];
+                double a = v.scale * static_cast<double>(v.data[base]) + v.offset;
+                for (std::size_t n = 0; n + 1 < d[e]; ++n) {
+                    const double b = v.scale * static_cast<double>(v.data[base + (n + 1) * strides[e]]) + v.offset;
+                    if ((a >= iso) != (b >= iso)) {
+                        SurfaceVertex s;
+                        c[e] = n;
+                        s.i = c[0], s.j = c[1], s.k = c[2];
+                        s.axis = e;
+                        s.t = std::clamp((iso - a) / (b - a), 0.0, 1.0);
+                        out.push_back(s);
+                    }
+                    a = b;
+                }
+            }
+    }
+}
+
+template <class T>
+void fill_box(const VolumeView<T>& v, const SurfaceVertex& s, Box& box) {
+    const int e = s.axis, a1 = (e + 1) % 3, a2 = (e + 2) % 3;
+    const long base[3] = {long(s.i), long(s.j), long(s.k)};
+    auto clamp = [&](int axis, long c) { return static_cast<std::size_t>(std::clamp(c, 0L, long(v.dims[axis]) - 1)); };
+    const std::size_t stride[3] = {1, v.sy, v.sz};
+    for (int x = -kReach; x <= kReach + 1; ++x) {
+        const std::size_t px = clamp(e, base[e] + x) * stride[e];
+        for (int y = -kReach; y <= kReach; ++y) {
+            const std::size_t py = px + clamp(a1, base[a1] + y) * stride[a1];
+            for (int z = -kReach; z <= kReach; ++z) {
+                const std::size_t p = py + clamp(a2, base[a2] + z) * stride[a2];
+                box.at(x, y, z) = v.scale * static_cast<double>(v.data[p]) + v.offset;
+            }
+        }
+    }
+}
+
+// A smoothing kernel applied across the component's axis, reduced from the box once per vertex:
+// along[x] = sum s(j)s(k) box(x, j, k) (for the component along the edge), across1[p][m] =
+// sum s(n)s(k) box(p + n, m, k) and across2[p][m] = sum s(n)s(j) box(p + n, j, m) (the components
+// across it, at the edge's two ends p = 0, 1).
+struct Reduced {
+    std::array<double, kAlong> along{};
+    std::array<std::array<double, kAcross>, 2> across1{}, across2{};
+};
+
+void reduce(const Box& box, const Kernel& s, Reduced& out, std::vector<double>& y, std::vector<double>& z) {
+    const int r = s.radius();
+    y.assign(kAlong * kAcross, 0.0);
+    z.assign(kAlong * kAcross, 0.0);
+    for (int x = -kReach; x <= kReach + 1; ++x)
+        for (int a = -kReach; a <= kReach; ++a) {
+            double sy = 0, sz = 0;
+            for (int n = -r; n <= r; ++n) {
+                sy += s.at(n) * box.at(x, a, n);  // y[x][a]: smoothed along local axis 2
+                sz += s.at(n) * box.at(x, n, a);  // z[x][a]: smoothed along local axis 1
+            }
+            y[static_cast<std::size_t>((x + kReach) * kAcross + a + kReach)] = sy;
+            z[static_cast<std::size_t>((x + kReach) * kAcross + a + kReach)] = sz;
+        }
+    auto Y = [&](int x, int a) { return y[static_cast<std::size_t>((x + kReach) * kAcross + a + kReach)]; };
+    auto Z = [&](int x, int a) { return z[static_cast<std::size_t>((x + kReach) * kAcross + a + kReach)]; };
+    for (int x = -kReach; x <= kReach + 1; ++x) {
+        double acc = 0;
+        for (int n = -r; n <= r; ++n) acc += s.at(n) * Y(x, n);
+        out.along[static_cast<std::size_t>(x + kReach)] = acc;
+    }
+    for (int p = 0; p < 2; ++p)
+        for (int m = -kReach; m <= kReach; ++m) {
+            double a1 = 0, a2 = 0;
+            for (int n = -r; n <= r; ++n) {
+                if (p + n > kReach + 1) continue;
+                a1 += s.at(n) * Y(p + n, m);
+                a2 += s.at(n) * Z(p + n, m);
+            }
+            out.across1[static_cast<std::size_t>(p)][static_cast<std::size_t>(m + kReach)] = a1;
+            out.across2[static_cast<std::size_t>(p)][static_cast<std::size_t>(m + kReach)] = a2;
+        }
+}
+
+Evaluation evaluate_separable(const Prepared& f, const Reduced& red, double t, const Reference& ref, double ref_along2,
+                              double ref_across2) {
+    const Kernel& h = f.filter->derivative;
+    const int rd = h.radius();
+    Evaluation ev;
+    double g0[2] = {0, 0}, g1[2] = {0, 0}, g2[2] = {0, 0};
+    for (int p = 0; p < 2; ++p)
+        for (int m = -rd; m <= rd; ++m) {
+            const double w = h.at(-m);
+            g0[p] += w * red.along[static_cast<std::size_t>(p + m + kReach)];
+            g1[p] += w * red.across1[static_cast<std::size_t>(p)][static_cast<std::size_t>(m + kReach)];
+            g2[p] += w * red.across2[static_cast<std::size_t>(p)][static_cast<std::size_t>(m + kReach)];
+        }
+    ev.g = {(1 - t) * g0[0] + t * g0[1], (1 - t) * g1[0] + t * g1[1], (1 - t) * g2[0] + t * g2[1]};
+    const double same = (1 - t) * (1 - t) + t * t, cross = 2 * t * (1 - t);
+    ev.own_along = (same * f.h0 + cross * f.h1) * f.s0 * f.s0;
+    ev.own_across = (same * f.s0 + cross * f.s1) * f.h0 * f.s0;
+    // <filter, reference>: along the edge the interpolated derivative A(x) = (1-t) h(-x) + t h(1-x)
+    // meets Dt; across it the interpolated smoothing B(x) = (1-t) s(x) + t s(x-1) meets St.
+    const Kernel& s = f.filter->smoothing;
+    double a_dt = 0, b_st = 0;
+    for (int x = -kReach; x <= kReach + 1; ++x) {
+        const std::size_t i = static_cast<std::size_t>(x + kReach);
+        a_dt += ((1 - t) * tap(h, -x) + t * tap(h, 1 - x)) * ref.dt[i];
+        b_st += ((1 - t) * tap(s, x) + t * tap(s, x - 1)) * ref.st[i];
+    }
+    ev.diff_along = ev.own_along + ref_along2 - 2 * a_dt * f.centre * f.centre;
+    ev.diff_across = ev.own_across + ref_across2 - 2 * b_st * f.across_inner * f.centre;
+    return ev;
+}
+
+// A 3x3x3 stencil w[dz][dy][dx] (derivative along dx); component along local axis L at end p reads
+// box offsets (p + along, ...). Its weights interpolated to the vertex span 4 x 3 x 3 offsets.
+Evaluation evaluate_stencil(const GradientFilter& f, const Box& box, double t, const Reference& ref,
+                            const std::array<double, kAcross>& d0, double ref_along2, double ref_across2) {
+    const auto& w = f.stencil;
+    Evaluation ev;
+    for (int p = 0; p < 2; ++p) {
+        const double wp = p == 0 ? 1 - t : t;
+        for (int c = 0; c < 3; ++c)
+            for (int b = 0; b < 3; ++b)
+                for (int a = 0; a < 3; ++a) {
+                    const double k = wp * w[c][b][a];
+                    ev.g[0] += k * box.at(p + a - 1, b - 1, c - 1);
+                    ev.g[1] += k * box.at(p + b - 1, a - 1, c - 1);
+                    ev.g[2] += k * box.at(p + b - 1, c - 1, a - 1);
+                }
+    }
+    // Interpolated weights: along-edge offset x in -1..2.
+    double along2 = 0, across2 = 0, inner_along = 0, inner_across = 0;
+    for (int x = -1; x <= 2; ++x)
+        for (int c = 0; c < 3; ++c)
+            for (int b = 0; b < 3; ++b) {
+                auto weight = [&](int along, int other1, int other2, bool derivative_along) {
+                    double k = 0;
+                    for (int p = 0; p < 2; ++p) {
+                        const int o = along - p + 1;
+                        if (o < 0 || o > 2) continue;
+                        const double wp = p == 0 ? 1 - t : t;
+                        k += wp * (derivative_along ? w[other2][other1][o] : w[other2][o][other1]);
+                    }
+                    return k;
+                };
+                const double ka = weight(x, b, c, true);   // component along the edge: dx = x
+                const double kc = weight(x, b, c, false);  // across: dy = x, dx = b (derivative offset)
+                along2 += ka * ka;
+                across2 += kc * kc;
+                if (b == 1 && c == 1) inner_along += ka * ref.dt[static_cast<std::size_t>(x + kReach)];
+                if (c == 1)
+                    inner_across += kc * ref.st[static_cast<std::size_t>(x + kReach)] * d0[std::size_t(b - 1 + kReach)];
+            }
+    ev.own_along = along2;
+    ev.own_across = across2;
+    ev.diff_along = along2 + ref_along2 - 2 * inner_along;
+    ev.diff_across = across2 + ref_across2 - 2 * inner_across;
+    return ev;
+}
+
+}  // namespace
+
+std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double iso, std::size_t max_vertices) {
+    std::vector<SurfaceVertex> found;
+    if (max_vertices == 0) return found;
+    const std::size_t longest = std::max({volume.dims[0], volume.dims[1], volume.dims[2]});
+    std::size_t stride = 1;
+    while (stride * 2 <= longest / 8) stride *= 2;
+    visit(volume, [&](const auto& view) {
+        while (true) {
+            found.clear();
+            scan_lines(view, iso, stride, found);
+            if (found.size() >= 2 * max_vertices || stride == 1) break;
+            stride /= 2;
+        }
+    });
+    if (found.size() <= max_vertices) return found;
+    std::vector<SurfaceVertex> kept;
+    kept.reserve(max_vertices);
+    const double step = double(found.size()) / double(max_vertices);
+    for (std::size_t n = 0; n < max_vertices; ++n) kept.push_back(found[static_cast<std::size_t>(n * step)]);
+    return kept;
+}
+
+RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<SurfaceVertex>& vertices,
+                                   const std::vector<GradientFilter>& filters, double sigma) {
+    RiskEstimate out;
+    out.sigma = sigma;
+    out.risks.resize(filters.size());
+    out.vertices = vertices.size();
+    if (vertices.empty() || filters.empty()) return out;
+
+    // The filters, and Farid7 last: the low-noise direction and slope the errors are measured against.
+    std::vector<GradientFilter> all = filters;
+    all.push_back(make_filter(parse_filter("farid7")));
+    std::vector<Kernel> smoothings;
+    std::vector<Prepared> prep;
+    const auto d0 = reference_across();
+    for (const GradientFilter& f : all) {
+        if (f.radius() > kReach)
+            throw Error("filter " + f.name + " reaches " + std::to_string(f.radius()) +
+                        " voxels; the risk estimate handles filters up to " + std::to_string(kReach));
+        Prepared p{&f};
+        if (f.separable) {
+            std::size_t s = 0;
+            while (s < smoothings.size() && smoothings[s].taps != f.smoothing.taps) ++s;
+            if (s == smoothings.size()) smoothings.push_back(f.smoothing);
+            p.smoothing = static_cast<int>(s);
+            p.h0 = sum_squares(f.derivative), p.h1 = lag_one(f.derivative);
+            p.s0 = sum_squares(f.smoothing), p.s1 = lag_one(f.smoothing);
+            p.centre = f.smoothing.at(0);
+            for (int m = -kReach; m <= kReach; ++m)
+                p.across_inner += tap(f.derivative, -m) * d0[static_cast<std::size_t>(m + kReach)];
+        }
+        prep.push_back(p);
+    }
+    double d0_2 = 0;
+    for (double w : d0) d0_2 += w * w;
+
+    const std::size_t nf = all.size(), nv = vertices.size();
+    // Per vertex and filter, in physical units: the filter's gradient, its difference from the
+    // reference, and the noise variances of both per axis per unit sigma^2 (diagonal: the
+    // components' weights are orthogonal, odd along their own axis and even across).
+    struct Sampled {
+        Vec3 g, diff, own_var, diff_var;
+    };
+    std::vector<Sampled> at(nf * nv);
+    const Vec3 sp = volume.spacing;
+    visit(volume, [&](const auto& view) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 32), [&](const tbb::blocked_range<std::size_t>& r) {
+            Box box;
+            std::vector<Reduced> reduced(smoothings.size());
+            std::vector<double> ys, zs;
+            for (std::size_t v = r.begin(); v != r.end(); ++v) {
+                const SurfaceVertex& s = vertices[v];
+                fill_box(view, s, box);
+                for (std::size_t k = 0; k < smoothings.size(); ++k) reduce(box, smoothings[k], reduced[k], ys, zs);
+                const Reference ref = reference_along(s.t);
+                double ref_along2 = 0, st2 = 0;
+                for (double w : ref.dt) ref_along2 += w * w;
+                for (double w : ref.st) st2 += w * w;
+                const double ref_across2 = st2 * d0_2;
+                std::array<double, 3> gr{};
+                for (int x = -kReach; x <= kReach + 1; ++x) {
+                    const std::size_t i = static_cast<std::size_t>(x + kReach);
+                    gr[0] += ref.dt[i] * box.at(x, 0, 0);
+                    double a1 = 0, a2 = 0;
+                    for (int m = -kReach; m <= kReach; ++m) {
+                        a1 += d0[static_cast<std::size_t>(m + kReach)] * box.at(x, m, 0);
+                        a2 += d0[static_cast<std::size_t>(m + kReach)] * box.at(x, 0, m);
+                    }
+                    gr[1] += ref.st[i] * a1;
+                    gr[2] += ref.st[i] * a2;
+                }
+                // Local axis L is volume axis (axis + L) % 3: physical units divide by its spacing.
+                auto physical = [&](const std::array<double, 3>& g) {
+                    Vec3 p;
+                    for (int L = 0; L < 3; ++L) {
+                        const int a = (s.axis + L) % 3;
+                        p[a] = g[static_cast<std::size_t>(L)] / sp[a];
+                    }
+                    return p;
+                };
+                auto variances = [&](double along, double across) {
+                    Vec3 c;
+                    for (int L = 0; L < 3; ++L) {
+                        const int a = (s.axis + L) % 3;
+                        c[a] = (L == 0 ? along : across) / (sp[a] * sp[a]);
+                    }
+                    return c;
+                };
+                const Vec3 g_ref = physical(gr);
+                for (std::size_t f = 0; f < nf; ++f) {
+                    const Evaluation ev =
+                        prep[f].filter->separable
+                            ? evaluate_separable(prep[f], reduced[static_cast<std::size_t>(prep[f].smoothing)], s.t,
+                                                 ref, ref_along2, ref_across2)
+                            : evaluate_stencil(*prep[f].filter, box, s.t, ref, d0, ref_along2, ref_across2);
+                    Sampled& o = at[f * nv + v];
+                    o.g = physical(ev.g);
+                    o.diff = o.g - g_ref;
+                    o.own_var = variances(ev.own_along, ev.own_across);
+                    o.diff_var = variances(ev.diff_along, ev.diff_across);
+                }
+            }
+        });
+    });
+
+    const MeanAngleTable& h = mean_angle();
+    const double deg = 180.0 / kPi;
+    std::vector<double> slope2(nv);
+    auto perp_trace = [](const Vec3& u, const Vec3& c) {
+        return c[0] * (1 - u[0] * u[0]) + c[1] * (1 - u[1] * u[1]) + c[2] * (1 - u[2] * u[2]);
+    };
+    std::vector<Vec3> dir(nv);
+    // The surface direction and slope come from one filter: first Farid7 (the least noise), then
+    // the filter that estimate ranks best (noise and detail balanced), until the ranking settles.
+    std::size_t direction = nf - 1;
+    for (int pass = 0; pass < 3; ++pass) {
+        // sigma^2 is known only as well as the residual estimate (kSigmaUncertainty), and every
+        // bias estimate subtracts sigma^2 times the large noise gain of the reference (whose
+        // effective variance at the vertices also feels that vertices sit where the noisy values
+        // cross iso). So sigma^2 is refitted, within that uncertainty, to what the differences show.
+        auto variance_at = [&](double s2) {
+            for (std::size_t v = 0; v < nv; ++v) {
+                const Sampled& d = at[direction * nv + v];
+                const double g2 = dot(d.g, d.g);
+                slope2[v] = std::max(g2 - s2 * (d.own_var[0] + d.own_var[1] + d.own_var[2]), 0.1 * g2);
+                const double len = std::sqrt(g2);
+                dir[v] = len > 0 ? (1.0 / len) * d.g : Vec3{0, 0, 0};
+            }
+            // A floor on the slope keeps the few vertices where the surface is nearly flat in value
+            // (saddles, the volume border) from dominating the ratios.
+            std::vector<double> sorted = slope2;
+            std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(nv / 2), sorted.end());
+            const double median2 = sorted[nv / 2];
+            for (double& g2 : slope2) g2 = std::max(g2, 0.05 * median2);
+            return median2;
+        };
+        const double residual2 = sigma * sigma;
+        double median2 = variance_at(residual2);
+        std::vector<double> ratios;
+        for (std::size_t f = 0; f < filters.size(); ++f) {
+            double e = 0, g = 0;
+            for (std::size_t v = 0; v < nv; ++v) {
+                const Sampled& o = at[f * nv + v];
+                const Vec3 dperp = o.diff - dot(o.diff, dir[v]) * dir[v];
+                e += dot(dperp, dperp);
+                g += perp_trace(dir[v], o.diff_var);
+            }
+            if (g > 0) ratios.push_back(e / g);
+        }
+        // Most candidates differ from the reference mainly by its noise; the lower quartile of
+        // energy / gain is the noise variance the data show once the most biased are set aside.
+        const double band = (1 + kSigmaUncertainty) * (1 + kSigmaUncertainty);
+        double s2 = residual2;
+        if (!ratios.empty() && residual2 > 0) {
+            std::sort(ratios.begin(), ratios.end());
+            s2 = std::clamp(ratios[ratios.size() / 4], residual2 / band, residual2 * band);
+        }
+        out.sigma = std::sqrt(s2);
+        median2 = variance_at(s2);
+        out.surface_slope = std::sqrt(median2);
+        const double min_spacing = std::min({sp[0], sp[1], sp[2]});
+        out.relative_noise = median2 > 0 ? out.sigma / (std::sqrt(median2) * min_spacing) : 0.0;
+        for (std::size_t f = 0; f < filters.size(); ++f) {
+            double e = 0;
+            for (std::size_t v = 0; v < nv; ++v) {
+                const Sampled& o = at[f * nv + v];
+                const Vec3 dperp = o.diff - dot(o.diff, dir[v]) * dir[v];
+                e += dot(dperp, dperp) - s2 * perp_trace(dir[v], o.diff_var);
+            }
+            // The squared bias, in gradient units, spread evenly over the surface: relative to the
+            // slope it weighs most where the slope is least, as noise does.
+            const double bias2 = std::max(0.0, e / double(nv));
+            double total = 0, noise = 0, bias = 0;
+            for (std::size_t v = 0; v < nv; ++v) {
+                const double q = s2 * perp_trace(dir[v], at[f * nv + v].own_var) / slope2[v];
+                total += h(bias2 / slope2[v] + q);
+                noise += h(q);
+                bias += h(bias2 / slope2[v]);
+            }
+            FilterRisk& risk = out.risks[f];
+            risk.bias2 = bias2;
+            risk.error = deg * total / double(nv);
+            risk.noise_error = deg * noise / double(nv);
+            risk.bias_error = deg * bias / double(nv);
+        }
+        std::size_t best = 0;
+        for (std::size_t f = 1; f < filters.size(); ++f)
+            if (out.risks[f].error < out.risks[best].error) best = f;
+        if (best == direction) break;
+        direction = best;
+    }
+    return out;
+}
+
+}  // namespace isokit

@@ -1,0 +1,330 @@
+// How close `--gradient auto` comes to the best fixed filter, case by case (issue 15).
+//
+//   evaluate_auto_filter cases [OUT.md]
+//       for every case: what auto picks, the measured mean angular error of the marching-cubes
+//       vertex normals with that pick, the best of all fixed filters (every candidate auto weighs,
+//       each run as a fixed choice) and the ratio; then the worst and the average ratio.
+//   evaluate_auto_filter explain SAMPLE NOISE
+//       every candidate's estimated error (and its bias and noise shares) next to its measured error.
+//   evaluate_auto_filter time VOLUME [ISO]
+//       the time of the choice against one extraction (marching cubes with normals, all cores,
+//       median of 5) of the chosen filter.
+//
+// The cases: isokit's held-out validation set (sphere 80^3, torus 160x160x80, Marschner-Lobb 48^3
+// and 80^3 at noise 0, 1, 3 and 7 %, seed 7), and volumes generated here that isokit's samples do
+// not contain -- an ellipsoid and a metaball blend on anisotropic grids, a gyroid, a wavy height
+// field -- at noise 0 to 5 %, stored as f32, u16 and u8 (quantised after the noise).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "isokit/atomic_file.hpp"
+#include "isokit/error.hpp"
+#include "isokit/gradient/auto_filter.hpp"
+#include "isokit/gradient/gradient_field.hpp"
+#include "isokit/io/read_volume.hpp"
+#include "isokit/metrics/filter_benchmark.hpp"
+#include "isokit/metrics/timer.hpp"
+#include "isokit/otsu_threshold.hpp"
+#include "isokit/samples/sample.hpp"
+#include "isokit/surface/marching_cubes.hpp"
+
+using namespace isokit;
+
+namespace {
+
+struct Case {
+    std::string name;
+    Volume volume;
+    double iso = 0;
+    GradientFunction truth;
+};
+
+Case sample_case(const char* spec, double noise) {
+    SampleSpec s = parse_sample_spec(spec);
+    s.noise = noise;
+    s.seed = 7;
+    Sample m = make_sample(s);
+    char name[160];
+    std::snprintf(name, sizeof name, "%s noise %g", spec, noise);
+    return {name, std::move(m.volume), m.iso, m.truth.gradient};
+}
+
+// An analytic field on a grid: f(p) at physical positions p = i * spacing.
+struct Field {
+    std::string name;
+    Dims dims;
+    Vec3 spacing;
+    std::function<double(const Vec3&)> f;
+    std::function<Vec3(const Vec3&)> grad;
+    double iso;
+};
+
+template <class T>
+void store(Volume& v, const std::vector<double>& values, double lo, double hi) {
+    auto& out = std::get<std::vector<T>>(v.voxels);
+    if constexpr (std::is_floating_point_v<T>) {
+        for (std::size_t i = 0; i < values.size(); ++i) out[i] = static_cast<T>(values[i]);
+    } else {
+        const double top = double(std::numeric_limits<T>::max());
+        v.scale = (hi - lo) / top;
+        v.offset = lo;
+        for (std::size_t i = 0; i < values.size(); ++i)
+            out[i] = static_cast<T>(std::clamp(std::round((values[i] - lo) / v.scale), 0.0, top));
+    }
+}
+
+Case field_case(const Field& field, double noise, VoxelType type, std::uint64_t seed) {
+    Volume v = make_volume(field.dims, type, field.name);
+    v.spacing = field.spacing;
+    std::vector<double> values(v.voxel_count());
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::size_t k = 0; k < field.dims[2]; ++k)
+        for (std::size_t j = 0; j < field.dims[1]; ++j)
+            for (std::size_t i = 0; i < field.dims[0]; ++i) {
+                const double x = field.f(v.position(double(i), double(j), double(k)));
+                values[v.index(i, j, k)] = x;
+                lo = std::min(lo, x), hi = std::max(hi, x);
+            }
+    const double sd = noise * (hi - lo);
+    double nlo = INFINITY, nhi = -INFINITY;
+    for (std::size_t n = 0; n < values.size(); ++n) {
+        values[n] += sd * gaussian_deviate(seed, n);
+        nlo = std::min(nlo, values[n]), nhi = std::max(nhi, values[n]);
+    }
+    switch (type) {
+        case VoxelType::u8:
+            store<std::uint8_t>(v, values, nlo, nhi);
+            break;
+        case VoxelType::u16:
+            store<std::uint16_t>(v, values, nlo, nhi);
+            break;
+        default:
+            store<float>(v, values, nlo, nhi);
+    }
+    char name[200];
+    std::snprintf(name, sizeof name, "%s %s noise %g", field.name.c_str(), std::string(type_name(type)).c_str(), noise);
+    v.source = name;
+    return {name, std::move(v), field.iso, field.grad};
+}
+
+std::vector<Field> generated_fields() {
+    std::vector<Field> out;
+    {  // ellipsoid, anisotropic voxels (slices 2.5x thicker), semi-axes 30, 22, 40 (physical)
+        const Vec3 c{40, 40, 50}, a{30, 22, 40};
+        out.push_back({"ellipsoid 80x80x40 spacing 1,1,2.5",
+                       {80, 80, 40},
+                       {1, 1, 2.5},
+                       [=](const Vec3& p) {
+                           double s = 0;
+                           for (int i = 0; i < 3; ++i) s += (p[i] - c[i]) * (p[i] - c[i]) / (a[i] * a[i]);
+                           return 1.0 - std::sqrt(s);
+                       },
+                       [=](const Vec3& p) {
+                           double s = 0;
+                           for (int i = 0; i < 3; ++i) s += (p[i] - c[i]) * (p[i] - c[i]) / (a[i] * a[i]);
+                           const double r = std::max(std::sqrt(s), 1e-12);
+                           Vec3 g;
+                           for (int i = 0; i < 3; ++i) g[i] = -(p[i] - c[i]) / (a[i] * a[i] * r);
+                           return g;
+                       },
+                       0.0});
+    }
+    {  // metaballs: five Gaussians of different widths, spacing 0.8 x 1.0 x 1.3
+        struct Ball {
+            Vec3 c;
+            double w, s;
+        };
+        const std::vector<Ball> balls{{{22, 30, 30}, 1.0, 9},
+                                      {{40, 32, 36}, 0.8, 6},
+                                      {{30, 50, 44}, 1.1, 8},
+                                      {{48, 20, 50}, 0.7, 4},
+                                      {{26, 22, 58}, 0.9, 5}};
+        out.push_back({"metaballs 80x72x64 spacing 0.8,1,1.3",
+                       {80, 72, 64},
+                       {0.8, 1.0, 1.3},
+                       [=](const Vec3& p) {
+                           double v = 0;
+                           for (const auto& b : balls) {
+                               const Vec3 d = p - b.c;
+                               v += b.w * std::exp(-dot(d, d) / (2 * b.s * b.s));
+                           }
+                           return v;
+                       },
+                       [=](const Vec3& p) {
+                           Vec3 g{0, 0, 0};
+                           for (const auto& b : balls) {
+                               const Vec3 d = p - b.c;
+                               g = g + (-b.w * std::exp(-dot(d, d) / (2 * b.s * b.s)) / (b.s * b.s)) * d;
+                           }
+                           return g;
+                       },
+                       0.5});
+    }
+    {  // gyroid with a 20-voxel period
+        const double k = 2 * std::numbers::pi / 20;
+        out.push_back({"gyroid 64x64x64 period 20",
+                       {64, 64, 64},
+                       {1, 1, 1},
+                       [=](const Vec3& p) {
+                           const double x = k * p[0], y = k * p[1], z = k * p[2];
+                           return std::sin(x) * std::cos(y) + std::sin(y) * std::cos(z) + std::sin(z) * std::cos(x);
+                       },
+                       [=](const Vec3& p) {
+                           const double x = k * p[0], y = k * p[1], z = k * p[2];
+                           return Vec3{k * (std::cos(x) * std::cos(y) - std::sin(z) * std::sin(x)),
+                                       k * (-std::sin(x) * std::sin(y) + std::cos(y) * std::cos(z)),
+                                       k * (-std::sin(y) * std::sin(z) + std::cos(z) * std::cos(x))};
+                       },
+                       0.3});
+    }
+    {  // wavy height field z = 24 + 4 sin(x / 5) cos(y / 7), spacing 1 x 1 x 0.6
+        out.push_back({"height field 96x96x80 spacing 1,1,0.6",
+                       {96, 96, 80},
+                       {1, 1, 0.6},
+                       [](const Vec3& p) { return 24 + 4 * std::sin(p[0] / 5) * std::cos(p[1] / 7) - p[2]; },
+                       [](const Vec3& p) {
+                           return Vec3{0.8 * std::cos(p[0] / 5) * std::cos(p[1] / 7),
+                                       -4.0 / 7 * std::sin(p[0] / 5) * std::sin(p[1] / 7), -1.0};
+                       },
+                       0.0});
+    }
+    return out;
+}
+
+std::vector<Case> all_cases() {
+    std::vector<Case> out;
+    for (const char* v : {"sample:sphere:80x80x80", "sample:torus:160x160x80", "sample:marschner-lobb:48x48x48",
+                          "sample:marschner-lobb:80x80x80"})
+        for (double n : {0.0, 0.01, 0.03, 0.07}) out.push_back(sample_case(v, n));
+    std::uint64_t seed = 11;
+    for (const Field& f : generated_fields()) {
+        for (double n : {0.0, 0.005, 0.02, 0.05}) out.push_back(field_case(f, n, VoxelType::f32, seed++));
+        out.push_back(field_case(f, 0.0, VoxelType::u8, seed++));
+        out.push_back(field_case(f, 0.01, VoxelType::u8, seed++));
+        out.push_back(field_case(f, 0.0, VoxelType::u16, seed++));
+        out.push_back(field_case(f, 0.03, VoxelType::u16, seed++));
+    }
+    return out;
+}
+
+int run_cases(const std::string& out_path) {
+    const std::vector<FilterSpec> fixed = auto_filter_candidates();
+    std::ostringstream md;
+    md << "| case | auto picks | auto error | best fixed filter | best error | ratio |\n|---|---|---|---|---|---|\n";
+    double sum_ratio = 0, worst = 0, sum_auto = 0, sum_best = 0;
+    int over = 0, n = 0;
+    char buf[512];
+    for (const Case& c : all_cases()) {
+        const AutoFilterChoice choice = choose_filter(c.volume, c.iso);
+        FilterBenchmarkOptions opt;
+        opt.repeat = 1;
+        const FilterBenchmark b = benchmark_filters(c.volume, c.iso, fixed, c.truth, opt);
+        double auto_err = -1, best_err = INFINITY;
+        std::string best;
+        for (const auto& r : b.rows) {
+            if (!r.error) throw Error(c.name + ": no error measured for " + r.name);
+            if (r.name == choice.name) auto_err = r.error->mean;
+            if (r.error->mean < best_err) best_err = r.error->mean, best = r.name;
+        }
+        if (auto_err < 0) throw Error(c.name + ": auto's pick " + choice.name + " is not among the fixed filters");
+        // Clean smooth volumes reach hundredths of a degree, where no user sees a difference: errors
+        // below 0.1 degree count as 0.1.
+        const double ratio = std::max(auto_err, 0.1) / std::max(best_err, 0.1);
+        sum_ratio += ratio, sum_auto += auto_err, sum_best += best_err, ++n;
+        worst = std::max(worst, ratio);
+        if (ratio > 1.10) ++over;
+        std::snprintf(buf, sizeof buf, "| %s | %s (est. %.2f) | %.2f | %s | %.2f | %.3f |\n", c.name.c_str(),
+                      choice.name.c_str(), choice.predicted_error, auto_err, best.c_str(), best_err, ratio);
+        md << buf;
+        std::cout << buf << std::flush;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "\n%d cases, %zu fixed filters: auto / best averages **%.3f** (mean error %.2f against %.2f deg), "
+                  "worst **%.3f**; %d cases more than 10 %% above the best.\n",
+                  n, fixed.size(), sum_ratio / n, sum_auto / n, sum_best / n, worst, over);
+    md << buf;
+    std::cout << buf;
+    if (!out_path.empty()) write_file_atomically(out_path, md.str());
+    return 0;
+}
+
+// Every candidate's estimate next to its measured error, for one sample case.
+int run_explain(const std::string& spec, double noise) {
+    const Case c = sample_case(spec.c_str(), noise);
+    const AutoFilterChoice choice = choose_filter(c.volume, c.iso);
+    std::vector<FilterSpec> fixed;
+    for (const auto& r : choice.ranking) fixed.push_back(parse_filter(r.name));
+    FilterBenchmarkOptions opt;
+    opt.repeat = 1;
+    const FilterBenchmark b = benchmark_filters(c.volume, c.iso, fixed, c.truth, opt);
+    std::printf("%s: sigma %.4g, relative noise %.3f, %zu vertices\n%-20s %9s %9s %9s %9s\n", c.name.c_str(),
+                choice.sigma, choice.relative_noise, choice.vertices, "candidate", "estimate", "bias", "noise",
+                "measured");
+    for (std::size_t i = 0; i < fixed.size(); ++i)
+        std::printf("%-20s %9.2f %9.2f %9.2f %9.2f\n", choice.ranking[i].name.c_str(),
+                    choice.ranking[i].predicted_error, choice.ranking[i].bias_error, choice.ranking[i].noise_error,
+                    b.rows[i].error->mean);
+    return 0;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+int run_time(const std::string& spec, const std::string& iso_text) {
+    Volume volume;
+    double iso = 0;
+    if (is_sample_spec(spec)) {
+        Sample s = make_sample(parse_sample_spec(spec));
+        volume = std::move(s.volume);
+        iso = s.iso;
+    } else {
+        volume = read_volume(spec);
+        iso = otsu_threshold(volume, 256, spec);
+    }
+    if (!iso_text.empty()) iso = std::stod(iso_text);
+    std::vector<double> choose, extract;
+    AutoFilterChoice c;
+    std::size_t vertices = 0;
+    for (int r = 0; r < 5; ++r) {
+        const Timer t;
+        c = choose_filter(volume, iso);
+        choose.push_back(t.seconds());
+        const Timer e;
+        const GradientField field(volume, make_filter(c.spec));
+        const TriangleMesh mesh = marching_cubes(volume, iso, field);
+        extract.push_back(e.seconds());
+        vertices = mesh.positions.size();
+    }
+    std::printf("%s iso %g: auto chose %s; choice %.3f s, extraction %.3f s (%zu vertices): ratio %.2f\n", spec.c_str(),
+                iso, c.name.c_str(), median(choose), median(extract), vertices, median(choose) / median(extract));
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        const std::vector<std::string> a(argv + 1, argv + argc);
+        if (!a.empty() && a[0] == "cases" && a.size() <= 2) return run_cases(a.size() == 2 ? a[1] : "");
+        if (a.size() == 3 && a[0] == "explain") return run_explain(a[1], std::stod(a[2]));
+        if (!a.empty() && a[0] == "time" && (a.size() == 2 || a.size() == 3))
+            return run_time(a[1], a.size() == 3 ? a[2] : "");
+        std::cerr << "usage: evaluate_auto_filter cases [OUT.md]\n"
+                     "       evaluate_auto_filter time VOLUME [ISO]\n"
+                     "       evaluate_auto_filter explain SAMPLE NOISE\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "evaluate_auto_filter: " << e.what() << '\n';
+        return 1;
+    }
+}
