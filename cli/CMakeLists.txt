@@ -13,6 +13,7 @@ add_executable(isokit
   cmd_info.cpp
   cmd_points.cpp
   cmd_render.cpp
+  file_surfaces.cpp
   main.cpp
   compare_report.cpp
   decimate_options.cpp

@@ -12,6 +12,7 @@
 #include "auto_gradient.hpp"
 #include "commands.hpp"
 #include "compare_report.hpp"
+#include "file_surfaces.hpp"
 #include "isokit/error.hpp"
 #include "isokit/metrics/filter_comparison.hpp"
 #include "isokit/metrics/timer.hpp"
@@ -36,6 +37,7 @@ struct CompareOptions {
     std::string difference;  // A,B
     std::string reference;   // error against this filter when there is no truth
     std::string title;
+    std::string baked;  // --baked FILE.glb|.gltf
     int threads = 0;
     Frame frame = Frame::world;
 };
@@ -92,10 +94,17 @@ std::string describe(const ComparedFilter& f) {
     }
 }
 
+// What --baked compares with: the camera of the filter views and the first filter's shading normals.
+struct FineView {
+    render::Camera camera;
+    render::NormalImage normals;
+};
+
 // Renders every filter's shading of the shared surface (one scene, one BVH: each filter only swaps
 // the normals) and, when measured, its error map on one colour bar. Returns the BVH time.
 double render_views(const FilterComparison& c, std::vector<CompareView>& views, const CompareOptions& o,
-                    const ResolvedView& view, double error_top, Progress& progress, const std::filesystem::path& dir) {
+                    const ResolvedView& view, double error_top, Progress& progress, const std::filesystem::path& dir,
+                    FineView* fine) {
     progress.stage("building the BVH");
     const render::Device device;
     render::Scene scene(device);
@@ -116,6 +125,7 @@ double render_views(const FilterComparison& c, std::vector<CompareView>& views, 
         v.image = render::render_image(scene, camera, view.render, &stats);
         v.render_seconds = stats.seconds;
         render::write_png(v.image, (dir / v.file).string());
+        if (fine && i == 0) *fine = {camera, render::render_normals(scene, camera, view.render)};
         if (!f.error) continue;
         progress.stage("error map, " + f.filter.name);
         scene.set_shading(mesh_id, f.normals, f.error->degrees);
@@ -124,6 +134,74 @@ double render_views(const FilterComparison& c, std::vector<CompareView>& views, 
         render::write_png(v.error_image, (dir / v.error_file).string());
     }
     return scene.build_seconds();
+}
+
+// The baked file's meshes with and without their normal maps, in the volume's world frame (below
+// the glTF root node), each in the house colour so that only the normals differ. Read and decoded
+// before anything is written, so that a bad file leaves no half report behind.
+struct BakedFile {
+    std::vector<Surface> with_map, without_map;
+};
+
+BakedFile load_baked(const std::string& path) {
+    MeshFile file = read_mesh_file(path);
+    if (file.points || file.parts.empty())
+        throw Error(path + ": not a baked glTF mesh (isokit bake writes one: a mesh with a normal map)");
+    BakedFile b;
+    b.with_map = file_surfaces(path, file, true, PartFrame::world);
+    b.without_map = file_surfaces(path, std::move(file), false, PartFrame::world);
+    if (std::none_of(b.with_map.begin(), b.with_map.end(), [](const Surface& s) { return s.normal_map.has_value(); }))
+        throw Error(path + ": no mesh has a normal map (isokit bake writes one); compare --baked shows the map");
+    for (auto* list : {&b.with_map, &b.without_map})
+        for (Surface& s : *list) s.color.reset();
+    return b;
+}
+
+// Renders the baked meshes from the fine views' camera and measures their shading normals against
+// the fine mesh's, pixel by pixel.
+BakedView render_baked(BakedFile file, const std::string& path, const FineView& fine, const ResolvedView& view,
+                       const std::string& filter, Progress& progress, const std::filesystem::path& dir) {
+    BakedView b;
+    b.source = path;
+    b.filter = filter;
+    for (const Surface& s : file.with_map) {
+        b.faces += s.mesh.triangle_count();
+        if (s.normal_map && b.texture_width == 0) {
+            b.texture_width = s.normal_map->width;
+            b.texture_height = s.normal_map->height;
+        }
+    }
+    const render::Device device;
+    auto render_one = [&](std::vector<Surface>& surfaces, render::Image& image, render::NormalImageDifference& angle) {
+        render::Scene scene(device);
+        for (Surface& s : surfaces) add_surface(scene, s);
+        scene.commit(view.render.threads);
+        image = render::render_image(scene, fine.camera, view.render);
+        angle = render::compare_normal_images(render::render_normals(scene, fine.camera, view.render), fine.normals);
+    };
+    progress.stage("rendering " + path + " with its normal map");
+    render_one(file.with_map, b.with_map, b.with_map_angle);
+    progress.stage("rendering " + path + " without its normal map");
+    render_one(file.without_map, b.without_map, b.without_map_angle);
+    render::write_png(b.with_map, (dir / b.with_map_file).string());
+    render::write_png(b.without_map, (dir / b.without_map_file).string());
+    return b;
+}
+
+nlohmann::json baked_json(const BakedView& b) {
+    auto angle = [](const render::NormalImageDifference& d) {
+        return nlohmann::json{{"mean", d.angle.mean}, {"rms", d.angle.rms},      {"p95", d.angle.p95},
+                              {"max", d.angle.max},   {"pixels", d.angle.count}, {"only_one", d.only_one}};
+    };
+    return {{"file", b.source},
+            {"filter", b.filter},
+            {"faces", b.faces},
+            {"texture", {b.texture_width, b.texture_height}},
+            {"image_with_map", b.with_map_file},
+            {"image_without_map", b.without_map_file},
+            {"grid", b.grid_file},
+            {"angle_with_map", angle(b.with_map_angle)},
+            {"angle_without_map", angle(b.without_map_angle)}};
 }
 
 nlohmann::json compare_json(const FilterComparison& c, const std::vector<CompareView>& views, const CompareFiles& files,
@@ -176,6 +254,10 @@ void run_compare(const CompareOptions& o) {
     const auto [diff_a, diff_b] = parse_difference(o.difference, requests);
     FilterComparisonOptions fo;
     if (!o.reference.empty()) fo.reference = parse_filter_option("--reference", o.reference);
+
+    // The baked file is checked (read, maps decoded) before the volume is read and the folder made.
+    std::optional<BakedFile> baked;
+    if (!o.baked.empty()) baked = load_baked(o.baked);
 
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -235,7 +317,12 @@ void run_compare(const CompareOptions& o) {
     report.colormap = o.view.colormap;
     report.difference_a = diff_a;
     report.difference_b = diff_b;
-    report.bvh_seconds = render_views(c, views, o, view, report.error_top, progress, dir);
+    FineView fine;
+    report.bvh_seconds =
+        render_views(c, views, o, view, report.error_top, progress, dir, o.baked.empty() ? nullptr : &fine);
+    if (baked)
+        report.baked =
+            render_baked(std::move(*baked), o.baked, fine, view, c.filters.front().filter.name, progress, dir);
 
     progress.stage("grid and report");
     const CompareFiles files = write_compare_report(c, views, report, dir);
@@ -243,6 +330,7 @@ void run_compare(const CompareOptions& o) {
 
     if (o.report.json) {
         nlohmann::json j = compare_json(c, views, files, report, o.output, dir, v, in.iso);
+        if (report.baked) j["baked"] = baked_json(*report.baked);
         j["seconds"] = total.seconds();
         print_json(j);
         return;
@@ -254,6 +342,13 @@ void run_compare(const CompareOptions& o) {
         print_field(r.is_auto ? "auto: " + name : name,
                     r.error ? "mean " + fixed(r.error->mean, 3) + ", p95 " + fixed(r.error->p95, 3) + " degrees"
                             : std::to_string(c.triangle_count()) + " triangles");
+    }
+    if (const auto& b = report.baked) {
+        print_field("baked, with map", "per-pixel angle to the fine mesh: mean " +
+                                           fixed(b->with_map_angle.angle.mean, 3) + ", p95 " +
+                                           fixed(b->with_map_angle.angle.p95, 3) + " degrees");
+        print_field("baked, without map", "mean " + fixed(b->without_map_angle.angle.mean, 3) + ", p95 " +
+                                              fixed(b->without_map_angle.angle.p95, 3) + " degrees");
     }
     print_field("seconds", format_number(total.seconds()));
 }
@@ -275,6 +370,10 @@ void register_compare(CLI::App& app) {
                     "two filters A,B whose renders to difference (default: first, last)");
     cmd->add_option("--reference", o->reference, "measure angular error against this filter (volumes without truth)");
     cmd->add_option("--title", o->title, "title of the grid and report");
+    cmd->add_option("--baked", o->baked,
+                    "a baked glTF (isokit bake, same volume, iso and --frame) shown beside the fine mesh of the first "
+                    "of --filters: fine mesh / coarse + map / coarse without map, with per-pixel normal angles")
+        ->check(CLI::ExistingFile);
     add_view_options(*cmd, o->view, "512x512");
     add_threads_option(*cmd, o->threads);
     add_frame_option(*cmd, o->frame);

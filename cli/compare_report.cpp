@@ -46,6 +46,24 @@ void write_grids(const FilterComparison& c, const std::vector<CompareView>& view
     std::vector<render::GridCell> cells;
     for (std::size_t i = 0; i < views.size(); ++i) cells.push_back({views[i].image, label_of(i)});
     render::write_png(render::make_grid(cells, font, go), (dir / "grid.png").string());
+    if (const auto& b = report.baked) {
+        auto angle = [](const render::NormalImageDifference& d) {
+            return "per-pixel angle to fine: mean " + fixed(d.angle.mean, 2) + "\xC2\xB0";
+        };
+        const std::string faces = std::to_string(b->faces) + " faces";
+        std::vector<render::GridCell> baked{
+            {views[0].image,
+             {"fine mesh", c.filters[0].filter.name + ", " + std::to_string(c.triangle_count()) + " triangles"}},
+            {b->with_map,
+             {"coarse + map",
+              faces + ", " + std::to_string(b->texture_width) + "x" + std::to_string(b->texture_height) + " map",
+              angle(b->with_map_angle)}},
+            {b->without_map, {"coarse without map", faces, angle(b->without_map_angle)}}};
+        render::GridOptions bo = go;
+        bo.columns = 3;
+        bo.title = report.title + ": baked " + std::filesystem::path(b->source).filename().string();
+        render::write_png(render::make_grid(baked, font, bo), (dir / b->grid_file).string());
+    }
     if (!c.measured()) return;
     cells.clear();
     for (std::size_t i = 0; i < views.size(); ++i) cells.push_back({views[i].error_image, label_of(i)});
@@ -104,6 +122,24 @@ render::Report report_page(const FilterComparison& c, const std::vector<CompareV
         }
         err.tables.push_back(t);
         rep.sections.push_back(err);
+    }
+    if (const auto& b = report.baked) {
+        render::ReportSection sec{"Baked file", {}, {}, {}, {}};
+        sec.paragraphs.push_back(
+            b->source +
+            ": the coarse mesh with its normal map (decoded as glTF clients do) and without it, beside "
+            "the fine mesh shaded by " +
+            b->filter +
+            ", from the same camera. The angle is between the shading normals each render shows at a pixel and the "
+            "fine mesh's, over the pixels both cover.");
+        sec.figures.push_back({b->grid_file, "fine mesh / coarse + map / coarse without map", 0});
+        render::ReportTable t{{"render", "mean", "p95", "max", "pixels"}, {}};
+        for (const auto& [name, d] :
+             {std::pair{"coarse + map", &b->with_map_angle}, std::pair{"coarse without map", &b->without_map_angle}})
+            t.rows.push_back({name, fixed(d->angle.mean, 3), fixed(d->angle.p95, 3), fixed(d->angle.max, 3),
+                              std::to_string(d->angle.count)});
+        sec.tables.push_back(t);
+        rep.sections.push_back(sec);
     }
     const CompareView& A = views[report.difference_a];
     const CompareView& B = views[report.difference_b];

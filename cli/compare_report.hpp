@@ -12,6 +12,7 @@
 #include "isokit/metrics/filter_comparison.hpp"
 #include "isokit/render/difference.hpp"
 #include "isokit/render/image.hpp"
+#include "isokit/render/normal_image.hpp"
 
 namespace isokit::cli {
 
@@ -26,6 +27,19 @@ struct CompareView {
     render::Image image, error_image;
 };
 
+// compare --baked: a baked file (coarse mesh + normal map) beside the fine mesh of the first
+// filter, all from the camera of the filter views.
+struct BakedView {
+    std::string source;  // the baked file
+    std::string filter;  // the fine mesh's filter (the first of --filters)
+    std::size_t faces = 0;
+    int texture_width = 0, texture_height = 0;  // of the first normal map
+    render::Image with_map, without_map;
+    std::string with_map_file = "baked_map.png", without_map_file = "baked_no_map.png", grid_file = "grid_baked.png";
+    // Per-pixel angle between the shading normals of each baked render and the fine mesh's.
+    render::NormalImageDifference with_map_angle, without_map_angle;
+};
+
 struct CompareReport {
     std::string title;          // of the grids and the page
     std::string intro;          // the page's first paragraph
@@ -34,6 +48,7 @@ struct CompareReport {
     std::string colormap;
     double bvh_seconds = 0;
     std::size_t difference_a = 0, difference_b = 0;  // the two views whose renders are differenced
+    std::optional<BakedView> baked;                  // with --baked
 };
 
 // What the folder holds besides the per-filter images, for --json.
@@ -42,8 +57,8 @@ struct CompareFiles {
     render::DifferenceStats difference;
 };
 
-// Writes grid.png (and grid_error.png), the difference image, response.svg, stats.csv and
-// index.html into `dir`; views[i] belongs to comparison.filters[i] and its images are written.
+// Writes grid.png (and grid_error.png, and with report.baked its grid), the difference image, response.svg, stats.csv
+// and index.html into `dir`; views[i] belongs to comparison.filters[i] and its images are written.
 CompareFiles write_compare_report(const FilterComparison& comparison, const std::vector<CompareView>& views,
                                   const CompareReport& report, const std::filesystem::path& dir);
 

@@ -12,6 +12,8 @@ add_library(isokit_render STATIC
   src/grid.cpp
   src/image.cpp
   src/legend.cpp
+  src/normal_image.cpp
+  src/normal_map.cpp
   src/plot.cpp
   src/point_spacing.cpp
   src/render.cpp

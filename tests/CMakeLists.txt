@@ -83,8 +83,9 @@ endif()
 isokit_test(render
   test_render_extracted.cpp
   test_render_image.cpp
+  test_render_normal_map.cpp
   test_render_sphere.cpp
-  LIBS isokit::render isokit::export isokit::samples isokit::surface)
+  LIBS isokit::render isokit::export isokit::samples isokit::surface isokit::bake)
 isokit_test(bake
   test_atlas.cpp
   test_decimate.cpp

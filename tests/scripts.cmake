@@ -39,6 +39,10 @@ add_test(NAME "export: one tinygltf" COMMAND sh -c
 add_test(NAME "render: cli" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/render/cli_render.sh $<TARGET_FILE:isokit>
   ${CMAKE_CURRENT_BINARY_DIR}/render-cli)
 set_tests_properties("render: cli" PROPERTIES TIMEOUT 300)
+# cli_render_baked.sh bakes the torus and checks what render and compare --baked show of it.
+add_test(NAME "render: baked glTF" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/render/cli_render_baked.sh
+  $<TARGET_FILE:isokit> ${CMAKE_CURRENT_BINARY_DIR}/render-baked)
+set_tests_properties("render: baked glTF" PROPERTIES TIMEOUT 300)
 set(ISOKIT_COMPARE_DIR ${CMAKE_CURRENT_BINARY_DIR}/compare-report)
 add_test(NAME "render: compare report" COMMAND $<TARGET_FILE:isokit> compare sample:torus:64x64x32
   --filters central,goss:4,goss:8 --size 240x240 -o ${ISOKIT_COMPARE_DIR} --quiet)

@@ -169,6 +169,63 @@ void Scene::set_shading(std::size_t id, std::span<const Vec3f> normals, std::spa
                 impl_->scalar_max = std::max(impl_->scalar_max, other->scalars[i]);
 }
 
+namespace {
+
+SceneGeometry& mesh_geometry(Scene::Impl& impl, std::size_t id, const char* what) {
+    if (id >= impl.geometries.size())
+        throw Error(std::string("render: ") + what + ": no geometry " + std::to_string(id) + " (the scene has " +
+                    std::to_string(impl.geometries.size()) + ")");
+    SceneGeometry& g = *impl.geometries[id];
+    if (g.kind != SceneGeometry::Kind::mesh)
+        throw Error(std::string("render: ") + what + ": geometry " + std::to_string(id) + " is a point cloud");
+    return g;
+}
+
+}  // namespace
+
+void Scene::set_color(std::size_t id, const Rgb& albedo) {
+    if (id == no_geometry) return;
+    SceneGeometry& g = mesh_geometry(*impl_, id, "set_color");
+    if (!std::isfinite(albedo.r) || !std::isfinite(albedo.g) || !std::isfinite(albedo.b))
+        throw Error("render: set_color: the colour of geometry " + std::to_string(id) + " is not finite");
+    g.color = albedo;
+    g.has_color = true;
+}
+
+void Scene::set_opacity(std::size_t id, float opacity) {
+    if (id == no_geometry) return;
+    SceneGeometry& g = mesh_geometry(*impl_, id, "set_opacity");
+    if (!(opacity > 0 && opacity <= 1))
+        throw Error("render: set_opacity: the opacity of geometry " + std::to_string(id) + " must be in (0, 1]");
+    g.opacity = opacity;
+}
+
+void Scene::set_normal_map(std::size_t id, std::span<const Vec2f> texcoords, std::span<const Vec4f> tangents,
+                           NormalTexture texture) {
+    if (id == no_geometry) return;
+    SceneGeometry& g = mesh_geometry(*impl_, id, "set_normal_map");
+    const std::size_t nv = (g.vertices.size() - padding_floats) / 3;
+    if (texcoords.size() != nv || tangents.size() != nv)
+        throw Error("render: set_normal_map: " + std::to_string(texcoords.size()) + " texture coordinates and " +
+                    std::to_string(tangents.size()) + " tangents for " + std::to_string(nv) + " vertices");
+    if (texture.width < 1 || texture.height < 1 ||
+        texture.rgb.size() != static_cast<std::size_t>(texture.width) * texture.height * 3)
+        throw Error("render: set_normal_map: the texture holds no " + std::to_string(texture.width) + "x" +
+                    std::to_string(texture.height) + " RGB image");
+    g.texcoords.clear();
+    g.tangents.clear();
+    for (std::size_t v = 0; v < nv; ++v) {
+        // A non-finite coordinate or tangent leaves that vertex shaded by its normal alone.
+        const bool ok_uv = std::isfinite(texcoords[v][0]) && std::isfinite(texcoords[v][1]);
+        g.texcoords.push_back(ok_uv ? texcoords[v][0] : 0.0f);
+        g.texcoords.push_back(ok_uv ? texcoords[v][1] : 0.0f);
+        const Vec4f& t = tangents[v];
+        const bool ok_t = std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::isfinite(t[3]);
+        for (int k = 0; k < 4; ++k) g.tangents.push_back(ok_t ? t[k] : 0.0f);
+    }
+    g.normal_map = std::move(texture);
+}
+
 void Scene::add_points(const PointCloud& points, std::span<const float> scalars, double radius_scale) {
     if (points.normals.size() != points.positions.size())
         throw Error("render: points: " + std::to_string(points.normals.size()) + " normals for " +

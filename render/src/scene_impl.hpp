@@ -19,7 +19,14 @@ struct SceneGeometry {
     std::vector<float> normals;          // x y z per vertex / point, unit length or zero
     std::vector<float> scalars;          // empty, or one per vertex / point
     std::vector<std::uint32_t> indices;  // mesh: three per triangle
+    bool has_color = false;              // else RenderOptions::front_color
+    Rgb color;                           // linear front-face albedo
+    float opacity = 1;                   // < 1: what lies behind shows through
+    // Normal map (meshes only): u v per vertex, x y z w per vertex, the texture; empty: none.
+    std::vector<float> texcoords, tangents;
+    NormalTexture normal_map;
     bool has_scalars() const { return !scalars.empty(); }
+    bool has_normal_map() const { return !texcoords.empty(); }
 };
 
 struct Scene::Impl {

@@ -153,6 +153,37 @@ private:
         return static_cast<int>(x);
     }
 
+    // The bytes a uri names: a base64 data URI, or a file beside the glTF (percent-decoded).
+    std::vector<std::uint8_t> uri_data(const std::string& uri, const std::string& what) const {
+        std::vector<std::uint8_t> out;
+        if (uri.rfind("data:", 0) == 0) {
+            const std::size_t comma = uri.find(',');
+            if (comma == std::string::npos || uri.substr(0, comma).find(";base64") == std::string::npos)
+                fail(what + ": only base64 data URIs are supported");
+            std::uint32_t acc = 0;
+            int bits = 0;
+            for (std::size_t k = comma + 1; k < uri.size() && uri[k] != '='; ++k) {
+                const int v = base64_value(uri[k]);
+                if (v < 0) fail(what + ": bad base64 data");
+                acc = (acc << 6) | static_cast<std::uint32_t>(v);
+                bits += 6;
+                if (bits >= 8) {
+                    bits -= 8;
+                    out.push_back(static_cast<std::uint8_t>(acc >> bits));
+                }
+            }
+            return out;
+        }
+        const auto file = std::filesystem::path(path_).parent_path() / percent_decode(uri);
+        try {
+            const std::vector<char> data = io::read_whole_file(file.string());
+            out.assign(data.begin(), data.end());
+        } catch (const Error& e) {
+            fail(what + ": " + e.what());
+        }
+        return out;
+    }
+
     void load_buffers() {
         if (!doc_.contains("buffers")) return;
         const json& bs = doc_.at("buffers");
@@ -163,32 +194,7 @@ private:
             const std::size_t length = index_of(b, "byteLength");
             auto& out = buffers_[i];
             if (b.contains("uri")) {
-                const std::string uri = b.at("uri").get<std::string>();
-                if (uri.rfind("data:", 0) == 0) {
-                    const std::size_t comma = uri.find(',');
-                    if (comma == std::string::npos || uri.substr(0, comma).find(";base64") == std::string::npos)
-                        fail("buffer " + std::to_string(i) + ": only base64 data URIs are supported");
-                    std::uint32_t acc = 0;
-                    int bits = 0;
-                    for (std::size_t k = comma + 1; k < uri.size() && uri[k] != '='; ++k) {
-                        const int v = base64_value(uri[k]);
-                        if (v < 0) fail("buffer " + std::to_string(i) + ": bad base64 data");
-                        acc = (acc << 6) | static_cast<std::uint32_t>(v);
-                        bits += 6;
-                        if (bits >= 8) {
-                            bits -= 8;
-                            out.push_back(static_cast<std::uint8_t>(acc >> bits));
-                        }
-                    }
-                } else {
-                    const auto file = std::filesystem::path(path_).parent_path() / percent_decode(uri);
-                    try {
-                        const std::vector<char> data = io::read_whole_file(file.string());
-                        out.assign(data.begin(), data.end());
-                    } catch (const Error& e) {
-                        fail(std::string("buffer ") + std::to_string(i) + ": " + e.what());
-                    }
-                }
+                out = uri_data(b.at("uri").get<std::string>(), "buffer " + std::to_string(i));
             } else if (glb_ && i == 0 && has_bin_) {
                 out.assign(bin_, bin_ + bin_size_);
             } else if (b.contains("extensions") && b["extensions"].contains("EXT_meshopt_compression")) {
@@ -381,6 +387,50 @@ private:
             for (const json& c : node["children"]) visit(index_value(c, "children"), top, here, depth + 1, out);
     }
 
+    // materials[index]: base colour, sidedness and the normal map's image bytes (the texture's
+    // source image, from a bufferView in GLB or a uri). The sampler is not read: the renderer
+    // samples normal maps bilinearly with clamp-to-edge, as isokit writes them.
+    MeshFileMaterial material(std::size_t index) {
+        const json& m = array_item("materials", index);
+        const std::string where = "material " + std::to_string(index);
+        MeshFileMaterial out;
+        if (m.contains("name") && m["name"].is_string()) out.name = m["name"].get<std::string>();
+        out.double_sided = m.value("doubleSided", false);
+        if (m.contains("pbrMetallicRoughness") && m["pbrMetallicRoughness"].contains("baseColorFactor")) {
+            const json& f = m["pbrMetallicRoughness"]["baseColorFactor"];
+            if (!f.is_array() || f.size() != 4) fail(where + ": baseColorFactor is not 4 numbers");
+            for (int k = 0; k < 4; ++k) {
+                const double c = f[k].get<double>();
+                if (!(c >= 0 && c <= 1)) fail(where + ": baseColorFactor component outside 0..1");
+                out.base_color[k] = static_cast<float>(c);
+            }
+        }
+        if (!m.contains("normalTexture")) return out;
+        const json& nt = m["normalTexture"];
+        out.normal_scale = static_cast<float>(nt.value("scale", 1.0));
+        if (!std::isfinite(out.normal_scale)) fail(where + ": normalTexture.scale is not finite");
+        out.normal_texcoord = int_of(nt, "texCoord", 0);
+        const json& texture = array_item("textures", index_of(nt, "index"));
+        if (!texture.contains("source")) fail(where + ": the normal map's texture has no source image");
+        const std::size_t si = index_of(texture, "source");
+        const json& image = array_item("images", si);
+        const std::string what = where + ": normal map image " + std::to_string(si);
+        if (image.contains("bufferView")) {
+            const std::size_t vi = index_of(image, "bufferView");
+            const View v = view(vi);
+            out.normal_texture.assign(v.data, v.data + v.size);
+            out.normal_texture_name = "image " + std::to_string(si) + " (bufferView " + std::to_string(vi) + ")";
+        } else if (image.contains("uri")) {
+            const std::string uri = image.at("uri").get<std::string>();
+            out.normal_texture = uri_data(uri, what);
+            out.normal_texture_name = uri.rfind("data:", 0) == 0 ? "image " + std::to_string(si) + " (data URI)" : uri;
+        } else {
+            fail(what + " has neither a bufferView nor a uri");
+        }
+        if (out.normal_texture.empty()) fail(what + " is empty");
+        return out;
+    }
+
     void add_primitive(const json& prim, const std::string& name, const Matrix& root, const Matrix& below,
                        MeshFile& out) {
         const int mode = int_of(prim, "mode", 4);
@@ -470,6 +520,7 @@ private:
             fail("TEXCOORD_0 and POSITION counts differ");
         if (!piece.tangents.empty() && piece.tangents.size() != part.positions.size())
             fail("TANGENT and POSITION counts differ");
+        if (prim.contains("material")) piece.material = material(index_of(prim, "material"));
         transform(part, below, unit_normals);
         transform_tangents(piece.tangents, below);
         piece.root = root;
@@ -482,6 +533,8 @@ private:
         out.parts.push_back(std::move(piece));
     }
 
+public:
+    // transformed() applies these to a part outside any file.
     // Tangents are directions on the surface: the linear part of the transform, renormalised; w
     // flips with a mirroring transform so that the bitangent keeps its side.
     static void transform_tangents(std::vector<Vec4f>& tangents, const Matrix& w) {
@@ -500,7 +553,7 @@ private:
 
     // Scene coordinates. An identity transform leaves float data untouched (exact round trips);
     // normals go through the inverse transpose, which for a uniform scale is just renormalising.
-    void transform(TriangleMesh& m, const Matrix& w, bool unit_normals) const {
+    static void transform(TriangleMesh& m, const Matrix& w, bool unit_normals) {
         if (w != identity) {
             for (auto& p : m.positions) {
                 Vec3 q{w[12], w[13], w[14]};
@@ -528,6 +581,7 @@ private:
         }
     }
 
+private:
     MeshFile read_document() {
         if (!doc_.is_object() || !doc_.contains("asset")) fail("no 'asset' object");
         const std::string version = doc_["asset"].value("version", "");
@@ -580,5 +634,11 @@ private:
 }  // namespace
 
 MeshFile read_gltf(const std::string& path) { return Reader(path).read(); }
+
+MeshFilePart transformed(MeshFilePart part, const std::array<double, 16>& m) {
+    Reader::transform(part.mesh, m, true);
+    Reader::transform_tangents(part.tangents, m);
+    return part;
+}
 
 }  // namespace isokit

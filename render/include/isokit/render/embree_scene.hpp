@@ -8,7 +8,9 @@
 #include <span>
 
 #include "isokit/mesh.hpp"
+#include "isokit/render/color.hpp"
 #include "isokit/render/embree_device.hpp"
+#include "isokit/render/normal_map.hpp"
 
 namespace isokit::render {
 
@@ -38,6 +40,23 @@ public:
     // an unknown id, a point cloud (its normals orient the discs: they are geometry) or sizes that
     // do not match the mesh's vertex count.
     void set_shading(std::size_t id, std::span<const Vec3f> normals, std::span<const float> scalars = {});
+
+    // Front-face albedo (linear light) of mesh `id`, e.g. its glTF material's base colour; without
+    // it the mesh takes RenderOptions::front_color. Back faces keep RenderOptions::back_color.
+    // Throws Error for an unknown id or a non-finite colour; no_geometry is accepted and ignored.
+    void set_color(std::size_t id, const Rgb& albedo);
+
+    // Opacity 0 < a <= 1 of mesh `id` (default 1): a translucent surface shows the surfaces inside
+    // it (nested iso-surfaces), composited front to back. Throws Error for an unknown id or a value
+    // outside (0, 1]; no_geometry is accepted and ignored.
+    void set_opacity(std::size_t id, float opacity);
+
+    // Shades mesh `id` through a tangent-space normal map (glTF normalTexture, see normal_map.hpp):
+    // one texture coordinate (glTF convention: v = 0 at the image's top) and one tangent (unit xyz,
+    // w = +-1) per vertex. Throws Error for an unknown id, a point cloud, an empty texture or sizes
+    // that do not match the vertex count; no_geometry is accepted and ignored.
+    void set_normal_map(std::size_t id, std::span<const Vec2f> texcoords, std::span<const Vec4f> tangents,
+                        NormalTexture texture);
 
     // Adds points as discs facing their normals, of radius radius_scale * points.spacing (the
     // spacing must be > 0). `scalars` is empty or one per point. Throws Error like add_mesh.

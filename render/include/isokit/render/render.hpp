@@ -11,6 +11,7 @@
 #include "isokit/render/colormap.hpp"
 #include "isokit/render/embree_scene.hpp"
 #include "isokit/render/image.hpp"
+#include "isokit/render/normal_image.hpp"
 #include "isokit/render/shading.hpp"
 
 namespace isokit::render {
@@ -46,5 +47,10 @@ struct RenderStats {
 // message names the option).
 Image render_image(const Scene& scene, const Camera& camera, const RenderOptions& options,
                    RenderStats* stats = nullptr);
+
+// The shading normal each pixel's centre ray sees (after the normal map, turned toward the
+// viewer), zero where it hits nothing: the renderer's normals AOV, for comparing what two meshes
+// shade under one camera. Uses options' size and threads only; the same for any thread count.
+NormalImage render_normals(const Scene& scene, const Camera& camera, const RenderOptions& options);
 
 }  // namespace isokit::render
