@@ -152,9 +152,12 @@ Geometry from_volume(const RenderCliOptions& o, Progress& progress) {
     }
     // Nested surfaces hide each other: all but the innermost (the smallest) become translucent.
     if (g.surfaces.size() > 1) {
+        // An empty surface (an iso value outside the range) is nobody's inside.
         std::size_t inner = 0;
-        for (std::size_t k = 1; k < g.surfaces.size(); ++k)
-            if (diagonal(g.surfaces[k].mesh.positions) < diagonal(g.surfaces[inner].mesh.positions)) inner = k;
+        for (std::size_t k = 1; k < g.surfaces.size(); ++k) {
+            const double d = diagonal(g.surfaces[k].mesh.positions), best = diagonal(g.surfaces[inner].mesh.positions);
+            if (d > 0 && (best == 0 || d < best)) inner = k;
+        }
         for (std::size_t k = 0; k < g.surfaces.size(); ++k)
             if (k != inner) g.surfaces[k].opacity = o.opacity;
     }
