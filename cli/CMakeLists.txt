@@ -11,6 +11,8 @@ add_executable(isokit
   cmd_extract.cpp
   cmd_filter.cpp
   cmd_info.cpp
+  cmd_merge.cpp
+  cmd_plan.cpp
   cmd_points.cpp
   cmd_render.cpp
   main.cpp
@@ -21,6 +23,7 @@ add_executable(isokit
   report.cpp
   response_plot.cpp
   scene_options.cpp
+  stream_cli.cpp
   view_options.cpp)
 target_link_libraries(isokit PRIVATE isokit::extract isokit::samples isokit::render CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 

@@ -11,11 +11,13 @@
 #include "isokit/export/scene.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
+#include "isokit/stream/slab_plan.hpp"
 #include "isokit/surface/marching_cubes.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "report.hpp"
 #include "scene_options.hpp"
+#include "stream_cli.hpp"
 
 namespace isokit::cli {
 
@@ -28,6 +30,7 @@ struct ExtractOptions {
     OutputOptions report;
     SceneOptions scene;
     DecimateCliOptions decimate;
+    StreamCliOptions stream;
     int threads = 0;
     Frame frame = Frame::world;
 };
@@ -47,6 +50,10 @@ std::string output_of(const std::string& pattern, std::size_t k) {
 }
 
 void run_extract(const ExtractOptions& o) {
+    const StreamExtractRequest streaming{o.volume,   o.gradient, o.output,  o.report, o.scene,
+                                         o.decimate, o.stream,   o.threads, o.frame};
+    if (wants_streaming(streaming)) return run_stream_extract(streaming);
+    if (o.output.output.empty()) throw CLI::ValidationError("-o", "is required");
     // Every usage check first, so that a typo never costs a volume read.
     check_extraction_usage(first_iso(o.scene), o.volume, o.gradient);
     check_frame_options(o.scene);
@@ -178,6 +185,8 @@ void run_extract(const ExtractOptions& o) {
         j["write_seconds"] = write_seconds;
         j["total_seconds"] = total.seconds();
         j["gradient_points"] = sum.gradient_points;
+        j["mode"] = "in-core";
+        j["peak_bytes"] = peak_resident_bytes();
         if (!o.decimate.faces.empty()) {
             j["fine_triangles"] = fine_triangles;
             j["decimate_seconds"] = decimate_seconds;
@@ -216,6 +225,8 @@ void register_extract(CLI::App& app) {
     add_threads_option(*cmd, o->threads);
     add_frame_option(*cmd, o->frame);
     add_decimate_options(*cmd, o->decimate, "");
+    add_stream_options(*cmd, o->stream);
+    cmd->get_option("-o")->required(false);  // --block writes into --parts instead
     add_output_options(*cmd, o->report);
     cmd->callback([o] { run_extract(*o); });
 }

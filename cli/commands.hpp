@@ -15,5 +15,7 @@ void register_render(CLI::App& app);   // cmd_render.cpp
 void register_compare(CLI::App& app);  // cmd_compare.cpp
 void register_bench(CLI::App& app);    // cmd_bench.cpp
 void register_bake(CLI::App& app);     // cmd_bake.cpp
+void register_plan(CLI::App& app);     // cmd_plan.cpp
+void register_merge(CLI::App& app);    // cmd_merge.cpp
 
 }  // namespace isokit::cli

@@ -36,6 +36,8 @@ int run(int argc, char** argv) {
     register_compare(app);
     register_bench(app);
     register_bake(app);
+    register_plan(app);
+    register_merge(app);
 
     try {
         app.parse(argc, argv);

@@ -196,6 +196,11 @@ void add_volume_options(CLI::App& cmd, VolumeOptions& o, const std::string& spac
         ->each([&o](const std::string& s) { o.max_memory = parse_byte_size(s).value_or(0); });
 }
 
+std::optional<RawOptions> raw_file_options(const VolumeOptions& o) {
+    if (!given(o.dims)) return std::nullopt;
+    return raw_options(o, false);
+}
+
 LoadedVolume load_volume(const VolumeOptions& o) {
     if (is_sample_spec(o.spec)) return load_sample(o);
     if (o.noise != 0) throw CLI::ValidationError("--noise", "applies to samples only");

@@ -15,6 +15,7 @@
 
 #include "isokit/export/export_options.hpp"
 #include "isokit/gradient/filter.hpp"
+#include "isokit/io/read_volume.hpp"
 #include "isokit/samples/sample.hpp"
 #include "isokit/volume.hpp"
 #include "isokit/world_frame.hpp"
@@ -57,6 +58,9 @@ struct LoadedVolume {
 // Reads the volume described by `o` (file, slice stack or sample). Throws CLI::ValidationError for
 // options that do not fit the kind of VOLUME, isokit::Error for bad data.
 LoadedVolume load_volume(const VolumeOptions& o);
+// The description of a headerless raw VOLUME (--dims given), else nullopt; usage errors as
+// load_volume.
+std::optional<RawOptions> raw_file_options(const VolumeOptions& o);
 
 // The gradient choice: --gradient NAME (or a compact form goss:ALPHA[:TAPS]), --taps, --alpha,
 // --raw, --cross-sigma.

@@ -105,12 +105,23 @@ target_link_libraries(isokit_bake PUBLIC isokit::core isokit::gradient isokit::s
   PRIVATE meshoptimizer::meshoptimizer OpenMeshCore OpenMeshTools TBB::tbb)
 target_include_directories(isokit_bake PRIVATE ${STB_INCLUDE_DIR})
 
+# Out-of-core and blocked extraction: plane sources, the slab sweep, streamed PLY, part files.
+isokit_module(stream
+  src/stream/part_file.cpp
+  src/stream/plane_source.cpp
+  src/stream/ply_sink.cpp
+  src/stream/slab_plan.cpp
+  src/stream/stream_extract.cpp)
+target_link_libraries(isokit_stream PUBLIC isokit::surface isokit::export isokit::io
+  PRIVATE TBB::tbb ZLIB::ZLIB nlohmann_json::nlohmann_json)
+
 add_library(isokit_extract INTERFACE)
 add_library(isokit::extract ALIAS isokit_extract)
 set_target_properties(isokit_extract PROPERTIES EXPORT_NAME extract)
-target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export isokit::bake)
+target_link_libraries(isokit_extract INTERFACE isokit::core isokit::io isokit::gradient isokit::surface isokit::metrics isokit::export isokit::bake isokit::stream)
 
-install(TARGETS isokit_core isokit_io isokit_gradient isokit_surface isokit_metrics isokit_export isokit_bake isokit_extract
+install(TARGETS isokit_core isokit_io isokit_gradient isokit_surface isokit_metrics isokit_export isokit_bake isokit_stream
+  isokit_extract
   EXPORT isokitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/isokit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/isokit/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isokit)

@@ -56,6 +56,9 @@ isokit_test(surface
   test_triangle_cells.cpp
   test_world_frame.cpp
   LIBS isokit::surface isokit::samples isokit::export)
+isokit_test(stream
+  test_slab_engine.cpp
+  LIBS isokit::surface isokit::samples)
 isokit_test(export
   test_corruption.cpp
   test_failures.cpp

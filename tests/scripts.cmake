@@ -141,3 +141,27 @@ if(ISOKIT_BLENDER)
     TIMEOUT 300)
 endif()
 # --- end bake ---
+
+# --- stream: out-of-core and blocked extraction give the in-core bytes ---
+# make_stream_volumes writes three odd-sized volumes into the build tree (blobs 301x257x263 u16
+# NRRD, waves 64x64x1000 f32 raw, grains 97x83x71 u8 gzip NRRD); stream_identity.sh compares the
+# sha256 of in-core, streamed (two --max-memory values, 1 and 2 threads) and merged (1, 2, 5, 17
+# blocks) PLY and GLB files for a 3-tap and a 65-tap filter; stream_faults.sh checks merge's
+# refusals, a full disk and the memory floor. Needs python3 (JSON, the boundary-edge count).
+add_executable(make_stream_volumes ${CMAKE_CURRENT_SOURCE_DIR}/stream/make_stream_volumes.cpp)
+target_link_libraries(make_stream_volumes PRIVATE isokit::io)
+set(ISOKIT_STREAM_DIR ${CMAKE_CURRENT_BINARY_DIR}/stream-work)
+add_test(NAME "stream: write volumes" COMMAND make_stream_volumes ${ISOKIT_STREAM_DIR}/volumes)
+set_tests_properties("stream: write volumes" PROPERTIES FIXTURES_SETUP isokit_stream_volumes TIMEOUT 300)
+foreach(_case IN ITEMS blobs waves grains)
+  foreach(_filter IN ITEMS central goss:4:65)
+    add_test(NAME "stream: ${_case} ${_filter}" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/stream/stream_identity.sh
+      $<TARGET_FILE:isokit> ${ISOKIT_STREAM_DIR} ${_case} ${_filter})
+    set_tests_properties("stream: ${_case} ${_filter}" PROPERTIES FIXTURES_REQUIRED isokit_stream_volumes
+      LABELS stream TIMEOUT 1200)
+  endforeach()
+endforeach()
+add_test(NAME "stream: faults" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/stream/stream_faults.sh
+  $<TARGET_FILE:isokit> ${ISOKIT_STREAM_DIR})
+set_tests_properties("stream: faults" PROPERTIES FIXTURES_REQUIRED isokit_stream_volumes LABELS stream TIMEOUT 600)
+# --- end stream ---

@@ -66,6 +66,18 @@ void AtomicFile::write(const void* data, std::size_t size) {
     if (std::fwrite(data, 1, size, file_) != size) throw Error(path_ + ": write failed: " + describe_errno(errno));
 }
 
+void AtomicFile::write_at(std::uint64_t offset, const void* data, std::size_t size) {
+    if (!file_) throw Error(path_ + ": write after close");
+    if (direct_) throw Error(path_ + ": is not a regular file; this output is written at offsets and needs one");
+    if (std::fflush(file_) != 0) throw Error(path_ + ": write failed: " + describe_errno(errno));
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t done = 0; done < size;) {
+        const ssize_t r = ::pwrite(fileno(file_), p + done, size - done, off_t(offset + done));
+        if (r <= 0) throw Error(path_ + ": write failed: " + describe_errno(r < 0 ? errno : ENOSPC));
+        done += std::size_t(r);
+    }
+}
+
 void AtomicFile::sync() {
     if (!file_) throw Error(path_ + ": sync after close");
     if (std::fflush(file_) != 0) throw Error(path_ + ": write failed: " + describe_errno(errno));

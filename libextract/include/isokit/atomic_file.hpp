@@ -6,6 +6,7 @@
 // over: character devices and FIFOs (/dev/null, /dev/stdout) are written directly; anything else
 // (a directory) is refused.
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -23,6 +24,10 @@ public:
     // Appends bytes; throws Error naming the path on any failure (disk full, file-size limit).
     void write(const void* data, std::size_t size);
     void write(std::string_view text) { write(text.data(), text.size()); }
+    // Writes bytes at `offset` from the file's start, for writers that fill places computed up
+    // front (a streamed PLY's vertex and face sections); a gap left reads as zero bytes. Regular
+    // files only (Error for a device or FIFO). Throws Error like write().
+    void write_at(std::uint64_t offset, const void* data, std::size_t size);
     // Flushes and syncs what was written so far without renaming; throws Error naming the path on
     // failure. Lets a caller that commits several files together (a .gltf and its .bin) meet every
     // write error before it renames any of them.

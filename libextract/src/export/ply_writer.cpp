@@ -3,6 +3,7 @@
 #include <bit>
 #include <charconv>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,9 @@ std::string number(double v) {
     return std::string(buf, r.ptr);
 }
 
-std::string header(const GeometryView& g, const ExportOptions& o) {
+}  // namespace
+
+std::string ply_header(std::size_t vertices, std::optional<std::size_t> triangles, const ExportOptions& o) {
     std::string h = "ply\n";
     h += o.ascii ? "format ascii 1.0\n" : "format binary_little_endian 1.0\n";
     if (!o.generator.empty()) h += comment_line("generator", o.generator);
@@ -40,14 +43,20 @@ std::string header(const GeometryView& g, const ExportOptions& o) {
     if (!m.unit.empty() || !m.space.empty())
         h += comment_line("frame", "world coordinates" + (m.unit.empty() ? std::string() : ", unit " + m.unit) +
                                        (m.space.empty() ? std::string() : ", space " + m.space));
-    h += "element vertex " + std::to_string(g.vertex_count()) + "\n";
+    h += "element vertex " + std::to_string(vertices) + "\n";
     for (const char* p : {"x", "y", "z", "nx", "ny", "nz"}) h += std::string("property float ") + p + "\n";
-    if (!g.points()) {
-        h += "element face " + std::to_string(g.triangle_count()) + "\n";
+    if (triangles) {
+        h += "element face " + std::to_string(*triangles) + "\n";
         h += "property list uchar uint vertex_indices\n";
     }
     h += "end_header\n";
     return h;
+}
+
+namespace {
+
+std::string header(const GeometryView& g, const ExportOptions& o) {
+    return ply_header(g.vertex_count(), g.points() ? std::nullopt : std::optional<std::size_t>(g.triangle_count()), o);
 }
 
 // Little-endian bytes of a 32-bit value whatever the host order.

@@ -253,8 +253,19 @@ void typed_row(const Volume& vol, const Prepared& p, std::size_t i0, std::size_t
 }
 }  // namespace
 
+GradientField::GradientField(const Volume& planes, GradientFilter filter, std::size_t first_plane,
+                             std::size_t total_planes)
+    : GradientField(planes, std::move(filter)) {
+    if (first_plane + planes.dims[2] > total_planes)
+        throw Error("gradient field: planes " + std::to_string(first_plane) + ".." +
+                    std::to_string(first_plane + planes.dims[2] - 1) + " lie outside a volume of " +
+                    std::to_string(total_planes) + " planes");
+    first_plane_ = first_plane;
+    total_planes_ = total_planes;
+}
+
 GradientField::GradientField(const Volume& volume, GradientFilter filter)
-    : volume_(&volume), filter_(std::move(filter)) {
+    : volume_(&volume), filter_(std::move(filter)), total_planes_(volume.dims[2]) {
     auto impl = std::make_shared<Impl>();
     validate_geometry(volume.dims, volume.spacing, volume.source.empty() ? "volume" : volume.source);
     if (!std::isfinite(volume.scale) || !std::isfinite(volume.offset))
@@ -293,14 +304,15 @@ GradientField::GradientField(const Volume& volume, GradientFilter filter)
 }
 
 Vec3 GradientField::at_grid(std::size_t i, std::size_t j, std::size_t k) const {
-    return impl_->eval(*volume_, impl_->prepared, i, j, k);
+    return impl_->eval(*volume_, impl_->prepared, i, j, k - first_plane_);
 }
 
 void GradientField::at_row(std::size_t i0, std::size_t count, std::size_t j, std::size_t k, double* gx, double* gy,
                            double* gz) const {
-    if (i0 + count > volume_->dims[0] || j >= volume_->dims[1] || k >= volume_->dims[2])
+    if (i0 + count > volume_->dims[0] || j >= volume_->dims[1] || k < first_plane_ ||
+        k - first_plane_ >= volume_->dims[2])
         throw Error("gradient row outside the volume");
-    impl_->row(*volume_, impl_->prepared, i0, count, j, k, gx, gy, gz);
+    impl_->row(*volume_, impl_->prepared, i0, count, j, k - first_plane_, gx, gy, gz);
 }
 
 namespace {
@@ -309,17 +321,19 @@ struct Trilinear {
     double t[3];
 };
 
-Trilinear locate(const Volume& v, const Vec3& p) {
+// `nz`: planes of the whole volume (a slab's field locates in the whole volume's grid).
+Trilinear locate(const Volume& v, std::size_t nz, const Vec3& p) {
     Trilinear c{};
+    const Dims dims{v.dims[0], v.dims[1], nz};
     for (int a = 0; a < 3; ++a) {
-        const double n = static_cast<double>(v.dims[a]);
+        const double n = static_cast<double>(dims[a]);
         double u = (p[a] - v.origin[a]) / v.spacing[a];
         if (!(u >= 0)) u = 0;  // also catches NaN
         if (u > n - 1) u = n - 1;
         double f = std::floor(u);
         if (f >= n - 1) f = std::max(0.0, n - 2);
         c.i0[a] = static_cast<std::size_t>(f);
-        c.i1[a] = std::min(c.i0[a] + 1, v.dims[a] - 1);
+        c.i1[a] = std::min(c.i0[a] + 1, dims[a] - 1);
         c.t[a] = std::clamp(u - f, 0.0, 1.0);
     }
     return c;
@@ -340,7 +354,7 @@ Vec3 blend(const Trilinear& c, Get&& get) {
 }  // namespace
 
 Vec3 GradientField::interpolate(const Vec3& position) const {
-    const Trilinear c = locate(*volume_, position);
+    const Trilinear c = locate(*volume_, total_planes_, position);
     return blend(c, [&](std::size_t i, std::size_t j, std::size_t k) { return at_grid(i, j, k); });
 }
 
@@ -362,7 +376,7 @@ struct GradientCache::Brick {
 
 GradientCache::GradientCache(const GradientField& field) : field_(&field) {
     for (int a = 0; a < 3; ++a)
-        if (field.volume().dims[a] / kBrick >= (std::size_t(1) << 21))
+        if ((a == 2 ? field.total_planes() : field.volume().dims[a]) / kBrick >= (std::size_t(1) << 21))
             throw Error("volume too large for the gradient cache (a dimension above 8 million)");
 }
 GradientCache::~GradientCache() = default;
@@ -388,7 +402,7 @@ Vec3 GradientCache::at_grid(std::size_t i, std::size_t j, std::size_t k) {
 }
 
 Vec3 GradientCache::interpolate(const Vec3& position) {
-    const Trilinear c = locate(field_->volume(), position);
+    const Trilinear c = locate(field_->volume(), field_->total_planes(), position);
     return blend(c, [&](std::size_t i, std::size_t j, std::size_t k) { return at_grid(i, j, k); });
 }
 

@@ -16,6 +16,7 @@ Volume read_slice_stack(const std::string& pattern, int first, int last, const R
                         const ReadOptions& options) {
     const io::SlicePattern parsed = io::parse_slice_pattern(pattern);
     const std::string what = "slice stack '" + pattern + "'";
+    if (options.layout) throw Error(what + ": slice stacks are read whole; plane streaming needs one volume file");
     if (first < 0 || last < first)
         throw Error(what + ": slice range " + std::to_string(first) + ".." + std::to_string(last) +
                     " is empty or negative (need 0 <= first <= last)");

@@ -1,5 +1,8 @@
 #include "voxel_data.hpp"
 
+#include <utility>
+#include <variant>
+
 #include "byte_swap.hpp"
 #include "gzip_inflate.hpp"
 #include "input_file.hpp"
@@ -23,6 +26,41 @@ std::uint64_t data_bytes(const Dims& dims, VoxelType type, const std::string& co
 void add_note(const ReadOptions& options, const std::string& note) {
     if (options.notes) options.notes->push_back(note);
 }
+
+namespace {
+
+// The volume's description without its voxels, and where they are (ReadOptions::layout).
+Volume header_only(const VoxelData& data, const std::string& where, std::uint64_t offset, std::uint64_t rest,
+                   std::uint64_t inflated_skip, VoxelLayout& layout) {
+    if (data.encoding == Encoding::ascii || data.encoding == Encoding::hex)
+        throw Error(where +
+                    ": voxels stored as text cannot be read plane by plane; convert the file to raw or gzip "
+                    "encoding (isokit reads it whole without --stream/--block)");
+    layout = VoxelLayout{};
+    layout.file = data.file;
+    layout.where = where;
+    layout.gzip = data.encoding == Encoding::gzip;
+    layout.offset = offset;
+    layout.stream_bytes = layout.gzip ? rest : 0;
+    layout.inflated_skip = layout.gzip ? inflated_skip : 0;
+    layout.endian = data.endian;
+    Volume volume;
+    // An empty array of the stored type, so that type() and visit() still tell the type.
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        ((std::size_t(data.type) == I ? (void)volume.voxels.emplace<I>() : void()), ...);
+    }
+    (std::make_index_sequence<std::variant_size_v<Volume::Storage>>{});
+    volume.dims = data.dims;
+    volume.spacing = data.spacing;
+    volume.origin = data.origin;
+    volume.directions = data.directions;
+    volume.space = data.space;
+    volume.unit = data.unit;
+    volume.source = data.header;
+    return volume;
+}
+
+}  // namespace
 
 Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
     validate_geometry(data.dims, data.spacing, data.header);
@@ -75,6 +113,8 @@ Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
                         std::to_string(bytes) + " bytes of voxels are promised at its end");
         inflated_skip = total - bytes;
     }
+
+    if (options.layout) return header_only(data, where, offset, size - offset, inflated_skip, *options.layout);
 
     Volume volume = make_volume(data.dims, data.type, data.header, options.max_bytes);
     volume.spacing = data.spacing;

@@ -29,6 +29,7 @@
 #include "iso_classifier.hpp"
 #include "isokit/error.hpp"
 #include "isokit/metrics/timer.hpp"
+#include "isokit/surface/marching_cubes_slab.hpp"
 
 namespace isokit {
 namespace {
@@ -80,12 +81,20 @@ void allocate(V& v, std::size_t n) {
 
 inline Vec3f unit_or_zero(const Vec3& g) { return to_float(normalized_or_zero(-1.0 * g)); }
 
+// The rows a run owns, local z of the region: vertices of rows [lo, hi) and triangles of cell rows
+// [0, hi). A slab's region starts one row below its own (lo = 1) so that the fallback normals of its
+// first row see the triangles of the cell row below, and ends two rows above (hi = nz - 2): the row
+// at hi gives the vertex numbers (and positions) the top cell row shares with the next slab.
+struct OwnedRows {
+    std::size_t lo = 0, hi = SIZE_MAX;
+};
+
 template <class T>
 class Extractor {
 public:
     // `view` covers the region only (its dims; the volume's strides); `at` is its first grid point.
     Extractor(const Volume& volume, const VolumeView<T>& view, const Dims& at, double iso,
-              std::span<const GradientField* const> fields)
+              std::span<const GradientField* const> fields, OwnedRows own = {})
         : volume_(volume),
           view_(view),
           cls_(view, iso),
@@ -95,13 +104,15 @@ public:
           nx_(view.dims[0]),
           ny_(view.dims[1]),
           nz_(view.dims[2]),
-          rows_(ny_ * nz_) {
+          rows_(ny_ * nz_),
+          own_{own.lo, std::min(own.hi, nz_)} {
         for (int cs = 0; cs < 256; ++cs)
             needs_values_[cs] =
                 table_.ambiguous_face_count[cs] > 0 || table_.entries[table_.first_entry[cs]].cycle_count >= 2;
     }
 
-    MultiNormalMesh run(int threads, MarchingCubesStats& st) {
+    // With `count_only`, stops after the counts (st.vertices and st.triangles: what the owned rows hold).
+    MultiNormalMesh run(int threads, MarchingCubesStats& st, bool count_only = false) {
         MultiNormalMesh mesh;
         Timer timer;
         // (A) x-edges of every row.
@@ -130,19 +141,27 @@ public:
         st.classify_seconds = timer.seconds();
         st.tunnels = tunnels;
         st.unresolved_tunnels = unresolved;
+        // Rows up to own_.hi are placed (their vertices close the cells below), cell rows below it
+        // triangulated.
+        const std::size_t placed = std::min(nz_, own_.hi + 1);
+        const std::uint64_t nv_placed = placed < nz_ ? row(0, placed).first_vertex : nv;
+        const std::uint64_t nt_placed = own_.hi < nz_ ? row(0, own_.hi).first_triangle : nt;
+        st.vertices = std::size_t((own_.hi < nz_ ? row(0, own_.hi).first_vertex : nv) - row(0, own_.lo).first_vertex);
+        st.triangles = std::size_t(nt_placed - row(0, own_.lo).first_triangle);
+        if (count_only) return mesh;
 
         timer.reset();
-        allocate(mesh.positions, nv);
+        allocate(mesh.positions, nv_placed);
         mesh.normals.resize(fields_.size());
-        for (auto& normals : mesh.normals) allocate(normals, nv);
-        allocate(mesh.indices, 3 * nt);
+        for (auto& normals : mesh.normals) allocate(normals, nv_placed);
+        allocate(mesh.indices, 3 * nt_placed);
         st.allocate_seconds = timer.seconds();
 
         // (C) vertices, in z-slabs so that each slab's gradient cache sweeps upwards and frees what
         // it has passed. Slabs are a work split only: the output does not depend on them.
         timer.reset();
         const std::size_t slab = std::max<std::size_t>(8, (nz_ + 4 * threads - 1) / (4 * std::size_t(threads)));
-        const std::size_t nslabs = (nz_ + slab - 1) / slab;
+        const std::size_t nslabs = (placed + slab - 1) / slab;
         std::atomic<std::size_t> grad_points{0}, flagged{0}, cache_bytes{0};
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nslabs, 1), [&](const auto& r) {
             for (std::size_t s = r.begin(); s != r.end(); ++s) {
@@ -150,8 +169,9 @@ public:
                 caches.reserve(fields_.size());
                 for (const GradientField* f : fields_) caches.emplace_back(*f);
                 std::size_t bad = 0, peak = 0;
-                for (std::size_t k = s * slab; k < std::min(nz_, (s + 1) * slab); ++k) {
-                    for (std::size_t j = 0; j < ny_; ++j) bad += emit_vertices(j, k, caches, mesh);
+                for (std::size_t k = s * slab; k < std::min(placed, (s + 1) * slab); ++k) {
+                    const bool owned = k >= own_.lo && k < own_.hi;
+                    for (std::size_t j = 0; j < ny_; ++j) bad += emit_vertices(j, k, caches, mesh, owned);
                     std::size_t bytes = 0;
                     for (GradientCache& c : caches) {
                         bytes += c.bytes();
@@ -171,8 +191,9 @@ public:
         // (D) triangles (and the few interior vertices).
         timer.reset();
         std::atomic<std::size_t> centre_flagged{0};
+        const std::size_t cell_rows = std::min(nz_ - 1, own_.hi);
         if (ny_ > 1 && nz_ > 1) {
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (ny_ - 1) * (nz_ - 1), 16), [&](const auto& r) {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (ny_ - 1) * cell_rows, 16), [&](const auto& r) {
                 std::size_t bad = 0;
                 std::vector<std::uint8_t> scratch(nx_);
                 for (std::size_t q = r.begin(); q != r.end(); ++q)
@@ -181,7 +202,7 @@ public:
             });
         }
         st.interior_vertices = 0;
-        for (const EdgeRow& row : rows_) st.interior_vertices += row.centres;
+        for (std::size_t q = ny_ * own_.lo; q < ny_ * cell_rows; ++q) st.interior_vertices += rows_[q].centres;
         st.fallback_normals = flagged + centre_flagged;
         if (st.fallback_normals > 0)
             for (auto& normals : mesh.normals) area_weighted_fallback(mesh.positions, mesh.indices, normals);
@@ -298,7 +319,7 @@ private:
     // One vertex on the edge from grid point (i, j, k) along `axis`; returns the number of fields
     // whose gradient vanished there.
     std::size_t vertex(MultiNormalMesh& mesh, std::uint64_t id, int axis, std::size_t i, std::size_t j, std::size_t k,
-                       double fa, double fb, std::vector<GradientCache>& caches) {
+                       double fa, double fb, std::vector<GradientCache>& caches, bool normals) {
         double t = fa / (fa - fb);
         t = std::isnan(t) ? 0.5 : std::clamp(t, kMinT, 1.0 - kMinT);
         i += at_[0];
@@ -310,6 +331,7 @@ private:
             pos[a] = volume_.origin[a] + (double(idx[a]) + (a == axis ? t : 0.0)) * volume_.spacing[a];
         mesh.positions[id] = to_float(pos);
         std::size_t bad = 0;
+        if (!normals) return 0;  // a row another slab owns: its position only
         for (std::size_t f = 0; f < caches.size(); ++f) {
             const Vec3 ga = caches[f].at_grid(i, j, k);
             const Vec3 gb = caches[f].at_grid(i + (axis == 0), j + (axis == 1), k + (axis == 2));
@@ -323,7 +345,8 @@ private:
     }
 
     // (C) The vertices row (j, k) owns, in the order of edge_rows.hpp.
-    std::size_t emit_vertices(std::size_t j, std::size_t k, std::vector<GradientCache>& caches, MultiNormalMesh& mesh) {
+    std::size_t emit_vertices(std::size_t j, std::size_t k, std::vector<GradientCache>& caches, MultiNormalMesh& mesh,
+                              bool normals) {
         EdgeRow& r = row(j, k);
         std::uint64_t id = r.first_vertex;
         std::size_t bad = 0;
@@ -331,11 +354,11 @@ private:
         if (r.cx)
             for (std::int64_t i = r.lo; i <= r.hi; ++i)
                 if (cls_.inside(p[i]) != cls_.inside(p[i + 1]))
-                    bad += vertex(mesh, id++, 0, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(p[i + 1]), caches);
+                    bad += vertex(mesh, id++, 0, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(p[i + 1]), caches, normals);
         auto across = [&](const T* q, Span s, int axis) {
             for (std::int64_t i = s.lo; i <= s.hi; ++i)
                 if (cls_.inside(p[i]) != cls_.inside(q[i]))
-                    bad += vertex(mesh, id++, axis, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(q[i]), caches);
+                    bad += vertex(mesh, id++, axis, std::size_t(i), j, k, cls_.f(p[i]), cls_.f(q[i]), caches, normals);
         };
         if (r.cy) across(row_ptr(j + 1, k), span_of({&r, &row(j + 1, k)}, nx_), 1);
         if (r.cz) across(row_ptr(j, k + 1), span_of({&r, &row(j, k + 1)}, nx_), 2);
@@ -352,6 +375,7 @@ private:
         std::uint64_t centre = r00.centre_base(), tri = r00.first_triangle;
         std::uint32_t* out = mesh.indices.data();
         std::size_t bad = 0;
+        const bool normals = k >= own_.lo;
         for_cells(j, k, scratch, [&](std::size_t i, int cs, const double* f) {
             unsigned cr = 0;  // bit e: edge e crosses
             for (int e = 0; e < 12; ++e)
@@ -374,7 +398,7 @@ private:
             const CellTriangles& ct = triangles_of(cs, f, tunnel);
             for (int q = 0; q < ct.centres; ++q) {
                 id[CellTriangles::kCentre + q] = centre;
-                bad += centre_vertex(mesh, centre++, ct.centre_edges[q], id);
+                bad += centre_vertex(mesh, centre++, ct.centre_edges[q], id, normals);
             }
             for (int t = 0; t < ct.count; ++t) {
                 std::uint32_t* o = out + 3 * tri++;
@@ -397,7 +421,8 @@ private:
 
     // An interior vertex (case_table.hpp) at the mean of its cycle's vertices; its normal from the
     // interpolated gradient there. Returns the number of fields whose gradient vanished.
-    std::size_t centre_vertex(MultiNormalMesh& mesh, std::uint64_t id, std::uint16_t edges, const std::uint64_t* ids) {
+    std::size_t centre_vertex(MultiNormalMesh& mesh, std::uint64_t id, std::uint16_t edges, const std::uint64_t* ids,
+                              bool normals) {
         Vec3 sum{0, 0, 0};
         int count = 0;
         for (int e = 0; e < 12; ++e)
@@ -405,6 +430,7 @@ private:
         const Vec3 pos = (1.0 / count) * sum;
         mesh.positions[id] = to_float(pos);
         std::size_t bad = 0;
+        if (!normals) return 0;
         for (std::size_t f = 0; f < fields_.size(); ++f) {
             const Vec3f n = unit_or_zero(fields_[f]->interpolate(pos));
             mesh.normals[f][id] = n;
@@ -439,7 +465,13 @@ private:
     Dims at_;
     std::size_t nx_, ny_, nz_;
     std::vector<EdgeRow> rows_;
+    OwnedRows own_;
     std::array<bool, 256> needs_values_{};
+
+public:
+    // Where the owned rows' vertices and triangles start in the run's arrays.
+    std::uint64_t owned_first_vertex() { return row(0, own_.lo).first_vertex; }
+    std::uint64_t owned_first_triangle() { return row(0, own_.lo).first_triangle; }
 };
 
 }  // namespace
@@ -501,6 +533,107 @@ MultiNormalMesh marching_cubes_multi(const Volume& volume, double iso, std::span
         positions_to_world(volume, mesh.positions);
         for (auto& normals : mesh.normals) normals_to_world(volume, normals);
         winding_to_world(volume, mesh.indices);
+    }
+    st.vertices = mesh.vertex_count();
+    st.triangles = mesh.triangle_count();
+    st.total_seconds = total.seconds();
+    if (stats) *stats = st;
+    return mesh;
+}
+
+ZRange slab_planes(ZRange cells, std::size_t nz, int radius) {
+    const std::size_t h = std::size_t(std::max(radius, 1));
+    return {cells.begin > h ? cells.begin - h : 0, std::min(nz, cells.end + h + 1)};
+}
+
+namespace {
+
+// The region of slab `cells` (one row below, two above its own; see OwnedRows) and its owned rows.
+struct SlabRegion {
+    ZRange planes;
+    OwnedRows own;
+};
+
+SlabRegion slab_region(ZRange cells, std::size_t nz, const Volume& planes, std::size_t first_plane) {
+    if (nz < 2 || cells.begin >= cells.end || cells.end > nz - 1)
+        throw Error("marching cubes: slab of cell rows " + std::to_string(cells.begin) + ".." +
+                    std::to_string(cells.end) + " does not fit a volume of " + std::to_string(nz) + " planes");
+    SlabRegion r;
+    r.planes = {cells.begin > 0 ? cells.begin - 1 : 0, std::min(nz, cells.end + 2)};
+    if (r.planes.begin < first_plane || r.planes.end > first_plane + planes.dims[2])
+        throw Error("marching cubes: the slab of cell rows " + std::to_string(cells.begin) + ".." +
+                    std::to_string(cells.end) + " needs planes " + std::to_string(r.planes.begin) + ".." +
+                    std::to_string(r.planes.end - 1) + ", the buffer holds " + std::to_string(first_plane) + ".." +
+                    std::to_string(first_plane + planes.dims[2] - 1));
+    r.own.lo = cells.begin - r.planes.begin;
+    r.own.hi = cells.end == nz - 1 ? SIZE_MAX : cells.end - r.planes.begin;
+    return r;
+}
+
+template <class F>
+void run_slab(const Volume& planes, std::size_t first_plane, double iso, const SlabRegion& region,
+              std::span<const GradientField* const> fields, int threads, F&& done) {
+    const int cores = std::max(1, tbb::info::default_concurrency());
+    const int workers = threads > 0 ? threads : cores;
+    tbb::task_arena arena(std::min(workers, cores));
+    arena.execute([&] {
+        visit(planes, [&](auto view) {
+            using T = std::remove_cv_t<std::remove_pointer_t<decltype(view.data)>>;
+            view.data += view.sz * (region.planes.begin - first_plane);
+            view.dims[2] = region.planes.size();
+            Extractor<T> ex(planes, view, Dims{0, 0, region.planes.begin}, iso, fields, region.own);
+            done(ex, workers);
+        });
+    });
+}
+
+}  // namespace
+
+SlabCounts marching_cubes_slab_count(const Volume& planes, std::size_t first_plane, std::size_t nz, double iso,
+                                     ZRange cells, int threads) {
+    if (!std::isfinite(iso)) throw Error("marching cubes: iso value " + std::to_string(iso) + " is not finite");
+    const SlabRegion region = slab_region(cells, nz, planes, first_plane);
+    SlabCounts counts;
+    if (planes.dims[0] < 2 || planes.dims[1] < 2) return counts;
+    run_slab(planes, first_plane, iso, region, {}, threads, [&](auto& ex, int workers) {
+        MarchingCubesStats st;
+        ex.run(workers, st, true);
+        counts = {st.vertices, st.triangles};
+    });
+    return counts;
+}
+
+TriangleMesh marching_cubes_slab(const GradientField& field, double iso, ZRange cells,
+                                 const MarchingCubesOptions& options, MarchingCubesStats* stats) {
+    Timer total;
+    if (!std::isfinite(iso)) throw Error("marching cubes: iso value " + std::to_string(iso) + " is not finite");
+    if (options.threads < 0)
+        throw Error("marching cubes: option 'threads' must be >= 0 (0: all cores), got " +
+                    std::to_string(options.threads));
+    if (options.region.begin != Dims{0, 0, 0} || options.region.end != IndexRegion{}.end)
+        throw Error("marching cubes: a slab extraction covers whole planes (no region)");
+    const Volume& planes = field.volume();
+    const SlabRegion region = slab_region(cells, field.total_planes(), planes, field.first_plane());
+    MarchingCubesStats st;
+    TriangleMesh mesh;
+    if (planes.dims[0] >= 2 && planes.dims[1] >= 2) {
+        const GradientField* fields[1] = {&field};
+        run_slab(planes, field.first_plane(), iso, region, fields, options.threads, [&](auto& ex, int workers) {
+            MultiNormalMesh m = ex.run(workers, st);
+            // Keep the owned vertices and triangles; rows around them were placed for the seams only.
+            const std::uint64_t v0 = ex.owned_first_vertex(), t0 = ex.owned_first_triangle();
+            mesh.positions.assign(m.positions.begin() + std::ptrdiff_t(v0),
+                                  m.positions.begin() + std::ptrdiff_t(v0 + st.vertices));
+            mesh.normals.assign(m.normals[0].begin() + std::ptrdiff_t(v0),
+                                m.normals[0].begin() + std::ptrdiff_t(v0 + st.vertices));
+            mesh.indices.assign(m.indices.begin() + std::ptrdiff_t(3 * t0), m.indices.end());
+            for (std::uint32_t& i : mesh.indices) i -= std::uint32_t(v0);
+        });
+    }
+    if (options.frame == Frame::world) {
+        positions_to_world(planes, mesh.positions);
+        normals_to_world(planes, mesh.normals);
+        winding_to_world(planes, mesh.indices);
     }
     st.vertices = mesh.vertex_count();
     st.triangles = mesh.triangle_count();

@@ -22,6 +22,13 @@ public:
     // Keeps a reference to the volume: it must outlive the field.
     GradientField(const Volume& volume, GradientFilter filter);
 
+    // The field of a volume of `total_planes` z-planes of which `planes` holds planes first_plane ..
+    // first_plane + planes.dims[2] - 1 (same nx, ny, spacing and origin as the whole volume): the
+    // slab of a streamed extraction. Indices and positions stay those of the whole volume. Each point
+    // asked for must have every plane the filter reaches held (or lie where the whole volume's edge
+    // clamps it): then its gradient equals the whole volume's bit for bit.
+    GradientField(const Volume& planes, GradientFilter filter, std::size_t first_plane, std::size_t total_planes);
+
     // Gradient of the values at grid point (i, j, k), in value units per physical unit.
     Vec3 at_grid(std::size_t i, std::size_t j, std::size_t k) const;
 
@@ -35,12 +42,16 @@ public:
     Vec3 interpolate(const Vec3& position) const;
 
     const Volume& volume() const { return *volume_; }
+    std::size_t first_plane() const { return first_plane_; }
+    std::size_t total_planes() const { return total_planes_; }
     const GradientFilter& filter() const { return filter_; }
 
 private:
     struct Impl;  // the typed evaluator chosen once for the voxel type, and the folded taps
     const Volume* volume_;
     GradientFilter filter_;
+    std::size_t first_plane_ = 0;
+    std::size_t total_planes_ = 0;  // of the whole volume
     std::shared_ptr<const Impl> impl_;
 };
 

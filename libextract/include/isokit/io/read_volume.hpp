@@ -17,6 +17,7 @@
 //   since a wrong size there almost always means wrong dims or type. A gzip stream (NRRD,
 //   MetaImage) must inflate to exactly what the header promises; it is never inflated further.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,8 +38,25 @@ struct RawOptions {
     std::size_t header_bytes = 0;  // skipped at the start of the file (of each slice for stacks)
 };
 
+// Where a file keeps its voxels, for readers that stream them plane by plane
+// (isokit/stream/plane_source.hpp): raw bytes at an offset, or inside a gzip/zlib stream.
+struct VoxelLayout {
+    std::string file;   // the file holding the voxels
+    std::string where;  // how messages name it ("scan.nhdr: data file 'scan.raw'")
+    bool gzip = false;
+    std::uint64_t offset = 0;         // raw: the first voxel byte; gzip: the stream's first byte
+    std::uint64_t stream_bytes = 0;   // gzip: compressed bytes from offset
+    std::uint64_t inflated_skip = 0;  // gzip: inflated bytes before the voxels
+    Endian endian = Endian::little;
+};
+
 struct ReadOptions {
     std::size_t max_bytes = 0;  // refuse volumes larger than this (0: physical memory)
+    // When set, the reader checks the header against the file as always but loads no voxels: it
+    // fills *layout and returns the volume's geometry, type and value map with an empty voxel array
+    // (voxel_count() still counts the file's voxels; max_bytes does not apply). Text encodings
+    // (NRRD ascii, hex) and slice stacks have no layout: Error.
+    VoxelLayout* layout = nullptr;
     // When set, readers append one line per thing the user should know but that is not an error
     // (orientation dropped, a header field ignored). Each note starts with the file name.
     std::vector<std::string>* notes = nullptr;

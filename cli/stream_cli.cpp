@@ -1,0 +1,268 @@
+#include "stream_cli.hpp"
+
+#include <filesystem>
+
+#include "auto_gradient.hpp"
+#include "isokit/export/mesh_io.hpp"
+#include "isokit/export/scene.hpp"
+#include "isokit/metrics/timer.hpp"
+#include "isokit/samples/sample.hpp"
+#include "isokit/stream/part_file.hpp"
+#include "isokit/stream/stream_extract.hpp"
+#include "progress.hpp"
+#include "report.hpp"
+
+namespace isokit::cli {
+
+namespace {
+
+struct Block {
+    std::size_t index = 0, count = 0;
+};
+
+Block parse_block(const std::string& text) {
+    const auto slash = text.find('/');
+    Block b;
+    std::size_t used_i = 0, used_n = 0;
+    try {
+        if (slash == std::string::npos) throw std::invalid_argument("");
+        b.index = std::stoul(text.substr(0, slash), &used_i);
+        b.count = std::stoul(text.substr(slash + 1), &used_n);
+    } catch (const std::exception&) {
+        throw CLI::ValidationError("--block", "'" + text + "' is not I/N (block I of N, I from 0)");
+    }
+    if (used_i != slash || used_n != text.size() - slash - 1 || b.count == 0 || b.index >= b.count)
+        throw CLI::ValidationError("--block", "'" + text + "' is not I/N with 0 <= I < N");
+    return b;
+}
+
+// The usage checks of the out-of-core modes, before any voxel is read.
+void check_stream_usage(const StreamExtractRequest& r) {
+    const std::string mode = r.stream.block.empty() ? "streaming" : "--block";
+    if (is_sample_spec(r.volume.spec))
+        throw CLI::ValidationError("VOLUME", mode + " reads a volume file plane by plane; samples are made in memory");
+    if (!r.volume.slices.empty())
+        throw CLI::ValidationError("--slices", mode + " needs one volume file; slice stacks are read whole");
+    if (r.scene.isos.size() != 1)
+        throw CLI::ValidationError("--iso", mode + " extracts one iso value (give exactly one)");
+    if (r.gradient.name == "auto")
+        throw CLI::ValidationError("--gradient", "auto chooses from the whole volume's noise; " + mode +
+                                                     " needs a named filter (e.g. isokit extract --gradient auto "
+                                                     "on a part, or `isokit filter`)");
+    if (r.scene.components.active())
+        throw CLI::ValidationError("--largest", mode + " cannot filter pieces: they span slabs");
+    if (!r.decimate.faces.empty()) throw CLI::ValidationError("--faces", mode + " does not decimate");
+    if (!r.scene.region.empty()) throw CLI::ValidationError("--region", mode + " extracts whole planes");
+    if (r.output.output.find("%d") != std::string::npos)
+        throw CLI::ValidationError("-o", "one iso value, one file: no %d with " + mode);
+    if (!r.stream.block.empty()) {
+        if (r.stream.parts.empty())
+            throw CLI::ValidationError("--parts", "--block I/N writes its part into --parts DIR");
+        if (!r.output.output.empty())
+            throw CLI::ValidationError("-o",
+                                       "--block writes a part into --parts DIR; `isokit merge DIR -o OUT` "
+                                       "writes the output");
+    } else {
+        if (!r.stream.parts.empty()) throw CLI::ValidationError("--parts", "goes with --block I/N");
+        if (r.output.output.empty()) throw CLI::ValidationError("-o", "is required");
+    }
+}
+
+std::string frame_name(Frame f) { return f == Frame::world ? "world" : "index"; }
+
+}  // namespace
+
+void write_whole_surface(const std::string& path, const TriangleMesh& mesh, const ExportOptions& exp,
+                         const std::array<double, 16>& root, const std::array<float, 4>& color, double iso) {
+    const ExportFormat format = export_format_for(path, exp.format);
+    if (format == ExportFormat::gltf || format == ExportFormat::glb) {
+        Scene scene;
+        scene.root = root;
+        scene.meshes.push_back(
+            {"iso " + format_number(iso), &mesh, nullptr, nullptr, surface_material(mesh, color), iso});
+        write_scene(path, scene, exp);
+    } else {
+        ExportOptions one = exp;
+        one.metadata.iso = iso;
+        write_mesh(path, mesh, one);
+    }
+}
+
+void add_stream_options(CLI::App& cmd, StreamCliOptions& o) {
+    auto* group = "Large volumes";
+    cmd.add_flag("--stream", o.stream,
+                 "read the volume plane by plane (out of core) even when it fits; a volume file larger than half of "
+                 "--max-memory streams anyway")
+        ->group(group);
+    cmd.add_option("--block", o.block, "extract only block I of N (I/N, from 0; see `isokit plan`) into --parts DIR")
+        ->group(group);
+    cmd.add_option("--parts", o.parts, "folder for --block's part file (`isokit merge DIR` joins them)")->group(group);
+}
+
+bool wants_streaming(const StreamExtractRequest& r) {
+    if (r.stream.stream || !r.stream.block.empty() || !r.stream.parts.empty()) return true;
+    if (r.volume.max_memory == 0 || is_sample_spec(r.volume.spec) || !r.volume.slices.empty()) return false;
+    VoxelLayout layout;
+    ReadOptions read;
+    read.layout = &layout;
+    try {
+        const Volume header = read_volume(r.volume.spec, raw_file_options(r.volume), read);
+        return header.voxel_count() * type_size(header.type()) > r.volume.max_memory / 2;
+    } catch (const Error&) {
+        return false;  // text encodings and the like: the whole-volume reader says what it thinks
+    }
+}
+
+std::string params_text(const PartParams& p) {
+    nlohmann::ordered_json j;
+    j["identity"] = p.identity;
+    const ExportMetadata& m = p.metadata;
+    j["metadata"] = {{"volume", m.volume},
+                     {"iso", m.iso ? nlohmann::json(*m.iso) : nlohmann::json(nullptr)},
+                     {"filter", m.filter},
+                     {"alpha", m.alpha ? nlohmann::json(*m.alpha) : nlohmann::json(nullptr)},
+                     {"taps", m.taps ? nlohmann::json(*m.taps) : nlohmann::json(nullptr)},
+                     {"unit", m.unit},
+                     {"space", m.space}};
+    j["generator"] = p.generator;
+    j["root"] = p.root;
+    j["color"] = p.color;
+    return j.dump();
+}
+
+PartParams parse_params(const std::string& text, const std::string& where) {
+    PartParams p;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(text);
+        p.identity = j.at("identity");
+        const auto& m = j.at("metadata");
+        p.metadata.volume = m.at("volume").get<std::string>();
+        if (!m.at("iso").is_null()) p.metadata.iso = m.at("iso").get<double>();
+        p.metadata.filter = m.at("filter").get<std::string>();
+        if (!m.at("alpha").is_null()) p.metadata.alpha = m.at("alpha").get<double>();
+        if (!m.at("taps").is_null()) p.metadata.taps = m.at("taps").get<int>();
+        p.metadata.unit = m.at("unit").get<std::string>();
+        p.metadata.space = m.at("space").get<std::string>();
+        p.generator = j.at("generator").get<std::string>();
+        p.root = j.at("root").get<std::array<double, 16>>();
+        p.color = j.at("color").get<std::array<float, 4>>();
+    } catch (const std::exception& e) {
+        throw Error(where + ": part parameters are malformed: " + e.what());
+    }
+    return p;
+}
+
+void run_stream_extract(const StreamExtractRequest& r) {
+    check_stream_usage(r);
+    check_frame_options(r.scene);
+    const bool block_mode = !r.stream.block.empty();
+    const Block block = block_mode ? parse_block(r.stream.block) : Block{};
+    ExportOptions exp = block_mode ? ExportOptions{} : resolve_export(r.output, false, r.report.json);
+    const FilterSpec spec = resolve_filter(r.gradient);
+    const ChosenFilter chosen{spec, build_filter(r.gradient)};
+    const double iso = r.scene.isos[0];
+
+    const Timer total;
+    Progress progress(r.report);
+    progress.stage("reading the header of " + r.volume.spec);
+    PlaneSource source(r.volume.spec, raw_file_options(r.volume));
+    LoadedVolume loaded;
+    loaded.volume = source.geometry();
+    loaded.description = r.volume.spec;
+    const Volume& g = loaded.volume;
+
+    record_extraction(exp, g.source, iso, chosen);
+    exp.metadata.unit = world_unit(r.scene, loaded, r.volume);
+    exp.metadata.space = g.space;
+    PartParams params;
+    params.metadata = exp.metadata;
+    params.generator = exp.generator;
+    params.root = scene_root(r.scene, loaded, r.volume);
+    params.color = surface_color(r.scene, 0);
+    params.identity = {{"dims", g.dims},
+                       {"type", std::string(type_name(g.type()))},
+                       {"iso", iso},
+                       {"filter", chosen.filter.name},
+                       {"frame", frame_name(r.frame)},
+                       {"scale", g.scale},
+                       {"offset", g.offset}};
+
+    StreamOptions so;
+    so.max_bytes = r.volume.max_memory;
+    so.threads = r.threads;
+    so.frame = r.frame;
+    std::string written;
+    std::vector<ZRange> blocks;
+    StreamStats st;
+    progress.stage(block_mode ? "block " + r.stream.block + ", " + chosen.filter.name
+                              : "streaming marching cubes, " + chosen.filter.name);
+    if (block_mode) {
+        blocks = block_ranges(g.dims[2], block.count);
+        so.cells = blocks[block.index];
+        std::error_code ec;
+        std::filesystem::create_directories(r.stream.parts, ec);
+        written = (std::filesystem::path(r.stream.parts) / part_file_name(block.index, block.count)).string();
+        PartHeader h;
+        h.block = block.index;
+        h.blocks = block.count;
+        h.cells = so.cells;
+        h.params = params_text(params);
+        PartSink sink(written, h);
+        st = stream_marching_cubes(source, chosen.filter, iso, sink, so);
+    } else {
+        written = r.output.output;
+        if (exp.format == ExportFormat::ply && !exp.ascii) {
+            PlySink sink(written, exp);
+            st = stream_marching_cubes(source, chosen.filter, iso, sink, so);
+        } else {
+            MeshSink sink;
+            st = stream_marching_cubes(source, chosen.filter, iso, sink, so);
+            progress.stage("writing " + written);
+            write_whole_surface(written, sink.mesh, exp, params.root, params.color, iso);
+        }
+    }
+    progress.finish();
+    const std::size_t peak = peak_resident_bytes();
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(written, ec);
+    if (r.report.json) {
+        nlohmann::json j;
+        j["vertices"] = st.vertices;
+        j["triangles"] = st.triangles;
+        j["seconds"] = st.count_seconds + st.emit_seconds;
+        j["output"] = block_mode ? nlohmann::json(nullptr) : nlohmann::json(written);
+        j["volume"] = g.source;
+        j["iso"] = iso;
+        j["filter"] = chosen.filter.name;
+        j["unit"] = exp.metadata.unit;
+        j["mode"] = block_mode ? "block" : "streaming";
+        j["peak_bytes"] = peak;
+        j["estimate_bytes"] = st.estimate_bytes;
+        j["max_memory"] = r.volume.max_memory > 0 ? nlohmann::json(r.volume.max_memory) : nlohmann::json(nullptr);
+        j["slabs"] = st.slabs;
+        j["bytes_read"] = st.bytes_read;
+        j["count_seconds"] = st.count_seconds;
+        j["emit_seconds"] = st.emit_seconds;
+        j["total_seconds"] = total.seconds();
+        j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
+        if (block_mode) {
+            j["block"] = block.index;
+            j["blocks"] = block.count;
+            j["cells"] = {so.cells.begin, so.cells.end};
+            j["part"] = written;
+        }
+        print_json(j);
+        return;
+    }
+    print_field(block_mode ? "part" : "output",
+                written + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
+    print_field("surface", std::to_string(st.vertices) + " vertices, " + std::to_string(st.triangles) +
+                               " triangles at iso " + format_number(iso));
+    print_field("filter", chosen.filter.name);
+    print_field("mode", std::string(block_mode ? "block " + r.stream.block : "streaming") + ", " +
+                            std::to_string(st.slabs) + " slabs, peak memory " +
+                            format_bytes(static_cast<double>(peak)));
+    print_field("seconds", format_number(st.count_seconds) + " count, " + format_number(st.emit_seconds) + " emit");
+}
+
+}  // namespace isokit::cli

@@ -1,0 +1,68 @@
+#pragma once
+// The out-of-core modes of `extract` (streaming, --block I/N --parts DIR) and what `plan` and
+// `merge` share with them: the options, the canonical parameter text a part carries, and the
+// export settings merge rebuilds from it. Only maps options to the stream module's calls.
+#include <CLI/CLI.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "decimate_options.hpp"
+#include "isokit/export/export_options.hpp"
+#include "isokit/mesh.hpp"
+#include "isokit/world_frame.hpp"
+#include "options.hpp"
+#include "scene_options.hpp"
+
+namespace isokit::cli {
+
+struct StreamCliOptions {
+    bool stream = false;  // --stream: read plane by plane even when the volume fits
+    std::string block;    // --block I/N
+    std::string parts;    // --parts DIR
+};
+
+void add_stream_options(CLI::App& cmd, StreamCliOptions& o);
+
+// Everything `extract` takes, for the streaming path.
+struct StreamExtractRequest {
+    const VolumeOptions& volume;
+    const GradientOptions& gradient;
+    const ExportCliOptions& output;
+    const OutputOptions& report;
+    const SceneOptions& scene;
+    const DecimateCliOptions& decimate;
+    const StreamCliOptions& stream;
+    int threads = 0;
+    Frame frame = Frame::world;
+};
+
+// True when extract runs out of core: --stream or --block given, or a volume file whose voxels
+// take more than half of --max-memory (its header is read to know).
+bool wants_streaming(const StreamExtractRequest& r);
+
+// Runs extract out of core (streamed to -o, or block I of N into --parts DIR). Throws
+// CLI::ValidationError for options the mode cannot take, isokit::Error for bad data.
+void run_stream_extract(const StreamExtractRequest& r);
+
+// Writes one surface held whole as the in-core extract does: glTF/GLB as a one-mesh scene (root,
+// colour, named "iso V"), other formats with write_mesh.
+void write_whole_surface(const std::string& path, const TriangleMesh& mesh, const ExportOptions& exp,
+                         const std::array<double, 16>& root, const std::array<float, 4>& color, double iso);
+
+// What a part carries so that merge writes the bytes one run would: export metadata, the glTF
+// root and colour, and the identity of the extraction (volume dims, type, iso, filter, frame).
+struct PartParams {
+    ExportMetadata metadata;
+    std::string generator;
+    std::array<double, 16> root{};
+    std::array<float, 4> color{};
+    nlohmann::ordered_json identity;
+};
+std::string params_text(const PartParams& p);
+PartParams parse_params(const std::string& text, const std::string& where);
+
+}  // namespace isokit::cli

@@ -1,0 +1,48 @@
+#pragma once
+// z-planes of a volume file read on demand, for extraction out of core. The header is parsed by the
+// volume readers (read_volume with ReadOptions::layout), so every format and every header check is
+// theirs; only the voxels are read here, plane by plane: raw data with pread and posix_fadvise
+// (read-ahead for the planes to come, pages dropped behind), gzip data inflated once, streaming,
+// into a temporary raw file (in TMPDIR, removed with the source) and read from there.
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "isokit/io/read_volume.hpp"
+#include "isokit/surface/marching_cubes_slab.hpp"
+#include "isokit/volume.hpp"
+
+namespace isokit {
+
+class PlaneSource {
+public:
+    // Reads the header of `path` (read_volume's formats; `raw` given: a headerless raw file).
+    // Throws Error as the readers do, and for text-encoded voxels.
+    explicit PlaneSource(const std::string& path, const std::optional<RawOptions>& raw = std::nullopt);
+    ~PlaneSource();
+    PlaneSource(const PlaneSource&) = delete;
+    PlaneSource& operator=(const PlaneSource&) = delete;
+
+    // dims, type, spacing, origin, directions, space, unit, value map and source; no voxels.
+    const Volume& geometry() const { return geometry_; }
+    std::size_t plane_bytes() const { return geometry_.dims[0] * geometry_.dims[1] * type_size(geometry_.type()); }
+
+    // Planes [planes.begin, planes.end) as a volume of that many planes with the whole volume's
+    // geometry (as GradientField's planes constructor wants it), native byte order. Reuses the
+    // planes `previous` already holds (planes only move up in a sweep) and reads the rest.
+    Volume read(ZRange planes, Volume previous = {}, ZRange held = {});
+
+    // Bytes read from the file so far (planes held twice by overlapping slabs count once).
+    std::size_t bytes_read() const { return bytes_read_; }
+
+private:
+    void read_planes(std::size_t first, std::size_t count, void* out);
+
+    Volume geometry_;
+    VoxelLayout layout_;
+    int fd_ = -1;
+    std::string temp_;  // the inflated copy of gzip data, removed by the destructor
+    std::size_t bytes_read_ = 0;
+};
+
+}  // namespace isokit

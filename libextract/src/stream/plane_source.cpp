@@ -1,0 +1,140 @@
+#include "isokit/stream/plane_source.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <vector>
+
+#include "../io/byte_swap.hpp"
+#include "../io/gzip_inflate.hpp"
+#include "../io/input_file.hpp"
+#include "isokit/error.hpp"
+
+namespace isokit {
+
+namespace {
+
+std::string errno_text() { return std::strerror(errno); }
+
+// Inflates the voxels of a gzip stream into a new file in TMPDIR; returns its path. Bounded memory:
+// one buffer of a few MiB.
+std::string inflate_to_temp(const VoxelLayout& layout, std::uint64_t bytes) {
+    // As for every output (atomic_file.cpp): a file-size limit is an error to report, not a signal.
+    std::signal(SIGXFSZ, SIG_IGN);
+    const std::filesystem::path dir = std::filesystem::temp_directory_path();
+    std::string temp = (dir / "isokit-planes-XXXXXX").string();
+    const int fd = ::mkstemp(temp.data());
+    if (fd < 0) throw Error(layout.where + ": cannot create a temporary file in " + dir.string() + ": " + errno_text());
+    try {
+        io::InputFile file(layout.file, layout.where);
+        io::GzipReader gz(file, layout.offset, layout.stream_bytes);
+        gz.skip(layout.inflated_skip, "bytes before the voxels");
+        std::vector<unsigned char> buf(std::size_t(4) << 20);
+        for (std::uint64_t done = 0; done < bytes;) {
+            const std::size_t n = std::size_t(std::min<std::uint64_t>(buf.size(), bytes - done));
+            gz.read_exact(buf.data(), n, "voxel data");
+            for (std::size_t w = 0; w < n;) {
+                const ssize_t r = ::write(fd, buf.data() + w, n - w);
+                if (r < 0)
+                    throw Error(layout.where + ": cannot write the inflated voxels to " + temp + ": " + errno_text());
+                w += std::size_t(r);
+            }
+            done += n;
+        }
+    } catch (...) {
+        ::close(fd);
+        ::unlink(temp.c_str());
+        throw;
+    }
+    ::close(fd);
+    return temp;
+}
+
+}  // namespace
+
+PlaneSource::PlaneSource(const std::string& path, const std::optional<RawOptions>& raw) {
+    ReadOptions options;
+    options.layout = &layout_;
+    geometry_ = read_volume(path, raw, options);
+    if (geometry_.source.empty()) geometry_.source = path;
+    std::string file = layout_.file;
+    if (layout_.gzip) {
+        temp_ = inflate_to_temp(layout_, std::uint64_t(geometry_.voxel_count()) * type_size(geometry_.type()));
+        file = temp_;
+        layout_.offset = 0;
+    }
+    fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw Error(layout_.where + ": cannot open: " + errno_text());
+    // The sweep reads the file once from front to back.
+    (void)::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
+}
+
+PlaneSource::~PlaneSource() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!temp_.empty()) ::unlink(temp_.c_str());
+}
+
+void PlaneSource::read_planes(std::size_t first, std::size_t count, void* out) {
+    const std::size_t bytes = count * plane_bytes();
+    const off_t at = off_t(layout_.offset + std::uint64_t(first) * plane_bytes());
+    auto* p = static_cast<unsigned char*>(out);
+    for (std::size_t done = 0; done < bytes;) {
+        const ssize_t r = ::pread(fd_, p + done, bytes - done, at + off_t(done));
+        if (r < 0) throw Error(layout_.where + ": read failed: " + errno_text());
+        if (r == 0)
+            throw Error(layout_.where + ": the file ended while reading planes " + std::to_string(first) + ".." +
+                        std::to_string(first + count - 1) + " (was it truncated after isokit started?)");
+        done += std::size_t(r);
+    }
+    // Planes behind are not read again (slabs overlap only in memory): drop them from the page cache
+    // so that a volume larger than memory does not push everything else out.
+    (void)::posix_fadvise(fd_, at, off_t(bytes), POSIX_FADV_DONTNEED);
+    (void)::posix_fadvise(fd_, at + off_t(bytes), off_t(bytes), POSIX_FADV_WILLNEED);
+    io::to_native(out, count * geometry_.dims[0] * geometry_.dims[1], type_size(geometry_.type()), layout_.endian);
+    bytes_read_ += bytes;
+}
+
+Volume PlaneSource::read(ZRange planes, Volume previous, ZRange held) {
+    const std::size_t nz = geometry_.dims[2];
+    if (planes.begin >= planes.end || planes.end > nz)
+        throw Error(geometry_.source + ": planes " + std::to_string(planes.begin) + ".." + std::to_string(planes.end) +
+                    " outside the volume's " + std::to_string(nz));
+    Volume out = geometry_;
+    out.dims[2] = planes.size();
+    const std::size_t pb = plane_bytes();
+    std::size_t reuse_from = planes.end, reuse_to = planes.end;  // planes taken from `previous`
+    if (held.size() > 0 && previous.dims[2] == held.size() && held.begin <= planes.begin && held.end > planes.begin) {
+        reuse_from = planes.begin;
+        reuse_to = std::min(held.end, planes.end);
+    }
+    std::visit(
+        [&](auto& vec) {
+            using V = std::decay_t<decltype(vec)>;
+            V data;
+            if (reuse_to > reuse_from) {
+                // Slide the overlap to the front of the old buffer and grow it: no second copy.
+                data = std::move(std::get<V>(previous.voxels));
+                const std::size_t plane = pb / sizeof(typename V::value_type);
+                std::memmove(data.data(), data.data() + (reuse_from - held.begin) * plane,
+                             (reuse_to - reuse_from) * pb);
+                data.resize(planes.size() * plane);
+            } else {
+                data.resize(planes.size() * (pb / sizeof(typename V::value_type)));
+            }
+            previous = Volume{};
+            const std::size_t have = reuse_to > reuse_from ? reuse_to - reuse_from : 0;
+            if (have < planes.size())
+                read_planes(planes.begin + have, planes.size() - have,
+                            reinterpret_cast<unsigned char*>(data.data()) + have * pb);
+            vec = std::move(data);
+        },
+        out.voxels);
+    return out;
+}
+
+}  // namespace isokit

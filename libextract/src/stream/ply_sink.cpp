@@ -1,0 +1,95 @@
+// The streamed PLY: every record has a fixed size (24 bytes a vertex, 13 a face), so a slab's
+// place in the file follows from the scan of the counts before it.
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <string>
+
+#include "../export/ply.hpp"
+#include "isokit/atomic_file.hpp"
+#include "isokit/error.hpp"
+#include "isokit/stream/stream_extract.hpp"
+
+namespace isokit {
+
+namespace {
+
+constexpr std::size_t kVertexRecord = 24, kFaceRecord = 13;
+constexpr std::size_t kChunk = std::size_t(1) << 20;
+
+void put32(unsigned char* out, std::uint32_t v) {
+    if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap32(v);
+    std::memcpy(out, &v, 4);
+}
+
+}  // namespace
+
+struct PlySink::File {
+    explicit File(std::string path) : file(std::move(path)) {}
+    AtomicFile file;
+    std::vector<unsigned char> buffer;
+};
+
+PlySink::PlySink(std::string path, ExportOptions options) : path_(std::move(path)), options_(std::move(options)) {
+    if (options_.ascii)
+        throw Error(path_ +
+                    ": ASCII PLY cannot be written slab by slab (its records have no fixed size); "
+                    "write binary PLY, or extract in core");
+    if (options_.draco.enabled || options_.meshopt.enabled)
+        throw Error(path_ + ": Draco and meshopt need the whole mesh; PLY takes neither");
+}
+
+PlySink::~PlySink() = default;
+
+void PlySink::begin(std::uint64_t vertices, std::uint64_t triangles) {
+    file_ = std::make_unique<File>(path_);
+    const std::string header = ply_header(std::size_t(vertices), std::size_t(triangles), options_);
+    file_->file.write(header);
+    vertex_at_ = header.size();
+    face_at_ = vertex_at_ + vertices * kVertexRecord;
+    file_->buffer.reserve(kChunk);
+}
+
+void PlySink::slab(const TriangleMesh& mesh, std::uint64_t base_vertex, std::uint64_t base_triangle) {
+    if (!file_) throw Error(path_ + ": slab before the header");
+    auto& buf = file_->buffer;
+    std::uint64_t at = vertex_at_ + base_vertex * kVertexRecord;
+    auto flush = [&] {
+        file_->file.write_at(at, buf.data(), buf.size());
+        at += buf.size();
+        buf.clear();
+    };
+    // Encoded a chunk at a time: the buffer stays at kChunk whatever the slab's size.
+    const std::size_t nv = mesh.positions.size();
+    for (std::size_t first = 0; first < nv; first += kChunk / kVertexRecord) {
+        const std::size_t n = std::min(nv - first, kChunk / kVertexRecord);
+        buf.resize(n * kVertexRecord);
+        for (std::size_t i = 0; i < n; ++i) {
+            unsigned char* rec = buf.data() + i * kVertexRecord;
+            for (int a = 0; a < 3; ++a) put32(rec + 4 * a, std::bit_cast<std::uint32_t>(mesh.positions[first + i][a]));
+            for (int a = 0; a < 3; ++a)
+                put32(rec + 12 + 4 * a, std::bit_cast<std::uint32_t>(mesh.normals[first + i][a]));
+        }
+        flush();
+    }
+    at = face_at_ + base_triangle * kFaceRecord;
+    const std::size_t nt = mesh.indices.size() / 3;
+    for (std::size_t first = 0; first < nt; first += kChunk / kFaceRecord) {
+        const std::size_t n = std::min(nt - first, kChunk / kFaceRecord);
+        buf.resize(n * kFaceRecord);
+        for (std::size_t t = 0; t < n; ++t) {
+            unsigned char* rec = buf.data() + t * kFaceRecord;
+            rec[0] = 3;
+            for (int k = 0; k < 3; ++k)
+                put32(rec + 1 + 4 * k, std::uint32_t(mesh.indices[3 * (first + t) + k] + base_vertex));
+        }
+        flush();
+    }
+}
+
+void PlySink::finish() {
+    if (!file_) throw Error(path_ + ": finished before the header");
+    file_->file.commit();
+}
+
+}  // namespace isokit
