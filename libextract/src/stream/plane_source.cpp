@@ -70,8 +70,9 @@ PlaneSource::PlaneSource(const std::string& path, const std::optional<RawOptions
     }
     fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) throw Error(layout_.where + ": cannot open: " + errno_text());
-    // The sweep reads the file once from front to back.
+    // Each pass reads the file once from front to back.
     (void)::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
+    drop_behind_ = geometry_.voxel_count() * type_size(geometry_.type()) > physical_memory_bytes() / 2;
 }
 
 PlaneSource::~PlaneSource() {
@@ -91,9 +92,9 @@ void PlaneSource::read_planes(std::size_t first, std::size_t count, void* out) {
                         std::to_string(first + count - 1) + " (was it truncated after isokit started?)");
         done += std::size_t(r);
     }
-    // Planes behind are not read again (slabs overlap only in memory): drop them from the page cache
-    // so that a volume larger than memory does not push everything else out.
-    (void)::posix_fadvise(fd_, at, off_t(bytes), POSIX_FADV_DONTNEED);
+    // A file that cannot stay cached until the next pass: drop the planes behind from the page
+    // cache, so that it does not push everything else out. A smaller one stays for the emit pass.
+    if (drop_behind_) (void)::posix_fadvise(fd_, at, off_t(bytes), POSIX_FADV_DONTNEED);
     (void)::posix_fadvise(fd_, at + off_t(bytes), off_t(bytes), POSIX_FADV_WILLNEED);
     io::to_native(out, count * geometry_.dims[0] * geometry_.dims[1], type_size(geometry_.type()), layout_.endian);
     bytes_read_ += bytes;

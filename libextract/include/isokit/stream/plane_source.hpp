@@ -2,7 +2,8 @@
 // z-planes of a volume file read on demand, for extraction out of core. The header is parsed by the
 // volume readers (read_volume with ReadOptions::layout), so every format and every header check is
 // theirs; only the voxels are read here, plane by plane: raw data with pread and posix_fadvise
-// (read-ahead for the planes to come, pages dropped behind), gzip data inflated once, streaming,
+// (read-ahead for the planes to come; pages dropped behind when the file exceeds half the memory,
+// else kept for the second pass), gzip data inflated once, streaming,
 // into a temporary raw file (in TMPDIR, removed with the source) and read from there.
 #include <cstddef>
 #include <optional>
@@ -43,6 +44,7 @@ private:
     int fd_ = -1;
     std::string temp_;  // the inflated copy of gzip data, removed by the destructor
     std::size_t bytes_read_ = 0;
+    bool drop_behind_ = false;  // the voxels exceed half the machine's memory
 };
 
 }  // namespace isokit
