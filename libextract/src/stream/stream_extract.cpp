@@ -72,7 +72,12 @@ StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& fil
     const int cores = std::max(1, tbb::info::default_concurrency());
     shape.workers = std::min(options.threads > 0 ? options.threads : cores, cores);
     const std::size_t budget = options.max_bytes > 0 ? options.max_bytes : physical_memory_bytes();
-    const std::size_t per_slab = slab_cells_for(shape, budget);
+    std::size_t per_slab = 0;
+    try {
+        per_slab = slab_cells_for(shape, budget);
+    } catch (const Error& e) {
+        throw Error(g.source + ": " + e.what());  // the message names the volume, as every read error does
+    }
 
     // Count pass; a slab whose output would not fit is halved (and its halves counted) until it does.
     Timer timer;
@@ -97,7 +102,7 @@ StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& fil
                 continue;
             }
             if (s.cells.size() == 1)
-                throw Error("--max-memory " + std::to_string(budget >> 20) + "M: cell row " +
+                throw Error(g.source + ": --max-memory " + std::to_string(budget >> 20) + "M: cell row " +
                             std::to_string(s.cells.begin) + " alone holds " + std::to_string(s.counts.vertices) +
                             " vertices and " + std::to_string(s.counts.triangles) + " triangles and needs " +
                             std::to_string((need >> 20) + 1) + "M");
