@@ -4,6 +4,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <utility>
+#include <variant>
 
 #include "byte_swap.hpp"
 #include "gzip_inflate.hpp"
@@ -49,6 +51,41 @@ void read_native(const InputFile& file, std::uint64_t offset, std::size_t bytes,
 void add_note(const ReadOptions& options, const std::string& note) {
     if (options.notes) options.notes->push_back(note);
 }
+
+namespace {
+
+// The volume's description without its voxels, and where they are (ReadOptions::layout).
+Volume header_only(const VoxelData& data, const std::string& where, std::uint64_t offset, std::uint64_t rest,
+                   std::uint64_t inflated_skip, VoxelLayout& layout) {
+    if (data.encoding == Encoding::ascii || data.encoding == Encoding::hex)
+        throw Error(where +
+                    ": voxels stored as text cannot be read plane by plane; convert the file to raw or gzip "
+                    "encoding (isokit reads it whole without --stream/--block)");
+    layout = VoxelLayout{};
+    layout.file = data.file;
+    layout.where = where;
+    layout.gzip = data.encoding == Encoding::gzip;
+    layout.offset = offset;
+    layout.stream_bytes = layout.gzip ? rest : 0;
+    layout.inflated_skip = layout.gzip ? inflated_skip : 0;
+    layout.endian = data.endian;
+    Volume volume;
+    // An empty array of the stored type, so that type() and visit() still tell the type.
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        ((std::size_t(data.type) == I ? (void)volume.voxels.emplace<I>() : void()), ...);
+    }
+    (std::make_index_sequence<std::variant_size_v<Volume::Storage>>{});
+    volume.dims = data.dims;
+    volume.spacing = data.spacing;
+    volume.origin = data.origin;
+    volume.directions = data.directions;
+    volume.space = data.space;
+    volume.unit = data.unit;
+    volume.source = data.header;
+    return volume;
+}
+
+}  // namespace
 
 Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
     validate_geometry(data.dims, data.spacing, data.header);
@@ -101,6 +138,9 @@ Volume load_voxels(const VoxelData& data, const ReadOptions& options) {
                         std::to_string(bytes) + " bytes of voxels are promised at its end");
         inflated_skip = total - bytes;
     }
+
+    // Streaming reads planes itself: only the layout, no voxels (and no budget: that is the point).
+    if (options.layout) return header_only(data, where, offset, size - offset, inflated_skip, *options.layout);
 
     check_voxel_budget(data.dims, data.type, data.header, options.max_bytes);
     const std::size_t element = type_size(data.type);
