@@ -63,7 +63,8 @@ TEST_CASE("MRbrain.nhdr: uint16 big endian 256x256x109, spacing 1 1 2", "[sample
 TEST_CASE("MRbrain_lps.nhdr: the same voxels in their anatomical frame (LPS, mm)", "[samples][nrrd]") {
     const Volume v = read_volume(sample("MRbrain_lps.nhdr"));
     check_volume(v, {256, 256, 109}, VoxelType::u16, {1, 1, 2}, 1026, 5119);
-    CHECK(std::memcmp(read_volume(sample("MRbrain.nhdr")).data(), v.data(), v.byte_size()) == 0);
+    const Volume plain = read_volume(sample("MRbrain.nhdr"));
+    CHECK(std::memcmp(plain.data(), v.data(), v.byte_size()) == 0);
     CHECK(v.space == "LPS");
     CHECK(v.unit == "mm");
     // Sagittal slices: i runs to posterior, j to inferior, k to the right; a right-handed frame

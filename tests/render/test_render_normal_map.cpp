@@ -144,8 +144,10 @@ TEST_CASE("each mesh of a glTF scene shows its material's base colour") {
         m->indices = {0, 1, 2, 0, 2, 3};
     }
     isokit::Scene scene_desc;
-    scene_desc.meshes.push_back({"left", &left, nullptr, nullptr, surface_material(left, {0.8f, 0.1f, 0.05f, 1})});
-    scene_desc.meshes.push_back({"right", &right, nullptr, nullptr, surface_material(right, {0.05f, 0.3f, 0.7f, 1})});
+    scene_desc.meshes.push_back(
+        {"left", &left, nullptr, nullptr, surface_material(left, {0.8f, 0.1f, 0.05f, 1}), std::nullopt});
+    scene_desc.meshes.push_back(
+        {"right", &right, nullptr, nullptr, surface_material(right, {0.05f, 0.3f, 0.7f, 1}), std::nullopt});
     const std::string path = temp_path("two.gltf");
     write_scene(path, scene_desc);
     const MeshFile file = read_mesh_file(path);

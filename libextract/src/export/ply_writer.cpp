@@ -61,6 +61,38 @@ std::string ply_header(std::size_t vertices, std::optional<std::size_t> triangle
 
 namespace {
 
+// Little-endian copy of n 4-byte values.
+void put_words(unsigned char* out, const void* src, std::size_t n) {
+    std::memcpy(out, src, 4 * n);
+    if constexpr (std::endian::native == std::endian::big)
+        for (std::size_t k = 0; k < 4 * n; k += 4) std::reverse(out + k, out + k + 4);
+}
+
+}  // namespace
+
+void pack_ply_vertices(const Vec3f* positions, const Vec3f* normals, std::size_t count, unsigned char* out) {
+    for (std::size_t i = 0; i < count; ++i, out += kPlyVertexRecord) {
+        put_words(out, &positions[i], 3);
+        put_words(out + 12, &normals[i], 3);
+    }
+}
+
+void pack_ply_faces(const std::uint32_t* indices, std::size_t count, std::uint64_t base, unsigned char* out) {
+    for (std::size_t t = 0; t < count; ++t, out += kPlyFaceRecord) {
+        out[0] = 3;
+        if (base == 0) {
+            put_words(out + 1, indices + 3 * t, 3);
+        } else {
+            const std::uint32_t shifted[3] = {std::uint32_t(indices[3 * t] + base),
+                                              std::uint32_t(indices[3 * t + 1] + base),
+                                              std::uint32_t(indices[3 * t + 2] + base)};
+            put_words(out + 1, shifted, 3);
+        }
+    }
+}
+
+namespace {
+
 std::string header(const GeometryView& g, const ExportOptions& o) {
     return ply_header(g.vertex_count(), g.points() ? std::nullopt : std::optional<std::size_t>(g.triangle_count()), o);
 }
@@ -78,7 +110,8 @@ void put_text(std::string& out, float f) {
 // on all cores while the previous one is being written: large writes, no per-record appends, and
 // a few huge-page faults for the buffers. The bytes depend on the record layout only.
 void write_binary_body(AtomicFile& file, const GeometryView& g) {
-    constexpr std::size_t kVertex = 24, kFace = 13, kBlockBytes = std::size_t(1) << 20, kTask = 1 << 12;
+    constexpr std::size_t kVertex = kPlyVertexRecord, kFace = kPlyFaceRecord, kBlockBytes = std::size_t(1) << 20,
+                          kTask = 1 << 12;
     const std::size_t nv = g.vertex_count(), nt = g.triangle_count();
     const std::size_t vblock = kBlockBytes / kVertex, fblock = kBlockBytes / kFace;
     const std::size_t vblocks = (nv + vblock - 1) / vblock, blocks = vblocks + (nt + fblock - 1) / fblock;
@@ -89,28 +122,15 @@ void write_binary_body(AtomicFile& file, const GeometryView& g) {
     const Vec3f* pos = g.positions->data();
     const Vec3f* nor = g.normals->data();
     const std::uint32_t* idx = g.points() ? nullptr : g.indices->data();
-    auto put = [](unsigned char* out, const void* src, std::size_t n) {
-        std::memcpy(out, src, n);
-        if constexpr (std::endian::native == std::endian::big)
-            for (std::size_t k = 0; k < n; k += 4) std::reverse(out + k, out + k + 4);
-    };
     // Fills block b into `out`; returns its bytes.
     auto fill = [&](std::size_t b, unsigned char* out) {
         const bool faces = b >= vblocks;
         const std::size_t first = faces ? (b - vblocks) * fblock : b * vblock;
         const std::size_t count = faces ? std::min(nt - first, fblock) : std::min(nv - first, vblock);
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kTask), [&](const auto& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                if (faces) {
-                    unsigned char* rec = out + i * kFace;
-                    rec[0] = 3;
-                    put(rec + 1, idx + 3 * (first + i), 12);
-                } else {
-                    unsigned char* rec = out + i * kVertex;
-                    put(rec, &pos[first + i], 12);
-                    put(rec + 12, &nor[first + i], 12);
-                }
-            }
+            const std::size_t i = first + r.begin(), n = r.size();
+            if (faces) pack_ply_faces(idx + 3 * i, n, 0, out + r.begin() * kFace);
+            else pack_ply_vertices(pos + i, nor + i, n, out + r.begin() * kVertex);
         });
         return count * (faces ? kFace : kVertex);
     };

@@ -1,8 +1,6 @@
 // The streamed PLY: every record has a fixed size (24 bytes a vertex, 13 a face), so a slab's
 // place in the file follows from the scan of the counts before it.
 #include <algorithm>
-#include <bit>
-#include <cstring>
 #include <string>
 
 #include "../export/ply.hpp"
@@ -14,13 +12,8 @@ namespace isokit {
 
 namespace {
 
-constexpr std::size_t kVertexRecord = 24, kFaceRecord = 13;
+constexpr std::size_t kVertexRecord = kPlyVertexRecord, kFaceRecord = kPlyFaceRecord;
 constexpr std::size_t kChunk = std::size_t(1) << 20;
-
-void put32(unsigned char* out, std::uint32_t v) {
-    if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap32(v);
-    std::memcpy(out, &v, 4);
-}
 
 }  // namespace
 
@@ -64,12 +57,7 @@ void PlySink::slab(const TriangleMesh& mesh, std::uint64_t base_vertex, std::uin
     for (std::size_t first = 0; first < nv; first += kChunk / kVertexRecord) {
         const std::size_t n = std::min(nv - first, kChunk / kVertexRecord);
         buf.resize(n * kVertexRecord);
-        for (std::size_t i = 0; i < n; ++i) {
-            unsigned char* rec = buf.data() + i * kVertexRecord;
-            for (int a = 0; a < 3; ++a) put32(rec + 4 * a, std::bit_cast<std::uint32_t>(mesh.positions[first + i][a]));
-            for (int a = 0; a < 3; ++a)
-                put32(rec + 12 + 4 * a, std::bit_cast<std::uint32_t>(mesh.normals[first + i][a]));
-        }
+        pack_ply_vertices(mesh.positions.data() + first, mesh.normals.data() + first, n, buf.data());
         flush();
     }
     at = face_at_ + base_triangle * kFaceRecord;
@@ -77,12 +65,7 @@ void PlySink::slab(const TriangleMesh& mesh, std::uint64_t base_vertex, std::uin
     for (std::size_t first = 0; first < nt; first += kChunk / kFaceRecord) {
         const std::size_t n = std::min(nt - first, kChunk / kFaceRecord);
         buf.resize(n * kFaceRecord);
-        for (std::size_t t = 0; t < n; ++t) {
-            unsigned char* rec = buf.data() + t * kFaceRecord;
-            rec[0] = 3;
-            for (int k = 0; k < 3; ++k)
-                put32(rec + 1 + 4 * k, std::uint32_t(mesh.indices[3 * (first + t) + k] + base_vertex));
-        }
+        pack_ply_faces(mesh.indices.data() + 3 * first, n, base_vertex, buf.data());
         flush();
     }
 }
