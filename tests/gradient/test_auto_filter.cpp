@@ -173,7 +173,8 @@ TEST_CASE("the risk estimate matches the measured error of noise-dominated filte
     const Sample s = sample("sample:sphere:64x64x64", 0.02, 4);
     const AutoFilterChoice c = choose_filter(s.volume, s.iso);
     const auto measured = mean_errors(s, "central,sobel,farid7,goss:4:7+s1.2");
-    for (const auto& [name, error] : measured) {
+    for (const auto& [spec, error] : measured) {
+        const std::string name = spec;  // a structured binding cannot be captured by clang 14
         const auto it = std::find_if(c.ranking.begin(), c.ranking.end(), [&](const auto& r) { return r.name == name; });
         REQUIRE(it != c.ranking.end());
         INFO(name << ": estimated " << it->predicted_error << " deg, measured " << error);
