@@ -179,15 +179,15 @@ endif()
 # --- end head scan ---
 
 # --- stream: out-of-core and blocked extraction give the in-core bytes ---
-# make_stream_volumes writes three odd-sized volumes into the build tree (blobs 301x257x263 u16
-# NRRD, waves 64x64x1000 f32 raw, grains 97x83x71 u8 gzip NRRD); stream_identity.sh compares the
-# sha256 of in-core, streamed (two --max-memory values, 1 and 2 threads) and merged (1, 2, 5, 17
-# blocks) PLY and GLB files for a 3-tap and a 65-tap filter; stream_faults.sh checks merge's
-# refusals, a full disk and the memory floor. Needs python3 (JSON, the boundary-edge count).
-add_executable(make_stream_volumes ${CMAKE_CURRENT_SOURCE_DIR}/stream/make_stream_volumes.cpp)
-target_link_libraries(make_stream_volumes PRIVATE isokit::io)
+# stream_fixtures writes three odd-sized volumes into the build tree (blobs 301x257x263 u16 NRRD,
+# waves 64x64x1000 f32 raw, grains 97x83x71 u8 gzip NRRD); stream_identity.sh compares the sha256
+# of in-core, streamed (two --max-memory values, 1 and 2 threads) and merged (1, 2, 5, 17 blocks)
+# PLY and GLB files for a 3-tap and a 65-tap filter; stream_faults.sh checks merge's refusals, a
+# full disk and the memory floor. Needs python3 (JSON, the boundary-edge count).
+add_executable(stream_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/stream/stream_fixtures.cpp)
+target_link_libraries(stream_fixtures PRIVATE isokit::io)
 set(ISOKIT_STREAM_DIR ${CMAKE_CURRENT_BINARY_DIR}/stream-work)
-add_test(NAME "stream: write volumes" COMMAND make_stream_volumes ${ISOKIT_STREAM_DIR}/volumes)
+add_test(NAME "stream: write volumes" COMMAND stream_fixtures ${ISOKIT_STREAM_DIR}/volumes)
 set_tests_properties("stream: write volumes" PROPERTIES FIXTURES_SETUP isokit_stream_volumes TIMEOUT 300)
 foreach(_case IN ITEMS blobs waves grains)
   foreach(_filter IN ITEMS central goss:4:65)

@@ -29,7 +29,7 @@ std::uint32_t hash(std::uint32_t x) {
 
 int main(int argc, char** argv) {
     if (argc != 2) {
-        std::fprintf(stderr, "usage: make_stream_volumes DIR\n");
+        std::fprintf(stderr, "usage: stream_fixtures DIR\n");
         return 2;
     }
     const std::filesystem::path dir = argv[1];
