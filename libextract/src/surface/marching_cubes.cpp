@@ -100,6 +100,15 @@ void allocate(V& v, std::size_t n) {
     v.resize(n);
 }
 
+// Index-grid output into the volume's world frame: positions, every normal array, and the winding
+// (reversed under a flip so that front faces stay outside).
+void to_world(const Volume& volume, std::vector<Vec3f>& positions, std::span<std::vector<Vec3f>> normals,
+              std::vector<std::uint32_t>& indices) {
+    positions_to_world(volume, positions);
+    for (auto& n : normals) normals_to_world(volume, n);
+    winding_to_world(volume, indices);
+}
+
 inline Vec3f unit_or_zero(const Vec3& g) { return to_float(normalized_or_zero(-1.0 * g)); }
 
 // The rows a run owns, local z of the region: vertices of rows [lo, hi) and triangles of cell rows
@@ -641,11 +650,7 @@ MultiNormalMesh marching_cubes_multi(const Volume& volume, double iso, std::span
             mesh = ex.run(threads, st);
         });
     });
-    if (options.frame == Frame::world) {
-        positions_to_world(volume, mesh.positions);
-        for (auto& normals : mesh.normals) normals_to_world(volume, normals);
-        winding_to_world(volume, mesh.indices);
-    }
+    if (options.frame == Frame::world) to_world(volume, mesh.positions, mesh.normals, mesh.indices);
     st.vertices = mesh.vertex_count();
     st.triangles = mesh.triangle_count();
     st.total_seconds = total.seconds();
@@ -742,11 +747,7 @@ TriangleMesh marching_cubes_slab(const GradientField& field, double iso, ZRange 
             for (std::uint32_t& i : mesh.indices) i -= std::uint32_t(v0);
         });
     }
-    if (options.frame == Frame::world) {
-        positions_to_world(planes, mesh.positions);
-        normals_to_world(planes, mesh.normals);
-        winding_to_world(planes, mesh.indices);
-    }
+    if (options.frame == Frame::world) to_world(planes, mesh.positions, std::span(&mesh.normals, 1), mesh.indices);
     st.vertices = mesh.vertex_count();
     st.triangles = mesh.triangle_count();
     st.total_seconds = total.seconds();
