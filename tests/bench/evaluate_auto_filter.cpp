@@ -1,9 +1,9 @@
 // How close `--gradient auto` comes to the best fixed filter, case by case (issue 15).
 //
-//   evaluate_auto_filter cases [OUT.md]
-//       for every case: what auto picks, the measured mean angular error of the marching-cubes
-//       vertex normals with that pick, the best of all fixed filters (every candidate auto weighs,
-//       each run as a fixed choice) and the ratio; then the worst and the average ratio.
+//   evaluate_auto_filter cases [OUT.md [FIRST LAST]]
+//       for every case (or cases FIRST..LAST, counted from 0, to split the run): what auto picks, the measured mean
+//       angular error of the marching-cubes vertex normals with that pick, the best of all fixed filters (every
+//       candidate auto weighs, each run as a fixed choice) and the ratio; then the worst and the average ratio.
 //   evaluate_auto_filter explain SAMPLE NOISE
 //       every candidate's estimated error (and its bias and noise shares) next to its measured error.
 //   evaluate_auto_filter time VOLUME [ISO]
@@ -14,8 +14,11 @@
 // and 80^3 at noise 0, 1, 3 and 7 %, seed 7), and volumes generated here that isokit's samples do
 // not contain -- an ellipsoid and a metaball blend on anisotropic grids, a gyroid, a wavy height
 // field -- at noise 0 to 5 %, stored as f32, u16 and u8 (quantised after the noise).
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <iostream>
@@ -215,14 +218,16 @@ std::vector<Case> all_cases() {
     return out;
 }
 
-int run_cases(const std::string& out_path) {
+int run_cases(const std::string& out_path, std::size_t first, std::size_t last) {
     const std::vector<FilterSpec> fixed = auto_filter_candidates();
     std::ostringstream md;
     md << "| case | auto picks | auto error | best fixed filter | best error | ratio |\n|---|---|---|---|---|---|\n";
     double sum_ratio = 0, worst = 0, sum_auto = 0, sum_best = 0;
     int over = 0, n = 0;
     char buf[512];
-    for (const Case& c : all_cases()) {
+    const std::vector<Case> cases = all_cases();
+    for (std::size_t i = first; i <= last && i < cases.size(); ++i) {
+        const Case& c = cases[i];
         const AutoFilterChoice choice = choose_filter(c.volume, c.iso);
         FilterBenchmarkOptions opt;
         opt.repeat = 1;
@@ -275,6 +280,14 @@ int run_explain(const std::string& spec, double noise) {
     return 0;
 }
 
+// CPU time of the whole process (user + system, every thread), seconds: steadier than wall time on
+// a shared machine.
+double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
@@ -292,21 +305,32 @@ int run_time(const std::string& spec, const std::string& iso_text) {
         iso = otsu_threshold(volume, 256, spec);
     }
     if (!iso_text.empty()) iso = std::stod(iso_text);
-    std::vector<double> choose, extract;
+    std::vector<double> choose, extract, choose_cpu, extract_cpu, range, noise, sampling, risks;
     AutoFilterChoice c;
     std::size_t vertices = 0;
     for (int r = 0; r < 5; ++r) {
         const Timer t;
+        const double t_cpu = process_cpu_seconds();
         c = choose_filter(volume, iso);
         choose.push_back(t.seconds());
+        choose_cpu.push_back(process_cpu_seconds() - t_cpu);
+        range.push_back(c.timings.range), noise.push_back(c.timings.noise);
+        sampling.push_back(c.timings.vertices), risks.push_back(c.timings.risks);
         const Timer e;
+        const double e_cpu = process_cpu_seconds();
         const GradientField field(volume, make_filter(c.spec));
         const TriangleMesh mesh = marching_cubes(volume, iso, field);
         extract.push_back(e.seconds());
+        extract_cpu.push_back(process_cpu_seconds() - e_cpu);
         vertices = mesh.positions.size();
     }
-    std::printf("%s iso %g: auto chose %s; choice %.3f s, extraction %.3f s (%zu vertices): ratio %.2f\n", spec.c_str(),
-                iso, c.name.c_str(), median(choose), median(extract), vertices, median(choose) / median(extract));
+    std::printf(
+        "%s iso %g: auto chose %s; median of 5: choice %.3f s wall / %.3f s CPU, extraction %.3f s wall / %.3f s "
+        "CPU (%zu vertices): ratio %.2f wall, %.2f CPU\n  choice stages (wall): range %.3f, noise %.3f, "
+        "vertices %.3f, risks %.3f s\n",
+        spec.c_str(), iso, c.name.c_str(), median(choose), median(choose_cpu), median(extract), median(extract_cpu),
+        vertices, median(choose) / median(extract), median(choose_cpu) / median(extract_cpu), median(range),
+        median(noise), median(sampling), median(risks));
     return 0;
 }
 
@@ -315,11 +339,12 @@ int run_time(const std::string& spec, const std::string& iso_text) {
 int main(int argc, char** argv) {
     try {
         const std::vector<std::string> a(argv + 1, argv + argc);
-        if (!a.empty() && a[0] == "cases" && a.size() <= 2) return run_cases(a.size() == 2 ? a[1] : "");
+        if (!a.empty() && a[0] == "cases" && a.size() <= 2) return run_cases(a.size() == 2 ? a[1] : "", 0, SIZE_MAX);
+        if (a.size() == 4 && a[0] == "cases") return run_cases(a[1], std::stoul(a[2]), std::stoul(a[3]));
         if (a.size() == 3 && a[0] == "explain") return run_explain(a[1], std::stod(a[2]));
         if (!a.empty() && a[0] == "time" && (a.size() == 2 || a.size() == 3))
             return run_time(a[1], a.size() == 3 ? a[2] : "");
-        std::cerr << "usage: evaluate_auto_filter cases [OUT.md]\n"
+        std::cerr << "usage: evaluate_auto_filter cases [OUT.md [FIRST LAST]]\n"
                      "       evaluate_auto_filter time VOLUME [ISO]\n"
                      "       evaluate_auto_filter explain SAMPLE NOISE\n";
         return 2;

@@ -43,3 +43,28 @@ TEST_CASE("points --gradient auto works and usage errors still come first") {
     CHECK(r.err.find("--gradient auto chose") == std::string::npos);  // --quiet
     CHECK(run_cli("extract sample:sphere --gradient goss --taps 8 -o '" + (dir / "x.ply") + "'").code == 2);
 }
+
+TEST_CASE("compare's report lists the candidates auto weighed, as filter --gradient auto does", "[cli][auto]") {
+    TempDir dir;
+    const std::string volume = "sample:torus:64x64x32 --noise 0.02 --seed 4";
+    const json filter = isokit::test::run_cli_json("filter --gradient auto " + volume + " --json");
+    const json compare = isokit::test::run_cli_json("compare " + volume +
+                                                    " --filters central,auto --size 32x32 --json -o " + dir / "cmp");
+    REQUIRE(compare["filters"].size() == 2);
+    const json& a = compare["filters"][1];
+    CHECK(a["auto"] == true);
+    CHECK(a["name"] == filter["name"]);
+    const json& mine = a["auto_candidates"];
+    const json& theirs = filter["candidates"];
+    REQUIRE(mine.size() == theirs.size());
+    REQUIRE(mine.size() > 100);  // every family, every candidate, not a short list
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+        INFO(i);
+        CHECK(mine[i]["name"] == theirs[i]["name"]);
+        CHECK(mine[i]["predicted_error"].get<double>() == theirs[i]["predicted_error"].get<double>());
+        CHECK(mine[i]["predicted_error"].get<double>() > 0);  // noisy data: every candidate has an error
+    }
+    const std::string html = isokit::test::read_text(dir / "cmp/index.html");
+    CHECK(html.find("candidate auto weighed") != std::string::npos);
+    CHECK(html.find(theirs[1]["name"].get<std::string>()) != std::string::npos);
+}

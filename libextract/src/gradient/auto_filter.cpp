@@ -5,6 +5,7 @@
 
 #include "isokit/gradient/filter_risk.hpp"
 #include "isokit/gradient/noise_estimate.hpp"
+#include "isokit/metrics/timer.hpp"
 
 namespace isokit {
 
@@ -48,17 +49,25 @@ std::vector<FilterSpec> auto_filter_candidates() {
 
 AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max_vertices) {
     AutoFilterChoice c;
+    Timer stage;
     const auto range = value_range(volume, volume.source.empty() ? "volume" : volume.source);
+    c.timings.range = stage.seconds();
+    stage.reset();
     std::size_t residual_samples = 0;
-    c.sigma = residual_noise_sigma(volume, std::size_t(1) << 21, &residual_samples);
+    c.sigma = residual_noise_sigma(volume, kAutoFilterResidualSamples, &residual_samples);
     c.residual_samples = residual_samples;
+    c.timings.noise = stage.seconds();
     c.sigma_fraction = range[1] > range[0] ? c.sigma / (range[1] - range[0]) : 0.0;
 
     const std::vector<FilterSpec> specs = auto_filter_candidates();
     std::vector<GradientFilter> filters;
     for (const FilterSpec& s : specs) filters.push_back(make_filter(s));
+    stage.reset();
     const std::vector<SurfaceVertex> vertices = sample_surface_vertices(volume, iso, max_vertices);
+    c.timings.vertices = stage.seconds();
+    stage.reset();
     const RiskEstimate risk = estimate_filter_risks(volume, vertices, filters, c.sigma);
+    c.timings.risks = stage.seconds();
     c.vertices = risk.vertices;
     c.surface_slope = risk.surface_slope;
     c.relative_noise = risk.relative_noise;

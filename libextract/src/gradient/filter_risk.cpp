@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <string>
 
@@ -202,40 +203,46 @@ void fill_box(const VolumeView<T>& v, const SurfaceVertex& s, Box& box) {
 // A smoothing kernel applied across the component's axis, reduced from the box once per vertex:
 // along[x] = sum s(j)s(k) box(x, j, k) (for the component along the edge), across1[p][m] =
 // sum s(n)s(k) box(p + n, m, k) and across2[p][m] = sum s(n)s(j) box(p + n, j, m) (the components
-// across it, at the edge's two ends p = 0, 1).
+// across it, at the edge's two ends p = 0, 1). `reach` bounds the offsets the filters using this
+// smoothing read (their derivative's and the smoothing's radius): entries beyond it are not
+// computed and never read.
 struct Reduced {
     std::array<double, kAlong> along{};
     std::array<std::array<double, kAcross>, 2> across1{}, across2{};
 };
 
-void reduce(const Box& box, const Kernel& s, Reduced& out, std::vector<double>& y, std::vector<double>& z) {
-    const int r = s.radius();
-    y.assign(kAlong * kAcross, 0.0);
-    z.assign(kAlong * kAcross, 0.0);
-    for (int x = -kReach; x <= kReach + 1; ++x)
-        for (int a = -kReach; a <= kReach; ++a) {
-            double sy = 0, sz = 0;
-            for (int n = -r; n <= r; ++n) {
-                sy += s.at(n) * box.at(x, a, n);  // y[x][a]: smoothed along local axis 2
-                sz += s.at(n) * box.at(x, n, a);  // z[x][a]: smoothed along local axis 1
-            }
-            y[static_cast<std::size_t>((x + kReach) * kAcross + a + kReach)] = sy;
-            z[static_cast<std::size_t>((x + kReach) * kAcross + a + kReach)] = sz;
+struct Smoothing {
+    Kernel kernel;
+    int reach = 0;  // max over its filters of max(derivative radius, smoothing radius)
+};
+
+// sum_n s(n) b(n) for a symmetric kernel s of radius r: its taps pair up around the centre.
+template <class At>
+double symmetric_sum(const Kernel& s, int r, At b) {
+    double acc = s.at(0) * b(0);
+    for (int n = 1; n <= r; ++n) acc += s.at(n) * (b(n) + b(-n));
+    return acc;
+}
+
+void reduce(const Box& box, const Smoothing& sm, Reduced& out, std::vector<double>& y, std::vector<double>& z) {
+    const Kernel& s = sm.kernel;
+    const int r = s.radius(), R = sm.reach;
+    y.resize(kAlong * kAcross);  // the entries within the reach are written below
+    z.resize(kAlong * kAcross);
+    auto cell = [](int x, int a) { return static_cast<std::size_t>((x + kReach) * kAcross + a + kReach); };
+    for (int x = -R; x <= R + 1; ++x)
+        for (int a = -R; a <= R; ++a) {
+            y[cell(x, a)] = symmetric_sum(s, r, [&](int n) { return box.at(x, a, n); });  // along local axis 2
+            z[cell(x, a)] = symmetric_sum(s, r, [&](int n) { return box.at(x, n, a); });  // along local axis 1
         }
-    auto Y = [&](int x, int a) { return y[static_cast<std::size_t>((x + kReach) * kAcross + a + kReach)]; };
-    auto Z = [&](int x, int a) { return z[static_cast<std::size_t>((x + kReach) * kAcross + a + kReach)]; };
-    for (int x = -kReach; x <= kReach + 1; ++x) {
-        double acc = 0;
-        for (int n = -r; n <= r; ++n) acc += s.at(n) * Y(x, n);
-        out.along[static_cast<std::size_t>(x + kReach)] = acc;
-    }
+    for (int x = -R; x <= R + 1; ++x)
+        out.along[static_cast<std::size_t>(x + kReach)] = symmetric_sum(s, r, [&](int n) { return y[cell(x, n)]; });
     for (int p = 0; p < 2; ++p)
-        for (int m = -kReach; m <= kReach; ++m) {
+        for (int m = -R; m <= R; ++m) {
             double a1 = 0, a2 = 0;
-            for (int n = -r; n <= r; ++n) {
-                if (p + n > kReach + 1) continue;
-                a1 += s.at(n) * Y(p + n, m);
-                a2 += s.at(n) * Z(p + n, m);
+            for (int n = -r; n <= r; ++n) {  // p + n stays within -R .. R + 1
+                a1 += s.at(n) * y[cell(p + n, m)];
+                a2 += s.at(n) * z[cell(p + n, m)];
             }
             out.across1[static_cast<std::size_t>(p)][static_cast<std::size_t>(m + kReach)] = a1;
             out.across2[static_cast<std::size_t>(p)][static_cast<std::size_t>(m + kReach)] = a2;
@@ -263,7 +270,8 @@ Evaluation evaluate_separable(const Prepared& f, const Reduced& red, double t, c
     // meets Dt; across it the interpolated smoothing B(x) = (1-t) s(x) + t s(x-1) meets St.
     const Kernel& s = f.filter->smoothing;
     double a_dt = 0, b_st = 0;
-    for (int x = -kReach; x <= kReach + 1; ++x) {
+    const int reach = std::max(rd, s.radius());  // beyond it both interpolated kernels are zero
+    for (int x = -reach; x <= reach + 1; ++x) {
         const std::size_t i = static_cast<std::size_t>(x + kReach);
         a_dt += ((1 - t) * tap(h, -x) + t * tap(h, 1 - x)) * ref.dt[i];
         b_st += ((1 - t) * tap(s, x) + t * tap(s, x - 1)) * ref.st[i];
@@ -355,7 +363,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // The filters, and Farid7 last: the low-noise direction and slope the errors are measured against.
     std::vector<GradientFilter> all = filters;
     all.push_back(make_filter(parse_filter("farid7")));
-    std::vector<Kernel> smoothings;
+    std::vector<Smoothing> smoothings;
     std::vector<Prepared> prep;
     const auto d0 = reference_across();
     for (const GradientFilter& f : all) {
@@ -365,8 +373,9 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         Prepared p{&f};
         if (f.separable) {
             std::size_t s = 0;
-            while (s < smoothings.size() && smoothings[s].taps != f.smoothing.taps) ++s;
-            if (s == smoothings.size()) smoothings.push_back(f.smoothing);
+            while (s < smoothings.size() && smoothings[s].kernel.taps != f.smoothing.taps) ++s;
+            if (s == smoothings.size()) smoothings.push_back({f.smoothing, 0});
+            smoothings[s].reach = std::max({smoothings[s].reach, f.derivative.radius(), f.smoothing.radius()});
             p.smoothing = static_cast<int>(s);
             p.h0 = sum_squares(f.derivative), p.h1 = lag_one(f.derivative);
             p.s0 = sum_squares(f.smoothing), p.s1 = lag_one(f.smoothing);
@@ -380,13 +389,17 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     for (double w : d0) d0_2 += w * w;
 
     const std::size_t nf = all.size(), nv = vertices.size();
-    // Per vertex and filter, in physical units: the filter's gradient, its difference from the
-    // reference, and the noise variances of both per axis per unit sigma^2 (diagonal: the
-    // components' weights are orthogonal, odd along their own axis and even across).
+    // Per vertex and filter: the filter's gradient (physical units) and the noise variances of it
+    // and of its difference from the reference, per unit sigma^2 in voxel units, along the edge's
+    // axis and across it (the components' weights are orthogonal, odd along their own axis and
+    // even across, so the covariance is diagonal).
     struct Sampled {
-        Vec3 g, diff, own_var, diff_var;
+        Vec3 g;
+        double own_along, own_across, diff_along, diff_across;
     };
-    std::vector<Sampled> at(nf * nv);
+    std::unique_ptr<Sampled[]> at(new Sampled[nf * nv]);  // every entry is written below
+    std::vector<Vec3> g_ref(nv);
+    std::vector<std::array<double, 2>> ref_gain(nv);  // the reference's own variance along and across
     const Vec3 sp = volume.spacing;
     visit(volume, [&](const auto& view) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 32), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -402,6 +415,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 for (double w : ref.dt) ref_along2 += w * w;
                 for (double w : ref.st) st2 += w * w;
                 const double ref_across2 = st2 * d0_2;
+                ref_gain[v] = {ref_along2, ref_across2};
                 std::array<double, 3> gr{};
                 for (int x = -kReach; x <= kReach + 1; ++x) {
                     const std::size_t i = static_cast<std::size_t>(x + kReach);
@@ -423,26 +437,14 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                     }
                     return p;
                 };
-                auto variances = [&](double along, double across) {
-                    Vec3 c;
-                    for (int L = 0; L < 3; ++L) {
-                        const int a = (s.axis + L) % 3;
-                        c[a] = (L == 0 ? along : across) / (sp[a] * sp[a]);
-                    }
-                    return c;
-                };
-                const Vec3 g_ref = physical(gr);
+                g_ref[v] = physical(gr);
                 for (std::size_t f = 0; f < nf; ++f) {
                     const Evaluation ev =
                         prep[f].filter->separable
                             ? evaluate_separable(prep[f], reduced[static_cast<std::size_t>(prep[f].smoothing)], s.t,
                                                  ref, ref_along2, ref_across2)
                             : evaluate_stencil(*prep[f].filter, box, s.t, ref, d0, ref_along2, ref_across2);
-                    Sampled& o = at[f * nv + v];
-                    o.g = physical(ev.g);
-                    o.diff = o.g - g_ref;
-                    o.own_var = variances(ev.own_along, ev.own_across);
-                    o.diff_var = variances(ev.diff_along, ev.diff_across);
+                    at[f * nv + v] = {physical(ev.g), ev.own_along, ev.own_across, ev.diff_along, ev.diff_across};
                 }
             }
         });
@@ -450,26 +452,41 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
 
     const MeanAngleTable& h = mean_angle();
     const double deg = 180.0 / kPi;
-    std::vector<double> slope2(nv);
-    auto perp_trace = [](const Vec3& u, const Vec3& c) {
-        return c[0] * (1 - u[0] * u[0]) + c[1] * (1 - u[1] * u[1]) + c[2] * (1 - u[2] * u[2]);
-    };
+    // Per vertex: the surface direction, the squared slope, and the perpendicular noise trace's
+    // weights of a variance along the edge's axis (along) and across it (across), physical units.
     std::vector<Vec3> dir(nv);
+    std::vector<double> slope2(nv), along_w(nv), across_w(nv);
+    auto inverse_square = [&](int a) { return 1.0 / (sp[a] * sp[a]); };
+    auto parallel_filters = [&](auto&& body) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, filters.size()),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t f = r.begin(); f != r.end(); ++f) body(f);
+                          });
+    };
+    std::vector<double> energy(filters.size()), energy_margin(filters.size()), gain(filters.size()),
+        own_gain(filters.size()), total(filters.size());
     // The surface direction and slope come from one filter: first Farid7 (the least noise), then
     // the filter that estimate ranks best (noise and detail balanced), until the ranking settles.
     std::size_t direction = nf - 1;
+    double s2 = sigma * sigma;
     for (int pass = 0; pass < 3; ++pass) {
-        // sigma^2 is known only as well as the residual estimate (kSigmaUncertainty), and every
-        // bias estimate subtracts sigma^2 times the large noise gain of the reference (whose
-        // effective variance at the vertices also feels that vertices sit where the noisy values
-        // cross iso). So sigma^2 is refitted, within that uncertainty, to what the differences show.
-        auto variance_at = [&](double s2) {
+        for (std::size_t v = 0; v < nv; ++v) {
+            const Vec3& g = at[direction * nv + v].g;
+            const double len = std::sqrt(dot(g, g));
+            dir[v] = len > 0 ? (1.0 / len) * g : Vec3{0, 0, 0};
+            const int e = vertices[v].axis, a1 = (e + 1) % 3, a2 = (e + 2) % 3;
+            along_w[v] = (1 - dir[v][e] * dir[v][e]) * inverse_square(e);
+            across_w[v] =
+                (1 - dir[v][a1] * dir[v][a1]) * inverse_square(a1) + (1 - dir[v][a2] * dir[v][a2]) * inverse_square(a2);
+        }
+        auto variance_at = [&](double noise2) {
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& d = at[direction * nv + v];
+                const int e = vertices[v].axis;
                 const double g2 = dot(d.g, d.g);
-                slope2[v] = std::max(g2 - s2 * (d.own_var[0] + d.own_var[1] + d.own_var[2]), 0.1 * g2);
-                const double len = std::sqrt(g2);
-                dir[v] = len > 0 ? (1.0 / len) * d.g : Vec3{0, 0, 0};
+                const double own = d.own_along * inverse_square(e) +
+                                   d.own_across * (inverse_square((e + 1) % 3) + inverse_square((e + 2) % 3));
+                slope2[v] = std::max(g2 - noise2 * own, 0.1 * g2);
             }
             // A floor on the slope keeps the few vertices where the surface is nearly flat in value
             // (saddles, the volume border) from dominating the ratios.
@@ -479,61 +496,85 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             for (double& g2 : slope2) g2 = std::max(g2, 0.05 * median2);
             return median2;
         };
-        const double residual2 = sigma * sigma;
-        double median2 = variance_at(residual2);
-        std::vector<double> ratios;
-        for (std::size_t f = 0; f < filters.size(); ++f) {
-            double e = 0, g = 0;
+        // Each candidate's perpendicular difference energy and its noise gain, summed over the vertices.
+        parallel_filters([&](std::size_t f) {
+            double e = 0, e2 = 0, g = 0, own = 0;
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
-                const Vec3 dperp = o.diff - dot(o.diff, dir[v]) * dir[v];
-                e += dot(dperp, dperp);
-                g += perp_trace(dir[v], o.diff_var);
+                const Vec3 diff = o.g - g_ref[v];
+                const double along = dot(diff, dir[v]);
+                const double x = dot(diff, diff) - along * along;
+                e += x, e2 += x * x;
+                g += o.diff_along * along_w[v] + o.diff_across * across_w[v];
+                own += o.own_along * along_w[v] + o.own_across * across_w[v];
             }
-            if (g > 0) ratios.push_back(e / g);
-        }
-        // Most candidates differ from the reference mainly by its noise; the lower quartile of
-        // energy / gain is the noise variance the data show once the most biased are set aside.
+            energy[f] = e, gain[f] = g, own_gain[f] = own;
+            // Two standard errors of the energy (the spread of its per-vertex terms).
+            energy_margin[f] = 2 * std::sqrt(std::max(0.0, e2 - e * e / double(nv)));
+        });
+        // sigma^2 is known only as well as the residual estimate (kSigmaUncertainty), and every
+        // bias estimate subtracts sigma^2 times the large noise gain of the reference (whose
+        // effective variance at the vertices also feels that vertices sit where the noisy values
+        // cross iso). So sigma^2 is refitted, within that uncertainty, to what the differences show.
+        // Each candidate's energy / gain is sigma^2 plus its bias^2 / gain: an upper bound on the
+        // effective noise variance, so the least is the tightest -- counted with two standard
+        // errors of its energy, so that the least of a hundred estimates does not fall below the
+        // variance by chance (the bias of the lower quartile, the rule this replaces, came from
+        // the biased candidates it includes). Only candidates whose own noise
+        // is below the reference's count: their difference's noise is the reference's, whose
+        // effective variance is what is refitted (filters near the unnormalisable limit, such as
+        // goss:2:5, carry several times the reference's noise, and theirs does not feel the
+        // crossing the same way).
+        const double residual2 = sigma * sigma;
+        double reference_gain = 0;
+        for (std::size_t v = 0; v < nv; ++v)
+            reference_gain += ref_gain[v][0] * along_w[v] + ref_gain[v][1] * across_w[v];
+        std::vector<double> ratios;
+        for (std::size_t f = 0; f < filters.size(); ++f)
+            if (gain[f] > 0 && own_gain[f] <= reference_gain)
+                ratios.push_back((energy[f] + energy_margin[f]) / gain[f]);
         const double band = (1 + kSigmaUncertainty) * (1 + kSigmaUncertainty);
-        double s2 = residual2;
-        if (!ratios.empty() && residual2 > 0) {
-            std::sort(ratios.begin(), ratios.end());
-            s2 = std::clamp(ratios[ratios.size() / 4], residual2 / band, residual2 * band);
-        }
+        s2 = residual2;
+        if (!ratios.empty() && residual2 > 0)
+            s2 = std::clamp(*std::min_element(ratios.begin(), ratios.end()), residual2 / band, residual2 * band);
         out.sigma = std::sqrt(s2);
-        median2 = variance_at(s2);
+        const double median2 = variance_at(s2);
         out.surface_slope = std::sqrt(median2);
         const double min_spacing = std::min({sp[0], sp[1], sp[2]});
         out.relative_noise = median2 > 0 ? out.sigma / (std::sqrt(median2) * min_spacing) : 0.0;
-        for (std::size_t f = 0; f < filters.size(); ++f) {
-            double e = 0;
-            for (std::size_t v = 0; v < nv; ++v) {
-                const Sampled& o = at[f * nv + v];
-                const Vec3 dperp = o.diff - dot(o.diff, dir[v]) * dir[v];
-                e += dot(dperp, dperp) - s2 * perp_trace(dir[v], o.diff_var);
-            }
+        parallel_filters([&](std::size_t f) {
             // The squared bias, in gradient units, spread evenly over the surface: relative to the
             // slope it weighs most where the slope is least, as noise does.
-            const double bias2 = std::max(0.0, e / double(nv));
-            double total = 0, noise = 0, bias = 0;
+            const double bias2 = std::max(0.0, (energy[f] - s2 * gain[f]) / double(nv));
+            double sum = 0;
             for (std::size_t v = 0; v < nv; ++v) {
-                const double q = s2 * perp_trace(dir[v], at[f * nv + v].own_var) / slope2[v];
-                total += h(bias2 / slope2[v] + q);
-                noise += h(q);
-                bias += h(bias2 / slope2[v]);
+                const Sampled& o = at[f * nv + v];
+                const double q = s2 * (o.own_along * along_w[v] + o.own_across * across_w[v]) / slope2[v];
+                sum += h(bias2 / slope2[v] + q);
             }
-            FilterRisk& risk = out.risks[f];
-            risk.bias2 = bias2;
-            risk.error = deg * total / double(nv);
-            risk.noise_error = deg * noise / double(nv);
-            risk.bias_error = deg * bias / double(nv);
-        }
+            out.risks[f].bias2 = bias2;
+            total[f] = sum;
+        });
         std::size_t best = 0;
         for (std::size_t f = 1; f < filters.size(); ++f)
-            if (out.risks[f].error < out.risks[best].error) best = f;
+            if (total[f] < total[best]) best = f;
         if (best == direction) break;
         direction = best;
     }
+    // The shares of the final estimate: bias alone and noise alone.
+    parallel_filters([&](std::size_t f) {
+        double noise = 0, bias = 0;
+        const double bias2 = out.risks[f].bias2;
+        for (std::size_t v = 0; v < nv; ++v) {
+            const Sampled& o = at[f * nv + v];
+            noise += h(s2 * (o.own_along * along_w[v] + o.own_across * across_w[v]) / slope2[v]);
+            bias += h(bias2 / slope2[v]);
+        }
+        FilterRisk& risk = out.risks[f];
+        risk.error = deg * total[f] / double(nv);
+        risk.noise_error = deg * noise / double(nv);
+        risk.bias_error = deg * bias / double(nv);
+    });
     return out;
 }
 

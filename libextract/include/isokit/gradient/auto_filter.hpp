@@ -25,6 +25,14 @@ struct AutoFilterCandidate {
     double noise_error = 0;      // its share from noise alone, degrees
 };
 
+// Wall time of each stage of the choice, seconds (for profiling; not part of the decision).
+struct AutoFilterTimings {
+    double range = 0;     // value range (and the NaN/Inf check)
+    double noise = 0;     // the residual noise estimate
+    double vertices = 0;  // sampling the surface vertices
+    double risks = 0;     // every candidate's risk at them
+};
+
 struct AutoFilterChoice {
     FilterSpec spec;
     std::string name;
@@ -37,13 +45,17 @@ struct AutoFilterChoice {
     std::size_t residual_samples = 0;          // voxels the noise estimate used
     std::vector<AutoFilterCandidate> ranking;  // every candidate, best first
     std::string reason;                        // one paragraph: the evidence, the choice and why
+    AutoFilterTimings timings;
 };
 
 // The filters auto weighs, cheapest first (ties in the estimate go to the earlier one).
 std::vector<FilterSpec> auto_filter_candidates();
 
 // Surface vertices the estimate samples at most (spread over the whole surface).
-inline constexpr std::size_t kAutoFilterVertices = 3000;
+inline constexpr std::size_t kAutoFilterVertices = 1500;
+// Voxels the residual noise estimate reads at most (spread evenly): its median's relative standard
+// error is about 1.4 / sqrt(n), 0.3 % here, far below the refit band of the risk estimate.
+inline constexpr std::size_t kAutoFilterResidualSamples = std::size_t(1) << 18;
 
 // Estimates every candidate's error on the volume's surface at `iso` and picks the least. With no
 // surface at `iso` the choice is the paper's goss:4:7. Deterministic for any thread count. Throws

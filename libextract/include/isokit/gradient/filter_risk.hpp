@@ -15,8 +15,9 @@
 //     risk_F = mean over vertices of h((bias^2 + sigma^2 |w_F|^2 perp) / |grad f|^2)
 // with h(T) the mean angle between a unit vector and itself plus a Gaussian error of total
 // perpendicular variance T (tabulated). sigma starts from the robust residual estimate
-// (noise_estimate.hpp) and is refitted within +-15 % to what the differences show (the lower
-// quartile over the candidates of |difference|^2 / its noise gain). The surface direction and
+// (noise_estimate.hpp) and is refitted within +-15 % to what the differences show (the least,
+// over the candidates whose own noise is below the reference's, of |difference|^2 / its noise
+// gain: each is an upper bound on the effective noise variance). The surface direction and
 // slope |grad f| (noise share removed) come from Farid7 first, then from the best-ranked filter.
 #include <cstddef>
 #include <vector>
