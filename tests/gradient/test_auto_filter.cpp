@@ -152,19 +152,32 @@ TEST_CASE("auto weighs every family and ranks them by the estimate", "[auto]") {
 }
 
 TEST_CASE("auto's choice does not depend on the thread count", "[auto]") {
-    const Sample s = sample("sample:marschner-lobb:48x48x48", 0.02, 9);
-    auto run = [&](int threads) {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-        return choose_filter(s.volume, s.iso);
-    };
-    const AutoFilterChoice one = run(1), two = run(2), four = run(4);
-    CHECK(one.name == two.name);
-    CHECK(one.name == four.name);
-    REQUIRE(one.ranking.size() == two.ranking.size());
-    for (std::size_t i = 0; i < one.ranking.size(); ++i) {
-        CHECK(one.ranking[i].name == two.ranking[i].name);
-        CHECK(one.ranking[i].predicted_error == two.ranking[i].predicted_error);  // bit for bit
-        CHECK(one.ranking[i].predicted_error == four.ranking[i].predicted_error);
+    // Marschner-Lobb, and a noisy torus on anisotropic voxels, where the sigma refit and the
+    // direction passes both come into play.
+    Sample torus = sample("sample:torus:96x96x48", 0.03, 9);
+    torus.volume.spacing = {0.8, 1.0, 1.5};
+    const Sample ml = sample("sample:marschner-lobb:48x48x48", 0.02, 9);
+    for (const Sample* s : {&ml, static_cast<const Sample*>(&torus)}) {
+        auto run = [&](int threads) {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+            return choose_filter(s->volume, s->iso);
+        };
+        const AutoFilterChoice one = run(1), two = run(2), four = run(4);
+        CHECK(one.name == two.name);
+        CHECK(one.name == four.name);
+        CHECK(one.sigma == two.sigma);  // bit for bit
+        CHECK(one.sigma == four.sigma);
+        CHECK(one.surface_slope == four.surface_slope);
+        REQUIRE(one.ranking.size() == two.ranking.size());
+        REQUIRE(one.ranking.size() == four.ranking.size());
+        for (std::size_t i = 0; i < one.ranking.size(); ++i) {
+            CHECK(one.ranking[i].name == two.ranking[i].name);
+            CHECK(one.ranking[i].name == four.ranking[i].name);
+            CHECK(one.ranking[i].predicted_error == two.ranking[i].predicted_error);
+            CHECK(one.ranking[i].predicted_error == four.ranking[i].predicted_error);
+            CHECK(one.ranking[i].bias_error == four.ranking[i].bias_error);
+            CHECK(one.ranking[i].noise_error == four.ranking[i].noise_error);
+        }
     }
 }
 

@@ -186,18 +186,23 @@ template <class T>
 void fill_box(const VolumeView<T>& v, const SurfaceVertex& s, Box& box) {
     const int e = s.axis, a1 = (e + 1) % 3, a2 = (e + 2) % 3;
     const long base[3] = {long(s.i), long(s.j), long(s.k)};
-    auto clamp = [&](int axis, long c) { return static_cast<std::size_t>(std::clamp(c, 0L, long(v.dims[axis]) - 1)); };
     const std::size_t stride[3] = {1, v.sy, v.sz};
-    for (int x = -kReach; x <= kReach + 1; ++x) {
-        const std::size_t px = clamp(e, base[e] + x) * stride[e];
-        for (int y = -kReach; y <= kReach; ++y) {
-            const std::size_t py = px + clamp(a1, base[a1] + y) * stride[a1];
-            for (int z = -kReach; z <= kReach; ++z) {
-                const std::size_t p = py + clamp(a2, base[a2] + z) * stride[a2];
-                box.at(x, y, z) = v.scale * static_cast<double>(v.data[p]) + v.offset;
-            }
+    // Voxel offsets along each local axis, the index clamped to the volume once per axis.
+    auto offsets = [&](int axis, int lo, int hi, std::size_t* out) {
+        for (int x = lo; x <= hi; ++x)
+            out[x - lo] =
+                static_cast<std::size_t>(std::clamp(base[axis] + x, 0L, long(v.dims[axis]) - 1)) * stride[axis];
+    };
+    std::size_t ox[kAlong], oy[kAcross], oz[kAcross];
+    offsets(e, -kReach, kReach + 1, ox);
+    offsets(a1, -kReach, kReach, oy);
+    offsets(a2, -kReach, kReach, oz);
+    double* out = box.v.data();
+    for (int x = 0; x < kAlong; ++x)
+        for (int y = 0; y < kAcross; ++y) {
+            const T* row = v.data + ox[x] + oy[y];
+            for (int z = 0; z < kAcross; ++z) *out++ = v.scale * static_cast<double>(row[oz[z]]) + v.offset;
         }
-    }
 }
 
 // A smoothing kernel applied across the component's axis, reduced from the box once per vertex:
