@@ -9,6 +9,7 @@
 #include "auto_gradient.hpp"
 #include "commands.hpp"
 #include "decimate_options.hpp"
+#include "isokit/bake/bake_figures.hpp"
 #include "isokit/bake/bake_pipeline.hpp"
 #include "isokit/error.hpp"
 #include "isokit/export/scene.hpp"
@@ -38,31 +39,11 @@ struct BakeCliOptions {
 constexpr std::pair<std::string_view, std::string_view> kBakeFlags[] = {
     {"faces", "--faces"}, {"texture_size", "--texture-size"}, {"supersample", "--supersample"}};
 
-nlohmann::json stats_json(const AngularErrorStats& s) { return {{"mean", s.mean}, {"p95", s.p95}}; }
-
 // One surface's figures: the JSON keys of issue 18 (one iso: also the top level of the report).
-nlohmann::json surface_json(double iso, const BakeResult& r, bool components) {
+nlohmann::json surface_json(double iso, const BakeResult& r) {
     nlohmann::json j;
     j["iso"] = iso;
-    j["faces"] = r.atlas.mesh.triangle_count();
-    j["vertices"] = r.atlas.mesh.vertex_count();
-    j["fine_triangles"] = r.fine_triangles;
-    if (components) j["components"] = {{"before", r.components_before}, {"after", r.components_after}};
-    j["texture_size"] = r.atlas.texture_size;
-    j["charts"] = r.atlas.charts;
-    j["atlas_fill"] = r.atlas.fill;
-    j["search_distance"] = r.search_distance;
-    j["max_offset"] = r.bake.max_offset;
-    j["misses"] = r.bake.misses;
-    j["error_samples"] = r.error.samples;
-    const bool measured = r.error.samples > 0;
-    j["error"] = measured ? stats_json(r.error.error) : nlohmann::json(nullptr);
-    j["error_without_map"] = measured ? stats_json(r.error.error_without_map) : nlohmann::json(nullptr);
-    if (r.error.truth_error && measured) {
-        j["truth_error"] = stats_json(*r.error.truth_error);
-        j["truth_error_without_map"] = stats_json(*r.error.truth_error_without_map);
-    }
-    if (r.fine_truth_error) j["fine_truth_error"] = stats_json(*r.fine_truth_error);
+    add_figures(j, bake_figures(r));
     return j;
 }
 
@@ -88,7 +69,8 @@ void run_bake(const BakeCliOptions& o) {
     Progress progress(o.report);
     const ExtractionInput in = read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress,
                                                      "the surface is empty");
-    const Volume& v = in.loaded.volume;
+    Volume closed;
+    const Volume& v = volume_to_extract(o.scene, in.loaded.volume, closed);
     const std::vector<double> isos = resolve_isos(o.scene, in.loaded);
     bo.region = resolve_region(o.scene.region, v.dims);
     if (in.loaded.truth) {
@@ -116,6 +98,7 @@ void run_bake(const BakeCliOptions& o) {
         }
         if (baked[k].fine_triangles == 0 && !o.report.quiet)
             warn("the surface at iso " + format_number(isos[k]) + " is empty: its mesh is left out of the scene");
+        else if (!o.report.quiet) warn_shortfall(baked[k].decimation, isos[k]);
     }
 
     progress.stage("writing " + o.output.output);
@@ -161,7 +144,7 @@ void run_bake(const BakeCliOptions& o) {
     if (o.report.json) {
         nlohmann::json j;
         if (isos.size() == 1) {
-            j = surface_json(isos[0], baked[0], components);
+            j = surface_json(isos[0], baked[0]);
         } else {
             // Sums over the surfaces; the per-surface figures (maps, errors) are in `surfaces`.
             std::size_t faces = 0, vertices = 0, fine = 0, charts = 0;
@@ -171,22 +154,23 @@ void run_bake(const BakeCliOptions& o) {
             j = {{"iso", isos}, {"faces", faces}, {"vertices", vertices}, {"fine_triangles", fine}, {"charts", charts}};
         }
         nlohmann::json list = nlohmann::json::array();
-        for (std::size_t k = 0; k < isos.size(); ++k) list.push_back(surface_json(isos[k], baked[k], components));
+        for (std::size_t k = 0; k < isos.size(); ++k) list.push_back(surface_json(isos[k], baked[k]));
         j["surfaces"] = list;
         j["output"] = o.output.output;
         j["volume"] = v.source;
         j["filter"] = in.chosen.filter.name;
         j["decimator"] = o.decimate.decimator;
         j["supersample"] = o.supersample;
+        if (o.scene.close_handles > 0) j["close_handles"] = o.scene.close_handles;
         j["read_seconds"] = in.read_seconds;
         j["seconds"] = total.seconds();
-        BakeStages sum;
-        for (const BakeResult& r : baked)
-            sum.extract += r.seconds.extract, sum.decimate += r.seconds.decimate, sum.atlas += r.seconds.atlas,
-                sum.tangents += r.seconds.tangents, sum.bake += r.seconds.bake, sum.measure += r.seconds.measure;
-        j["stages"] = {{"extract", sum.extract},   {"decimate", sum.decimate}, {"atlas", sum.atlas},
-                       {"tangents", sum.tangents}, {"bake", sum.bake},         {"measure", sum.measure},
-                       {"write", write_seconds}};
+        // Each stage summed over the surfaces, and the writing of the file.
+        nlohmann::json stages = nlohmann::json::object();
+        for (const nlohmann::json& surface : list)
+            for (const auto& [stage, seconds] : surface["stages"].items())
+                stages[stage] = stages.value(stage, 0.0) + seconds.get<double>();
+        stages["write"] = write_seconds;
+        j["stages"] = stages;
         print_json(j);
         return;
     }
@@ -196,8 +180,9 @@ void run_bake(const BakeCliOptions& o) {
         const BakeResult& r = baked[k];
         const std::size_t faces = r.atlas.mesh.triangle_count();
         print_field("mesh", std::to_string(faces) + " faces, " + std::to_string(r.atlas.mesh.vertex_count()) +
-                                " vertices (from " + std::to_string(r.fine_triangles) + " triangles) at iso " +
-                                format_number(isos[k]) +
+                                " vertices (from " + std::to_string(r.fine_triangles) + " triangles; " +
+                                std::to_string(r.decimation.target_faces) + " asked for, floor " +
+                                std::to_string(r.decimation.floor_faces) + ") at iso " + format_number(isos[k]) +
                                 (components ? ", " + std::to_string(r.components_after) + " of " +
                                                   std::to_string(r.components_before) + " pieces kept"
                                             : std::string()));

@@ -8,6 +8,7 @@
 #include "auto_gradient.hpp"
 #include "commands.hpp"
 #include "decimate_options.hpp"
+#include "isokit/bake/bake_figures.hpp"
 #include "isokit/bake/decimate.hpp"
 #include "isokit/export/mesh_io.hpp"
 #include "isokit/export/scene.hpp"
@@ -41,6 +42,7 @@ struct Surface {
     double iso = 0;
     TriangleMesh mesh;
     std::size_t components_before = 0, components_after = 0;
+    std::optional<DecimateStats> decimation;  // with --faces
     std::string output;
 };
 
@@ -62,7 +64,12 @@ std::string output_of(const std::string& pattern, std::size_t k) {
 void run_extract(const ExtractOptions& o) {
     const StreamExtractRequest streaming{o.volume,   o.gradient, o.output,  o.report, o.scene,
                                          o.decimate, o.stream,   o.threads, o.frame};
-    if (wants_streaming(streaming)) return run_stream_extract(streaming);
+    if (wants_streaming(streaming)) {
+        if (o.scene.close_handles > 0)
+            throw CLI::ValidationError("--close-handles",
+                                       "needs the whole volume in memory (not with streaming or blocks)");
+        return run_stream_extract(streaming);
+    }
     if (o.output.output.empty()) throw CLI::ValidationError("-o", "is required");
     // Every usage check first, so that a typo never costs a volume read.
     check_extraction_usage(first_iso(o.scene), o.volume, o.gradient);
@@ -79,7 +86,8 @@ void run_extract(const ExtractOptions& o) {
     Progress progress(o.report);
     const ExtractionInput in = read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress,
                                                      "the surface is empty");
-    const Volume& v = in.loaded.volume;
+    Volume closed;
+    const Volume& v = volume_to_extract(o.scene, in.loaded.volume, closed);
     const ChosenFilter& chosen = in.chosen;
     const GradientFilter& filter = chosen.filter;
     const std::vector<double> isos = resolve_isos(o.scene, in.loaded);
@@ -111,9 +119,12 @@ void run_extract(const ExtractOptions& o) {
             progress.stage("decimating to " + o.decimate.faces + " faces");
             DecimateOptions d;
             d.decimator = parse_decimator(o.decimate.decimator, "--decimator");
+            d.threads = o.threads;
             DecimateStats ds;
             s.mesh = decimate(s.mesh, resolve_faces(o.decimate, s.mesh.triangle_count()), d, &ds);
             decimate_seconds += ds.seconds;
+            if (!o.report.quiet) warn_shortfall(ds, iso);
+            s.decimation = ds;
         }
         surfaces.push_back(std::move(s));
     }
@@ -179,6 +190,7 @@ void run_extract(const ExtractOptions& o) {
                                 {"output", s.output}};
             if (o.scene.components.active())
                 e["components"] = {{"before", s.components_before}, {"after", s.components_after}};
+            if (s.decimation) add_figures(e, decimation_figures(*s.decimation, "decimation."));
             list.push_back(e);
         }
         j["surfaces"] = list;
@@ -192,10 +204,13 @@ void run_extract(const ExtractOptions& o) {
         j["page_faults"] = page_faults();
         j["gradient_points"] = sum.gradient_points;
         j["mode"] = "in-core";
+        if (o.scene.close_handles > 0) j["close_handles"] = o.scene.close_handles;
         j["peak_bytes"] = peak_resident_bytes();
         if (!o.decimate.faces.empty()) {
             j["fine_triangles"] = fine_triangles;
             j["decimate_seconds"] = decimate_seconds;
+            if (surfaces.size() == 1 && surfaces[0].decimation)
+                add_figures(j, decimation_figures(*surfaces[0].decimation, "decimation."));
         }
         print_json(j);
         return;

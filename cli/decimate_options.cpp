@@ -1,6 +1,8 @@
 #include "decimate_options.hpp"
 
 #include "isokit/error.hpp"
+#include "options.hpp"
+#include "report.hpp"
 
 namespace isokit::cli {
 
@@ -22,9 +24,10 @@ void add_decimate_options(CLI::App& cmd, DecimateCliOptions& o, const std::strin
                           "N|P%", "faces"));
     if (!default_faces.empty()) faces->capture_default_str();
     cmd.add_option("--decimator", o.decimator,
-                   "meshopt (meshopt_simplify, flip and topology checked) or openmesh (OpenMesh Decimater: "
-                   "quadric priority, normal-flip and aspect-ratio limits)")
-        ->check(CLI::IsMember({"meshopt", "openmesh"}))
+                   "meshopt (meshopt_simplify, flip and topology checked; collapse where they fail), collapse "
+                   "(quadric edge collapse, link condition and face side checked at each step) or openmesh "
+                   "(OpenMesh Decimater: quadric priority, normal-flip and aspect-ratio limits)")
+        ->check(CLI::IsMember({"meshopt", "collapse", "openmesh"}))
         ->capture_default_str();
 }
 
@@ -34,6 +37,13 @@ std::size_t resolve_faces(const DecimateCliOptions& o, std::size_t fine_faces) {
     } catch (const Error& e) {
         throw CLI::ValidationError(e.what());
     }
+}
+
+void warn_shortfall(const DecimateStats& stats, double iso) {
+    if (stats.reached()) return;
+    warn("iso " + format_number(iso) + ": decimated to " + std::to_string(stats.faces) + " faces, not the " +
+         std::to_string(stats.target_faces) + " asked for: " + stats.shortfall +
+         "; --close-handles R or --min-triangles N change the topology (see --help)");
 }
 
 }  // namespace isokit::cli

@@ -23,4 +23,8 @@ void add_decimate_options(CLI::App& cmd, DecimateCliOptions& o, const std::strin
 // an explicit count exceeds it.
 std::size_t resolve_faces(const DecimateCliOptions& o, std::size_t fine_faces);
 
+// Warns on stderr when a decimation stopped above its target: faces reached, target, and why (the
+// topological floor or the checks), with the options that change the topology.
+void warn_shortfall(const DecimateStats& stats, double iso);
+
 }  // namespace isokit::cli

@@ -1,5 +1,9 @@
 #include "report.hpp"
 
+#include <string_view>
+#include <type_traits>
+#include <variant>
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -9,6 +13,24 @@ namespace isokit::cli {
 void print_json(const nlohmann::json& j) {
     std::cout << j.dump(2) << '\n';
     std::cout.flush();
+}
+
+void add_figures(nlohmann::json& j, const std::vector<Figure>& figures) {
+    for (const Figure& f : figures) {
+        nlohmann::json* at = &j;
+        std::string_view name = f.name;
+        for (std::size_t dot = name.find('.'); dot != std::string_view::npos; dot = name.find('.')) {
+            at = &(*at)[std::string(name.substr(0, dot))];
+            name.remove_prefix(dot + 1);
+        }
+        std::visit(
+            [&](const auto& v) {
+                using T = std::decay_t<decltype(v)>;
+                if constexpr (std::is_same_v<T, std::monostate>) (*at)[std::string(name)] = nullptr;
+                else (*at)[std::string(name)] = v;
+            },
+            f.value);
+    }
 }
 
 std::string format_number(double v) {

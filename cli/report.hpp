@@ -5,12 +5,18 @@
 #include <array>
 #include <string>
 
+#include <vector>
+
+#include "isokit/figure.hpp"
 #include "isokit/vec.hpp"
 
 namespace isokit::cli {
 
 // Prints `j` on stdout (indented, one trailing newline) and flushes.
 void print_json(const nlohmann::json& j);
+
+// Adds `figures` to the object `j`, nesting "group.key" names.
+void add_figures(nlohmann::json& j, const std::vector<Figure>& figures);
 
 // A double with 6 significant digits, for text (JSON carries the full precision).
 std::string format_number(double v);

@@ -6,6 +6,7 @@
 #include "isokit/export/gltf_frame.hpp"
 #include "isokit/export/scene.hpp"
 #include "isokit/render/color.hpp"
+#include "isokit/surface/close_handles.hpp"
 #include "report.hpp"
 
 namespace isokit::cli {
@@ -71,6 +72,18 @@ void add_surface_filter_options(CLI::App& cmd, SceneOptions& o) {
     cmd.add_flag("--largest", o.components.largest, "keep only the largest connected surface")->group(group);
     cmd.add_option("--min-triangles", o.components.min_triangles, "drop connected pieces of fewer triangles")
         ->group(group);
+    cmd.add_option("--close-handles", o.close_handles,
+                   "close the region above the iso value by a ball of R voxels before extraction: fills tunnels "
+                   "and gaps narrower than about 2R, so the surface loses those handles (this changes its Euler "
+                   "characteristic; decimation alone never does)")
+        ->check(CLI::Range(0.0, 16.0))
+        ->group(group);
+}
+
+const Volume& volume_to_extract(const SceneOptions& o, const Volume& volume, Volume& closed) {
+    if (o.close_handles <= 0) return volume;
+    closed = close_inside(volume, o.close_handles);
+    return closed;
 }
 
 std::optional<double> first_iso(const SceneOptions& o) {

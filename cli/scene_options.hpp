@@ -22,14 +22,18 @@ struct SceneOptions {
     std::vector<std::string> colors;  // --colors, sRGB hex
     std::string region;               // --region X0:X1,Y0:Y1,Z0:Z1
     ComponentFilter components;       // --largest, --min-triangles
+    double close_handles = 0;         // --close-handles R (voxels); 0: the topology as it is
 };
 
 // --iso V1,V2,...: one surface per value (finite, each at most once).
 void add_iso_list_option(CLI::App& cmd, std::vector<double>& isos);
 // --unit, --up, and --colors unless `colors` is false (points have no material).
 void add_frame_options(CLI::App& cmd, SceneOptions& o, bool colors = true);
-// --region, --largest, --min-triangles.
+// --region, --largest, --min-triangles, --close-handles.
 void add_surface_filter_options(CLI::App& cmd, SceneOptions& o);
+
+// `volume` closed by --close-handles (close_inside, kept in `closed`), or `volume` itself without it.
+const Volume& volume_to_extract(const SceneOptions& o, const Volume& volume, Volume& closed);
 
 // The first iso value, for the checks and the filter choice that take one.
 std::optional<double> first_iso(const SceneOptions& o);

@@ -62,6 +62,7 @@ target_link_libraries(isokit_gradient PUBLIC isokit::core PRIVATE TBB::tbb)
 
 isokit_module(surface
   src/surface/case_table.cpp
+  src/surface/close_handles.cpp
   src/surface/dividing_cubes.cpp
   src/surface/dividing_cubes_subdivisions.cpp
   src/surface/marching_cubes.cpp
@@ -99,8 +100,10 @@ find_package(meshoptimizer REQUIRED)
 find_package(OpenMesh REQUIRED)
 isokit_module(bake
   src/bake/atlas.cpp
+  src/bake/bake_figures.cpp
   src/bake/bake_pipeline.cpp
   src/bake/decimate.cpp
+  src/bake/edge_collapse.cpp
   src/bake/normal_map_bake.cpp
   src/bake/tangents.cpp)
 target_link_libraries(isokit_bake PUBLIC isokit::core isokit::gradient isokit::surface isokit::metrics

@@ -17,9 +17,13 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
+#include "isokit/bake/bake_figures.hpp"
 #include "isokit/bake/bake_pipeline.hpp"
 #include "isokit/export/gltf_frame.hpp"
 #include "isokit/export/mesh_io.hpp"
@@ -423,36 +427,35 @@ struct Baked {
     std::string filter;
 };
 
-py::dict stats_dict(const AngularErrorStats& s) {
+// `figures` as a dict, "group.key" names nested as dicts, unmeasured values None.
+py::dict figures_dict(const std::vector<Figure>& figures) {
     py::dict d;
-    d["mean"] = s.mean;
-    d["p95"] = s.p95;
+    for (const Figure& f : figures) {
+        py::dict at = d;
+        std::string_view name = f.name;
+        for (std::size_t dot = name.find('.'); dot != std::string_view::npos; dot = name.find('.')) {
+            const py::str group(std::string(name.substr(0, dot)));
+            if (!at.contains(group)) at[group] = py::dict();
+            at = at[group].cast<py::dict>();
+            name.remove_prefix(dot + 1);
+        }
+        at[py::str(std::string(name))] = std::visit(
+            [](const auto& v) -> py::object {
+                if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::monostate>) return py::none();
+                else return py::cast(v);
+            },
+            f.value);
+    }
     return d;
 }
 
-// The report figures of `isokit bake --json` for one surface.
+// The report figures of `isokit bake --json` for one surface (components as (before, after)).
 py::dict baked_figures(const Baked& b) {
     const BakeResult& r = b.result;
-    py::dict d;
+    py::dict d = figures_dict(bake_figures(r));
     d["iso"] = b.iso;
     d["filter"] = b.filter;
-    d["faces"] = r.atlas.mesh.triangle_count();
-    d["vertices"] = r.atlas.mesh.vertex_count();
-    d["fine_triangles"] = r.fine_triangles;
     d["components"] = py::make_tuple(r.components_before, r.components_after);
-    d["texture_size"] = r.atlas.texture_size;
-    d["charts"] = r.atlas.charts;
-    d["atlas_fill"] = r.atlas.fill;
-    d["search_distance"] = r.search_distance;
-    d["misses"] = r.bake.misses;
-    d["error_samples"] = r.error.samples;
-    const bool measured = r.error.samples > 0;
-    d["error"] = measured ? py::object(stats_dict(r.error.error)) : py::object(py::none());
-    d["error_without_map"] = measured ? py::object(stats_dict(r.error.error_without_map)) : py::object(py::none());
-    py::dict stages;
-    stages["extract"] = r.seconds.extract, stages["decimate"] = r.seconds.decimate, stages["atlas"] = r.seconds.atlas;
-    stages["tangents"] = r.seconds.tangents, stages["bake"] = r.seconds.bake, stages["measure"] = r.seconds.measure;
-    d["stages"] = stages;
     return d;
 }
 

@@ -108,7 +108,7 @@ isokit_test(cli
   test_front_ends_agree.cpp
   test_otsu.cpp
   test_scene_cli.cpp
-  LIBS isokit::core isokit::export nlohmann_json::nlohmann_json)
+  LIBS isokit::core isokit::export isokit::bake nlohmann_json::nlohmann_json)
 add_dependencies(test_cli isokit)
 
 # Scripted tests (validators, browsers, CLI end to end) live in tests/scripts.cmake.

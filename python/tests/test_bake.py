@@ -51,6 +51,10 @@ def test_bake_returns_the_coarse_mesh_and_its_map(torus, baked):
     assert normals.shape == verts.shape and texcoords.shape == (len(verts), 2) and tangents.shape == (len(verts), 4)
     assert f["vertices"] == len(verts)
     assert f["faces"] <= 0.025 * f["fine_triangles"]
+    # The library's figures, as the CLI's --json reports them: a torus's floor is 14 faces.
+    d = f["decimation"]
+    assert d["floor"] == 14 and d["reached"] and d["reason"] == "" and d["target"] > 0
+    assert set(f["stages"]) == {"extract", "decimate", "atlas", "tangents", "bake", "measure"}
     # Closed and consistently oriented once the chart seams are welded; faces counter-clockwise seen
     # from the side the normals point to, in array-axis order as marching_cubes returns them.
     assert is_closed_and_oriented(welded(verts, faces))

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     j["vertices"] = r.atlas.mesh.vertex_count();
     if (o.components.active()) j["components"] = {{"before", r.components_before}, {"after", r.components_after}};
     j["decimator_passes"] = r.decimation.passes;
-    j["openmesh_fallback"] = r.decimation.openmesh_fallback;
+    j["decimator_fallback"] = r.decimation.fallback;
     j["texture_size"] = r.atlas.texture_size;
     j["charts"] = r.atlas.charts;
     j["atlas_fill"] = r.atlas.fill;

@@ -68,7 +68,8 @@ BakeResult bake_surface(const Volume& volume, double iso, const GradientField& f
     TriangleMesh fine = marching_cubes(volume, iso, field, mc);
     // Specks go before the decimation: each closed speck keeps at least a tetrahedron there, and
     // thousands of them would hold the face count and the atlas's charts.
-    if (o.components.active()) fine = filter_components(fine, o.components, &r.components_before, &r.components_after);
+    r.components_filtered = o.components.active();
+    if (r.components_filtered) fine = filter_components(fine, o.components, &r.components_before, &r.components_after);
     r.fine_triangles = fine.triangle_count();
     r.seconds.extract = t.seconds();
 

@@ -18,7 +18,9 @@
 #include <iterator>
 #include <unordered_map>
 
+#include "edge_collapse.hpp"
 #include "isokit/error.hpp"
+#include "isokit/mesh_components.hpp"
 #include "isokit/metrics/timer.hpp"
 
 namespace isokit {
@@ -109,11 +111,12 @@ std::size_t repair_flips(TriangleMesh& m) {
 }
 
 // meshopt_simplify has no topology test of its own (its collapses may pinch a thin part into a
-// non-manifold edge) and its flip test is against the current, not the fine, surface. So its result
-// is checked; faces on the wrong side are repaired by edge flips, and a result that still fails
-// is redone at nearby face counts. The passes run in rounds of as many as there are threads (the
-// first round beside the fine mesh's own topology); the first in factor order that passes is
-// taken, so the result is the same for any thread count. Returns an empty mesh when none passes.
+// non-manifold edge, close a handle or drop a small closed piece) and its flip test is against the
+// current, not the fine, surface. So its result is checked; faces on the wrong side are repaired by
+// edge flips, and a result that still fails is redone at nearby face counts. The passes run in
+// rounds of as many as there are threads (the first round beside the fine mesh's own topology);
+// the first in factor order that passes is taken, so the result is the same for any thread count.
+// Returns an empty mesh when none passes.
 TriangleMesh decimate_meshopt(const TriangleMesh& fine, std::size_t target, int threads, int& passes) {
     constexpr double factors[] = {1.0, 0.9, 1.1, 0.8, 1.25, 0.7};
     constexpr std::size_t kPasses = std::size(factors);
@@ -240,10 +243,13 @@ TriangleMesh decimate_openmesh(const TriangleMesh& fine, std::size_t target) {
 Decimator parse_decimator(const std::string& name, const std::string& what) {
     if (name == "meshopt") return Decimator::meshopt;
     if (name == "openmesh") return Decimator::openmesh;
-    throw Error(what + ": unknown decimator '" + name + "' (meshopt or openmesh)");
+    if (name == "collapse") return Decimator::collapse;
+    throw Error(what + ": unknown decimator '" + name + "' (meshopt, collapse or openmesh)");
 }
 
-std::string decimator_name(Decimator d) { return d == Decimator::meshopt ? "meshopt" : "openmesh"; }
+std::string decimator_name(Decimator d) {
+    return d == Decimator::meshopt ? "meshopt" : d == Decimator::collapse ? "collapse" : "openmesh";
+}
 
 FaceTarget parse_face_target(const std::string& text, const std::string& what) {
     const bool percent = !text.empty() && text.back() == '%';
@@ -299,6 +305,48 @@ MeshTopology mesh_topology(const TriangleMesh& mesh) {
     return t;
 }
 
+FaceFloor topological_face_floor(const TriangleMesh& mesh) {
+    const MeshComponents pieces = connected_components(mesh);
+    struct Piece {
+        long vertices = 0, edges = 0, faces = 0;
+        std::size_t border = 0;
+    };
+    std::vector<Piece> piece(pieces.count());
+    std::vector<std::uint32_t> of_vertex(mesh.vertex_count(), ~0u);
+    std::unordered_map<std::uint64_t, std::uint32_t> uses;  // edge -> triangles using it
+    uses.reserve(mesh.indices.size());
+    for (std::size_t f = 0; f < mesh.triangle_count(); ++f) {
+        const std::uint32_t c = pieces.of_triangle[f];
+        ++piece[c].faces;
+        for (int q = 0; q < 3; ++q) {
+            const std::uint32_t a = mesh.indices[3 * f + q], b = mesh.indices[3 * f + (q + 1) % 3];
+            if (of_vertex[a] == ~0u) of_vertex[a] = c, ++piece[c].vertices;
+            if (uses[edge_key(a, b)]++ == 0) ++piece[c].edges;
+        }
+    }
+    for (const auto& [key, n] : uses)
+        if (n == 1) ++piece[of_vertex[std::uint32_t(key)]].border;
+    FaceFloor floor;
+    floor.components = pieces.count();
+    for (const Piece& p : piece) {
+        const long euler = p.vertices - p.edges + p.faces;
+        floor.euler += euler;
+        floor.border_edges += p.border;
+        if (p.border) {
+            // Every border vertex and edge stays; with no vertex inside, F = 2V - 2 euler - B and V = B.
+            floor.faces += std::size_t(std::max(1L, long(p.border) - 2 * euler));
+            continue;
+        }
+        // The fewest vertices of a triangulated closed orientable surface (Jungerman-Ringel:
+        // ceil((7 + sqrt(49 - 24 euler)) / 2), 10 for genus 2), and F = 2 (V - euler).
+        const long e = std::min(euler, 2L);
+        long v = long(std::ceil((7 + std::sqrt(49.0 - 24.0 * double(e))) / 2 - 1e-9));
+        if (e == -2) v = 10;
+        floor.faces += std::size_t(2 * (v - e));
+    }
+    return floor;
+}
+
 TriangleMesh decimate(const TriangleMesh& fine, std::size_t target_faces, const DecimateOptions& options,
                       DecimateStats* stats) {
     if (target_faces == 0) throw Error("decimate: the target face count must be at least 1");
@@ -306,20 +354,47 @@ TriangleMesh decimate(const TriangleMesh& fine, std::size_t target_faces, const 
     int passes = 1;
     bool fallback = false;
     TriangleMesh out;
-    if (fine.triangle_count() == 0 || target_faces >= fine.triangle_count()) out = fine;
+    const bool reduce = fine.triangle_count() > 0 && target_faces < fine.triangle_count();
+    const FaceFloor floor = reduce ? topological_face_floor(fine) : FaceFloor{};
+    // The fine vertex normals tell each face's side: the collapse keeps them, as meshopt's repair does.
+    auto collapse = [&] {
+        std::vector<Vec3> side(fine.vertex_count());
+        for (std::size_t v = 0; v < side.size(); ++v) side[v] = to_double(fine.normals[v]);
+        return compact(fine, detail::collapse_edges(fine, side, target_faces));
+    };
+    if (!reduce) out = fine;
     else if (options.decimator == Decimator::meshopt) {
-        const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-        tbb::task_arena(threads).execute([&] { out = decimate_meshopt(fine, target_faces, threads, passes); });
-        // No meshopt pass kept the topology: OpenMesh's collapses test the link condition.
-        if (out.triangle_count() == 0) out = decimate_openmesh(fine, target_faces), fallback = true;
-    } else out = decimate_openmesh(fine, target_faces);
+        // Below the floor meshopt can only get there by changing the topology, which is refused.
+        if (target_faces >= floor.faces) {
+            const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+            tbb::task_arena(threads).execute([&] { out = decimate_meshopt(fine, target_faces, threads, passes); });
+        } else passes = 0;
+        if (out.triangle_count() == 0) out = collapse(), fallback = true;
+    } else if (options.decimator == Decimator::collapse) out = collapse();
+    else out = decimate_openmesh(fine, target_faces);
     if (stats) {
         stats->fine_faces = fine.triangle_count();
         stats->faces = out.triangle_count();
         stats->vertices = out.vertex_count();
+        stats->target_faces = std::min(target_faces, fine.triangle_count());
+        stats->floor_faces = floor.faces;
         stats->passes = passes;
-        stats->openmesh_fallback = fallback;
+        stats->fallback = fallback;
         stats->seconds = timer.seconds();
+        stats->shortfall.clear();
+        if (!stats->reached()) {
+            const std::string topology =
+                std::to_string(floor.components) + " piece" + (floor.components == 1 ? "" : "s") +
+                ", Euler characteristic " + std::to_string(floor.euler) +
+                (floor.border_edges ? ", " + std::to_string(floor.border_edges) + " border edges kept" : std::string());
+            stats->shortfall =
+                floor.faces > target_faces
+                    ? "the surface's topology needs at least " + std::to_string(floor.faces) + " faces (" + topology +
+                          ")"
+                    : "no collapse past " + std::to_string(out.triangle_count()) +
+                          " faces keeps the topology and every face's side (the topology alone needs at least " +
+                          std::to_string(floor.faces) + ": " + topology + ")";
+        }
     }
     return out;
 }

@@ -37,7 +37,8 @@ struct BakeStages {
 
 struct BakeResult {
     std::size_t fine_triangles = 0;                           // after the component filter: what was decimated
-    std::size_t components_before = 0, components_after = 0;  // when options.components is active
+    bool components_filtered = false;                         // options.components was active
+    std::size_t components_before = 0, components_after = 0;  // when components_filtered
     AtlasMesh atlas;                                          // the coarse mesh split at chart borders, with its UVs
     std::vector<Vec4f> tangents;                              // one per atlas vertex (MikkTSpace)
     NormalMap map;
