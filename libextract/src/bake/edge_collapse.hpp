@@ -15,11 +15,13 @@ namespace isokit::detail {
 // each collapse moving one end point onto the other, until at most `target` remain or no collapse
 // passes the checks. A collapse is refused when it would
 // - change the topology: the end points' common neighbours must be the edge's opposite vertices
-//   (the link condition), and no vertex may be left with fewer than three neighbours;
+//   (the link condition), and no vertex may be left with fewer than three neighbours (nor more
+//   than 16: slivers, and the cost of every later test there);
 // - move a border vertex (open edges stay as they are);
 // - fold a face over (its normal against its normal before), or leave the side of the fine
 //   surface: the face normal must agree with the sum of its corners' `side` normals.
-// Serial and free of hashing, so the result depends on the mesh alone.
+// Candidates are queued by cost and tested when their turn comes. Serial and free of hashing, so
+// the result depends on the mesh alone.
 std::vector<std::uint32_t> collapse_edges(const TriangleMesh& mesh, const std::vector<Vec3>& side, std::size_t target);
 
 }  // namespace isokit::detail
