@@ -13,6 +13,7 @@ option(ISOKIT_BUILD_BENCHMARKS "Configure the benchmark programs (needs Google B
 option(ISOKIT_WERROR "Treat compiler warnings as errors (CI builds with it)" OFF)
 option(ISOKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISOKIT_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+option(ISOKIT_MPI "Build the MPI driver (extract --mpi, OpenMPI); scripts/test.sh turns it on" OFF)
 option(ISOKIT_PYTHON "Build the isokit Python module (pybind11); on with the tests" ${ISOKIT_BUILD_TESTS})
 
 add_compile_options(-Wall -Wextra -Wshadow)

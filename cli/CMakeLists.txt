@@ -26,6 +26,13 @@ add_executable(isokit
   scene_options.cpp
   stream_cli.cpp
   view_options.cpp)
+# extract --mpi: the MPI driver, or its refusal in a build without it.
+if(ISOKIT_MPI)
+  target_sources(isokit PRIVATE mpi_extract.cpp)
+  target_link_libraries(isokit PRIVATE isokit::mpi)
+else()
+  target_sources(isokit PRIVATE mpi_unavailable.cpp)
+endif()
 target_link_libraries(isokit PRIVATE isokit::extract isokit::samples isokit::render CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 
 install(TARGETS isokit EXPORT isokitTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -38,7 +38,7 @@ Block parse_block(const std::string& text) {
 
 // The usage checks of the out-of-core modes, before any voxel is read.
 void check_stream_usage(const StreamExtractRequest& r) {
-    const std::string mode = r.stream.block.empty() ? "streaming" : "--block";
+    const std::string mode = r.stream.mpi ? "--mpi" : r.stream.block.empty() ? "streaming" : "--block";
     if (is_sample_spec(r.volume.spec))
         throw CLI::ValidationError("VOLUME", mode + " reads a volume file plane by plane; samples are made in memory");
     if (!r.volume.slices.empty())
@@ -55,6 +55,8 @@ void check_stream_usage(const StreamExtractRequest& r) {
     if (!r.scene.region.empty()) throw CLI::ValidationError("--region", mode + " extracts whole planes");
     if (r.output.output.find("%d") != std::string::npos)
         throw CLI::ValidationError("-o", "one iso value, one file: no %d with " + mode);
+    if (r.stream.mpi && !r.stream.block.empty())
+        throw CLI::ValidationError("--mpi", "writes one file with every rank; --block writes one part (give one)");
     if (!r.stream.block.empty()) {
         if (r.stream.parts.empty())
             throw CLI::ValidationError("--parts", "--block I/N writes its part into --parts DIR");
@@ -96,11 +98,15 @@ void add_stream_options(CLI::App& cmd, StreamCliOptions& o) {
         ->group(group);
     cmd.add_option("--block", o.block, "extract only block I of N (I/N, from 0; see `isokit plan`) into --parts DIR")
         ->group(group);
+    cmd.add_flag("--mpi", o.mpi,
+                 "run as one rank of `mpirun -np N isokit extract ... --mpi`: each rank extracts its own slabs, all "
+                 "write one binary PLY with MPI-IO")
+        ->group(group);
     cmd.add_option("--parts", o.parts, "folder for --block's part file (`isokit merge DIR` joins them)")->group(group);
 }
 
 bool wants_streaming(const StreamExtractRequest& r) {
-    if (r.stream.stream || !r.stream.block.empty() || !r.stream.parts.empty()) return true;
+    if (r.stream.stream || r.stream.mpi || !r.stream.block.empty() || !r.stream.parts.empty()) return true;
     if (r.volume.max_memory == 0 || is_sample_spec(r.volume.spec) || !r.volume.slices.empty()) return false;
     VoxelLayout layout;
     ReadOptions read;
@@ -152,53 +158,96 @@ PartParams parse_params(const std::string& text, const std::string& where) {
     return p;
 }
 
-void run_stream_extract(const StreamExtractRequest& r) {
-    check_stream_usage(r);
-    check_frame_options(r.scene);
+StreamSetup prepare_stream(const StreamExtractRequest& r, Progress& progress) {
     const bool block_mode = !r.stream.block.empty();
-    const Block block = block_mode ? parse_block(r.stream.block) : Block{};
-    ExportOptions exp = block_mode ? ExportOptions{} : resolve_export(r.output, false, r.report.json);
-    const FilterSpec spec = resolve_filter(r.gradient);
-    const ChosenFilter chosen{spec, build_filter(r.gradient)};
-    const double iso = r.scene.isos[0];
-
-    const Timer total;
-    Progress progress(r.report);
+    StreamSetup s{block_mode ? ExportOptions{} : resolve_export(r.output, false, r.report.json),
+                  {resolve_filter(r.gradient), build_filter(r.gradient)},
+                  r.scene.isos[0],
+                  nullptr,
+                  {},
+                  {}};
     progress.stage("reading the header of " + r.volume.spec);
-    PlaneSource source(r.volume.spec, raw_file_options(r.volume));
+    s.source = std::make_unique<PlaneSource>(r.volume.spec, raw_file_options(r.volume));
     LoadedVolume loaded;
-    loaded.volume = source.geometry();
+    loaded.volume = s.source->geometry();
     loaded.description = r.volume.spec;
     const Volume& g = loaded.volume;
 
-    record_extraction(exp, g.source, iso, chosen);
-    exp.metadata.unit = world_unit(r.scene, loaded, r.volume);
-    exp.metadata.space = g.space;
-    PartParams params;
-    params.metadata = exp.metadata;
-    params.generator = exp.generator;
-    params.root = scene_root(r.scene, loaded, r.volume);
-    params.color = surface_color(r.scene, 0);
-    params.identity = {{"dims", g.dims},
-                       {"type", std::string(type_name(g.type()))},
-                       {"iso", iso},
-                       {"filter", chosen.filter.name},
-                       {"frame", frame_name(r.frame)},
-                       {"scale", g.scale},
-                       {"offset", g.offset}};
+    record_extraction(s.exp, g.source, s.iso, s.chosen);
+    s.exp.metadata.unit = world_unit(r.scene, loaded, r.volume);
+    s.exp.metadata.space = g.space;
+    s.params.metadata = s.exp.metadata;
+    s.params.generator = s.exp.generator;
+    s.params.root = scene_root(r.scene, loaded, r.volume);
+    s.params.color = surface_color(r.scene, 0);
+    s.params.identity = {{"dims", g.dims},
+                         {"type", std::string(type_name(g.type()))},
+                         {"iso", s.iso},
+                         {"filter", s.chosen.filter.name},
+                         {"frame", frame_name(r.frame)},
+                         {"scale", g.scale},
+                         {"offset", g.offset}};
+    s.options.max_bytes = r.volume.max_memory;
+    s.options.threads = r.threads;
+    s.options.frame = r.frame;
+    return s;
+}
 
-    StreamOptions so;
-    so.max_bytes = r.volume.max_memory;
-    so.threads = r.threads;
-    so.frame = r.frame;
+nlohmann::json stream_json(const StreamExtractRequest& r, const StreamSetup& s, const StreamStats& st,
+                           const std::string& mode, const std::string& written, std::size_t peak) {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(written, ec);
+    nlohmann::json j;
+    j["vertices"] = st.vertices;
+    j["triangles"] = st.triangles;
+    j["seconds"] = st.count_seconds + st.emit_seconds;
+    j["output"] = written;
+    j["volume"] = s.source->geometry().source;
+    j["iso"] = s.iso;
+    j["filter"] = s.chosen.filter.name;
+    j["unit"] = s.exp.metadata.unit;
+    j["mode"] = mode;
+    j["peak_bytes"] = peak;
+    j["estimate_bytes"] = st.estimate_bytes;
+    j["max_memory"] = r.volume.max_memory > 0 ? nlohmann::json(r.volume.max_memory) : nlohmann::json(nullptr);
+    j["slabs"] = st.slabs;
+    j["bytes_read"] = st.bytes_read;
+    j["count_seconds"] = st.count_seconds;
+    j["emit_seconds"] = st.emit_seconds;
+    j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
+    return j;
+}
+
+void print_stream_fields(const StreamSetup& s, const StreamStats& st, const std::string& label,
+                         const std::string& written, const std::string& mode, std::size_t peak) {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(written, ec);
+    print_field(label, written + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
+    print_field("surface", std::to_string(st.vertices) + " vertices, " + std::to_string(st.triangles) +
+                               " triangles at iso " + format_number(s.iso));
+    print_field("filter", s.chosen.filter.name);
+    print_field("mode", mode + ", " + std::to_string(st.slabs) + " slabs, peak memory " +
+                            format_bytes(static_cast<double>(peak)));
+    print_field("seconds", format_number(st.count_seconds) + " count, " + format_number(st.emit_seconds) + " emit");
+}
+
+void run_stream_extract(const StreamExtractRequest& r) {
+    check_stream_usage(r);
+    check_frame_options(r.scene);
+    if (r.stream.mpi) return run_mpi_extract(r);
+    const bool block_mode = !r.stream.block.empty();
+    const Block block = block_mode ? parse_block(r.stream.block) : Block{};
+    const Timer total;
+    Progress progress(r.report);
+    StreamSetup s = prepare_stream(r, progress);
+    const Volume& g = s.source->geometry();
+    StreamOptions& so = s.options;
     std::string written;
-    std::vector<ZRange> blocks;
     StreamStats st;
-    progress.stage(block_mode ? "block " + r.stream.block + ", " + chosen.filter.name
-                              : "streaming marching cubes, " + chosen.filter.name);
+    progress.stage(block_mode ? "block " + r.stream.block + ", " + s.chosen.filter.name
+                              : "streaming marching cubes, " + s.chosen.filter.name);
     if (block_mode) {
-        blocks = block_ranges(g.dims[2], block.count);
-        so.cells = blocks[block.index];
+        so.cells = block_ranges(g.dims[2], block.count)[block.index];
         std::error_code ec;
         std::filesystem::create_directories(r.stream.parts, ec);
         written = (std::filesystem::path(r.stream.parts) / part_file_name(block.index, block.count)).string();
@@ -206,46 +255,29 @@ void run_stream_extract(const StreamExtractRequest& r) {
         h.block = block.index;
         h.blocks = block.count;
         h.cells = so.cells;
-        h.params = params_text(params);
+        h.params = params_text(s.params);
         PartSink sink(written, h);
-        st = stream_marching_cubes(source, chosen.filter, iso, sink, so);
+        st = stream_marching_cubes(*s.source, s.chosen.filter, s.iso, sink, so);
     } else {
         written = r.output.output;
-        if (exp.format == ExportFormat::ply && !exp.ascii) {
-            PlySink sink(written, exp);
-            st = stream_marching_cubes(source, chosen.filter, iso, sink, so);
+        if (s.exp.format == ExportFormat::ply && !s.exp.ascii) {
+            PlySink sink(written, s.exp);
+            st = stream_marching_cubes(*s.source, s.chosen.filter, s.iso, sink, so);
         } else {
             MeshSink sink;
-            st = stream_marching_cubes(source, chosen.filter, iso, sink, so);
+            st = stream_marching_cubes(*s.source, s.chosen.filter, s.iso, sink, so);
             progress.stage("writing " + written);
-            write_whole_surface(written, sink.mesh, exp, params.root, params.color, iso);
+            write_whole_surface(written, sink.mesh, s.exp, s.params.root, s.params.color, s.iso);
         }
     }
     progress.finish();
     const std::size_t peak = peak_resident_bytes();
-    std::error_code ec;
-    const auto bytes = std::filesystem::file_size(written, ec);
+    const std::string mode = block_mode ? "block" : "streaming";
     if (r.report.json) {
-        nlohmann::json j;
-        j["vertices"] = st.vertices;
-        j["triangles"] = st.triangles;
-        j["seconds"] = st.count_seconds + st.emit_seconds;
-        j["output"] = block_mode ? nlohmann::json(nullptr) : nlohmann::json(written);
-        j["volume"] = g.source;
-        j["iso"] = iso;
-        j["filter"] = chosen.filter.name;
-        j["unit"] = exp.metadata.unit;
-        j["mode"] = block_mode ? "block" : "streaming";
-        j["peak_bytes"] = peak;
-        j["estimate_bytes"] = st.estimate_bytes;
-        j["max_memory"] = r.volume.max_memory > 0 ? nlohmann::json(r.volume.max_memory) : nlohmann::json(nullptr);
-        j["slabs"] = st.slabs;
-        j["bytes_read"] = st.bytes_read;
-        j["count_seconds"] = st.count_seconds;
-        j["emit_seconds"] = st.emit_seconds;
+        nlohmann::json j = stream_json(r, s, st, mode, written, peak);
         j["total_seconds"] = total.seconds();
-        j["bytes"] = ec ? nlohmann::json(nullptr) : nlohmann::json(bytes);
         if (block_mode) {
+            j["output"] = nullptr;
             j["block"] = block.index;
             j["blocks"] = block.count;
             j["cells"] = {so.cells.begin, so.cells.end};
@@ -254,15 +286,8 @@ void run_stream_extract(const StreamExtractRequest& r) {
         print_json(j);
         return;
     }
-    print_field(block_mode ? "part" : "output",
-                written + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
-    print_field("surface", std::to_string(st.vertices) + " vertices, " + std::to_string(st.triangles) +
-                               " triangles at iso " + format_number(iso));
-    print_field("filter", chosen.filter.name);
-    print_field("mode", std::string(block_mode ? "block " + r.stream.block : "streaming") + ", " +
-                            std::to_string(st.slabs) + " slabs, peak memory " +
-                            format_bytes(static_cast<double>(peak)));
-    print_field("seconds", format_number(st.count_seconds) + " count, " + format_number(st.emit_seconds) + " emit");
+    print_stream_fields(s, st, block_mode ? "part" : "output", written,
+                        block_mode ? "block " + r.stream.block : "streaming", peak);
 }
 
 }  // namespace isokit::cli

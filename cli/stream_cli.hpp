@@ -7,14 +7,18 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "auto_gradient.hpp"
 #include "decimate_options.hpp"
 #include "isokit/export/export_options.hpp"
 #include "isokit/mesh.hpp"
+#include "isokit/stream/stream_extract.hpp"
 #include "isokit/world_frame.hpp"
 #include "options.hpp"
+#include "progress.hpp"
 #include "scene_options.hpp"
 
 namespace isokit::cli {
@@ -23,6 +27,7 @@ struct StreamCliOptions {
     bool stream = false;  // --stream: read plane by plane even when the volume fits
     std::string block;    // --block I/N
     std::string parts;    // --parts DIR
+    bool mpi = false;     // --mpi: this process is one rank of an mpirun job
 };
 
 void add_stream_options(CLI::App& cmd, StreamCliOptions& o);
@@ -48,6 +53,11 @@ bool wants_streaming(const StreamExtractRequest& r);
 // CLI::ValidationError for options the mode cannot take, isokit::Error for bad data.
 void run_stream_extract(const StreamExtractRequest& r);
 
+// extract --mpi, one rank of an mpirun job (cli/mpi_extract.cpp when built with ISOKIT_MPI; else
+// cli/mpi_unavailable.cpp, which refuses it as bad usage). Called by run_stream_extract after the
+// usage checks.
+void run_mpi_extract(const StreamExtractRequest& r);
+
 // Writes one surface held whole as the in-core extract does: glTF/GLB as a one-mesh scene (root,
 // colour, named "iso V"), other formats with write_mesh.
 void write_whole_surface(const std::string& path, const TriangleMesh& mesh, const ExportOptions& exp,
@@ -64,5 +74,23 @@ struct PartParams {
 };
 std::string params_text(const PartParams& p);
 PartParams parse_params(const std::string& text, const std::string& where);
+
+// What every out-of-core mode prepares from the options: export settings, the filter, the plane
+// source (header read), the parameters a part carries and the engine's options.
+struct StreamSetup {
+    ExportOptions exp;
+    ChosenFilter chosen;
+    double iso = 0;
+    std::unique_ptr<PlaneSource> source;
+    PartParams params;
+    StreamOptions options;
+};
+StreamSetup prepare_stream(const StreamExtractRequest& r, Progress& progress);
+
+// The --json report of an out-of-core run (the keys every mode shares) and its plain-text fields.
+nlohmann::json stream_json(const StreamExtractRequest& r, const StreamSetup& s, const StreamStats& st,
+                           const std::string& mode, const std::string& written, std::size_t peak);
+void print_stream_fields(const StreamSetup& s, const StreamStats& st, const std::string& label,
+                         const std::string& written, const std::string& mode, std::size_t peak);
 
 }  // namespace isokit::cli

@@ -117,6 +117,18 @@ isokit_module(stream
 target_link_libraries(isokit_stream PUBLIC isokit::surface isokit::export isokit::io
   PRIVATE TBB::tbb ZLIB::ZLIB nlohmann_json::nlohmann_json)
 
+# The MPI driver (ISOKIT_MPI): ranks split the slab engine's cell rows and write one file with
+# collective MPI-IO. Built only on request, used by the command, not part of isokit::extract (so the
+# installed package needs no MPI).
+if(ISOKIT_MPI)
+  set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only; OpenMPI's C++ bindings are deprecated
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  isokit_module(mpi
+    src/mpi/mpi_ply_sink.cpp
+    src/mpi/mpi_extract.cpp)
+  target_link_libraries(isokit_mpi PUBLIC isokit::stream MPI::MPI_CXX)
+endif()
+
 add_library(isokit_extract INTERFACE)
 add_library(isokit::extract ALIAS isokit_extract)
 set_target_properties(isokit_extract PROPERTIES EXPORT_NAME extract)

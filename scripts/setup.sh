@@ -8,7 +8,7 @@ build_pkgs=(build-essential cmake pkg-config zlib1g-dev libtbb-dev libopenmesh-d
   libdraco-dev libembree-dev libcli11-dev libstb-dev libmeshoptimizer-dev nlohmann-json3-dev catch2
   fonts-dejavu-core python3-dev pybind11-dev python3-pybind11)
 test_pkgs=(libbenchmark-dev nodejs npm chromium blender python3 python3-vtk9 python3-skimage clang
-  libclang-rt-14-dev python3-nibabel python3-numpy python3-pytest)
+  libclang-rt-14-dev python3-nibabel python3-numpy python3-pytest libopenmpi-dev openmpi-bin)
 
 want=("${build_pkgs[@]}")
 [ "${1:-}" = "--test" ] && want+=("${test_pkgs[@]}")

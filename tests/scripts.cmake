@@ -201,3 +201,38 @@ add_test(NAME "stream: faults" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/stream/str
   $<TARGET_FILE:isokit> ${ISOKIT_STREAM_DIR})
 set_tests_properties("stream: faults" PROPERTIES FIXTURES_REQUIRED isokit_stream_volumes LABELS stream TIMEOUT 600)
 # --- end stream ---
+
+# --- mpi: extract --mpi under mpirun gives the in-core bytes (ISOKIT_MPI builds) ---
+# mpi_identity.sh runs `mpirun --oversubscribe -np 1..4` on the stream fixtures' odd-sized volumes
+# (blobs 301x257x263 u16, waves 64x64x1000 f32) with a 3-tap and a 65-tap filter and compares the
+# sha256 with the in-core PLY; a build without ISOKIT_MPI checks that --mpi is refused. Needs
+# python3 (JSON).
+if(ISOKIT_MPI)
+  # mpirun as root, up to 4 ranks on 2 cores, on a fresh machine with no MPI tuning:
+  set(ISOKIT_MPI_ENV
+    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+    # one node: ranks start as mpirun's children, no ssh/rsh launcher (a minimal root has none)
+    OMPI_MCA_plm=isolated
+    # shared memory between the ranks, no probing of InfiniBand, OFI or TCP devices
+    OMPI_MCA_btl=self,vader
+    # the single-copy path (CMA) needs ptrace rights that containers and chroots may not grant
+    OMPI_MCA_btl_vader_single_copy_mechanism=none
+    # a chroot may have no /dev/shm; the segments go into the test folder instead
+    OMPI_MCA_btl_vader_backing_directory=${ISOKIT_STREAM_DIR}
+    # more ranks than cores: no binding to cores
+    OMPI_MCA_hwloc_base_binding_policy=none OMPI_MCA_rmaps_base_oversubscribe=1)
+  foreach(_case IN ITEMS blobs waves)
+    foreach(_filter IN ITEMS central goss:4:65)
+      add_test(NAME "mpi: ${_case} ${_filter}" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_identity.sh
+        $<TARGET_FILE:isokit> ${MPIEXEC_EXECUTABLE} ${ISOKIT_STREAM_DIR} ${_case} ${_filter})
+      set_tests_properties("mpi: ${_case} ${_filter}" PROPERTIES FIXTURES_REQUIRED isokit_stream_volumes
+        LABELS mpi ENVIRONMENT "${ISOKIT_MPI_ENV}" TIMEOUT 1200)
+    endforeach()
+  endforeach()
+else()
+  add_test(NAME "mpi: refused without ISOKIT_MPI" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_refused.sh
+    $<TARGET_FILE:isokit> ${ISOKIT_STREAM_DIR})
+  set_tests_properties("mpi: refused without ISOKIT_MPI" PROPERTIES FIXTURES_REQUIRED isokit_stream_volumes
+    LABELS mpi TIMEOUT 60)
+endif()
+# --- end mpi ---

@@ -1,0 +1,86 @@
+// extract --mpi: this process is one rank of `mpirun -np N isokit extract VOLUME --mpi -o OUT.ply`.
+// Maps the options to mpi_marching_cubes_ply; rank 0 reports. A failure is reported once, by the
+// rank that met it (prefixed "rank R of N"); the others exit 1 quietly.
+#include <mpi.h>
+
+#include <exception>
+
+#include "isokit/metrics/timer.hpp"
+#include "isokit/mpi/mpi_extract.hpp"
+#include "isokit/stream/slab_plan.hpp"
+#include "report.hpp"
+#include "stream_cli.hpp"
+
+namespace isokit::cli {
+
+namespace {
+
+// MPI_Init .. MPI_Finalize around one run. Only this thread calls MPI; TBB's workers do not.
+class MpiSession {
+public:
+    MpiSession() {
+        int provided = 0;
+        MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &size);
+    }
+    ~MpiSession() { MPI_Finalize(); }
+    MpiSession(const MpiSession&) = delete;
+    MpiSession& operator=(const MpiSession&) = delete;
+    std::string where() const {
+        return size > 1 ? "rank " + std::to_string(rank) + " of " + std::to_string(size) + ": " : std::string();
+    }
+    int rank = 0, size = 1;
+};
+
+}  // namespace
+
+void run_mpi_extract(const StreamExtractRequest& r) {
+    const MpiSession mpi;
+    const Timer total;
+    OutputOptions shown = r.report;
+    if (mpi.rank != 0) shown.quiet = true;
+    Progress progress(shown);
+    // The same options and file on every rank: the preparation fails everywhere or nowhere, but a
+    // rank that fails alone (a file system of its own) must not leave the others waiting.
+    StreamSetup s;
+    std::exception_ptr failed;
+    try {
+        if (resolve_export(r.output, false, r.report.json).format != ExportFormat::ply)
+            throw CLI::ValidationError("-o", "--mpi writes binary PLY (.ply)");
+        s = prepare_stream(r, progress);
+    } catch (...) {
+        failed = std::current_exception();
+    }
+    int root_failed = mpi.rank == 0 && failed ? 1 : 0;
+    MPI_Bcast(&root_failed, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (!all_ranks_ok(MPI_COMM_WORLD, !failed)) {
+        if (mpi.rank == 0 || (failed && !root_failed)) std::rethrow_exception(failed);
+        throw CLI::RuntimeError(1);  // rank 0 has said what is wrong
+    }
+
+    MpiStats st;
+    progress.stage("marching cubes on " + std::to_string(mpi.size) + " ranks, " + s.chosen.filter.name);
+    try {
+        st = mpi_marching_cubes_ply(MPI_COMM_WORLD, *s.source, s.chosen.filter, s.iso, r.output.output, s.exp,
+                                    s.options);
+    } catch (const PeerFailure&) {
+        throw CLI::RuntimeError(1);
+    } catch (const Error& e) {
+        throw Error(mpi.where() + e.what());
+    }
+    progress.finish();
+    if (mpi.rank != 0) return;
+    const std::string mode = "mpi, " + std::to_string(mpi.size) + " ranks";
+    if (r.report.json) {
+        nlohmann::json j = stream_json(r, s, st.total, "mpi", r.output.output, st.peak_bytes);
+        j["total_seconds"] = total.seconds();
+        j["ranks"] = mpi.size;
+        j["collective_writes"] = st.collective_writes;
+        print_json(j);
+        return;
+    }
+    print_stream_fields(s, st.total, "output", r.output.output, mode, st.peak_bytes);
+}
+
+}  // namespace isokit::cli
