@@ -205,7 +205,8 @@ set_tests_properties("stream: faults" PROPERTIES FIXTURES_REQUIRED isokit_stream
 # --- mpi: extract --mpi under mpirun gives the in-core bytes (ISOKIT_MPI builds) ---
 # mpi_identity.sh runs `mpirun --oversubscribe -np 1..4` on the stream fixtures' odd-sized volumes
 # (blobs 301x257x263 u16, waves 64x64x1000 f32) with a 3-tap and a 65-tap filter and compares the
-# sha256 with the in-core PLY; a build without ISOKIT_MPI checks that --mpi is refused. Needs
+# sha256 with the in-core PLY; mpi_faults.sh kills a rank half way, fills the disk (ulimit -f) and
+# checks the usage refusals; a build without ISOKIT_MPI checks that --mpi is refused. Needs
 # python3 (JSON).
 if(ISOKIT_MPI)
   # mpirun as root, up to 4 ranks on 2 cores, on a fresh machine with no MPI tuning:
@@ -229,6 +230,10 @@ if(ISOKIT_MPI)
         LABELS mpi ENVIRONMENT "${ISOKIT_MPI_ENV}" TIMEOUT 1200)
     endforeach()
   endforeach()
+  add_test(NAME "mpi: faults" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_faults.sh
+    $<TARGET_FILE:isokit> ${MPIEXEC_EXECUTABLE} ${ISOKIT_STREAM_DIR})
+  set_tests_properties("mpi: faults" PROPERTIES FIXTURES_REQUIRED isokit_stream_volumes
+    LABELS mpi ENVIRONMENT "${ISOKIT_MPI_ENV}" TIMEOUT 600)
 else()
   add_test(NAME "mpi: refused without ISOKIT_MPI" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_refused.sh
     $<TARGET_FILE:isokit> ${ISOKIT_STREAM_DIR})

@@ -25,14 +25,20 @@ MpiStats mpi_marching_cubes_ply(MPI_Comm comm, PlaneSource& source, const Gradie
     MPI_Comm_size(node, &node_ranks);
     MPI_Comm_free(&node);
 
-    MpiPlySink sink(comm, path, options, mpi.chunk_bytes);
+    const std::size_t budget =
+        stream.max_bytes > 0 ? stream.max_bytes : physical_memory_bytes() / std::size_t(node_ranks);
+    // The write buffers take at most an eighth of the budget; the engine gets the rest.
+    const std::size_t chunk = std::min(mpi.chunk_bytes, std::max(budget / 16, std::size_t(1) << 20));
+    MpiPlySink sink(comm, path, options, chunk);
     try {
-        const std::vector<ZRange> cells = block_ranges(source.geometry().dims[2], std::size_t(out.ranks));
+        const std::size_t nz = source.geometry().dims[2], rows = nz > 0 ? nz - 1 : 0;
+        if (std::size_t(out.ranks) > rows)
+            throw Error(source.geometry().source + ": " + std::to_string(out.ranks) + " ranks, but the volume has " +
+                        std::to_string(rows) + " cell rows along z; run at most " + std::to_string(rows) + " ranks");
+        const std::vector<ZRange> cells = block_ranges(nz, std::size_t(out.ranks));
         out.cells = cells[std::size_t(rank)];
         stream.cells = out.cells;
-        const std::size_t buffers = 2 * std::min(mpi.chunk_bytes, std::size_t(1) << 30);
-        const std::size_t budget =
-            stream.max_bytes > 0 ? stream.max_bytes : physical_memory_bytes() / std::size_t(node_ranks);
+        const std::size_t buffers = 2 * chunk;
         if (budget <= buffers)
             throw Error(source.geometry().source + ": --max-memory " + std::to_string(budget >> 20) +
                         "M leaves nothing beside the " + std::to_string(buffers >> 20) + "M of MPI write buffers");

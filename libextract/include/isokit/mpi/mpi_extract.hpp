@@ -32,7 +32,8 @@ bool all_ranks_ok(MPI_Comm comm, bool ok);
 
 struct MpiOptions {
     // Bytes a rank buffers for each of the file's two sections (vertices, faces) before a
-    // collective write; at most 1 GiB (MPI counts are int), rounded down to whole records.
+    // collective write; at most 1 GiB (MPI counts are int) and a sixteenth of the rank's budget
+    // (at least 1 MiB), rounded down to whole records.
     std::size_t chunk_bytes = std::size_t(16) << 20;
 };
 

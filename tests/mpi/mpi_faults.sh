@@ -1,0 +1,79 @@
+#!/bin/sh
+# The failures of extract --mpi: a rank killed half way through makes mpirun exit non-zero within
+# 30 s and leaves an existing output untouched; a full disk (ulimit -f) fails cleanly, leaving no
+# output and no temporary; formats and modes --mpi cannot write are refused as usage errors.
+# usage: mpi_faults.sh ISOKIT MPIEXEC WORKDIR
+set -eu
+isokit=$1
+mpiexec=$2
+work=$3
+vol="$work/volumes/blobs.nrrd"
+out="$work/mpi-faults"
+rm -rf "$out"
+mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+# expect CODE PATTERN COMMAND...: the command exits with CODE and its output matches PATTERN.
+expect() {
+  code=$1 pattern=$2
+  shift 2
+  set +e
+  "$@" > "$out/log" 2>&1
+  got=$?
+  set -e
+  test $got -eq "$code" || { cat "$out/log"; fail "exit $got, expected $code: $*"; }
+  grep -q -- "$pattern" "$out/log" || { cat "$out/log"; fail "message lacks '$pattern': $*"; }
+}
+only() {  # only NAMES...: the folder holds exactly these files (no temporary left)
+  left=$(ls -A "$out" | grep -v -x -e log -e mpirun.log "$@" || true)
+  test -z "$left" || fail "left behind: $left"
+}
+
+# A rank killed once the emit pass has begun (the temporary output exists): the job ends non-zero
+# within 30 s, the old output stays.
+echo old > "$out/out.ply"
+"$mpiexec" --oversubscribe -np 2 "$isokit" extract "$vol" --iso 8000 --gradient goss:4:65 --max-memory 100M \
+  --threads 1 --mpi -o "$out/out.ply" > "$out/mpirun.log" 2>&1 &
+job=$!
+n=0
+until ls -A "$out" | grep -q '^\.out\.ply\.tmp-'; do
+  n=$(( n + 1 ))
+  test $n -lt 1200 || { kill $job; fail "no temporary output after 120 s"; }
+  kill -0 $job 2> /dev/null || { cat "$out/mpirun.log"; fail "mpirun ended before the emit pass"; }
+  sleep 0.1
+done
+ranks=$(ps -o pid= --ppid $job)
+victim=$(echo "$ranks" | tail -n 1)
+test -n "$victim" || fail "no rank process under mpirun ($job)"
+start=$(date +%s)
+kill -9 $victim
+set +e
+wait $job
+code=$?
+set -e
+secs=$(( $(date +%s) - start ))
+test $code -ne 0 || fail "mpirun exited 0 after a rank was killed"
+test $secs -le 30 || fail "mpirun took $secs s to end after a rank was killed"
+test "$(cat "$out/out.ply")" = old || fail "the killed job changed the existing output"
+echo "killed rank $victim: mpirun exit $code after $secs s, the old output untouched"
+rm -f "$out"/.out.ply.tmp-*  # a killed job cannot remove its temporary; the next run makes a new one
+
+# A file-size limit of 20000 blocks (10 MB: enough for MPI's own shared-memory files, which need
+# a few MB, far less than the 44 MB mesh of the grains): the ranks' writes fail, every rank
+# learns it in the final agreement; no output, no temporary.
+expect 1 "full.ply: write failed" sh -c "ulimit -f 20000; exec \"\$0\" --oversubscribe -np 2 \"\$1\" extract \
+  \"\$2\" --iso 128 --mpi -o \"\$3\" --quiet" "$mpiexec" "$isokit" "$work/volumes/grains.nrrd" "$out/full.ply"
+test ! -e "$out/full.ply" || fail "a failed write left full.ply"
+only -e out.ply
+
+# What --mpi cannot do, refused before any voxel is read.
+expect 2 "writes binary PLY" "$mpiexec" -np 1 "$isokit" extract "$vol" --iso 8000 --mpi -o "$out/x.obj"
+expect 2 "--block writes one part" "$mpiexec" -np 1 "$isokit" extract "$vol" --iso 8000 --mpi --block 0/2 \
+  --parts "$out/p"
+expect 2 "samples are made in memory" "$mpiexec" -np 1 "$isokit" extract sample:sphere --mpi -o "$out/x.ply"
+head -c 64 /dev/zero > "$out/flat.raw"  # 4 x 4 x 4 u8: 3 cell rows
+expect 1 "run at most 3 ranks" "$mpiexec" --oversubscribe -np 4 "$isokit" extract "$out/flat.raw" --dims 4,4,4 \
+  --type u8 --iso 1 --mpi -o "$out/x.ply"
+rm "$out/flat.raw"
+only -e out.ply
+echo "ok: every --mpi fault handled cleanly"
+rm -rf "$out"
