@@ -1,5 +1,6 @@
-// extract --mpi: this process is one rank of `mpirun -np N isokit extract VOLUME --mpi -o OUT.ply`.
-// Maps the options to mpi_marching_cubes_ply; rank 0 reports. A failure is reported once, by the
+// extract --mpi: this process is one rank of `mpirun -np N isokit extract VOLUME --mpi -o OUT`.
+// Maps the options to mpi_marching_cubes_ply (binary PLY, written by every rank) or
+// mpi_marching_cubes_gather (other formats, written by rank 0); rank 0 reports. A failure is reported once, by the
 // rank that met it (prefixed "rank R of N"); the others exit 1 quietly.
 #include <mpi.h>
 
@@ -46,8 +47,6 @@ void run_mpi_extract(const StreamExtractRequest& r) {
     StreamSetup s;
     std::exception_ptr failed;
     try {
-        if (resolve_export(r.output, false, r.report.json).format != ExportFormat::ply)
-            throw CLI::ValidationError("-o", "--mpi writes binary PLY (.ply)");
         s = prepare_stream(r, progress);
     } catch (...) {
         failed = std::current_exception();
@@ -61,9 +60,28 @@ void run_mpi_extract(const StreamExtractRequest& r) {
 
     MpiStats st;
     progress.stage("marching cubes on " + std::to_string(mpi.size) + " ranks, " + s.chosen.filter.name);
+    const std::string& path = r.output.output;
     try {
-        st = mpi_marching_cubes_ply(MPI_COMM_WORLD, *s.source, s.chosen.filter, s.iso, r.output.output, s.exp,
-                                    s.options);
+        if (s.exp.format == ExportFormat::ply && !s.exp.ascii) {
+            st = mpi_marching_cubes_ply(MPI_COMM_WORLD, *s.source, s.chosen.filter, s.iso, path, s.exp, s.options);
+        } else {
+            // glTF/GLB, Draco, meshopt, OBJ, ASCII PLY: the whole mesh, gathered on rank 0.
+            TriangleMesh mesh;
+            st = mpi_marching_cubes_gather(MPI_COMM_WORLD, *s.source, s.chosen.filter, s.iso, mesh, s.options);
+            std::exception_ptr unwritten;
+            if (mpi.rank == 0) {
+                progress.stage("writing " + path);
+                try {
+                    write_whole_surface(path, mesh, s.exp, s.params.root, s.params.color, s.iso);
+                } catch (...) {
+                    unwritten = std::current_exception();
+                }
+            }
+            int written = unwritten ? 0 : 1;
+            MPI_Bcast(&written, 1, MPI_INT, 0, MPI_COMM_WORLD);
+            if (unwritten) std::rethrow_exception(unwritten);
+            if (!written) throw PeerFailure();
+        }
     } catch (const PeerFailure&) {
         throw CLI::RuntimeError(1);
     } catch (const Error& e) {

@@ -99,8 +99,8 @@ void add_stream_options(CLI::App& cmd, StreamCliOptions& o) {
     cmd.add_option("--block", o.block, "extract only block I of N (I/N, from 0; see `isokit plan`) into --parts DIR")
         ->group(group);
     cmd.add_flag("--mpi", o.mpi,
-                 "run as one rank of `mpirun -np N isokit extract ... --mpi`: each rank extracts its own slabs, all "
-                 "write one binary PLY with MPI-IO")
+                 "run as one rank of `mpirun -np N isokit extract ... --mpi`: each rank extracts its own slabs; "
+                 "binary PLY is written by all ranks with MPI-IO, other formats by rank 0")
         ->group(group);
     cmd.add_option("--parts", o.parts, "folder for --block's part file (`isokit merge DIR` joins them)")->group(group);
 }

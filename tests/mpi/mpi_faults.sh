@@ -1,7 +1,7 @@
 #!/bin/sh
 # The failures of extract --mpi: a rank killed half way through makes mpirun exit non-zero within
 # 30 s and leaves an existing output untouched; a full disk (ulimit -f) fails cleanly, leaving no
-# output and no temporary; formats and modes --mpi cannot write are refused as usage errors.
+# output and no temporary; what --mpi cannot do is refused (usage errors exit 2).
 # usage: mpi_faults.sh ISOKIT MPIEXEC WORKDIR
 set -eu
 isokit=$1
@@ -11,20 +11,9 @@ vol="$work/volumes/blobs.nrrd"
 out="$work/mpi-faults"
 rm -rf "$out"
 mkdir -p "$out"
-fail() { echo "FAIL: $*"; exit 1; }
-# expect CODE PATTERN COMMAND...: the command exits with CODE and its output matches PATTERN.
-expect() {
-  code=$1 pattern=$2
-  shift 2
-  set +e
-  "$@" > "$out/log" 2>&1
-  got=$?
-  set -e
-  test $got -eq "$code" || { cat "$out/log"; fail "exit $got, expected $code: $*"; }
-  grep -q -- "$pattern" "$out/log" || { cat "$out/log"; fail "message lacks '$pattern': $*"; }
-}
+. "$(dirname "$0")/../stream/helpers.sh"
 only() {  # only NAMES...: the folder holds exactly these files (no temporary left)
-  left=$(ls -A "$out" | grep -v -x -e log -e mpirun.log "$@" || true)
+  left=$(ls -A "$out" | grep -v -x -e stdout -e stderr -e mpirun.log "$@" || true)
   test -z "$left" || fail "left behind: $left"
 }
 
@@ -41,8 +30,8 @@ until ls -A "$out" | grep -q '^\.out\.ply\.tmp-'; do
   kill -0 $job 2> /dev/null || { cat "$out/mpirun.log"; fail "mpirun ended before the emit pass"; }
   sleep 0.1
 done
-ranks=$(ps -o pid= --ppid $job)
-victim=$(echo "$ranks" | tail -n 1)
+# mpirun's children are the ranks (plm isolated); /proc, as a minimal root has no ps.
+victim=$(cat /proc/$job/task/*/children | tr ' ' '\n' | grep . | tail -n 1)
 test -n "$victim" || fail "no rank process under mpirun ($job)"
 start=$(date +%s)
 kill -9 $victim
@@ -66,7 +55,6 @@ test ! -e "$out/full.ply" || fail "a failed write left full.ply"
 only -e out.ply
 
 # What --mpi cannot do, refused before any voxel is read.
-expect 2 "writes binary PLY" "$mpiexec" -np 1 "$isokit" extract "$vol" --iso 8000 --mpi -o "$out/x.obj"
 expect 2 "--block writes one part" "$mpiexec" -np 1 "$isokit" extract "$vol" --iso 8000 --mpi --block 0/2 \
   --parts "$out/p"
 expect 2 "samples are made in memory" "$mpiexec" -np 1 "$isokit" extract sample:sphere --mpi -o "$out/x.ply"

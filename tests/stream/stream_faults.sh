@@ -10,18 +10,7 @@ vol="$work/volumes/grains.nrrd"
 out="$work/faults"
 rm -rf "$out"
 mkdir -p "$out"
-fail() { echo "FAIL: $*"; exit 1; }
-# expect CODE PATTERN COMMAND...: the command exits with CODE and its stderr matches PATTERN.
-expect() {
-  code=$1 pattern=$2
-  shift 2
-  set +e
-  "$@" > "$out/stdout" 2> "$out/stderr"
-  got=$?
-  set -e
-  test $got -eq "$code" || { cat "$out/stderr"; fail "exit $got, expected $code: $*"; }
-  grep -q -- "$pattern" "$out/stderr" || { cat "$out/stderr"; fail "message lacks '$pattern': $*"; }
-}
+. "$(dirname "$0")/helpers.sh"
 blocks() {  # blocks DIR ISO: all 5 blocks of the grains volume
   i=0
   while [ $i -lt 5 ]; do

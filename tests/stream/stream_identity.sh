@@ -12,15 +12,8 @@ here=$(dirname "$0")
 out="$work/$case-$(echo "$filter" | tr ':' '_')"
 rm -rf "$out"
 mkdir -p "$out"
-case $case in
-  blobs) vol="$work/volumes/blobs.nrrd"; iso=8000; raw="" ;;
-  waves) vol="$work/volumes/waves.raw"; iso=0.2; raw="--dims 64,64,1000 --type f32 --spacing 1,1,0.5" ;;
-  grains) vol="$work/volumes/grains.nrrd"; iso=128; raw="" ;;
-  *) echo "unknown case $case"; exit 2 ;;
-esac
-fail() { echo "FAIL: $*"; exit 1; }
-sha() { sha256sum "$1" | cut -d' ' -f1; }
-js() { python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])' "$1" "$2"; }
+. "$here/helpers.sh"
+stream_case "$case"
 # shellcheck disable=SC2086
 run() { "$isokit" "$@" $raw --iso "$iso" --gradient "$filter" --quiet; }
 

@@ -109,7 +109,11 @@ Volume PlaneSource::read(ZRange planes, Volume previous, ZRange held) {
     out.dims[2] = planes.size();
     const std::size_t pb = plane_bytes();
     std::size_t reuse_from = planes.end, reuse_to = planes.end;  // planes taken from `previous`
-    if (held.size() > 0 && previous.dims[2] == held.size() && held.begin <= planes.begin && held.end > planes.begin) {
+    // A buffer too small for the new planes is not grown: growing holds the old and the new buffer
+    // at once (twice the planes at the peak); reading its few overlapping planes again costs less.
+    const std::size_t capacity = std::visit([](const auto& v) { return v.capacity() * sizeof(v[0]); }, previous.voxels);
+    if (held.size() > 0 && previous.dims[2] == held.size() && held.begin <= planes.begin && held.end > planes.begin &&
+        capacity >= planes.size() * pb) {
         reuse_from = planes.begin;
         reuse_to = std::min(held.end, planes.end);
     }
@@ -118,13 +122,14 @@ Volume PlaneSource::read(ZRange planes, Volume previous, ZRange held) {
             using V = std::decay_t<decltype(vec)>;
             V data;
             if (reuse_to > reuse_from) {
-                // Slide the overlap to the front of the old buffer and grow it: no second copy.
+                // Slide the overlap to the front of the old buffer, resized within its room: no second copy.
                 data = std::move(std::get<V>(previous.voxels));
                 const std::size_t plane = pb / sizeof(typename V::value_type);
                 std::memmove(data.data(), data.data() + (reuse_from - held.begin) * plane,
                              (reuse_to - reuse_from) * pb);
                 data.resize(planes.size() * plane);
             } else {
+                previous = Volume{};  // freed before the new buffer is taken
                 data.resize(planes.size() * (pb / sizeof(typename V::value_type)));
             }
             previous = Volume{};

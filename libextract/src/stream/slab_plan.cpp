@@ -10,8 +10,8 @@ namespace isokit {
 
 namespace {
 
-constexpr std::size_t kRowBytes = 48;      // sizeof(EdgeRow), rounded up
-constexpr std::size_t kBrickBytes = 1600;  // a 4x4x4 brick of gradients and its hash node
+constexpr std::size_t kRowBytes = 48;   // sizeof(EdgeRow), rounded up
+constexpr std::size_t kSlotBytes = 28;  // a column slot (uint32) and its gradient (3 doubles)
 
 std::size_t mib(std::size_t bytes) { return (bytes + (std::size_t(1) << 20) - 1) >> 20; }
 
@@ -23,14 +23,11 @@ std::size_t planes_and_rows(const SlabShape& s, std::size_t cells) {
 }  // namespace
 
 std::size_t slab_bytes(const SlabShape& s, std::size_t cells, std::uint64_t v, std::uint64_t t) {
-    const std::size_t layer = ((s.dims[0] + 3) / 4) * ((s.dims[1] + 3) / 4);
-    // A worker's cache spans two brick layers (4 planes each) as it sweeps up; a surface puts a few
-    // vertices in each brick it crosses, so two layers hold about a brick per vertex of 4 planes
-    // (at most a layer, at most the slab's vertices).
-    const std::size_t bricks =
-        std::min<std::size_t>({layer, std::size_t(v), std::size_t(4 * v / std::max<std::size_t>(cells, 1))});
-    return planes_and_rows(s, cells) + std::size_t(48 * v + 24 * t) +
-           std::size_t(std::max(s.workers, 1)) * bricks * kBrickBytes + kStreamBaseBytes;
+    // The normals pass keeps, per worker, the gradients of two columns (j and j + 1) of the slab's
+    // rows: a slot (4 bytes) per grid point of each row's run between its first and last crossed
+    // edge, and a gradient (24 bytes) per slot used, so at most (S + 1) nx slots a column.
+    const std::size_t cache = std::size_t(std::max(s.workers, 1)) * 2 * (cells + 1) * s.dims[0] * kSlotBytes;
+    return planes_and_rows(s, cells) + std::size_t(48 * v + 24 * t) + cache + kStreamBaseBytes;
 }
 
 std::size_t minimum_stream_bytes(const SlabShape& s) { return 2 * planes_and_rows(s, 1) + kStreamBaseBytes; }

@@ -31,7 +31,9 @@ public:
         const ZRange need = slab_planes(cells, source_.geometry().dims[2], radius_);
         if (need != held_range_) {
             const bool reuse = held_range_.size() > 0 && need.begin >= held_range_.begin;
-            held_ = source_.read(need, reuse ? std::move(held_) : Volume{}, reuse ? held_range_ : ZRange{});
+            Volume previous = std::move(held_);
+            if (!reuse) previous = Volume{};  // one buffer at a time
+            held_ = source_.read(need, std::move(previous), reuse ? held_range_ : ZRange{});
             held_range_ = need;
         }
         return held_;

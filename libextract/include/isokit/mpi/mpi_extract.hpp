@@ -2,8 +2,9 @@
 // The MPI driver of the slab engine (built with ISOKIT_MPI). Every rank of a communicator extracts
 // its own cell rows of a volume file, reading only those planes and their ghost planes from the
 // file (no voxels cross the network); the ranks sum their counts, scan their bases, and write one
-// binary PLY with collective MPI-IO at the offsets the scan gives. The file equals the in-core
-// run's byte for byte for any number of ranks, and appears only when every rank succeeded.
+// binary PLY with collective MPI-IO at the offsets the scan gives (formats that need the whole mesh
+// gather it on rank 0 instead). The file equals the in-core run's byte for byte for any number of
+// ranks, and appears only when every rank succeeded.
 //
 // Every function here is collective: all ranks of `comm` call it, in the same order.
 #include <mpi.h>
@@ -58,5 +59,12 @@ struct MpiStats {
 MpiStats mpi_marching_cubes_ply(MPI_Comm comm, PlaneSource& source, const GradientFilter& filter, double iso,
                                 const std::string& path, const ExportOptions& options, StreamOptions stream = {},
                                 const MpiOptions& mpi = {});
+
+// Marching cubes of `source` as above, for outputs that need the whole mesh (glTF/GLB, Draco,
+// meshopt, OBJ, ASCII PLY): each rank extracts its cell rows, and rank 0 receives the parts in rank
+// order (indices shifted), so `mesh` on rank 0 is the in-core mesh; it is empty on the others.
+// Rank 0 holds the whole mesh (not the volume). Throws as mpi_marching_cubes_ply.
+MpiStats mpi_marching_cubes_gather(MPI_Comm comm, PlaneSource& source, const GradientFilter& filter, double iso,
+                                   TriangleMesh& mesh, StreamOptions stream = {});
 
 }  // namespace isokit

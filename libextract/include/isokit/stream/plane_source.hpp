@@ -30,7 +30,8 @@ public:
 
     // Planes [planes.begin, planes.end) as a volume of that many planes with the whole volume's
     // geometry (as GradientField's planes constructor wants it), native byte order. Reuses the
-    // planes `previous` already holds (planes only move up in a sweep) and reads the rest.
+    // planes `previous` already holds (planes only move up in a sweep) and reads the rest, when its
+    // buffer has room; else frees it and reads every plane, so one buffer is held at a time.
     Volume read(ZRange planes, Volume previous = {}, ZRange held = {});
 
     // Bytes read from the file so far (planes held twice by overlapping slabs count once).

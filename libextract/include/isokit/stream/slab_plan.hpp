@@ -5,9 +5,8 @@
 //   peak ≈ (S + 2h + 1) · plane_bytes              the planes
 //        + 48 · ny · (S + 3)                       per-row bookkeeping (EdgeRow)
 //        + 48 · V + 24 · T                         the slab's output, held twice while trimmed
-//        + workers · min(B, V, 4V/S) · 1600        gradient cache: two brick layers a worker, about
-//                                                  a brick of 4³ points per vertex of 4 planes
-//                                                  (B = ⌈nx/4⌉·⌈ny/4⌉ bricks a layer)
+//        + workers · 2 · (S + 1) · nx · 28         gradient columns: two a worker, a 4-byte slot and a
+//                                                  24-byte gradient per grid point of the slab's rows
 //        + base                                    code, libraries, thread stacks (kStreamBaseBytes)
 // with V, T the slab's vertices and triangles. The count pass sizes slabs for the planes and rows
 // alone (half the budget); slabs whose output then does not fit are split before the emit pass.
