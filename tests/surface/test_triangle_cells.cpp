@@ -2,6 +2,9 @@
 // triangle, the cell mask and the per-vertex value spread (the Python module's mask and values).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <utility>
@@ -97,4 +100,52 @@ TEST_CASE("triangle cells, the cell mask and the value spread", "[triangle_cells
         CHECK(x > 0);
         CHECK(x <= range[1] - range[0] + 1e-5);
     }
+}
+
+namespace {
+
+// The value spread by its definition: each triangle's cell (triangle_cell), the range of its 8
+// voxel values, the largest over a vertex's triangles.
+std::vector<float> spread_by_definition(const TriangleMesh& m, const Volume& v) {
+    std::vector<float> out(m.vertex_count(), 0.0f);
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        const Dims c = triangle_cell(v, m, t);
+        double lo = v.value(c[0], c[1], c[2]), hi = lo;
+        for (int corner = 1; corner < 8; ++corner) {
+            const double x = v.value(c[0] + (corner & 1), c[1] + ((corner >> 1) & 1), c[2] + ((corner >> 2) & 1));
+            lo = std::min(lo, x);
+            hi = std::max(hi, x);
+        }
+        for (int q = 0; q < 3; ++q) out[m.indices[3 * t + q]] = std::max(out[m.indices[3 * t + q]], float(hi - lo));
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("value spread: exactly its definition, in any frame and for stored values with a map",
+          "[triangle_cells]") {
+    SampleSpec spec;
+    spec.kind = SampleKind::sphere;
+    spec.dims = {61, 64, 67};  // many pipeline chunks of triangles
+    Sample s = make_sample(spec);
+    s.volume.spacing = {0.7, 1.3, 2.1};
+    s.volume.origin = {-3.25, 5.0, 0.125};
+    const TriangleMesh m = extract(s.volume, s.iso);
+    REQUIRE(m.triangle_count() > 15000);
+    CHECK(cell_value_spread(m, s.volume) == spread_by_definition(m, s.volume));
+    // u16 voxels with a decreasing map (value = -0.5 * stored + 7): extremes swap
+    Volume u = make_volume(s.volume.dims, VoxelType::u16);
+    u.spacing = s.volume.spacing;
+    u.origin = s.volume.origin;
+    u.scale = -0.5;
+    u.offset = 7;
+    const auto& f = std::get<std::vector<float>>(s.volume.voxels);
+    auto* stored = static_cast<std::uint16_t*>(u.data());
+    for (std::size_t q = 0; q < f.size(); ++q) stored[q] = std::uint16_t(std::lround(2000 + 300 * f[q]));
+    const TriangleMesh mu = extract(u, -0.5 * (2000 + 300 * s.iso) + 7);
+    REQUIRE(mu.triangle_count() > 15000);
+    const std::vector<float> spread = cell_value_spread(mu, u);
+    CHECK(spread == spread_by_definition(mu, u));
+    CHECK(*std::min_element(spread.begin(), spread.end()) > 0);
 }
