@@ -123,8 +123,7 @@ std::vector<float> spread_by_definition(const TriangleMesh& m, const Volume& v) 
 
 }  // namespace
 
-TEST_CASE("value spread: exactly its definition, in any frame and for stored values with a map",
-          "[triangle_cells]") {
+TEST_CASE("value spread: exactly its definition, in any frame and for stored values with a map", "[triangle_cells]") {
     SampleSpec spec;
     spec.kind = SampleKind::sphere;
     spec.dims = {61, 64, 67};  // many pipeline chunks of triangles
