@@ -209,7 +209,7 @@ py::tuple marching_cubes_py(const py::handle& volume, std::optional<double> leve
         if (masked) mesh = keep_masked_cells(mesh, in.volume, masked->volume);
         if (mesh.vertex_count() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
             throw Error("volume: the mesh has more vertices than int32 face indices address");
-        values = cell_value_spread(mesh, in.volume);
+        values = cell_value_spread(mesh, in.volume, threads);
         to_array_axes(mesh.positions, in.reversed);
         to_array_axes(mesh.normals, in.reversed);
         // isokit's triangles are counter-clockwise seen from the normal's side in (x, y, z);

@@ -132,7 +132,9 @@ TEST_CASE("value spread: exactly its definition, in any frame and for stored val
     s.volume.origin = {-3.25, 5.0, 0.125};
     const TriangleMesh m = extract(s.volume, s.iso);
     REQUIRE(m.triangle_count() > 15000);
-    CHECK(cell_value_spread(m, s.volume) == spread_by_definition(m, s.volume));
+    const std::vector<float> by_definition = spread_by_definition(m, s.volume);
+    for (int threads : {0, 1, 3}) CHECK(cell_value_spread(m, s.volume, threads) == by_definition);
+    CHECK_THROWS_AS(cell_value_spread(m, s.volume, -1), Error);
     // u16 voxels with a decreasing map (value = -0.5 * stored + 7): extremes swap
     Volume u = make_volume(s.volume.dims, VoxelType::u16);
     u.spacing = s.volume.spacing;

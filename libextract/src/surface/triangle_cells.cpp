@@ -6,9 +6,13 @@
 #include <cstdint>
 #include <memory>
 #include <sstream>
+#include <string>
 
+#include <tbb/info.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
+
+#include "isokit/error.hpp"
 
 namespace isokit {
 
@@ -24,7 +28,7 @@ std::size_t cell_coordinate(double sum, double origin, double spacing, std::size
 }
 
 // triangle_cell for many triangles of one volume: multiplications instead of the two divisions per
-// axis (they were most of the time), and the exact formula where the product lies so near a cell
+// axis, and the exact formula where the product lies so near a cell
 // boundary that the two could round to different sides, so the cell is always triangle_cell's.
 class CellFinder {
 public:
@@ -159,52 +163,60 @@ void chunk_spreads(const VolumeView<T>& view, const std::array<std::size_t, 8>& 
 
 }  // namespace
 
-std::vector<float> cell_value_spread(const TriangleMesh& mesh, const Volume& volume) {
+std::vector<float> cell_value_spread(const TriangleMesh& mesh, const Volume& volume, int threads) {
     // The spreads of a chunk of triangles are found in parallel (loads only); the chunks' maxima go
     // into the vertices one chunk at a time, with plain stores. A maximum does not depend on the
     // order it is taken in, so the result is the same for any thread count or chunk order. (One
     // atomic compare-exchange per vertex and triangle, as before, stalled the loads around it.)
+    if (threads < 0)
+        throw Error("value spread: option 'threads' must be >= 0 (0: all cores), got " + std::to_string(threads));
     std::vector<float> spread(mesh.vertex_count(), 0.0f);
     const std::size_t triangles = mesh.triangle_count();
     if (triangles == 0) return spread;
     constexpr std::size_t kChunk = 4096;
     const CellFinder cell_of(volume);
-    const std::size_t tokens = 4 * std::size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
-    visit(volume, [&](auto view) {
-        // A cell's 8 corners as offsets from its lower corner; a flat axis (1 voxel) has no upper one.
-        const std::size_t step[3] = {view.dims[0] > 1 ? 1u : 0u, view.dims[1] > 1 ? view.sy : 0u,
-                                     view.dims[2] > 1 ? view.sz : 0u};
-        std::array<std::size_t, 8> corner{};
-        for (int k = 0; k < 8; ++k) corner[k] = (k & 1) * step[0] + ((k >> 1) & 1) * step[1] + ((k >> 2) & 1) * step[2];
-        std::size_t next = 0;
-        tbb::parallel_pipeline(
-            tokens,
-            tbb::make_filter<void, SpreadChunk*>(tbb::filter_mode::serial_in_order,
-                                                 [&](tbb::flow_control& fc) -> SpreadChunk* {
-                                                     if (next == triangles) {
-                                                         fc.stop();
-                                                         return nullptr;
-                                                     }
-                                                     auto* c = new SpreadChunk;
-                                                     c->begin = next;
-                                                     c->end = next = std::min(triangles, next + kChunk);
-                                                     return c;
-                                                 }) &
-                tbb::make_filter<SpreadChunk*, SpreadChunk*>(tbb::filter_mode::parallel,
-                                                             [&](SpreadChunk* c) {
-                                                                 chunk_spreads(view, corner, cell_of, mesh, *c);
-                                                                 return c;
-                                                             }) &
-                tbb::make_filter<SpreadChunk*, void>(tbb::filter_mode::serial_out_of_order, [&](SpreadChunk* c) {
-                    const std::unique_ptr<SpreadChunk> owned(c);
-                    for (std::size_t t = c->begin; t != c->end; ++t) {
-                        const float s = c->spread[t - c->begin];
-                        for (int q = 0; q < 3; ++q) {
-                            float& slot = spread[mesh.indices[3 * t + q]];
-                            if (s > slot) slot = s;
+    const int cores = std::max(1, tbb::info::default_concurrency());
+    const int workers = std::min(threads > 0 ? threads : cores, cores);
+    const std::size_t tokens = 4 * std::size_t(workers);
+    tbb::task_arena arena(workers);
+    arena.execute([&] {
+        visit(volume, [&](auto view) {
+            // A cell's 8 corners as offsets from its lower corner; a flat axis (1 voxel) has no upper one.
+            const std::size_t step[3] = {view.dims[0] > 1 ? 1u : 0u, view.dims[1] > 1 ? view.sy : 0u,
+                                         view.dims[2] > 1 ? view.sz : 0u};
+            std::array<std::size_t, 8> corner{};
+            for (int k = 0; k < 8; ++k)
+                corner[k] = (k & 1) * step[0] + ((k >> 1) & 1) * step[1] + ((k >> 2) & 1) * step[2];
+            std::size_t next = 0;
+            tbb::parallel_pipeline(
+                tokens,
+                tbb::make_filter<void, SpreadChunk*>(tbb::filter_mode::serial_in_order,
+                                                     [&](tbb::flow_control& fc) -> SpreadChunk* {
+                                                         if (next == triangles) {
+                                                             fc.stop();
+                                                             return nullptr;
+                                                         }
+                                                         auto* c = new SpreadChunk;
+                                                         c->begin = next;
+                                                         c->end = next = std::min(triangles, next + kChunk);
+                                                         return c;
+                                                     }) &
+                    tbb::make_filter<SpreadChunk*, SpreadChunk*>(tbb::filter_mode::parallel,
+                                                                 [&](SpreadChunk* c) {
+                                                                     chunk_spreads(view, corner, cell_of, mesh, *c);
+                                                                     return c;
+                                                                 }) &
+                    tbb::make_filter<SpreadChunk*, void>(tbb::filter_mode::serial_out_of_order, [&](SpreadChunk* c) {
+                        const std::unique_ptr<SpreadChunk> owned(c);
+                        for (std::size_t t = c->begin; t != c->end; ++t) {
+                            const float s = c->spread[t - c->begin];
+                            for (int q = 0; q < 3; ++q) {
+                                float& slot = spread[mesh.indices[3 * t + q]];
+                                if (s > slot) slot = s;
+                            }
                         }
-                    }
-                }));
+                    }));
+        });
     });
     return spread;
 }

@@ -22,7 +22,8 @@ TriangleMesh keep_masked_cells(const TriangleMesh& mesh, const Volume& volume, c
 
 // For each vertex, the largest (max - min) of the 8 voxel values of the cells of its triangles
 // (scale and offset applied; 0 for a vertex of no triangle). scikit-image's `values`: a measure of
-// the local data range at the vertex, for colour maps.
-std::vector<float> cell_value_spread(const TriangleMesh& mesh, const Volume& volume);
+// the local data range at the vertex, for colour maps. `threads` as MarchingCubesOptions::threads
+// (0: all cores); the result is the same for every count.
+std::vector<float> cell_value_spread(const TriangleMesh& mesh, const Volume& volume, int threads = 0);
 
 }  // namespace isokit
