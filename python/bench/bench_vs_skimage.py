@@ -35,7 +35,8 @@ def main():
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     n = args.size
-    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}")
+    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+          f"load average {os.getloadavg()[0]:.1f} at the start")
     print(f"# wall seconds (cpu seconds), median of {args.repeat}; ratio = skimage / isokit")
     print(f"# {'volume':<26} {'vertices':>9} {'skimage':>15} {'isokit':>15} {'isokit 1 thread':>15} "
           f"{'ratio':>6} {'1 thread':>8} {'cpu':>5}")
@@ -49,6 +50,7 @@ def main():
         cell = lambda t: f"{t[0]:.3f} ({t[1]:.3f})"
         print(f"  {name + f' {n}^3 f32':<26} {verts:>9} {cell(sk):>15} {cell(ours):>15} {cell(one):>15} "
               f"{sk[0] / ours[0]:>6.1f} {sk[0] / one[0]:>8.1f} {sk[1] / ours[1]:>5.1f}")
+    print(f"# load average {os.getloadavg()[0]:.1f} at the end")
 
 
 if __name__ == "__main__":
