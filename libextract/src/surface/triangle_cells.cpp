@@ -27,9 +27,9 @@ std::size_t cell_coordinate(double sum, double origin, double spacing, std::size
     return static_cast<std::size_t>(std::clamp(std::floor(index), 0.0, last));
 }
 
-// triangle_cell for many triangles of one volume: multiplications instead of the two divisions per
-// axis, and the exact formula where the product lies so near a cell
-// boundary that the two could round to different sides, so the cell is always triangle_cell's.
+// triangle_cell for many triangles of one volume: a multiplication instead of the two divisions per
+// axis, and triangle_cell's formula itself where the product lies so near a cell boundary that the
+// two could round to different sides; so the cell is always triangle_cell's.
 class CellFinder {
 public:
     explicit CellFinder(const Volume& v) : volume_(v) {
