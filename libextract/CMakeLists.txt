@@ -60,8 +60,22 @@ isokit_module(gradient
   src/gradient/noise_estimate.cpp)
 target_link_libraries(isokit_gradient PUBLIC isokit::core PRIVATE TBB::tbb)
 
+# The marching-cubes case table is derived at build time: case_table_generator runs the derivation
+# (case_table.cpp) and writes the table as constant data, so no process spends the derivation's
+# 15-20 ms at start. The derivation is a library of its own for the generator and the test that
+# compares the two.
+add_library(isokit_case_table_derivation STATIC src/surface/case_table.cpp)
+target_include_directories(isokit_case_table_derivation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+add_executable(case_table_generator src/surface/case_table_generator.cpp)
+target_link_libraries(case_table_generator PRIVATE isokit_case_table_derivation)
+set(ISOKIT_CASE_TABLE_DATA ${CMAKE_CURRENT_BINARY_DIR}/case_table_data.cpp)
+add_custom_command(OUTPUT ${ISOKIT_CASE_TABLE_DATA} COMMAND case_table_generator ${ISOKIT_CASE_TABLE_DATA}
+  DEPENDS case_table_generator COMMENT "Deriving the marching-cubes case table" VERBATIM)
+set_source_files_properties(${ISOKIT_CASE_TABLE_DATA} PROPERTIES
+  INCLUDE_DIRECTORIES ${CMAKE_CURRENT_SOURCE_DIR}/src/surface)
+
 isokit_module(surface
-  src/surface/case_table.cpp
+  ${ISOKIT_CASE_TABLE_DATA}
   src/surface/dividing_cubes.cpp
   src/surface/dividing_cubes_subdivisions.cpp
   src/surface/marching_cubes.cpp

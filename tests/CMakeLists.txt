@@ -56,7 +56,7 @@ isokit_test(surface
   test_marching_cubes_topology.cpp
   test_triangle_cells.cpp
   test_world_frame.cpp
-  LIBS isokit::surface isokit::samples isokit::export)
+  LIBS isokit::surface isokit::samples isokit::export isokit_case_table_derivation)
 isokit_test(stream
   test_slab_engine.cpp
   LIBS isokit::surface isokit::samples)

@@ -2,6 +2,7 @@
 // with the iso value, tunnels, surfaces cut by the volume border.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -55,6 +56,23 @@ bool cell_manifold(const surface_detail::CellTriangles& ct) {
         if (n != (segment ? 1 : 2)) return false;
     }
     return true;
+}
+
+TEST_CASE("the case table built into the program is the one the derivation gives", "[marching_cubes]") {
+    // case_table() is constant data written at build time by case_table_generator; derive it again.
+    const surface_detail::DerivedCaseTable d = surface_detail::build_case_table();
+    const auto& t = surface_detail::case_table();
+    CHECK(t.ambiguous_face_count == d.table.ambiguous_face_count);
+    CHECK(t.ambiguous_faces == d.table.ambiguous_faces);
+    CHECK(t.first_entry == d.table.first_entry);
+    REQUIRE(t.entries.size() == d.entries.size());
+    REQUIRE(t.tubes.size() == d.tubes.size());
+    CHECK(std::equal(t.entries.begin(), t.entries.end(), d.entries.begin()));
+    CHECK(std::equal(t.tubes.begin(), t.tubes.end(), d.tubes.begin()));
+    CHECK(t.forced_face_diagonals == d.table.forced_face_diagonals);
+    CHECK(t.centre_cycles == d.table.centre_cycles);
+    CHECK(t.dropped_tubes == d.table.dropped_tubes);
+    CHECK(d.table.centre_cycles > 0);  // the derivation did run: MC33's 13th-vertex cases exist
 }
 
 TEST_CASE("derived case table needs no triangle diagonal inside a cube face", "[marching_cubes]") {

@@ -45,7 +45,8 @@ int common_corner(int e1, int e2) {
 }
 
 struct Builder {
-    CaseTable& table;
+    DerivedCaseTable& derived;
+    CaseTable& table = derived.table;
 
     void add(CellTriangles& out, int a, int b, int c) {
         if (out.count >= out.tri.size()) throw Error("marching cubes case table: too many triangles in a cell");
@@ -388,8 +389,8 @@ struct Builder {
                 }
                 for (std::size_t ck = 0; ck < cycles.size(); ++ck)
                     if (ck != ci && ck != cj) disk(cycles[ck], t);
-                out.tube[ci * 4 + cj] = std::int16_t(table.tubes.size());
-                table.tubes.push_back(t);
+                out.tube[ci * 4 + cj] = std::int16_t(derived.tubes.size());
+                derived.tubes.push_back(t);
                 out.may_tunnel = true;
             }
         }
@@ -410,27 +411,25 @@ struct Builder {
 
 }  // namespace
 
-CaseTable build_case_table() {
-    CaseTable table;
-    Builder b{table};
+DerivedCaseTable build_case_table() {
+    DerivedCaseTable derived;
+    CaseTable& table = derived.table;
+    Builder b{derived};
     for (int cs = 0; cs < 256; ++cs) {
         int n = 0;
         for (int f = 0; f < 6; ++f)
             if (face_is_ambiguous(cs, f)) table.ambiguous_faces[cs][n++] = std::uint8_t(f);
         table.ambiguous_face_count[cs] = std::uint8_t(n);
-        table.first_entry[cs] = std::uint32_t(table.entries.size());
+        table.first_entry[cs] = std::uint32_t(derived.entries.size());
         for (int d = 0; d < (1 << n); ++d) {
             std::array<bool, 6> joined{};
             for (int q = 0; q < n; ++q) joined[table.ambiguous_faces[cs][q]] = ((d >> q) & 1) != 0;
-            table.entries.push_back(b.entry(cs, joined));
+            derived.entries.push_back(b.entry(cs, joined));
         }
     }
-    return table;
-}
-
-const CaseTable& case_table() {
-    static const CaseTable table = build_case_table();
-    return table;
+    table.entries = derived.entries;
+    table.tubes = derived.tubes;
+    return derived;
 }
 
 }  // namespace isokit::surface_detail

@@ -20,6 +20,7 @@
 // face diagonal runs through such a vertex too (tube_with_centre in case_table.cpp).
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace isokit::surface_detail {
@@ -33,6 +34,7 @@ struct CellTriangles {
     std::uint8_t centres = 0;
     std::array<std::array<std::uint8_t, 3>, 16> tri{};
     std::array<std::uint16_t, 4> centre_edges{};
+    bool operator==(const CellTriangles&) const = default;
 };
 
 struct CaseEntry {
@@ -43,22 +45,36 @@ struct CaseEntry {
     // Per component (of each sign): the one cycle bounding it, or -1 if none or several.
     std::array<std::int8_t, 8> inside_cycle{}, outside_cycle{};
     std::array<std::int16_t, 16> tube{};  // [ci * 4 + cj], ci < cj: index into CaseTable::tubes, or -1
+    bool operator==(const CaseEntry&) const = default;
 };
 
 struct CaseTable {
     std::array<std::uint8_t, 256> ambiguous_face_count{};
     std::array<std::array<std::uint8_t, 6>, 256> ambiguous_faces{};  // in increasing face order
     std::array<std::uint32_t, 256> first_entry{};
-    std::vector<CaseEntry> entries;  // entries[first_entry[c] + decisions], bit n = n-th ambiguous face
-    std::vector<CellTriangles> tubes;
+    std::span<const CaseEntry> entries;  // entries[first_entry[c] + decisions], bit n = n-th ambiguous face
+    std::span<const CellTriangles> tubes;
     int forced_face_diagonals = 0;  // face diagonals left in a triangulation (0: checked by tests)
     int centre_cycles = 0;          // entries' cycles fanned around an interior vertex
     int dropped_tubes = 0;          // tubes that could not be triangulated at all (0: checked by tests)
 };
 
-// Builds the table (a few milliseconds). Immutable afterwards.
-CaseTable build_case_table();
-// The table of this process, built on first use (thread-safe static initialisation; never mutated).
+// The derivation's result: the table and the arrays its spans view (so it moves, never copies).
+struct DerivedCaseTable {
+    CaseTable table;
+    std::vector<CaseEntry> entries;
+    std::vector<CellTriangles> tubes;
+
+    DerivedCaseTable() = default;
+    DerivedCaseTable(DerivedCaseTable&&) = default;
+    DerivedCaseTable(const DerivedCaseTable&) = delete;
+    DerivedCaseTable& operator=(const DerivedCaseTable&) = delete;
+};
+
+// Derives the table (15-20 ms). Run at build time by case_table_generator, which writes the result
+// as constant data (case_table_data.cpp); tests compare the two.
+DerivedCaseTable build_case_table();
+// The table of this program: constant data generated at build time, so no process derives it.
 const CaseTable& case_table();
 
 }  // namespace isokit::surface_detail
