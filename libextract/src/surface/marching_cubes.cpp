@@ -78,7 +78,13 @@ void allocate(V& v, std::size_t n) {
     const std::uintptr_t data = reinterpret_cast<std::uintptr_t>(v.data());
     const bool whole = huge && data % kHuge == kHeader;  // its mapping starts on a boundary
     const std::uintptr_t begin = whole ? data - kHeader : (data + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t end = (data + v.capacity() * sizeof(T) + (whole ? kHuge - 1 : 0)) & ~(kHuge - 1);
+    const std::uintptr_t limit = (data + v.capacity() * sizeof(T) + (whole ? kHuge - 1 : 0)) & ~(kHuge - 1);
+    // The last huge page only where the array fills at least half of it: touched, a huge page
+    // holds all its 2 MiB, so a short tail on one would cost up to 2 MiB of memory an array (3.4
+    // MiB of the torus mesh's 10); on 4 KiB pages it costs a fault per page instead.
+    std::uintptr_t end = (data + bytes) & ~(kHuge - 1);
+    if (data + bytes - end >= kHuge / 2) end += kHuge;
+    end = std::min(end, limit);
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
     // malloc wrote the block's header before the advice, so the first 2 MiB would fault page by
     // page. For arrays of a few huge pages, collapsing it into a huge page now costs less than
