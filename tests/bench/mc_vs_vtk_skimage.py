@@ -37,37 +37,24 @@ def load(path, dims):
 
 
 def run_vtk(path, dims, iso, threads, repeat):
-    from vtkmodules.util import numpy_support
-    from vtkmodules.vtkCommonCore import vtkSMPTools
-    from vtkmodules.vtkCommonDataModel import vtkImageData
-    from vtkmodules.vtkFiltersCore import vtkFlyingEdges3D
+    import vtk_peer
     vol = load(path, dims)
-    image = vtkImageData()
-    image.SetDimensions(*dims)
-    arr = numpy_support.numpy_to_vtk(vol.ravel(), deep=False)
-    arr.SetName("v")
-    image.GetPointData().SetScalars(arr)
-    smp = vtkSMPTools()
-    smp.Initialize(threads)
+    image = vtk_peer.image(vol.ravel(), dims, name="v")
+    backend = vtk_peer.set_threads(threads)
     base = rss_bytes()
     best = None
     for _ in range(repeat):
-        fe = vtkFlyingEdges3D()
-        fe.SetInputData(image)
-        fe.SetValue(0, iso)
-        fe.ComputeNormalsOn()
-        fe.ComputeGradientsOff()
-        fe.ComputeScalarsOff()
-        t, c = time.perf_counter(), time.process_time()
+        fe = vtk_peer.flying_edges(image, iso)
+        start = vtk_peer.clock()
         fe.Update()
-        dt, dc = time.perf_counter() - t, time.process_time() - c
+        dt, dc = vtk_peer.since(start)
         out = fe.GetOutput()
         tris = out.GetNumberOfCells()
         if best is None or dt < best["total_s"]:
             best = {"total_s": dt, "cpu_s": dc, "triangles": tris, "vertices": out.GetNumberOfPoints()}
         del fe, out
     best["peak_bytes"] = peak_bytes() - base
-    best["backend"] = smp.GetBackend()
+    best["backend"] = backend
     return best
 
 

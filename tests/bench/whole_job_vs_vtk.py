@@ -96,49 +96,20 @@ def isokit_run(isokit, vol, out_ply, threads):
 def vtk_child(path, dims, dtype, iso, threads, out_ply):
     """The VTK job inside one process; prints its timings as JSON."""
     import numpy as np
-    from vtkmodules.util import numpy_support
-    from vtkmodules.vtkCommonCore import vtkSMPTools
-    from vtkmodules.vtkCommonDataModel import vtkImageData
-    from vtkmodules.vtkFiltersCore import vtkFlyingEdges3D
-    smp = vtkSMPTools()
-    smp.Initialize(threads)
-    t0, c0 = time.perf_counter(), time.process_time()
+    import vtk_peer
+    vtk_peer.set_threads(threads)
+    start = vtk_peer.clock()
     vol = np.fromfile(path, dtype=dtype)
     if vol.dtype.byteorder == ">":
         vol = vol.astype(vol.dtype.newbyteorder("="))
     t1 = time.perf_counter()
-    image = vtkImageData()
-    image.SetDimensions(*dims)
-    arr = numpy_support.numpy_to_vtk(vol, deep=False)
-    image.GetPointData().SetScalars(arr)
-    fe = vtkFlyingEdges3D()
-    fe.SetInputData(image)
-    fe.SetValue(0, iso)
-    fe.ComputeNormalsOn()
-    fe.ComputeGradientsOff()
-    fe.ComputeScalarsOff()
+    fe = vtk_peer.flying_edges(vtk_peer.image(vol, dims), iso)
     fe.Update()
-    mesh = fe.GetOutput()
     t2 = time.perf_counter()
-    points = numpy_support.vtk_to_numpy(mesh.GetPoints().GetData()).astype("<f4", copy=False)
-    normals = numpy_support.vtk_to_numpy(mesh.GetPointData().GetNormals()).astype("<f4", copy=False)
-    conn = numpy_support.vtk_to_numpy(mesh.GetPolys().GetConnectivityArray()).astype("<u4", copy=False)
-    nv, nt = len(points), len(conn) // 3
-    vertex = np.empty(nv, dtype=[("p", "<f4", 3), ("n", "<f4", 3)])
-    vertex["p"], vertex["n"] = points, normals
-    face = np.empty(nt, dtype=[("c", "u1"), ("i", "<u4", 3)])
-    face["c"], face["i"] = 3, conn.reshape(nt, 3)
-    header = ("ply\nformat binary_little_endian 1.0\n"
-              f"element vertex {nv}\nproperty float x\nproperty float y\nproperty float z\n"
-              "property float nx\nproperty float ny\nproperty float nz\n"
-              f"element face {nt}\nproperty list uchar uint vertex_indices\nend_header\n")
-    with open(out_ply, "wb") as f:
-        f.write(header.encode())
-        f.write(vertex.tobytes())
-        f.write(face.tobytes())
-    t3, c3 = time.perf_counter(), time.process_time()
-    print(json.dumps({"read_seconds": t1 - t0, "seconds": t2 - t1, "write_seconds": t3 - t2,
-                      "total_seconds": t3 - t0, "cpu_seconds": c3 - c0, "vertices": nv, "triangles": nt}))
+    nv, nt = vtk_peer.write_ply(fe.GetOutput(), out_ply)
+    total, cpu = vtk_peer.since(start)
+    print(json.dumps({"read_seconds": t1 - start[0], "seconds": t2 - t1, "write_seconds": start[0] + total - t2,
+                      "total_seconds": total, "cpu_seconds": cpu, "vertices": nv, "triangles": nt}))
 
 
 def vtk_run(vol, out_ply, threads):
