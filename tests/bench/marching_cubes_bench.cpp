@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "isokit/gradient/filter.hpp"
 #include "isokit/gradient/gradient_field.hpp"
@@ -64,14 +65,17 @@ double cpu_seconds() {
 int write_sample(const std::string& spec, const std::string& path) {
     Sample s = make_sample(parse_sample_spec(spec));
     const Volume& v = s.volume;
+    std::vector<float> voxels(v.voxel_count());
+    for (std::size_t q = 0; q < voxels.size(); ++q)
+        voxels[q] =
+            static_cast<float>(v.value(q % v.dims[0], (q / v.dims[0]) % v.dims[1], q / (v.dims[0] * v.dims[1])));
+    // One large write, as programs that save volumes do: the page cache then holds the file in
+    // large folios, which a reader's mapping maps 2 MiB at a time (written 4 bytes per fwrite,
+    // it held 4 KiB folios, and the first pass over the mapped torus cost 23 ms CPU instead of 6).
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) return 1;
-    for (std::size_t q = 0; q < v.voxel_count(); ++q) {
-        const float x =
-            static_cast<float>(v.value(q % v.dims[0], (q / v.dims[0]) % v.dims[1], q / (v.dims[0] * v.dims[1])));
-        std::fwrite(&x, sizeof x, 1, f);
-    }
-    std::fclose(f);
+    const bool written = std::fwrite(voxels.data(), sizeof(float), voxels.size(), f) == voxels.size();
+    if (std::fclose(f) != 0 || !written) return 1;
     std::cout << "{\"spec\": \"" << spec << "\", \"dims\": [" << v.dims[0] << ", " << v.dims[1] << ", " << v.dims[2]
               << "], \"iso\": " << s.iso << "}\n";
     return 0;
