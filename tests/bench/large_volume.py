@@ -3,7 +3,7 @@
 so that memory stays at a few planes whatever N: a wavy sphere (radius 0.34 N, waves of 0.02 N),
 value 128 on the surface, rising 8 per voxel inward, iso 128. Never commit the output.
 
-    bench/large_volume.py N OUT.nrrd
+    tests/bench/large_volume.py N OUT.nrrd
 """
 import sys
 

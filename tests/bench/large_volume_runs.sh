@@ -3,7 +3,7 @@
 # in core (unless SKIP_CORE=1), streamed with --max-memory MEM, N blocks merged, mpirun -np R with
 # --max-memory MEM a rank. One line per run: mode, wall s, user s, sys s, peak bytes (extract
 # --json peak_bytes: VmHWM, the largest rank's under MPI; for blocks the largest block's), sha256.
-# usage: bench/large_volume_runs.sh ISOKIT VOLUME ISO MEM BLOCKS RANKS WORKDIR
+# usage: tests/bench/large_volume_runs.sh ISOKIT VOLUME ISO MEM BLOCKS RANKS WORKDIR
 set -eu
 isokit=$1 vol=$2 iso=$3 mem=$4 blocks=$5 ranks=$6 work=$7
 mkdir -p "$work"
