@@ -115,15 +115,7 @@ void run_bake(const BakeCliOptions& o) {
         const BakeResult& r = baked[k];
         // One iso keeps the plain names; a list numbers them per surface.
         const std::string at = isos.size() > 1 ? "_" + std::to_string(k) : std::string();
-        fig.push_back({"fine_triangles" + at, double(r.fine_triangles)});
-        fig.push_back({"faces" + at, double(r.atlas.mesh.triangle_count())});
-        fig.push_back({"texture_size" + at, double(r.atlas.texture_size)});
-        if (r.error.samples) {
-            fig.push_back({"bake_error_mean" + at, r.error.error.mean});
-            fig.push_back({"bake_error_p95" + at, r.error.error.p95});
-            fig.push_back({"bake_error_without_map_mean" + at, r.error.error_without_map.mean});
-            fig.push_back({"bake_error_without_map_p95" + at, r.error.error_without_map.p95});
-        }
+        for (auto& f : bake_file_figures(r, at)) fig.push_back(std::move(f));
         SceneMesh sm;
         sm.name = "iso " + format_number(isos[k]);
         sm.mesh = &r.atlas.mesh;

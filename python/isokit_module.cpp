@@ -525,13 +525,7 @@ void write_baked_py(const Baked& b, const std::string& path, bool draco, bool me
     options.metadata.iso = b.iso;
     options.metadata.filter = b.filter;
     options.metadata.unit = unit;
-    options.metadata.figures = {{"fine_triangles", double(r.fine_triangles)},
-                                {"faces", double(r.atlas.mesh.triangle_count())},
-                                {"texture_size", double(r.atlas.texture_size)}};
-    if (r.error.samples) {
-        options.metadata.figures.push_back({"bake_error_mean", r.error.error.mean});
-        options.metadata.figures.push_back({"bake_error_p95", r.error.error.p95});
-    }
+    options.metadata.figures = bake_file_figures(r);
     Scene scene;
     const Vec3 up{0, 0, 1};
     scene.root = gltf_root(metres_per_unit(unit), up, forward_axis(up, ""));

@@ -134,6 +134,12 @@ def test_write_glb_and_gltf(tmp_path, baked):
     assert doc["accessors"][primitive["indices"]]["count"] == 3 * baked.figures["faces"]
     assert "normalTexture" in doc["materials"][primitive["material"]]
     assert doc["images"][0]["mimeType"] == "image/png"
+    # The file records the same figures `isokit bake` writes (one list in the library).
+    extras = doc["asset"]["extras"]
+    assert extras["faces"] == baked.figures["faces"]
+    assert extras["fine_triangles"] == baked.figures["fine_triangles"]
+    assert extras["bake_error_mean"] == pytest.approx(baked.figures["error"]["mean"])
+    assert extras["bake_error_without_map_p95"] == pytest.approx(baked.figures["error_without_map"]["p95"])
     gltf = tmp_path / "torus.gltf"
     baked.write(str(gltf), meshopt=True)
     doc = json.loads(gltf.read_text())

@@ -43,11 +43,30 @@ check "compare reports one shared extraction" 'grep -q "\"extract\"" "$dir/cmp.j
 check "compare of an empty surface warns and reports no error values" '[ $? -eq 0 ] && grep -q "outside the value range" "$dir/cmpe.err" && grep -q "\"error\": null" "$dir/cmpe.json" && awk -F, "NR>1 && \$11 != \"\" { bad = 1 } END { exit bad }" "$dir/cmpe/stats.csv"'
 # auto in the list: resolved once the volume is read, compared under its own name.
 "$isokit" compare sample:torus:56x56x30 --noise 0.05 --filters auto,central --difference auto,central --size 64x64 -o "$dir/cmpa" --json > "$dir/cmpa.json"
-check "compare resolves auto to a named filter" '[ $? -eq 0 ] && ls "$dir/cmpa"/auto_goss_*.png > /dev/null && grep -q "\"auto\": *true" "$dir/cmpa.json" && grep -q "Why auto chose" "$dir/cmpa/index.html"'
+rc=$?
+# auto's entry names a concrete filter, its image carries that name, and on this noisy torus the
+# filter it chose beats the center difference.
+auto_ok() {
+  python3 - "$dir/cmpa.json" "$dir/cmpa" << 'PY'
+import json, os, sys
+filters = json.load(open(sys.argv[1]))["filters"]
+auto = [f for f in filters if f["auto"]]
+central = [f for f in filters if f["name"] == "central" and not f["auto"]]
+assert len(auto) == 1 and len(central) == 1, "one auto and one central entry"
+a = auto[0]
+assert a["name"] not in ("", "auto"), a["name"]
+assert a["image"].startswith("auto_" + a["name"].split(":")[0]), (a["image"], a["name"])
+assert os.path.exists(os.path.join(sys.argv[2], a["image"])), a["image"]
+assert a["error"]["mean"] < central[0]["error"]["mean"], (a["error"], central[0]["error"])
+PY
+}
+check "compare resolves auto to a named filter that beats central here" '[ $rc -eq 0 ] && auto_ok && grep -q "Why auto chose" "$dir/cmpa/index.html"'
 "$isokit" compare sample:torus:56x56x30 --filters auto,auto -o "$dir/cmpb" 2> /dev/null
 check "auto listed twice is a usage error" '[ $? -eq 2 ]'
 "$isokit" render sample:torus:56x56x30 --noise 0.05 -g auto --size 64x64 -o "$dir/auto.png" --json > "$dir/auto.json" 2> "$dir/auto.err"
-check "render --gradient auto names the chosen filter" '[ $? -eq 0 ] && grep -q "\"filter\": *\"goss" "$dir/auto.json" && grep -q "auto chose" "$dir/auto.err"'
+rc=$?
+chosen=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["filter"])' "$dir/auto.json" 2> /dev/null)
+check "render --gradient auto names the chosen filter, the one compare chose" '[ $rc -eq 0 ] && [ -n "$chosen" ] && [ "$chosen" != auto ] && grep -q "auto chose $chosen" "$dir/auto.err" && python3 -c "import json, sys; assert [f[\"name\"] for f in json.load(open(sys.argv[1]))[\"filters\"] if f[\"auto\"]] == [sys.argv[2]]" "$dir/cmpa.json" "$chosen"'
 "$isokit" compare sample:torus:64x64x32 --filters central,nonsense -o "$dir/cmp2" 2> "$dir/bad.err"
 check "an unknown filter is a usage error" '[ $? -eq 2 ] && grep -q nonsense "$dir/bad.err"'
 

@@ -51,4 +51,17 @@ std::vector<Figure> bake_figures(const BakeResult& r) {
     return f;
 }
 
+std::vector<std::pair<std::string, double>> bake_file_figures(const BakeResult& r, const std::string& suffix) {
+    std::vector<std::pair<std::string, double>> f = {{"fine_triangles" + suffix, double(r.fine_triangles)},
+                                                     {"faces" + suffix, double(r.atlas.mesh.triangle_count())},
+                                                     {"texture_size" + suffix, double(r.atlas.texture_size)}};
+    if (r.error.samples) {
+        f.push_back({"bake_error_mean" + suffix, r.error.error.mean});
+        f.push_back({"bake_error_p95" + suffix, r.error.error.p95});
+        f.push_back({"bake_error_without_map_mean" + suffix, r.error.error_without_map.mean});
+        f.push_back({"bake_error_without_map_p95" + suffix, r.error.error_without_map.p95});
+    }
+    return f;
+}
+
 }  // namespace isokit
