@@ -57,21 +57,25 @@ struct EdgeCornerTable {
 constexpr EdgeCornerTable kEdgeCorners{};
 
 // Sizes an output array. First-touch page faults are a large share of the run time on virtual
-// machines (about 10 us per 4 KiB page here, far more under load), so the array lives on huge
-// pages, and all workers fault its pages in (one byte a page) before the value-initialising
-// resize, which then only writes. Touching the reserved bytes early is fine: no object lives there.
-// glibc serves a large block from a mapping of its own, the data 16 bytes after its start, and
-// Linux places an anonymous mapping whose length is a multiple of 2 MiB on a 2 MiB boundary: so
-// the capacity is chosen to make the mapping such a multiple (the spare end is never touched).
-// Where that does not hold (other allocators, kernels), the advice covers the huge pages inside
-// the block, as it always did.
+// machines (about 10 us per 4 KiB page here, far more under load: each is a trap to the host), so
+// the array lives on huge pages, and the kernel populates its pages in one call
+// (MADV_POPULATE_WRITE) before the value-initialising resize, which then only writes. Pages left
+// at 4 KiB still trap on their first write, but populated they cost about half (2.65 MB on 4 KiB
+// pages: 4.6 ms against 9.4 ms, measured). Where the kernel lacks the call (Linux < 5.14), all
+// workers fault the pages in, one byte a page. Populating the reserved bytes early is fine: no
+// object lives there. glibc serves a large block from a mapping of its own, the data 16 bytes
+// after its start, and Linux places an anonymous mapping whose length is a multiple of 2 MiB on a
+// 2 MiB boundary: so the capacity is chosen to make the mapping such a multiple (the spare end is
+// never touched). Where that does not hold (other allocators, kernels), the advice covers the huge
+// pages inside the block, as it always did.
 template <class V>
 void allocate(V& v, std::size_t n) {
     using T = typename V::value_type;
     const std::size_t bytes = n * sizeof(T);
 #ifdef __linux__
-    constexpr std::size_t kHuge = std::size_t(2) << 20, kHeader = 16;
-    constexpr int kMadvCollapse = 25;      // Linux >= 6.1 (MADV_COLLAPSE; older kernels refuse it)
+    constexpr std::size_t kHuge = std::size_t(2) << 20, kHeader = 16, kPage = 4096;
+    constexpr int kMadvCollapse = 25;        // Linux >= 6.1 (MADV_COLLAPSE; older kernels refuse it)
+    constexpr int kMadvPopulateWrite = 23;   // Linux >= 5.14
     const bool huge = bytes >= kHuge / 2;  // worth a huge page (at most 1 MiB spare)
     if (huge) v.reserve((((bytes + 2 * kHeader + kHuge - 1) & ~(kHuge - 1)) - 2 * kHeader) / sizeof(T));
     else v.reserve(n);
@@ -86,21 +90,23 @@ void allocate(V& v, std::size_t n) {
     if (data + bytes - end >= kHuge / 2) end += kHuge;
     end = std::min(end, limit);
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
-    // malloc wrote the block's header before the advice, so the first 2 MiB would fault page by
-    // page. For arrays of a few huge pages, collapsing it into a huge page now costs less than
-    // those 512 faults (torus output: allocation 96 -> 17 ms under load); for larger ones it
-    // measured slower than the faults (ML 512^3: 0.14-0.25 s -> 0.55-0.77 s), so they keep them.
+    // malloc wrote the block's header before the advice, so the first 2 MiB would be populated
+    // with 4 KiB pages. For arrays of a few huge pages, collapsing it into a huge page costs less.
     if (whole && bytes <= 4 * kHuge) madvise(reinterpret_cast<void*>(begin), kHuge, kMadvCollapse);
+    const std::uintptr_t first = data & ~(kPage - 1), last = (data + bytes + kPage - 1) & ~(kPage - 1);
+    const bool populated = bytes >= kPage && madvise(reinterpret_cast<void*>(first), last - first,
+                                                     kMadvPopulateWrite) == 0;
 #else
     v.reserve(n);
+    const bool populated = false;
 #endif
     constexpr std::size_t kChunk = std::size_t(1) << 20;
-    if (bytes >= 2 * kChunk) {
+    if (!populated && bytes >= 2 * kChunk) {
         auto* raw = reinterpret_cast<unsigned char*>(v.data());
-        constexpr std::size_t kPage = 4096;
+        constexpr std::size_t kStep = 4096;
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (bytes + kChunk - 1) / kChunk, 1), [&](const auto& r) {
             for (std::size_t c = r.begin(); c != r.end(); ++c)
-                for (std::size_t b = c * kChunk; b < std::min(bytes, (c + 1) * kChunk); b += kPage) raw[b] = 0;
+                for (std::size_t b = c * kChunk; b < std::min(bytes, (c + 1) * kChunk); b += kStep) raw[b] = 0;
         });
     }
     v.resize(n);
