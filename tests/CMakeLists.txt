@@ -58,8 +58,9 @@ isokit_test(surface
   test_world_frame.cpp
   LIBS isokit::surface isokit::samples isokit::export isokit_case_table_derivation)
 isokit_test(stream
+  test_plane_source.cpp
   test_slab_engine.cpp
-  LIBS isokit::surface isokit::samples)
+  LIBS isokit::surface isokit::samples isokit::stream)
 isokit_test(export
   test_corruption.cpp
   test_failures.cpp

@@ -70,6 +70,8 @@ PlaneSource::PlaneSource(const std::string& path, const std::optional<RawOptions
     }
     fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) throw Error(layout_.where + ": cannot open: " + errno_text());
+    if (layout_.endian == io::native_endian() && layout_.offset % type_size(geometry_.type()) == 0)
+        mapper_ = std::make_unique<io::InputFile>(file, layout_.where);
     // Each pass reads the file once from front to back.
     (void)::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
     drop_behind_ = geometry_.voxel_count() * type_size(geometry_.type()) > physical_memory_bytes() / 2;
@@ -92,12 +94,21 @@ void PlaneSource::read_planes(std::size_t first, std::size_t count, void* out) {
                         std::to_string(first + count - 1) + " (was it truncated after isokit started?)");
         done += std::size_t(r);
     }
-    // A file that cannot stay cached until the next pass: drop the planes behind from the page
-    // cache, so that it does not push everything else out. A smaller one stays for the emit pass.
-    if (drop_behind_) (void)::posix_fadvise(fd_, at, off_t(bytes), POSIX_FADV_DONTNEED);
-    (void)::posix_fadvise(fd_, at + off_t(bytes), off_t(bytes), POSIX_FADV_WILLNEED);
+    advise_after(first, count, {first, first + count});
     io::to_native(out, count * geometry_.dims[0] * geometry_.dims[1], type_size(geometry_.type()), layout_.endian);
     bytes_read_ += bytes;
+}
+
+// After planes [first, first + count) came in: read-ahead for as many planes after them, and, for a
+// file that cannot stay cached until the next pass, the planes `behind` (no longer held) dropped
+// from the page cache so that it does not push everything else out. A smaller file stays cached
+// for the emit pass.
+void PlaneSource::advise_after(std::size_t first, std::size_t count, ZRange behind) {
+    const std::size_t pb = plane_bytes();
+    if (drop_behind_ && behind.size() > 0)
+        (void)::posix_fadvise(fd_, off_t(layout_.offset + behind.begin * pb), off_t(behind.size() * pb),
+                              POSIX_FADV_DONTNEED);
+    (void)::posix_fadvise(fd_, off_t(layout_.offset + (first + count) * pb), off_t(count * pb), POSIX_FADV_WILLNEED);
 }
 
 Volume PlaneSource::read(ZRange planes, Volume previous, ZRange held) {
@@ -108,6 +119,24 @@ Volume PlaneSource::read(ZRange planes, Volume previous, ZRange held) {
     Volume out = geometry_;
     out.dims[2] = planes.size();
     const std::size_t pb = plane_bytes();
+    if (mapper_) {
+        previous = Volume{};  // unmapped before the next planes come in
+        if (std::shared_ptr<const void> mapped =
+                mapper_->map(layout_.offset + std::uint64_t(planes.begin) * pb, planes.size() * pb)) {
+            // Planes this slab shares with the one before were counted when they first came in.
+            const std::size_t overlap =
+                held.size() > 0 && held.begin <= planes.begin && held.end > planes.begin
+                    ? std::min(held.end, planes.end) - planes.begin
+                    : 0;
+            const ZRange behind{held.begin, std::min(held.end, planes.begin)};
+            advise_after(planes.begin, planes.size(), held.size() > 0 && behind.end > behind.begin ? behind : ZRange{});
+            bytes_read_ += (planes.size() - overlap) * pb;
+            Volume view = external_volume(geometry_.type(), mapped.get(), out.dims, mapped, geometry_.source);
+            out.voxels = std::move(view.voxels);
+            out.external = std::move(view.external);
+            return out;
+        }
+    }
     std::size_t reuse_from = planes.end, reuse_to = planes.end;  // planes taken from `previous`
     // A buffer too small for the new planes is not grown: growing holds the old and the new buffer
     // at once (twice the planes at the peak); reading its few overlapping planes again costs less.
