@@ -270,7 +270,9 @@ StoredRange<T> parallel_stored_range(const VolumeView<T>& view) {
 
 }  // namespace
 
-void check_finite(const Volume& v, std::string_view what) { (void)value_range(v, what); }
+void check_finite(const Volume& v, std::string_view what) {
+    if (v.type() == VoxelType::f32 || v.type() == VoxelType::f64) (void)value_range(v, what);
+}
 
 std::array<double, 2> value_range(const Volume& v, std::string_view what) {
     return visit(v, [&](auto view) {

@@ -84,8 +84,9 @@ StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& fil
     // Count pass; a slab whose output would not fit is halved (and its halves counted) until it does.
     Timer timer;
     std::vector<CountedSlab> slabs;
+    // One sweep for both passes: when the volume is one slab, the emit pass finds its planes held.
+    Sweep sweep(source, shape.radius);
     {
-        Sweep sweep(source, shape.radius);
         auto count = [&](ZRange r) {
             const Volume& planes = sweep.planes_for(r);
             // In core the whole volume is checked before extracting; here each slab as it comes.
@@ -129,7 +130,6 @@ StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& fil
     // Emit pass, every slab at the place the scan gave it.
     timer.reset();
     sink.begin(st.vertices, st.triangles);
-    Sweep sweep(source, shape.radius);
     MarchingCubesOptions mc;
     mc.threads = options.threads;
     mc.frame = options.frame;

@@ -750,13 +750,19 @@ TriangleMesh marching_cubes_slab(const GradientField& field, double iso, ZRange 
         run_slab(planes, field.first_plane(), iso, region, fields, options.threads, [&](auto& ex, int workers) {
             MultiNormalMesh m = ex.run(workers, st);
             // Keep the owned vertices and triangles; rows around them were placed for the seams only.
+            // They are moved to the front of the arrays in place: a copy into new arrays would fault
+            // fresh pages and hold the mesh twice.
             const std::uint64_t v0 = ex.owned_first_vertex(), t0 = ex.owned_first_triangle();
-            mesh.positions.assign(m.positions.begin() + std::ptrdiff_t(v0),
-                                  m.positions.begin() + std::ptrdiff_t(v0 + st.vertices));
-            mesh.normals.assign(m.normals[0].begin() + std::ptrdiff_t(v0),
-                                m.normals[0].begin() + std::ptrdiff_t(v0 + st.vertices));
-            mesh.indices.assign(m.indices.begin() + std::ptrdiff_t(3 * t0), m.indices.end());
-            for (std::uint32_t& i : mesh.indices) i -= std::uint32_t(v0);
+            auto keep = [](auto& v, std::uint64_t first, std::uint64_t count) {
+                if (first > 0) std::copy(v.begin() + std::ptrdiff_t(first), v.begin() + std::ptrdiff_t(first + count), v.begin());
+                v.resize(count);
+            };
+            keep(m.positions, v0, st.vertices);
+            keep(m.normals[0], v0, st.vertices);
+            keep(m.indices, 3 * t0, m.indices.size() - 3 * t0);
+            if (v0 > 0)
+                for (std::uint32_t& i : m.indices) i -= std::uint32_t(v0);
+            mesh = TriangleMesh{std::move(m.positions), std::move(m.normals[0]), std::move(m.indices)};
         });
     }
     if (options.frame == Frame::world) to_world(planes, mesh.positions, std::span(&mesh.normals, 1), mesh.indices);
