@@ -33,12 +33,12 @@ void run_merge(const MergeOptions& o) {
     const double iso = params.metadata.iso.value_or(0.0);
     progress.stage("merging " + std::to_string(plan.files.size()) + " parts into " + o.output.output);
     if (exp.format == ExportFormat::ply && !exp.ascii) {
-        PlySink sink(o.output.output, exp);
+        PlySink sink(o.output.output, exp, params.points());
         merge_parts(plan, sink);
     } else {
         MeshSink sink;
         merge_parts(plan, sink);
-        write_whole_surface(o.output.output, sink.mesh, exp, params.root, params.color, iso);
+        write_whole_output(o.output.output, std::move(sink.mesh), exp, params, iso);
     }
     progress.finish();
     std::error_code ec;
@@ -46,7 +46,7 @@ void run_merge(const MergeOptions& o) {
     if (o.report.json) {
         nlohmann::json j;
         j["parts"] = plan.files.size();
-        j["vertices"] = plan.vertices;
+        j[params.points() ? "points" : "vertices"] = plan.vertices;
         j["triangles"] = plan.triangles;
         j["output"] = o.output.output;
         j["peak_bytes"] = peak_resident_bytes();
@@ -56,8 +56,11 @@ void run_merge(const MergeOptions& o) {
         return;
     }
     print_field("output", o.output.output + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
-    print_field("surface", std::to_string(plan.vertices) + " vertices, " + std::to_string(plan.triangles) +
-                               " triangles from " + std::to_string(plan.files.size()) + " parts");
+    if (params.points())
+        print_field("points", std::to_string(plan.vertices) + " from " + std::to_string(plan.files.size()) + " parts");
+    else
+        print_field("surface", std::to_string(plan.vertices) + " vertices, " + std::to_string(plan.triangles) +
+                                   " triangles from " + std::to_string(plan.files.size()) + " parts");
 }
 
 }  // namespace

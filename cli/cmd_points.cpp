@@ -14,6 +14,7 @@
 #include "progress.hpp"
 #include "report.hpp"
 #include "scene_options.hpp"
+#include "stream_cli.hpp"
 
 namespace isokit::cli {
 
@@ -31,9 +32,18 @@ struct PointsOptions {
     bool project = false;
     int threads = 0;
     Frame frame = Frame::world;
+    StreamCliOptions stream;  // --stream, --block, --parts, --mpi
 };
 
 void run_points(const PointsOptions& o) {
+    SceneOptions scene = o.scene;
+    if (o.iso) scene.isos = {*o.iso};
+    const DecimateCliOptions no_decimation;
+    const PointsRequest density{o.spacing, o.image_size, o.project};
+    const StreamExtractRequest streaming{o.volume, o.gradient, o.output,  o.report, scene,
+                                         no_decimation, o.stream, o.threads, o.frame, &density};
+    if (wants_streaming(streaming)) return run_stream_extract(streaming);
+    if (o.output.output.empty()) throw CLI::ValidationError("-o", "is required");
     check_extraction_usage(o.iso, o.volume, o.gradient);
     check_frame_options(o.scene);
     ExportOptions exp = resolve_export(o.output, true, o.report.json);
@@ -104,6 +114,8 @@ void register_points(CLI::App& app) {
     add_threads_option(*cmd, o->threads);
     add_frame_option(*cmd, o->frame);
     add_output_options(*cmd, o->report);
+    add_stream_options(*cmd, o->stream);
+    cmd->get_option("-o")->required(false);  // --block writes into --parts instead
     cmd->callback([o] { run_points(*o); });
 }
 

@@ -1,6 +1,6 @@
 // extract --mpi: this process is one rank of `mpirun -np N isokit extract VOLUME --mpi -o OUT`.
-// Maps the options to mpi_marching_cubes_ply (binary PLY, written by every rank) or
-// mpi_marching_cubes_gather (other formats, written by rank 0); rank 0 reports. A failure is reported once, by the
+// Maps the options to mpi_extract_ply (binary PLY, written by every rank) or
+// mpi_extract_gather (other formats, written by rank 0); rank 0 reports. A failure is reported once, by the
 // rank that met it (prefixed "rank R of N"); the others exit 1 quietly.
 #include <mpi.h>
 
@@ -59,20 +59,21 @@ void run_mpi_extract(const StreamExtractRequest& r) {
     }
 
     MpiStats st;
-    progress.stage("marching cubes on " + std::to_string(mpi.size) + " ranks, " + s.chosen.filter.name);
+    progress.stage(std::string(s.job.points ? "dividing" : "marching") + " cubes on " + std::to_string(mpi.size) +
+                   " ranks, " + s.chosen.filter.name);
     const std::string& path = r.output.output;
     try {
         if (s.exp.format == ExportFormat::ply && !s.exp.ascii) {
-            st = mpi_marching_cubes_ply(MPI_COMM_WORLD, *s.source, s.chosen.filter, s.iso, path, s.exp, s.options);
+            st = mpi_extract_ply(MPI_COMM_WORLD, *s.source, s.job, path, s.exp, s.options);
         } else {
             // glTF/GLB, Draco, meshopt, OBJ, ASCII PLY: the whole mesh, gathered on rank 0.
             TriangleMesh mesh;
-            st = mpi_marching_cubes_gather(MPI_COMM_WORLD, *s.source, s.chosen.filter, s.iso, mesh, s.options);
+            st = mpi_extract_gather(MPI_COMM_WORLD, *s.source, s.job, mesh, s.options);
             std::exception_ptr unwritten;
             if (mpi.rank == 0) {
                 progress.stage("writing " + path);
                 try {
-                    write_whole_surface(path, mesh, s.exp, s.params.root, s.params.color, s.iso);
+                    write_whole_output(path, std::move(mesh), s.exp, s.params, s.iso);
                 } catch (...) {
                     unwritten = std::current_exception();
                 }

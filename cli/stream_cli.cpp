@@ -1,5 +1,6 @@
 #include "stream_cli.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "auto_gradient.hpp"
@@ -9,6 +10,7 @@
 #include "isokit/samples/sample.hpp"
 #include "isokit/stream/part_file.hpp"
 #include "isokit/stream/stream_extract.hpp"
+#include "isokit/surface/dividing_cubes.hpp"
 #include "progress.hpp"
 #include "report.hpp"
 
@@ -74,14 +76,21 @@ std::string frame_name(Frame f) { return f == Frame::world ? "world" : "index"; 
 
 }  // namespace
 
-void write_whole_surface(const std::string& path, const TriangleMesh& mesh, const ExportOptions& exp,
-                         const std::array<double, 16>& root, const std::array<float, 4>& color, double iso) {
+void write_whole_output(const std::string& path, TriangleMesh&& mesh, const ExportOptions& exp,
+                        const PartParams& params, double iso) {
     const ExportFormat format = export_format_for(path, exp.format);
-    if (format == ExportFormat::gltf || format == ExportFormat::glb) {
+    const bool gltf = format == ExportFormat::gltf || format == ExportFormat::glb;
+    if (params.points()) {
+        PointCloud cloud{std::move(mesh.positions), std::move(mesh.normals),
+                         params.identity.at("points").at("spacing").get<double>()};
+        ExportOptions e = exp;
+        if (gltf) e.placement = params.root;
+        write_points(path, cloud, e);
+    } else if (gltf) {
         Scene scene;
-        scene.root = root;
+        scene.root = params.root;
         scene.meshes.push_back(
-            {"iso " + format_number(iso), &mesh, nullptr, nullptr, surface_material(mesh, color), iso});
+            {"iso " + format_number(iso), &mesh, nullptr, nullptr, surface_material(mesh, params.color), iso});
         write_scene(path, scene, exp);
     } else {
         ExportOptions one = exp;
@@ -160,10 +169,11 @@ PartParams parse_params(const std::string& text, const std::string& where) {
 
 StreamSetup prepare_stream(const StreamExtractRequest& r, Progress& progress) {
     const bool block_mode = !r.stream.block.empty();
-    StreamSetup s{block_mode ? ExportOptions{} : resolve_export(r.output, false, r.report.json),
+    StreamSetup s{block_mode ? ExportOptions{} : resolve_export(r.output, r.points != nullptr, r.report.json),
                   {resolve_filter(r.gradient), build_filter(r.gradient)},
                   r.scene.isos[0],
                   nullptr,
+                  {},
                   {},
                   {}};
     progress.stage("reading the header of " + r.volume.spec);
@@ -187,6 +197,19 @@ StreamSetup prepare_stream(const StreamExtractRequest& r, Progress& progress) {
                          {"frame", frame_name(r.frame)},
                          {"scale", g.scale},
                          {"offset", g.offset}};
+    s.job.filter = s.chosen.filter;
+    s.job.iso = s.iso;
+    if (r.points) {
+        DividingCubesOptions dc;
+        dc.spacing = r.points->spacing;
+        dc.image_size = r.points->image_size;
+        s.job.points = true;
+        s.job.subdivisions = dividing_cubes_subdivisions(g, dc);  // of the whole volume's geometry
+        s.job.project = r.points->project;
+        const double spacing = std::max({g.spacing[0], g.spacing[1], g.spacing[2]}) / s.job.subdivisions;
+        s.params.identity["points"] = {
+            {"subdivisions", s.job.subdivisions}, {"project", s.job.project}, {"spacing", spacing}};
+    }
     s.options.max_bytes = r.volume.max_memory;
     s.options.threads = r.threads;
     s.options.frame = r.frame;
@@ -198,7 +221,13 @@ nlohmann::json stream_json(const StreamExtractRequest& r, const StreamSetup& s, 
     std::error_code ec;
     const auto bytes = std::filesystem::file_size(written, ec);
     nlohmann::json j;
-    j["vertices"] = st.vertices;
+    if (s.job.points) {  // the keys of the in-core `points --json`
+        j["points"] = st.vertices;
+        j["spacing"] = s.params.identity["points"]["spacing"];
+        j["subdivisions"] = s.job.subdivisions;
+    } else {
+        j["vertices"] = st.vertices;
+    }
     j["triangles"] = st.triangles;
     j["seconds"] = st.count_seconds + st.emit_seconds;
     j["output"] = written;
@@ -223,8 +252,12 @@ void print_stream_fields(const StreamSetup& s, const StreamStats& st, const std:
     std::error_code ec;
     const auto bytes = std::filesystem::file_size(written, ec);
     print_field(label, written + (ec ? "" : " (" + format_bytes(static_cast<double>(bytes)) + ")"));
-    print_field("surface", std::to_string(st.vertices) + " vertices, " + std::to_string(st.triangles) +
-                               " triangles at iso " + format_number(s.iso));
+    if (s.job.points)
+        print_field("points", std::to_string(st.vertices) + " at iso " + format_number(s.iso) + " (" +
+                                  std::to_string(s.job.subdivisions) + " subdivisions per cell edge)");
+    else
+        print_field("surface", std::to_string(st.vertices) + " vertices, " + std::to_string(st.triangles) +
+                                   " triangles at iso " + format_number(s.iso));
     print_field("filter", s.chosen.filter.name);
     print_field("mode", mode + ", " + std::to_string(st.slabs) + " slabs, peak memory " +
                             format_bytes(static_cast<double>(peak)));
@@ -244,8 +277,9 @@ void run_stream_extract(const StreamExtractRequest& r) {
     StreamOptions& so = s.options;
     std::string written;
     StreamStats st;
-    progress.stage(block_mode ? "block " + r.stream.block + ", " + s.chosen.filter.name
-                              : "streaming marching cubes, " + s.chosen.filter.name);
+    const std::string method = s.job.points ? "dividing cubes" : "marching cubes";
+    progress.stage(block_mode ? "block " + r.stream.block + ", " + method + ", " + s.chosen.filter.name
+                              : "streaming " + method + ", " + s.chosen.filter.name);
     if (block_mode) {
         so.cells = block_ranges(g.dims[2], block.count)[block.index];
         std::error_code ec;
@@ -257,17 +291,17 @@ void run_stream_extract(const StreamExtractRequest& r) {
         h.cells = so.cells;
         h.params = params_text(s.params);
         PartSink sink(written, h);
-        st = stream_marching_cubes(*s.source, s.chosen.filter, s.iso, sink, so);
+        st = stream_extract(*s.source, s.job, sink, so);
     } else {
         written = r.output.output;
         if (s.exp.format == ExportFormat::ply && !s.exp.ascii) {
-            PlySink sink(written, s.exp);
-            st = stream_marching_cubes(*s.source, s.chosen.filter, s.iso, sink, so);
+            PlySink sink(written, s.exp, s.job.points);
+            st = stream_extract(*s.source, s.job, sink, so);
         } else {
             MeshSink sink;
-            st = stream_marching_cubes(*s.source, s.chosen.filter, s.iso, sink, so);
+            st = stream_extract(*s.source, s.job, sink, so);
             progress.stage("writing " + written);
-            write_whole_surface(written, sink.mesh, s.exp, s.params.root, s.params.color, s.iso);
+            write_whole_output(written, std::move(sink.mesh), s.exp, s.params, s.iso);
         }
     }
     progress.finish();

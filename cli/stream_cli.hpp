@@ -32,7 +32,14 @@ struct StreamCliOptions {
 
 void add_stream_options(CLI::App& cmd, StreamCliOptions& o);
 
-// Everything `extract` takes, for the streaming path.
+// What `points` adds: the density and --project of dividing cubes.
+struct PointsRequest {
+    double spacing = 0;
+    int image_size = 0;
+    bool project = false;
+};
+
+// Everything `extract` (or `points`, with `points` set) takes, for the streaming path.
 struct StreamExtractRequest {
     const VolumeOptions& volume;
     const GradientOptions& gradient;
@@ -43,6 +50,7 @@ struct StreamExtractRequest {
     const StreamCliOptions& stream;
     int threads = 0;
     Frame frame = Frame::world;
+    const PointsRequest* points = nullptr;  // set: dividing cubes instead of marching cubes
 };
 
 // True when extract runs out of core: --stream or --block given, or a volume file whose voxels
@@ -58,20 +66,23 @@ void run_stream_extract(const StreamExtractRequest& r);
 // usage checks.
 void run_mpi_extract(const StreamExtractRequest& r);
 
-// Writes one surface held whole as the in-core extract does: glTF/GLB as a one-mesh scene (root,
-// colour, named "iso V"), other formats with write_mesh.
-void write_whole_surface(const std::string& path, const TriangleMesh& mesh, const ExportOptions& exp,
-                         const std::array<double, 16>& root, const std::array<float, 4>& color, double iso);
-
 // What a part carries so that merge writes the bytes one run would: export metadata, the glTF
-// root and colour, and the identity of the extraction (volume dims, type, iso, filter, frame).
+// root and colour, and the identity of the extraction (volume dims, type, iso, filter, frame; for
+// points also "points": subdivisions, project and the point spacing).
 struct PartParams {
     ExportMetadata metadata;
     std::string generator;
     std::array<double, 16> root{};
     std::array<float, 4> color{};
     nlohmann::ordered_json identity;
+    bool points() const { return identity.contains("points"); }
 };
+
+// Writes one output held whole as the in-core command does. A surface: glTF/GLB as a one-mesh
+// scene (root, colour, named "iso V"), other formats with write_mesh. Points (params.points()):
+// write_points, glTF/GLB placed under the root.
+void write_whole_output(const std::string& path, TriangleMesh&& mesh, const ExportOptions& exp,
+                        const PartParams& params, double iso);
 std::string params_text(const PartParams& p);
 PartParams parse_params(const std::string& text, const std::string& where);
 
@@ -84,6 +95,7 @@ struct StreamSetup {
     std::unique_ptr<PlaneSource> source;
     PartParams params;
     StreamOptions options;
+    StreamJob job;  // the filter, iso and (for points) the density
 };
 StreamSetup prepare_stream(const StreamExtractRequest& r, Progress& progress);
 

@@ -241,3 +241,27 @@ else()
     LABELS mpi TIMEOUT 60)
 endif()
 # --- end mpi ---
+
+# --- points: dividing cubes streamed, in blocks and under mpirun give the in-core bytes ---
+# points_identity.sh on the stream fixtures: a denser set (--spacing) with central differences,
+# Newton-projected points with a 65-tap filter on the f32 raw volume, and the gzip u8 volume's
+# many crossed cells with --image-size; the first two also under mpirun -np 1..4 (ISOKIT_MPI).
+set(_points_mpi "")
+if(ISOKIT_MPI)
+  set(_points_mpi ${MPIEXEC_EXECUTABLE})
+endif()
+add_test(NAME "points: blobs central --spacing 0.6" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/stream/points_identity.sh
+  $<TARGET_FILE:isokit> ${ISOKIT_STREAM_DIR} blobs central 60M 400M ${_points_mpi} -- --spacing 0.6)
+add_test(NAME "points: waves goss:4:65 --project" COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/stream/points_identity.sh
+  $<TARGET_FILE:isokit> ${ISOKIT_STREAM_DIR} waves goss:4:65 40M 400M ${_points_mpi} -- --project)
+add_test(NAME "points: grains goss:4:65 --image-size 120" COMMAND sh
+  ${CMAKE_CURRENT_SOURCE_DIR}/stream/points_identity.sh
+  $<TARGET_FILE:isokit> ${ISOKIT_STREAM_DIR} grains goss:4:65 48M 400M -- --image-size 120)
+set_tests_properties("points: blobs central --spacing 0.6" "points: waves goss:4:65 --project"
+  "points: grains goss:4:65 --image-size 120" PROPERTIES FIXTURES_REQUIRED isokit_stream_volumes
+  LABELS stream TIMEOUT 1200)
+if(ISOKIT_MPI)
+  set_tests_properties("points: blobs central --spacing 0.6" "points: waves goss:4:65 --project"
+    PROPERTIES ENVIRONMENT "${ISOKIT_MPI_ENV}")
+endif()
+# --- end points ---

@@ -109,7 +109,7 @@ TEST_CASE("plane source: streamed from a mapped, a misaligned and a big-endian f
         const std::string path = write_raw(v, "isokit-ps-stream.raw", header, endian);
         PlaneSource source(path, raw_of(v, header, endian));
         MeshSink sink;
-        const StreamStats st = stream_marching_cubes(source, filter, 2000, sink);
+        const StreamStats st = stream_extract(source, StreamJob{filter, 2000}, sink);
         INFO("header " << header << (endian == Endian::big ? " big-endian" : " little-endian") << ", " << st.slabs
                        << " slabs");
         CHECK(sink.mesh.positions == ref.positions);

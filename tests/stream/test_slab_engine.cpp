@@ -11,6 +11,7 @@
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/samples/sample.hpp"
 #include "isokit/surface/marching_cubes.hpp"
+#include "isokit/surface/dividing_cubes_slab.hpp"
 #include "isokit/surface/marching_cubes_slab.hpp"
 
 using namespace isokit;
@@ -115,4 +116,45 @@ TEST_CASE("slabs: the planes a slab reads follow the filter's reach", "[stream]"
     CHECK_THROWS_WITH(marching_cubes_slab_count(planes_of(v, {3, 6}), 3, 10, 1, {2, 5}),
                       Catch::Contains("needs planes 1..6"));
     CHECK_THROWS_WITH(marching_cubes_slab_count(v, 0, 10, 1, {5, 10}), Catch::Contains("does not fit"));
+}
+
+TEST_CASE("point slabs: any split of the cell layers gives dividing_cubes' points bit for bit", "[stream]") {
+    SampleSpec spec;
+    spec.kind = SampleKind::torus;
+    spec.dims = {53, 57, 31};
+    spec.noise = 0.05;
+    const Sample s = make_sample(spec);
+    const Volume& v = s.volume;
+    const double iso = s.iso;
+    for (const char* name : {"central", "goss:4:9"}) {
+        const GradientFilter filter = make_filter(parse_filter(name));
+        DividingCubesOptions o;
+        o.spacing = 0.4 * v.spacing[0];
+        o.project = true;
+        const int n = dividing_cubes_subdivisions(v, o);
+        REQUIRE(n >= 2);
+        const PointCloud ref = dividing_cubes(v, iso, GradientField(v, filter), o);
+        REQUIRE(ref.size() > 1000);
+        for (std::size_t per : {std::size_t(1), std::size_t(3), std::size_t(8), std::size_t(11), v.dims[2]}) {
+            for (int threads : {1, 2}) {
+                INFO(name << ", slabs of " << per << " cell layers, " << threads << " threads");
+                o.threads = threads;
+                PointCloud all;
+                std::uint64_t counted = 0;
+                for (const ZRange& cells : split(v.dims[2], per)) {
+                    const ZRange need = slab_planes(cells, v.dims[2], filter.radius());
+                    const Volume planes = planes_of(v, need);
+                    counted += dividing_cubes_slab_count(planes, need.begin, v.dims[2], iso, cells, n, threads).points;
+                    const GradientField field(planes, filter, need.begin, v.dims[2]);
+                    const PointCloud part = dividing_cubes_slab(field, iso, cells, n, o);
+                    all.positions.insert(all.positions.end(), part.positions.begin(), part.positions.end());
+                    all.normals.insert(all.normals.end(), part.normals.begin(), part.normals.end());
+                    CHECK(part.spacing == ref.spacing);
+                }
+                CHECK(counted == ref.size());
+                CHECK(same_bytes(all.positions, ref.positions));
+                CHECK(same_bytes(all.normals, ref.normals));
+            }
+        }
+    }
 }

@@ -79,21 +79,20 @@ void receive_bytes(void* data, std::size_t bytes, int from, MPI_Comm comm) {
 
 }  // namespace
 
-MpiStats mpi_marching_cubes_ply(MPI_Comm comm, PlaneSource& source, const GradientFilter& filter, double iso,
-                                const std::string& path, const ExportOptions& options, StreamOptions stream,
-                                const MpiOptions& mpi) {
+MpiStats mpi_extract_ply(MPI_Comm comm, PlaneSource& source, const StreamJob& job, const std::string& path,
+                         const ExportOptions& options, StreamOptions stream, const MpiOptions& mpi) {
     MpiStats out;
     const Rank r = rank_of(comm, stream);
     // The write buffers take at most an eighth of the budget; the engine gets the rest.
     const std::size_t chunk = std::min(mpi.chunk_bytes, std::max(r.budget / 16, std::size_t(1) << 20));
-    MpiPlySink sink(comm, path, options, chunk);
+    MpiPlySink sink(comm, path, options, chunk, job.points);
     try {
         assign_cells(r, source, stream, out);
         if (r.budget <= 2 * chunk)
             throw Error(source.geometry().source + ": --max-memory " + std::to_string(r.budget >> 20) +
                         "M leaves nothing beside the " + std::to_string((2 * chunk) >> 20) + "M of MPI write buffers");
         stream.max_bytes = r.budget - 2 * chunk;
-        out.local = stream_marching_cubes(source, filter, iso, sink, stream);
+        out.local = stream_extract(source, job, sink, stream);
     } catch (...) {
         sink.abandon();
         throw;
@@ -104,8 +103,8 @@ MpiStats mpi_marching_cubes_ply(MPI_Comm comm, PlaneSource& source, const Gradie
     return out;
 }
 
-MpiStats mpi_marching_cubes_gather(MPI_Comm comm, PlaneSource& source, const GradientFilter& filter, double iso,
-                                   TriangleMesh& mesh, StreamOptions stream) {
+MpiStats mpi_extract_gather(MPI_Comm comm, PlaneSource& source, const StreamJob& job, TriangleMesh& mesh,
+                            StreamOptions stream) {
     MpiStats out;
     const Rank r = rank_of(comm, stream);
     stream.max_bytes = r.budget;
@@ -113,7 +112,7 @@ MpiStats mpi_marching_cubes_gather(MPI_Comm comm, PlaneSource& source, const Gra
     std::exception_ptr failed;
     try {
         assign_cells(r, source, stream, out);
-        out.local = stream_marching_cubes(source, filter, iso, sink, stream);
+        out.local = stream_extract(source, job, sink, stream);
     } catch (...) {
         failed = std::current_exception();
     }
@@ -124,8 +123,9 @@ MpiStats mpi_marching_cubes_gather(MPI_Comm comm, PlaneSource& source, const Gra
     sum_ranks(comm, out);
     if (out.total.vertices > std::numeric_limits<std::uint32_t>::max()) {
         if (r.rank != 0) throw PeerFailure();
-        throw Error("marching cubes: the surface has " + std::to_string(out.total.vertices) +
-                    " vertices, more than 32-bit indices can address");
+        throw Error(std::string(job.points ? "dividing cubes: the output has " : "marching cubes: the surface has ") +
+                    std::to_string(out.total.vertices) + (job.points ? " points" : " vertices") +
+                    ", more than 32-bit indices can address");
     }
     // Each rank's indices shifted by the vertices of the ranks before it, then its part sent to
     // rank 0, which appends the parts in rank order.

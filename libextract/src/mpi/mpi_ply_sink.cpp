@@ -58,8 +58,8 @@ bool all_ranks_ok(MPI_Comm comm, bool ok) {
     return all == 1;
 }
 
-MpiPlySink::MpiPlySink(MPI_Comm comm, std::string path, ExportOptions options, std::size_t chunk_bytes)
-    : comm_(comm), path_(std::move(path)), options_(std::move(options)) {
+MpiPlySink::MpiPlySink(MPI_Comm comm, std::string path, ExportOptions options, std::size_t chunk_bytes, bool points)
+    : comm_(comm), path_(std::move(path)), options_(std::move(options)), points_(points) {
     MPI_Comm_rank(comm_, &rank_);
     chunk_ = std::max(kRecordLcm, std::min(chunk_bytes, kMaxChunk) / kRecordLcm * kRecordLcm);
     if (options_.ascii) throw Error(path_ + ": ASCII PLY has no fixed record offsets; --mpi writes binary PLY");
@@ -115,7 +115,8 @@ void MpiPlySink::begin(std::uint64_t vertices, std::uint64_t triangles) {
     }
     open_temporary();
 
-    const std::string header = ply_header(std::size_t(total_[0]), std::size_t(total_[1]), options_);
+    const std::string header = ply_header(
+        std::size_t(total_[0]), points_ ? std::nullopt : std::optional<std::size_t>(total_[1]), options_);
     vertices_.at = header.size() + base_[0] * kPlyVertexRecord;
     faces_.at = header.size() + total_[0] * kPlyVertexRecord + base_[1] * kPlyFaceRecord;
     const unsigned long long mine =

@@ -26,7 +26,8 @@ namespace isokit {
 
 class MpiPlySink : public SlabSink {
 public:
-    MpiPlySink(MPI_Comm comm, std::string path, ExportOptions options, std::size_t chunk_bytes);
+    // With `points`, a point cloud's PLY (no face element), as PlySink.
+    MpiPlySink(MPI_Comm comm, std::string path, ExportOptions options, std::size_t chunk_bytes, bool points = false);
     ~MpiPlySink() override;
     void begin(std::uint64_t vertices, std::uint64_t triangles) override;
     void slab(const TriangleMesh& mesh, std::uint64_t base_vertex, std::uint64_t base_triangle) override;
@@ -57,6 +58,7 @@ private:
     std::string path_, temp_;
     ExportOptions options_;
     std::size_t chunk_;
+    bool points_ = false;
     Stage stage_ = Stage::fresh;
     MPI_File file_ = MPI_FILE_NULL;
     std::uint64_t total_[2] = {0, 0}, base_[2] = {0, 0};

@@ -1,6 +1,7 @@
 // The streamed PLY: every record has a fixed size (24 bytes a vertex, 13 a face), so a slab's
 // place in the file follows from the scan of the counts before it.
 #include <algorithm>
+#include <optional>
 #include <string>
 
 #include "../export/ply.hpp"
@@ -23,7 +24,8 @@ struct PlySink::File {
     std::vector<unsigned char> buffer;
 };
 
-PlySink::PlySink(std::string path, ExportOptions options) : path_(std::move(path)), options_(std::move(options)) {
+PlySink::PlySink(std::string path, ExportOptions options, bool points)
+    : path_(std::move(path)), options_(std::move(options)), points_(points) {
     if (options_.ascii)
         throw Error(path_ +
                     ": ASCII PLY cannot be written slab by slab (its records have no fixed size); "
@@ -36,7 +38,9 @@ PlySink::~PlySink() = default;
 
 void PlySink::begin(std::uint64_t vertices, std::uint64_t triangles) {
     file_ = std::make_unique<File>(path_);
-    const std::string header = ply_header(std::size_t(vertices), std::size_t(triangles), options_);
+    if (points_ && triangles > 0) throw Error(path_ + ": a point cloud's PLY has no faces");
+    const std::string header = ply_header(std::size_t(vertices),
+                                          points_ ? std::nullopt : std::optional<std::size_t>(triangles), options_);
     file_->file.write(header);
     vertex_at_ = header.size();
     face_at_ = vertex_at_ + vertices * kVertexRecord;

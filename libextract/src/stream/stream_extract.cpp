@@ -12,15 +12,11 @@
 #include "isokit/error.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/timer.hpp"
+#include "isokit/surface/dividing_cubes_slab.hpp"
 
 namespace isokit {
 
 namespace {
-
-struct CountedSlab {
-    ZRange cells;
-    SlabCounts counts;
-};
 
 // Reads the planes of each slab in turn, keeping the overlap of consecutive slabs in memory.
 class Sweep {
@@ -49,13 +45,72 @@ private:
 
 std::string rows_text(ZRange r) { return std::to_string(r.begin) + ".." + std::to_string(r.end - 1); }
 
-}  // namespace
+// What the engine streams: marching cubes or dividing cubes, each a count and an emit per slab.
+struct SurfaceKernel {
+    static constexpr const char* kName = "marching cubes";
+    static constexpr const char* kItems = "vertices";
+    double iso;
+    const GradientFilter& filter;
+    using Counts = SlabCounts;
+    Counts count(const Volume& planes, std::size_t first, std::size_t nz, ZRange cells, int threads) const {
+        return marching_cubes_slab_count(planes, first, nz, iso, cells, threads);
+    }
+    std::size_t bytes(const SlabShape& shape, std::size_t cells, const Counts& c) const {
+        return slab_bytes(shape, cells, c.vertices, c.triangles);
+    }
+    static std::uint64_t vertices(const Counts& c) { return c.vertices; }
+    static std::uint64_t triangles(const Counts& c) { return c.triangles; }
+    static std::string holds(const Counts& c) {
+        return std::to_string(c.vertices) + " vertices and " + std::to_string(c.triangles) + " triangles";
+    }
+    TriangleMesh emit(const GradientField& field, ZRange cells, int threads, Frame frame) const {
+        MarchingCubesOptions mc;
+        mc.threads = threads;
+        mc.frame = frame;
+        return marching_cubes_slab(field, iso, cells, mc);
+    }
+};
 
-StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& filter, double iso, SlabSink& sink,
-                                  const StreamOptions& options) {
-    if (!std::isfinite(iso)) throw Error("marching cubes: iso value " + std::to_string(iso) + " is not finite");
+struct PointKernel {
+    static constexpr const char* kName = "dividing cubes";
+    static constexpr const char* kItems = "points";
+    double iso;
+    const GradientFilter& filter;
+    int subdivisions;
+    bool project;
+    using Counts = PointSlabCounts;
+    Counts count(const Volume& planes, std::size_t first, std::size_t nz, ZRange cells, int threads) const {
+        return dividing_cubes_slab_count(planes, first, nz, iso, cells, subdivisions, threads);
+    }
+    std::size_t bytes(const SlabShape& shape, std::size_t cells, const Counts& c) const {
+        return point_slab_bytes(shape, cells, c.points, c.crossed_cells);
+    }
+    static std::uint64_t vertices(const Counts& c) { return c.points; }
+    static std::uint64_t triangles(const Counts&) { return 0; }
+    static std::string holds(const Counts& c) {
+        return std::to_string(c.points) + " points of " + std::to_string(c.crossed_cells) + " crossed cells";
+    }
+    TriangleMesh emit(const GradientField& field, ZRange cells, int threads, Frame frame) const {
+        DividingCubesOptions dc;
+        dc.project = project;
+        dc.threads = threads;
+        dc.frame = frame;
+        PointCloud cloud = dividing_cubes_slab(field, iso, cells, subdivisions, dc);
+        return TriangleMesh{std::move(cloud.positions), std::move(cloud.normals), {}};
+    }
+};
+
+template <class Kernel>
+StreamStats stream_slabs(PlaneSource& source, const Kernel& kernel, SlabSink& sink, const StreamOptions& options) {
+    using Counts = typename Kernel::Counts;
+    struct CountedSlab {
+        ZRange cells;
+        Counts counts;
+    };
+    if (!std::isfinite(kernel.iso))
+        throw Error(std::string(Kernel::kName) + ": iso value " + std::to_string(kernel.iso) + " is not finite");
     if (options.threads < 0)
-        throw Error("marching cubes: option 'threads' must be >= 0 (0: all cores), got " +
+        throw Error(std::string(Kernel::kName) + ": option 'threads' must be >= 0 (0: all cores), got " +
                     std::to_string(options.threads));
     const Volume& g = source.geometry();
     const std::size_t nz = g.dims[2];
@@ -70,7 +125,7 @@ StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& fil
     SlabShape shape;
     shape.dims = g.dims;
     shape.voxel_bytes = type_size(g.type());
-    shape.radius = filter.radius();
+    shape.radius = kernel.filter.radius();
     const int cores = std::max(1, tbb::info::default_concurrency());
     shape.workers = std::min(options.threads > 0 ? options.threads : cores, cores);
     const std::size_t budget = options.max_bytes > 0 ? options.max_bytes : physical_memory_bytes();
@@ -91,7 +146,7 @@ StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& fil
             const Volume& planes = sweep.planes_for(r);
             // In core the whole volume is checked before extracting; here each slab as it comes.
             check_finite(planes, g.source + " (its k counted from plane " + std::to_string(sweep.first()) + ")");
-            return CountedSlab{r, marching_cubes_slab_count(planes, sweep.first(), nz, iso, r, options.threads)};
+            return CountedSlab{r, kernel.count(planes, sweep.first(), nz, r, options.threads)};
         };
         std::vector<CountedSlab> todo;
         for (ZRange r : split_cells(cells, per_slab)) todo.push_back(count(r));
@@ -99,16 +154,15 @@ StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& fil
         while (!todo.empty()) {
             const CountedSlab s = todo.back();
             todo.pop_back();
-            const std::size_t need = slab_bytes(shape, s.cells.size(), s.counts.vertices, s.counts.triangles);
+            const std::size_t need = kernel.bytes(shape, s.cells.size(), s.counts);
             if (need <= budget) {
                 slabs.push_back(s);
                 continue;
             }
             if (s.cells.size() == 1)
                 throw Error(g.source + ": --max-memory " + std::to_string(budget >> 20) + "M: cell row " +
-                            std::to_string(s.cells.begin) + " alone holds " + std::to_string(s.counts.vertices) +
-                            " vertices and " + std::to_string(s.counts.triangles) + " triangles and needs " +
-                            std::to_string((need >> 20) + 1) + "M");
+                            std::to_string(s.cells.begin) + " alone holds " + Kernel::holds(s.counts) +
+                            " and needs " + std::to_string((need >> 20) + 1) + "M");
             const std::size_t mid = s.cells.begin + s.cells.size() / 2;
             const CountedSlab hi = count({mid, s.cells.end});
             const CountedSlab lo = count({s.cells.begin, mid});
@@ -117,39 +171,43 @@ StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& fil
         }
     }
     for (const CountedSlab& s : slabs) {
-        st.vertices += s.counts.vertices;
-        st.triangles += s.counts.triangles;
-        st.estimate_bytes =
-            std::max(st.estimate_bytes, slab_bytes(shape, s.cells.size(), s.counts.vertices, s.counts.triangles));
+        st.vertices += Kernel::vertices(s.counts);
+        st.triangles += Kernel::triangles(s.counts);
+        st.estimate_bytes = std::max(st.estimate_bytes, kernel.bytes(shape, s.cells.size(), s.counts));
     }
     if (st.vertices > std::numeric_limits<std::uint32_t>::max())
-        throw Error("marching cubes: the surface has " + std::to_string(st.vertices) +
-                    " vertices, more than 32-bit indices can address");
+        throw Error(std::string(Kernel::kName) + ": the output has " + std::to_string(st.vertices) +
+                    " " + Kernel::kItems + ", more than 32-bit indices can address");
     st.count_seconds = timer.seconds();
 
     // Emit pass, every slab at the place the scan gave it.
     timer.reset();
     sink.begin(st.vertices, st.triangles);
-    MarchingCubesOptions mc;
-    mc.threads = options.threads;
-    mc.frame = options.frame;
     std::uint64_t base_v = 0, base_t = 0;
     for (const CountedSlab& s : slabs) {
         const Volume& planes = sweep.planes_for(s.cells);
-        const GradientField field(planes, filter, sweep.first(), nz);
-        const TriangleMesh mesh = marching_cubes_slab(field, iso, s.cells, mc);
-        if (mesh.vertex_count() != s.counts.vertices || mesh.triangle_count() != s.counts.triangles)
+        const GradientField field(planes, kernel.filter, sweep.first(), nz);
+        const TriangleMesh mesh = kernel.emit(field, s.cells, options.threads, options.frame);
+        if (mesh.vertex_count() != Kernel::vertices(s.counts) || mesh.triangle_count() != Kernel::triangles(s.counts))
             throw Error(g.source + ": cell rows " + rows_text(s.cells) +
                         " gave other counts in the second pass than in the first: did the file change?");
         sink.slab(mesh, base_v, base_t);
-        base_v += s.counts.vertices;
-        base_t += s.counts.triangles;
+        base_v += Kernel::vertices(s.counts);
+        base_t += Kernel::triangles(s.counts);
     }
     sink.finish();
     st.slabs = slabs.size();
     st.emit_seconds = timer.seconds();
     st.bytes_read = source.bytes_read();
     return st;
+}
+
+}  // namespace
+
+StreamStats stream_extract(PlaneSource& source, const StreamJob& job, SlabSink& sink, const StreamOptions& options) {
+    if (!job.points) return stream_slabs(source, SurfaceKernel{job.iso, job.filter}, sink, options);
+    if (job.subdivisions < 1) throw Error("dividing cubes: subdivisions must be >= 1");
+    return stream_slabs(source, PointKernel{job.iso, job.filter, job.subdivisions, job.project}, sink, options);
 }
 
 void MeshSink::begin(std::uint64_t vertices, std::uint64_t triangles) {

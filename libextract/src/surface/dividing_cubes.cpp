@@ -6,7 +6,8 @@
 // box: a trilinear function takes its extremes over a box at the box's corners, so a box whose 8
 // corner values lie on one side of the iso value holds no crossed subcell and is skipped whole.
 // That costs O(n^2 log n) corner evaluations per cell instead of n^3 and stores nothing beyond a
-// small fixed stack.
+// small fixed stack. The same per-layer code serves streamed slabs (dividing_cubes_slab.hpp): it
+// reads voxels through a window of planes and places points by the whole volume's indices.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -15,12 +16,14 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include "isokit/error.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/dividing_cubes.hpp"
+#include "isokit/surface/dividing_cubes_slab.hpp"
 #include "trilinear_cell.hpp"
 
 namespace isokit {
@@ -47,9 +50,12 @@ void load_cell(const VolumeView<T>& view, std::size_t i, std::size_t j, std::siz
 
 struct Geometry {
     Dims cells{0, 0, 0};
-    std::size_t slabs = 0;
-    std::size_t z_begin(std::size_t s) const { return s * kSlab; }
-    std::size_t z_end(std::size_t s) const { return std::min(cells[2], (s + 1) * kSlab); }
+    std::size_t first = 0;  // the volume's plane held as plane 0 of the voxels read (a window)
+    std::size_t z0 = 0;     // cell layers [z0, z1) are worked on, in tasks of kSlab layers
+    std::size_t z1 = 0;
+    std::size_t slabs() const { return z1 > z0 ? (z1 - z0 + kSlab - 1) / kSlab : 0; }
+    std::size_t z_begin(std::size_t s) const { return z0 + s * kSlab; }
+    std::size_t z_end(std::size_t s) const { return std::min(z1, z0 + (s + 1) * kSlab); }
 };
 
 template <class T>
@@ -59,7 +65,7 @@ std::size_t count_crossed(const VolumeView<T>& view, const Geometry& g, std::siz
     for (std::size_t k = g.z_begin(slab); k < g.z_end(slab); ++k)
         for (std::size_t j = 0; j < g.cells[1]; ++j)
             for (std::size_t i = 0; i < g.cells[0]; ++i) {
-                load_cell(view, i, j, k, v);
+                load_cell(view, i, j, k - g.first, v);
                 count += straddles(v, iso);
             }
     return count;
@@ -68,6 +74,7 @@ std::size_t count_crossed(const VolumeView<T>& view, const Geometry& g, std::siz
 struct SlabResult {
     std::vector<Vec3f> positions;
     std::vector<Vec3f> normals;
+    std::size_t points = 0;  // counted (count pass) or placed
     double moved_sum = 0, moved_max = 0;
 };
 
@@ -132,51 +139,64 @@ Vec3 project_onto_surface(const detail::TrilinearCell& cell, Vec3 uvw, const Vec
     return uvw;
 }
 
-template <class T>
-void run_slab(const VolumeView<T>& view, const Volume& volume, const GradientField& field, const Geometry& g,
+// Calls `found(box)` for every crossed subcell of a crossed cell, in a fixed order (lower halves
+// first), from the cell's values alone.
+struct SubBox {
+    int lo[3], hi[3];  // subcell index range [lo, hi) per axis
+};
+template <class Found>
+void crossed_subcells(const detail::TrilinearCell& cell, int n, double iso, Found&& found) {
+    const double inv_n = 1.0 / n;
+    // Halving the longest side: depth <= 3 * ceil(log2 n) + 1, each level leaves one box pending.
+    std::array<SubBox, 64> stack{};
+    std::size_t top = 0;
+    stack[top++] = SubBox{{0, 0, 0}, {n, n, n}};
+    while (top > 0) {
+        const SubBox b = stack[--top];
+        std::array<double, 8> corner{};
+        for (int c = 0; c < 8; ++c)
+            corner[c] = cell.at(((c & 1) ? b.hi[0] : b.lo[0]) * inv_n, ((c & 2) ? b.hi[1] : b.lo[1]) * inv_n,
+                                ((c & 4) ? b.hi[2] : b.lo[2]) * inv_n);
+        if (!straddles(corner, iso)) continue;
+        int axis = 0;
+        for (int a = 1; a < 3; ++a)
+            if (b.hi[a] - b.lo[a] > b.hi[axis] - b.lo[axis]) axis = a;
+        if (b.hi[axis] - b.lo[axis] > 1) {
+            const int mid = (b.lo[axis] + b.hi[axis]) / 2;
+            SubBox lower = b, upper = b;
+            lower.hi[axis] = mid;
+            upper.lo[axis] = mid;
+            stack[top++] = upper;  // lower half is popped first: a fixed, thread-free order
+            stack[top++] = lower;
+            continue;
+        }
+        found(b);
+    }
+}
+
+// Task `slab` of g: its points (kPlace) or only their number (the count pass of streaming).
+template <bool kPlace, class T>
+void run_slab(const VolumeView<T>& view, const Volume& volume, const GradientField* field, const Geometry& g,
               std::size_t slab, double iso, int n, bool project, SlabResult& out) {
-    GradientCache cache(field);
+    std::optional<GradientCache> cache;
+    if (kPlace) cache.emplace(*field);
     detail::TrilinearCell cell;
     cell.spacing = volume.spacing;
     const double inv_n = 1.0 / n;
 
-    struct Box {
-        int lo[3], hi[3];  // subcell index range [lo, hi) per axis
-    };
-    // Halving the longest side: depth <= 3 * ceil(log2 n) + 1, each level leaves one box pending.
-    std::array<Box, 64> stack{};
-
     for (std::size_t k = g.z_begin(slab); k < g.z_end(slab); ++k) {
-        cache.release_below(k);
+        if (kPlace) cache->release_below(k);
         for (std::size_t j = 0; j < g.cells[1]; ++j)
             for (std::size_t i = 0; i < g.cells[0]; ++i) {
-                load_cell(view, i, j, k, cell.value);
+                load_cell(view, i, j, k - g.first, cell.value);
                 if (!straddles(cell.value, iso)) continue;
+                if (!kPlace) {
+                    crossed_subcells(cell, n, iso, [&](const SubBox&) { ++out.points; });
+                    continue;
+                }
                 for (int c = 0; c < 8; ++c)
-                    cell.gradient[c] = cache.at_grid(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
-
-                std::size_t top = 0;
-                stack[top++] = Box{{0, 0, 0}, {n, n, n}};
-                while (top > 0) {
-                    const Box b = stack[--top];
-                    std::array<double, 8> corner{};
-                    for (int c = 0; c < 8; ++c)
-                        corner[c] =
-                            cell.at(((c & 1) ? b.hi[0] : b.lo[0]) * inv_n, ((c & 2) ? b.hi[1] : b.lo[1]) * inv_n,
-                                    ((c & 4) ? b.hi[2] : b.lo[2]) * inv_n);
-                    if (!straddles(corner, iso)) continue;
-                    int axis = 0;
-                    for (int a = 1; a < 3; ++a)
-                        if (b.hi[a] - b.lo[a] > b.hi[axis] - b.lo[axis]) axis = a;
-                    if (b.hi[axis] - b.lo[axis] > 1) {
-                        const int mid = (b.lo[axis] + b.hi[axis]) / 2;
-                        Box lower = b, upper = b;
-                        lower.hi[axis] = mid;
-                        upper.lo[axis] = mid;
-                        stack[top++] = upper;  // lower half is popped first: a fixed, thread-free order
-                        stack[top++] = lower;
-                        continue;
-                    }
+                    cell.gradient[c] = cache->at_grid(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+                crossed_subcells(cell, n, iso, [&](const SubBox& b) {
                     // A crossed subcell: one point at its centre.
                     const Vec3 centre{(b.lo[0] + 0.5) * inv_n, (b.lo[1] + 0.5) * inv_n, (b.lo[2] + 0.5) * inv_n};
                     Vec3 uvw = centre;
@@ -194,9 +214,34 @@ void run_slab(const VolumeView<T>& view, const Volume& volume, const GradientFie
                                                    static_cast<double>(k) + uvw[2]);
                     out.positions.push_back(to_float(p));
                     out.normals.push_back(to_float(outward_normal(cell, uvw[0], uvw[1], uvw[2], iso)));
-                }
+                    ++out.points;
+                });
             }
     }
+}
+
+// The tasks' results in task order as one cloud (each freed as it is copied).
+PointCloud concatenate(std::vector<SlabResult>& parts, double spacing) {
+    PointCloud cloud;
+    cloud.spacing = spacing;
+    std::size_t total = 0;
+    for (const SlabResult& p : parts) total += p.positions.size();
+    cloud.positions.reserve(total);
+    cloud.normals.reserve(total);
+    for (SlabResult& p : parts) {
+        cloud.positions.insert(cloud.positions.end(), p.positions.begin(), p.positions.end());
+        cloud.normals.insert(cloud.normals.end(), p.normals.begin(), p.normals.end());
+        p = SlabResult{};  // free as we go
+    }
+    return cloud;
+}
+
+double subcell_edge(const Volume& v, int n) { return std::max({v.spacing[0], v.spacing[1], v.spacing[2]}) / n; }
+
+template <class F>
+void in_arena(int threads, F&& f) {
+    if (threads > 0) tbb::task_arena(threads).execute(f);
+    else f();
 }
 
 std::size_t saturating_mul(std::size_t a, std::size_t b) {
@@ -219,17 +264,15 @@ PointCloud dividing_cubes(const Volume& volume, double iso, const GradientField&
     Geometry g;
     for (int a = 0; a < 3; ++a) g.cells[a] = volume.dims[a] > 0 ? volume.dims[a] - 1 : 0;
     const bool any_cells = g.cells[0] > 0 && g.cells[1] > 0 && g.cells[2] > 0;
-    g.slabs = any_cells ? (g.cells[2] + kSlab - 1) / kSlab : 0;
+    g.z1 = any_cells ? g.cells[2] : 0;
 
-    PointCloud cloud;
-    cloud.spacing = std::max({volume.spacing[0], volume.spacing[1], volume.spacing[2]}) / n;
-    std::vector<std::size_t> crossed(g.slabs, 0);
-    std::vector<SlabResult> parts(g.slabs);
+    std::vector<std::size_t> crossed(g.slabs(), 0);
+    std::vector<SlabResult> parts(g.slabs());
     std::size_t total_crossed = 0, estimate = 0;
 
-    auto work = [&] {
+    in_arena(options.threads, [&] {
         visit(volume, [&](auto view) {
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs, 1),
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs(), 1),
                               [&](const tbb::blocked_range<std::size_t>& r) {
                                   for (std::size_t s = r.begin(); s != r.end(); ++s)
                                       crossed[s] = count_crossed(view, g, s, iso);
@@ -249,33 +292,24 @@ PointCloud dividing_cubes(const Volume& volume, double iso, const GradientField&
                   << " MiB; ask for a coarser point spacing";
                 throw Error(m.str());
             }
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs, 1),
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs(), 1),
                               [&](const tbb::blocked_range<std::size_t>& r) {
                                   for (std::size_t s = r.begin(); s != r.end(); ++s) {
                                       parts[s].positions.reserve(crossed[s] * n * n);
                                       parts[s].normals.reserve(crossed[s] * n * n);
-                                      run_slab(view, volume, field, g, s, iso, n, options.project, parts[s]);
+                                      run_slab<true>(view, volume, &field, g, s, iso, n, options.project, parts[s]);
                                   }
                               });
         });
-    };
-    if (options.threads > 0) tbb::task_arena(options.threads).execute(work);
-    else work();
+    });
 
-    std::size_t total = 0;
     double moved_sum = 0, moved_max = 0;
     for (const SlabResult& p : parts) {
-        total += p.positions.size();
         moved_sum += p.moved_sum;
         moved_max = std::max(moved_max, p.moved_max);
     }
-    cloud.positions.reserve(total);
-    cloud.normals.reserve(total);
-    for (SlabResult& p : parts) {
-        cloud.positions.insert(cloud.positions.end(), p.positions.begin(), p.positions.end());
-        cloud.normals.insert(cloud.normals.end(), p.normals.begin(), p.normals.end());
-        p = SlabResult{};  // free as we go
-    }
+    PointCloud cloud = concatenate(parts, subcell_edge(volume, n));
+    const std::size_t total = cloud.size();
     if (options.frame == Frame::world) to_world(volume, cloud);
     if (stats) {
         stats->subdivisions = n;
@@ -285,6 +319,75 @@ PointCloud dividing_cubes(const Volume& volume, double iso, const GradientField&
         stats->mean_projection = options.project && total ? moved_sum / static_cast<double>(total) : 0;
         stats->max_projection = options.project ? moved_max : 0;
     }
+    return cloud;
+}
+
+namespace {
+
+// The cell layers of `cells` that a volume of nz planes has ([0, nz - 1)), as tasks over a window
+// whose plane 0 is plane `first`.
+Geometry slab_geometry(const Volume& planes, std::size_t first, std::size_t nz, ZRange cells, const char* what) {
+    Geometry g;
+    g.cells = {planes.dims[0] > 0 ? planes.dims[0] - 1 : 0, planes.dims[1] > 0 ? planes.dims[1] - 1 : 0,
+               nz > 0 ? nz - 1 : 0};
+    g.first = first;
+    g.z0 = std::min(cells.begin, g.cells[2]);
+    g.z1 = std::min(cells.end, g.cells[2]);
+    if (g.cells[0] == 0 || g.cells[1] == 0) g.z1 = g.z0;
+    if (g.z1 > g.z0 && (first > g.z0 || first + planes.dims[2] < g.z1 + 1))
+        throw Error(std::string("dividing cubes: ") + what + " of cell layers " + std::to_string(g.z0) + ".." +
+                    std::to_string(g.z1 - 1) + " needs planes " + std::to_string(g.z0) + ".." + std::to_string(g.z1) +
+                    ", the buffer holds " + std::to_string(first) + ".." + std::to_string(first + planes.dims[2] - 1));
+    return g;
+}
+
+}  // namespace
+
+PointSlabCounts dividing_cubes_slab_count(const Volume& planes, std::size_t first_plane, std::size_t nz, double iso,
+                                          ZRange cells, int subdivisions, int threads) {
+    if (!std::isfinite(iso)) throw Error("dividing cubes: iso value " + std::to_string(iso) + " is not finite");
+    if (subdivisions < 1) throw Error("dividing cubes: subdivisions must be >= 1");
+    const Geometry g = slab_geometry(planes, first_plane, nz, cells, "the count");
+    std::vector<SlabResult> parts(g.slabs());
+    std::vector<std::size_t> crossed(g.slabs(), 0);
+    in_arena(threads, [&] {
+        visit(planes, [&](auto view) {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs(), 1),
+                              [&](const tbb::blocked_range<std::size_t>& r) {
+                                  for (std::size_t s = r.begin(); s != r.end(); ++s) {
+                                      crossed[s] = count_crossed(view, g, s, iso);
+                                      run_slab<false>(view, planes, nullptr, g, s, iso, subdivisions, false, parts[s]);
+                                  }
+                              });
+        });
+    });
+    PointSlabCounts counts;
+    for (std::size_t s = 0; s < parts.size(); ++s) {
+        counts.points += parts[s].points;
+        counts.crossed_cells += crossed[s];
+    }
+    return counts;
+}
+
+PointCloud dividing_cubes_slab(const GradientField& field, double iso, ZRange cells, int subdivisions,
+                               const DividingCubesOptions& options) {
+    if (!std::isfinite(iso)) throw Error("dividing cubes: iso value " + std::to_string(iso) + " is not finite");
+    if (subdivisions < 1) throw Error("dividing cubes: subdivisions must be >= 1");
+    const Volume& planes = field.volume();
+    const Geometry g = slab_geometry(planes, field.first_plane(), field.total_planes(), cells, "the slab");
+    std::vector<SlabResult> parts(g.slabs());
+    in_arena(options.threads, [&] {
+        visit(planes, [&](auto view) {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs(), 1),
+                              [&](const tbb::blocked_range<std::size_t>& r) {
+                                  for (std::size_t s = r.begin(); s != r.end(); ++s)
+                                      run_slab<true>(view, planes, &field, g, s, iso, subdivisions, options.project,
+                                                     parts[s]);
+                              });
+        });
+    });
+    PointCloud cloud = concatenate(parts, subcell_edge(planes, subdivisions));
+    if (options.frame == Frame::world) to_world(planes, cloud);
     return cloud;
 }
 

@@ -49,22 +49,21 @@ struct MpiStats {
     int ranks = 0;
 };
 
-// Marching cubes of `source` at `iso` with `filter` into the binary PLY `path` (options as
+// The extraction `job` of `source` (a surface, or points) into the binary PLY `path` (options as
 // write_ply takes them; ASCII, Draco and meshopt are refused). Rank r of n extracts cell rows
 // block_ranges(nz, n)[r]. stream.max_bytes is each rank's budget (0: the node's memory shared
 // by its ranks), including the two write buffers; stream.threads 0 shares the node's cores among
 // its ranks. The output goes to a temporary file beside `path` that rank 0 renames into place
 // once every rank has written its part; on any failure it is removed and an existing `path` is
 // left untouched. Throws Error on the rank that failed, PeerFailure on the others.
-MpiStats mpi_marching_cubes_ply(MPI_Comm comm, PlaneSource& source, const GradientFilter& filter, double iso,
-                                const std::string& path, const ExportOptions& options, StreamOptions stream = {},
-                                const MpiOptions& mpi = {});
+MpiStats mpi_extract_ply(MPI_Comm comm, PlaneSource& source, const StreamJob& job, const std::string& path,
+                         const ExportOptions& options, StreamOptions stream = {}, const MpiOptions& mpi = {});
 
-// Marching cubes of `source` as above, for outputs that need the whole mesh (glTF/GLB, Draco,
-// meshopt, OBJ, ASCII PLY): each rank extracts its cell rows, and rank 0 receives the parts in rank
-// order (indices shifted), so `mesh` on rank 0 is the in-core mesh; it is empty on the others.
-// Rank 0 holds the whole mesh (not the volume). Throws as mpi_marching_cubes_ply.
-MpiStats mpi_marching_cubes_gather(MPI_Comm comm, PlaneSource& source, const GradientFilter& filter, double iso,
-                                   TriangleMesh& mesh, StreamOptions stream = {});
+// The extraction `job` as above, for outputs that need the whole mesh (glTF/GLB, Draco, meshopt,
+// OBJ, ASCII PLY): each rank extracts its cell rows, and rank 0 receives the parts in rank order
+// (indices shifted), so `mesh` on rank 0 is the in-core mesh (or point set: no indices); it is
+// empty on the others. Rank 0 holds the whole mesh (not the volume). Throws as mpi_extract_ply.
+MpiStats mpi_extract_gather(MPI_Comm comm, PlaneSource& source, const StreamJob& job, TriangleMesh& mesh,
+                            StreamOptions stream = {});
 
 }  // namespace isokit

@@ -8,7 +8,9 @@
 //        + workers · 2 · (S + 1) · nx · 28         gradient columns: two a worker, a 4-byte slot and a
 //                                                  24-byte gradient per grid point of the slab's rows
 //        + base                                    code, libraries, thread stacks (kStreamBaseBytes)
-// with V, T the slab's vertices and triangles. The count pass sizes slabs for the planes and rows
+// with V, T the slab's vertices and triangles. A slab of dividing-cubes points (P points, C crossed
+// cells) takes the planes and rows, 48 · P for its points (held twice while its tasks' results are
+// joined), min(workers · 3 · ceil(nx/4) · ceil(ny/4), 8 · C) · 1600 for the gradient bricks, and base. The count pass sizes slabs for the planes and rows
 // alone (half the budget); slabs whose output then does not fit are split before the emit pass.
 #include <cstddef>
 #include <cstdint>
@@ -31,6 +33,10 @@ struct SlabShape {
 
 // The formula above for a slab of `cells` cell rows with v vertices and t triangles.
 std::size_t slab_bytes(const SlabShape& shape, std::size_t cells, std::uint64_t v, std::uint64_t t);
+
+// The formula above for a slab of `cells` cell layers of dividing cubes with `points` points from
+// `crossed` crossed cells.
+std::size_t point_slab_bytes(const SlabShape& shape, std::size_t cells, std::uint64_t points, std::uint64_t crossed);
 
 // The smallest budget that streams at all: one cell row, no surface.
 std::size_t minimum_stream_bytes(const SlabShape& shape);

@@ -47,11 +47,25 @@ struct StreamStats {
     double count_seconds = 0, emit_seconds = 0;
 };
 
-// Streams the extraction of `source` at `iso` with `filter` into `sink`. Throws Error for a budget
-// below one slab (naming the minimum), a surface beyond 32-bit indices, a bad iso, and whatever the
-// source or the sink throw.
-StreamStats stream_marching_cubes(PlaneSource& source, const GradientFilter& filter, double iso, SlabSink& sink,
-                                  const StreamOptions& options = {});
+// What a streamed run extracts: the iso-surface at `iso` (marching cubes, normals from `filter`),
+// or with `points` the oriented points of dividing cubes (dividing_cubes_slab.hpp), `subdivisions`
+// per cell edge (dividing_cubes_subdivisions of the whole volume's geometry) and `project` as
+// DividingCubesOptions.
+struct StreamJob {
+    GradientFilter filter;
+    double iso = 0;
+    bool points = false;
+    int subdivisions = 1;
+    bool project = false;
+};
+
+// Streams the extraction of `source` into `sink`. The output equals the in-core run's
+// (marching_cubes or dividing_cubes) byte for byte, for any budget, slab size and thread count;
+// for points the sink's meshes have no indices and StreamStats::vertices counts the points. Throws
+// Error for a budget below one slab (naming the minimum), an output beyond 32-bit indices, a bad
+// iso, and whatever the source or the sink throw.
+StreamStats stream_extract(PlaneSource& source, const StreamJob& job, SlabSink& sink,
+                           const StreamOptions& options = {});
 
 // Collects the slabs into one mesh (for outputs that need it whole: glTF, Draco, meshopt).
 class MeshSink : public SlabSink {
@@ -64,10 +78,10 @@ public:
 
 // Binary PLY written in place: the header (write_ply's, same bytes) once the counts are known, then
 // each slab's vertices and faces at their offsets. Atomic like every writer. ASCII PLY has no fixed
-// offsets: Error.
+// offsets: Error. With `points`, a point cloud's PLY (write_points': no face element).
 class PlySink : public SlabSink {
 public:
-    PlySink(std::string path, ExportOptions options);
+    PlySink(std::string path, ExportOptions options, bool points = false);
     ~PlySink() override;
     void begin(std::uint64_t vertices, std::uint64_t triangles) override;
     void slab(const TriangleMesh& mesh, std::uint64_t base_vertex, std::uint64_t base_triangle) override;
@@ -77,6 +91,7 @@ private:
     struct File;
     std::string path_;
     ExportOptions options_;
+    bool points_ = false;
     std::unique_ptr<File> file_;
     std::uint64_t vertex_at_ = 0, face_at_ = 0;
 };
