@@ -38,7 +38,12 @@ for mem in "$small" "$large"; do
     test "$(js "$out/s.json" mode)" = streaming || fail "mode is not streaming"
     test "$(js "$out/s.json" points)" = "$points" || fail "streamed at $mem: $(js "$out/s.json" points) points, not $points"
     test "$(sha "$out/s.ply")" = "$ref_ply" || fail "streamed PLY at $mem, $threads threads differs from in-core"
-    echo "streamed $mem $threads threads: $(js "$out/s.json" slabs) slabs, VmHWM $(js "$out/s.json" peak_bytes)"
+    peak=$(js "$out/s.json" peak_bytes)
+    estimate=$(js "$out/s.json" estimate_bytes)
+    budget=$(( ${mem%M} * 1048576 ))
+    test "$peak" -le "$budget" || fail "streamed at $mem: VmHWM $peak is over the budget"
+    test "$estimate" -le "$budget" || fail "streamed at $mem: the formula's $estimate is over the budget"
+    echo "streamed $mem $threads threads: $(js "$out/s.json" slabs) slabs, VmHWM $peak, formula $estimate"
   done
 done
 run "$@" --stream --max-memory "$small" -o "$out/s.ply" --json > "$out/small.json"

@@ -433,7 +433,7 @@ Vec3 GradientField::interpolate(const Vec3& position) const {
 // ---- cache ---------------------------------------------------------------------------------------
 
 namespace {
-constexpr std::size_t kBrick = 4;  // bricks of 4^3 points: small enough that a surface wastes little
+constexpr std::size_t kBrick = GradientCache::kBrickEdge;  // 4^3 points: small enough that a surface wastes little
 constexpr std::size_t kBrickPoints = kBrick * kBrick * kBrick;
 
 std::uint64_t brick_key(std::size_t bi, std::size_t bj, std::size_t bk) {
@@ -489,6 +489,7 @@ void GradientCache::release_below(std::size_t z) {
 }
 
 std::size_t GradientCache::bytes() const {
+    static_assert(sizeof(Brick) + 48 <= kBrickBytes, "kBrickBytes promises what a brick takes");
     // Brick payload plus the hash node (key, pointer, bucket) per brick.
     return bricks_.size() * (sizeof(Brick) + 48);
 }

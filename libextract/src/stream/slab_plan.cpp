@@ -5,6 +5,7 @@
 #include <string>
 
 #include "isokit/error.hpp"
+#include "isokit/gradient/gradient_field.hpp"
 
 namespace isokit {
 
@@ -30,15 +31,14 @@ std::size_t slab_bytes(const SlabShape& s, std::size_t cells, std::uint64_t v, s
     return planes_and_rows(s, cells) + std::size_t(48 * v + 24 * t) + cache + kStreamBaseBytes;
 }
 
-std::size_t point_slab_bytes(const SlabShape& s, std::size_t cells, std::uint64_t points, std::uint64_t crossed) {
-    // Each worker's gradient cache holds the 4^3 bricks of its task (8 cell layers: 3 brick layers)
-    // that crossed cells touched (at most 8 a cell), 1,536 bytes of gradients and ~64 of hash node
-    // each. Tasks at work at once are disjoint, so together they hold at most 8 bricks per crossed
-    // cell of the slab.
-    const std::size_t bricks_in_reach = ((s.dims[0] + 3) / 4) * ((s.dims[1] + 3) / 4) * 3;
-    const std::size_t cache =
-        1600 * std::size_t(std::min<std::uint64_t>(std::size_t(std::max(s.workers, 1)) * bricks_in_reach, 8 * crossed));
-    return planes_and_rows(s, cells) + std::size_t(48 * points) + cache + kStreamBaseBytes;
+std::size_t point_slab_bytes(const SlabShape& s, std::size_t cells, std::uint64_t points, std::uint64_t task_bricks_most,
+                             std::uint64_t task_bricks_sum) {
+    // Workers run disjoint tasks, each caching at most its peak of gradient bricks (counted exactly
+    // by the count pass, which replays the cache).
+    const std::uint64_t bricks = std::min<std::uint64_t>(std::uint64_t(std::max(s.workers, 1)) * task_bricks_most,
+                                                         task_bricks_sum);
+    return planes_and_rows(s, cells) + std::size_t(48 * points) + std::size_t(bricks) * GradientCache::kBrickBytes +
+           kStreamBaseBytes;
 }
 
 std::size_t minimum_stream_bytes(const SlabShape& s) { return 2 * planes_and_rows(s, 1) + kStreamBaseBytes; }

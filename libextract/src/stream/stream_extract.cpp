@@ -83,7 +83,7 @@ struct PointKernel {
         return dividing_cubes_slab_count(planes, first, nz, iso, cells, subdivisions, threads);
     }
     std::size_t bytes(const SlabShape& shape, std::size_t cells, const Counts& c) const {
-        return point_slab_bytes(shape, cells, c.points, c.crossed_cells);
+        return point_slab_bytes(shape, cells, c.points, c.task_bricks_most, c.task_bricks_sum);
     }
     static std::uint64_t vertices(const Counts& c) { return c.points; }
     static std::uint64_t triangles(const Counts&) { return 0; }

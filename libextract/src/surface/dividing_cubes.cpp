@@ -75,7 +75,54 @@ struct SlabResult {
     std::vector<Vec3f> positions;
     std::vector<Vec3f> normals;
     std::size_t points = 0;  // counted (count pass) or placed
+    std::size_t peak_bricks = 0;  // count pass: the most bricks the task's gradient cache holds at once
     double moved_sum = 0, moved_max = 0;
+};
+
+// Replays the gradient cache's bricks for the count pass: which bricks the crossed cells of a task
+// touch, dropped as GradientCache::release_below drops them (bricks wholly below the cell layer),
+// so that `peak` is what the emit pass's cache will hold at most. Cells of layer k touch grid
+// points k and k + 1, so only two brick layers are ever live.
+class BrickTally {
+public:
+    explicit BrickTally(const Dims& cells)
+        : bx_((cells[0] + 1 + kEdge - 1) / kEdge), by_((cells[1] + 1 + kEdge - 1) / kEdge) {
+        for (auto& s : seen_) s.assign(bx_ * by_, 0);
+    }
+    void start_layer(std::size_t k) {
+        for (int s = 0; s < 2; ++s)
+            if (layer_[s] >= 0 && std::size_t(layer_[s]) < k / kEdge) clear(s);
+    }
+    void mark_cell(std::size_t i, std::size_t j, std::size_t k) {
+        for (std::size_t dk = 0; dk < 2; ++dk) {
+            const std::size_t bk = (k + dk) / kEdge;
+            const int s = int(bk % 2);
+            if (layer_[s] != std::int64_t(bk)) {
+                clear(s);
+                layer_[s] = std::int64_t(bk);
+            }
+            for (std::size_t dj = 0; dj < 2; ++dj)
+                for (std::size_t di = 0; di < 2; ++di) {
+                    std::uint8_t& b = seen_[s][(i + di) / kEdge + bx_ * ((j + dj) / kEdge)];
+                    count_[s] += b == 0;
+                    b = 1;
+                }
+        }
+    }
+    void end_layer() { peak = std::max(peak, count_[0] + count_[1]); }
+    std::size_t peak = 0;
+
+private:
+    static constexpr std::size_t kEdge = GradientCache::kBrickEdge;
+    void clear(int s) {
+        if (count_[s] > 0) std::fill(seen_[s].begin(), seen_[s].end(), std::uint8_t(0));
+        count_[s] = 0;
+        layer_[s] = -1;
+    }
+    std::size_t bx_, by_;
+    std::array<std::vector<std::uint8_t>, 2> seen_;
+    std::array<std::int64_t, 2> layer_{-1, -1};
+    std::array<std::size_t, 2> count_{0, 0};
 };
 
 // Unit normal -g/|g| of the filter gradient; where that is zero (a flat spot of the filtered
@@ -179,19 +226,23 @@ template <bool kPlace, class T>
 void run_slab(const VolumeView<T>& view, const Volume& volume, const GradientField* field, const Geometry& g,
               std::size_t slab, double iso, int n, bool project, SlabResult& out) {
     std::optional<GradientCache> cache;
+    std::optional<BrickTally> tally;
     if (kPlace) cache.emplace(*field);
+    else tally.emplace(g.cells);
     detail::TrilinearCell cell;
     cell.spacing = volume.spacing;
     const double inv_n = 1.0 / n;
 
     for (std::size_t k = g.z_begin(slab); k < g.z_end(slab); ++k) {
         if (kPlace) cache->release_below(k);
+        else tally->start_layer(k);
         for (std::size_t j = 0; j < g.cells[1]; ++j)
             for (std::size_t i = 0; i < g.cells[0]; ++i) {
                 load_cell(view, i, j, k - g.first, cell.value);
                 if (!straddles(cell.value, iso)) continue;
                 if (!kPlace) {
                     crossed_subcells(cell, n, iso, [&](const SubBox&) { ++out.points; });
+                    tally->mark_cell(i, j, k);
                     continue;
                 }
                 for (int c = 0; c < 8; ++c)
@@ -217,7 +268,9 @@ void run_slab(const VolumeView<T>& view, const Volume& volume, const GradientFie
                     ++out.points;
                 });
             }
+        if (!kPlace) tally->end_layer();
     }
+    if (!kPlace) out.peak_bricks = tally->peak;
 }
 
 // The tasks' results in task order as one cloud (each freed as it is copied).
@@ -365,6 +418,8 @@ PointSlabCounts dividing_cubes_slab_count(const Volume& planes, std::size_t firs
     for (std::size_t s = 0; s < parts.size(); ++s) {
         counts.points += parts[s].points;
         counts.crossed_cells += crossed[s];
+        counts.task_bricks_most = std::max<std::uint64_t>(counts.task_bricks_most, parts[s].peak_bricks);
+        counts.task_bricks_sum += parts[s].peak_bricks;
     }
     return counts;
 }

@@ -63,6 +63,10 @@ private:
 // each worker owns one (results do not depend on which worker computed a point).
 class GradientCache {
 public:
+    // Bricks are kBrickEdge^3 grid points; each takes about kBrickBytes (gradients, flags, hash node).
+    static constexpr std::size_t kBrickEdge = 4;
+    static constexpr std::size_t kBrickBytes = 1600;
+
     explicit GradientCache(const GradientField& field);
     ~GradientCache();
     GradientCache(GradientCache&&) noexcept;

@@ -34,9 +34,10 @@ struct SlabShape {
 // The formula above for a slab of `cells` cell rows with v vertices and t triangles.
 std::size_t slab_bytes(const SlabShape& shape, std::size_t cells, std::uint64_t v, std::uint64_t t);
 
-// The formula above for a slab of `cells` cell layers of dividing cubes with `points` points from
-// `crossed` crossed cells.
-std::size_t point_slab_bytes(const SlabShape& shape, std::size_t cells, std::uint64_t points, std::uint64_t crossed);
+// The formula above for a slab of `cells` cell layers of dividing cubes with `points` points, its
+// tasks caching at most `task_bricks_most` gradient bricks each and `task_bricks_sum` together.
+std::size_t point_slab_bytes(const SlabShape& shape, std::size_t cells, std::uint64_t points,
+                             std::uint64_t task_bricks_most, std::uint64_t task_bricks_sum);
 
 // The smallest budget that streams at all: one cell row, no surface.
 std::size_t minimum_stream_bytes(const SlabShape& shape);

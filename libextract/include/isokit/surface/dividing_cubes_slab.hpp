@@ -18,7 +18,11 @@ namespace isokit {
 
 struct PointSlabCounts {
     std::uint64_t points = 0;
-    std::uint64_t crossed_cells = 0;  // cells the surface crosses (bounds the gradient cache)
+    std::uint64_t crossed_cells = 0;  // cells the surface crosses
+    // The gradient bricks (GradientCache) the emit pass holds at once: the most any one of the
+    // slab's tasks of 8 cell layers holds, and the sum of those peaks over its tasks. Workers run
+    // disjoint tasks, so W workers hold at most min(W * most, sum) bricks.
+    std::uint64_t task_bricks_most = 0, task_bricks_sum = 0;
 };
 
 // Count pass: the points slab `cells` contributes with `subdivisions` per cell edge. `planes`
