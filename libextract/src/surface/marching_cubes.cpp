@@ -66,8 +66,13 @@ constexpr EdgeCornerTable kEdgeCorners{};
 // object lives there. glibc serves a large block from a mapping of its own, the data 16 bytes
 // after its start, and Linux places an anonymous mapping whose length is a multiple of 2 MiB on a
 // 2 MiB boundary: so the capacity is chosen to make the mapping such a multiple (the spare end is
-// never touched). Where that does not hold (other allocators, kernels), the advice covers the huge
-// pages inside the block, as it always did.
+// never touched). glibc maps a block of its own only above a threshold that grows to the size of
+// the largest block freed (up to 32 MiB): after a first run in the process (Python calls, a server)
+// the arrays would come from the heap instead, whose pages glibc trims after every free and which
+// come back on 4 KiB pages (Python torus: allocation 14 ms against 3 ms). So the capacity is at
+// least 34 MiB of address space: always a mapping of its own, of which only the array's pages are
+// ever touched (resident memory is unchanged). Where that does not hold (other allocators,
+// kernels), the advice covers the huge pages inside the block, as it always did.
 template <class V>
 void allocate(V& v, std::size_t n) {
     using T = typename V::value_type;
@@ -76,8 +81,12 @@ void allocate(V& v, std::size_t n) {
     constexpr std::size_t kHuge = std::size_t(2) << 20, kHeader = 16, kPage = 4096;
     constexpr int kMadvCollapse = 25;        // Linux >= 6.1 (MADV_COLLAPSE; older kernels refuse it)
     constexpr int kMadvPopulateWrite = 23;   // Linux >= 5.14
+    constexpr std::size_t kOwnMapping = std::size_t(34) << 20;  // above glibc's largest mmap threshold
     const bool huge = bytes >= kHuge / 2;  // worth a huge page (at most 1 MiB spare)
-    if (huge) v.reserve((((bytes + 2 * kHeader + kHuge - 1) & ~(kHuge - 1)) - 2 * kHeader) / sizeof(T));
+    if (huge) {
+        const std::size_t reserved = std::max(bytes, kOwnMapping);
+        v.reserve((((reserved + 2 * kHeader + kHuge - 1) & ~(kHuge - 1)) - 2 * kHeader) / sizeof(T));
+    }
     else v.reserve(n);
     const std::uintptr_t data = reinterpret_cast<std::uintptr_t>(v.data());
     const bool whole = huge && data % kHuge == kHeader;  // its mapping starts on a boundary
