@@ -14,6 +14,8 @@
 namespace isokit {
 
 namespace {
+constexpr std::uint64_t kWritebackStep = std::uint64_t(4) << 20;  // start the disk write every 4 MiB
+
 std::string describe_errno(int err) { return std::strerror(err); }
 
 std::string folder_of(const std::string& path) {
@@ -64,6 +66,21 @@ void AtomicFile::write(const void* data, std::size_t size) {
     if (size == 0) return;
     if (!file_) throw Error(path_ + ": write after close");
     if (std::fwrite(data, 1, size, file_) != size) throw Error(path_ + ": write failed: " + describe_errno(errno));
+    appended_ += size;
+    if (appended_ - written_back_ >= kWritebackStep) start_writeback(appended_);
+}
+
+// The disk write of what is already written starts now, while the caller packs the rest, instead
+// of all of it waiting for the fsync of commit(): the sync that makes the file durable then waits
+// mostly for the tail (Marschner-Lobb 512^3 PLY, 100 MB: write stage 0.13-0.16 -> 0.12 s; an 11 MB
+// file gains nothing, its fsync is the flush's fixed cost). Advice only: failures are ignored here
+// and the fsync reports them.
+void AtomicFile::start_writeback(std::uint64_t end) {
+#ifdef __linux__
+    if (direct_ || std::fflush(file_) != 0) return;
+    (void)::sync_file_range(fileno(file_), off_t(written_back_), off_t(end - written_back_), SYNC_FILE_RANGE_WRITE);
+#endif
+    written_back_ = end;
 }
 
 void AtomicFile::write_at(std::uint64_t offset, const void* data, std::size_t size) {

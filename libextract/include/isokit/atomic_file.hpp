@@ -38,10 +38,14 @@ public:
     const std::string& path() const { return path_; }
 
 private:
+    void start_writeback(std::uint64_t end);
+
     std::string path_, temp_;
     std::FILE* file_ = nullptr;
     bool direct_ = false;  // writing straight to a device or FIFO
     bool committed_ = false;
+    std::uint64_t appended_ = 0;     // bytes written by write()
+    std::uint64_t written_back_ = 0;  // bytes whose writeback to disk has been started
 };
 
 // Convenience: the whole content at once.
