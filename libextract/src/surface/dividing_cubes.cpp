@@ -75,6 +75,7 @@ struct SlabResult {
     std::vector<Vec3f> positions;
     std::vector<Vec3f> normals;
     std::size_t points = 0;  // counted (count pass) or placed
+    std::size_t crossed = 0;  // count pass: crossed cells
     std::size_t peak_bricks = 0;  // count pass: the most bricks the task's gradient cache holds at once
     double moved_sum = 0, moved_max = 0;
 };
@@ -241,6 +242,7 @@ void run_slab(const VolumeView<T>& view, const Volume& volume, const GradientFie
                 load_cell(view, i, j, k - g.first, cell.value);
                 if (!straddles(cell.value, iso)) continue;
                 if (!kPlace) {
+                    ++out.crossed;
                     crossed_subcells(cell, n, iso, [&](const SubBox&) { ++out.points; });
                     tally->mark_cell(i, j, k);
                     continue;
@@ -402,22 +404,19 @@ PointSlabCounts dividing_cubes_slab_count(const Volume& planes, std::size_t firs
     if (subdivisions < 1) throw Error("dividing cubes: subdivisions must be >= 1");
     const Geometry g = slab_geometry(planes, first_plane, nz, cells, "the count");
     std::vector<SlabResult> parts(g.slabs());
-    std::vector<std::size_t> crossed(g.slabs(), 0);
     in_arena(threads, [&] {
         visit(planes, [&](auto view) {
             tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.slabs(), 1),
                               [&](const tbb::blocked_range<std::size_t>& r) {
-                                  for (std::size_t s = r.begin(); s != r.end(); ++s) {
-                                      crossed[s] = count_crossed(view, g, s, iso);
+                                  for (std::size_t s = r.begin(); s != r.end(); ++s)
                                       run_slab<false>(view, planes, nullptr, g, s, iso, subdivisions, false, parts[s]);
-                                  }
                               });
         });
     });
     PointSlabCounts counts;
     for (std::size_t s = 0; s < parts.size(); ++s) {
         counts.points += parts[s].points;
-        counts.crossed_cells += crossed[s];
+        counts.crossed_cells += parts[s].crossed;
         counts.task_bricks_most = std::max<std::uint64_t>(counts.task_bricks_most, parts[s].peak_bricks);
         counts.task_bricks_sum += parts[s].peak_bricks;
     }
