@@ -260,8 +260,17 @@ add_test(NAME "points: grains goss:4:65 --image-size 120" COMMAND sh
 set_tests_properties("points: blobs central --spacing 0.6" "points: waves goss:4:65 --project"
   "points: grains goss:4:65 --image-size 120" PROPERTIES FIXTURES_REQUIRED isokit_stream_volumes
   LABELS stream TIMEOUT 1200)
+# Under the sanitizers the process's peak memory holds their shadow memory: the script then
+# checks the formula against the budget but not VmHWM.
+set(_points_env "")
 if(ISOKIT_MPI)
+  list(APPEND _points_env ${ISOKIT_MPI_ENV})
+endif()
+if(ISOKIT_SANITIZE)
+  list(APPEND _points_env ISOKIT_SANITIZED=1)
+endif()
+if(_points_env)
   set_tests_properties("points: blobs central --spacing 0.6" "points: waves goss:4:65 --project"
-    PROPERTIES ENVIRONMENT "${ISOKIT_MPI_ENV}")
+    "points: grains goss:4:65 --image-size 120" PROPERTIES ENVIRONMENT "${_points_env}")
 endif()
 # --- end points ---

@@ -41,7 +41,8 @@ for mem in "$small" "$large"; do
     peak=$(js "$out/s.json" peak_bytes)
     estimate=$(js "$out/s.json" estimate_bytes)
     budget=$(( ${mem%M} * 1048576 ))
-    test "$peak" -le "$budget" || fail "streamed at $mem: VmHWM $peak is over the budget"
+    # (not under the sanitizers, whose shadow memory the peak includes)
+    [ -n "${ISOKIT_SANITIZED:-}" ] || test "$peak" -le "$budget" || fail "streamed at $mem: VmHWM $peak is over the budget"
     test "$estimate" -le "$budget" || fail "streamed at $mem: the formula's $estimate is over the budget"
     echo "streamed $mem $threads threads: $(js "$out/s.json" slabs) slabs, VmHWM $peak, formula $estimate"
   done

@@ -3,6 +3,7 @@
 // extraction streamed from each file gives the in-core bytes.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -28,7 +29,8 @@ Volume test_volume() {
         for (std::size_t j = 0; j < 29; ++j)
             for (std::size_t i = 0; i < 37; ++i) {
                 const double r2 = (i - 18.0) * (i - 18.0) + (j - 14.0) * (j - 14.0) + (k - 11.0) * (k - 11.0);
-                d[v.index(i, j, k)] = std::uint16_t(4000 - 20 * r2 + double((i * 7 + j * 13 + k * 29) % 17));
+                const double f = 4000 - 20 * r2 + double((i * 7 + j * 13 + k * 29) % 17);
+                d[v.index(i, j, k)] = std::uint16_t(std::clamp(f, 0.0, 65535.0));
             }
     return v;
 }
