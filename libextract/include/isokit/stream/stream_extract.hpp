@@ -1,8 +1,8 @@
 #pragma once
-// Marching cubes over a volume read plane by plane: a count pass over slabs (classification only),
-// an exclusive scan of the counts, then an emit pass whose slabs go, in order, to a sink that knows
-// every slab's place in the output. The output equals marching_cubes on the whole volume byte for
-// byte, for any budget, slab size and thread count. Distributed drivers use the same pieces: give
+// Marching cubes (or dividing cubes) over a volume read plane by plane: a count pass over slabs
+// (values only, no gradients), an exclusive scan of the counts, then an emit pass whose slabs go,
+// in order, to a sink that knows every slab's place in the output. The output equals the in-core
+// extraction of the whole volume byte for byte, for any budget, slab size and thread count. Distributed drivers use the same pieces: give
 // each worker its cell rows (StreamOptions::cells), sum the counts and scan the bases across them.
 #include <cstddef>
 #include <cstdint>
