@@ -1,6 +1,5 @@
 #include "stream_cli.hpp"
 
-#include <algorithm>
 #include <filesystem>
 
 #include "auto_gradient.hpp"
@@ -206,7 +205,7 @@ StreamSetup prepare_stream(const StreamExtractRequest& r, Progress& progress) {
         s.job.points = true;
         s.job.subdivisions = dividing_cubes_subdivisions(g, dc);  // of the whole volume's geometry
         s.job.project = r.points->project;
-        const double spacing = std::max({g.spacing[0], g.spacing[1], g.spacing[2]}) / s.job.subdivisions;
+        const double spacing = dividing_cubes_point_spacing(g, s.job.subdivisions);
         s.params.identity["points"] = {
             {"subdivisions", s.job.subdivisions}, {"project", s.job.project}, {"spacing", spacing}};
     }

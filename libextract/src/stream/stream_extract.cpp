@@ -206,7 +206,6 @@ StreamStats stream_slabs(PlaneSource& source, const Kernel& kernel, SlabSink& si
 
 StreamStats stream_extract(PlaneSource& source, const StreamJob& job, SlabSink& sink, const StreamOptions& options) {
     if (!job.points) return stream_slabs(source, SurfaceKernel{job.iso, job.filter}, sink, options);
-    if (job.subdivisions < 1) throw Error("dividing cubes: subdivisions must be >= 1");
     return stream_slabs(source, PointKernel{job.iso, job.filter, job.subdivisions, job.project}, sink, options);
 }
 

@@ -291,8 +291,6 @@ PointCloud concatenate(std::vector<SlabResult>& parts, double spacing) {
     return cloud;
 }
 
-double subcell_edge(const Volume& v, int n) { return std::max({v.spacing[0], v.spacing[1], v.spacing[2]}) / n; }
-
 template <class F>
 void in_arena(int threads, F&& f) {
     if (threads > 0) tbb::task_arena(threads).execute(f);
@@ -305,6 +303,10 @@ std::size_t saturating_mul(std::size_t a, std::size_t b) {
 }
 
 }  // namespace
+
+double dividing_cubes_point_spacing(const Volume& volume, int subdivisions) {
+    return std::max({volume.spacing[0], volume.spacing[1], volume.spacing[2]}) / subdivisions;
+}
 
 PointCloud dividing_cubes(const Volume& volume, double iso, const GradientField& field,
                           const DividingCubesOptions& options, DividingCubesStats* stats) {
@@ -363,7 +365,7 @@ PointCloud dividing_cubes(const Volume& volume, double iso, const GradientField&
         moved_sum += p.moved_sum;
         moved_max = std::max(moved_max, p.moved_max);
     }
-    PointCloud cloud = concatenate(parts, subcell_edge(volume, n));
+    PointCloud cloud = concatenate(parts, dividing_cubes_point_spacing(volume, n));
     const std::size_t total = cloud.size();
     if (options.frame == Frame::world) to_world(volume, cloud);
     if (stats) {
@@ -440,7 +442,7 @@ PointCloud dividing_cubes_slab(const GradientField& field, double iso, ZRange ce
                               });
         });
     });
-    PointCloud cloud = concatenate(parts, subcell_edge(planes, subdivisions));
+    PointCloud cloud = concatenate(parts, dividing_cubes_point_spacing(planes, subdivisions));
     if (options.frame == Frame::world) to_world(planes, cloud);
     return cloud;
 }

@@ -42,6 +42,9 @@ struct DividingCubesStats {
 // beyond 4096.
 int dividing_cubes_subdivisions(const Volume& volume, const DividingCubesOptions& options);
 
+// PointCloud::spacing for n subdivisions: the subcell edge of the longest voxel axis.
+double dividing_cubes_point_spacing(const Volume& volume, int subdivisions);
+
 // The point set. Positions in physical units (options.frame), in slab order (deterministic for any thread count);
 // PointCloud::spacing is the subcell edge (largest axis). An iso outside the value range gives an
 // empty cloud. Throws Error for a non-finite iso, a field of another volume, NaN/Inf voxels, or an
