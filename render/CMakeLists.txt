@@ -8,6 +8,7 @@ add_library(isokit_render STATIC
   src/colormap.cpp
   src/difference.cpp
   src/embree_device.cpp
+  src/embree_library.cpp
   src/embree_scene.cpp
   src/grid.cpp
   src/image.cpp
@@ -24,7 +25,12 @@ add_library(isokit::render ALIAS isokit_render)
 target_include_directories(isokit_render
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(isokit_render PUBLIC isokit::core PRIVATE embree TBB::tbb)
+# Embree's headers at build time, its library only when a Device is first made (embree_library.hpp):
+# the commands that never render do not load it.
+target_include_directories(isokit_render SYSTEM PRIVATE $<TARGET_PROPERTY:embree,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(isokit_render PRIVATE ISOKIT_EMBREE_SONAME="$<TARGET_SONAME_FILE_NAME:embree>"
+  ISOKIT_EMBREE_FILE="$<TARGET_FILE:embree>")
+target_link_libraries(isokit_render PUBLIC isokit::core PRIVATE TBB::tbb ${CMAKE_DL_LIBS})
 set_target_properties(isokit_render PROPERTIES EXPORT_NAME render)
 
 install(TARGETS isokit_render EXPORT isokitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

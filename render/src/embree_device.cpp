@@ -1,6 +1,6 @@
 #include "isokit/render/embree_device.hpp"
 
-#include <embree3/rtcore.h>
+#include "embree_library.hpp"
 
 #include <mutex>
 
@@ -43,20 +43,20 @@ static void on_error(void* user, RTCError code, const char* text) {
 }
 
 Device::Device() : impl_(std::make_unique<Impl>()) {
-    impl_->device = rtcNewDevice("verbose=0");
+    impl_->device = embree_library().rtcNewDevice("verbose=0");
     if (!impl_->device)
-        throw Error(std::string("embree: cannot create a device: ") + error_name(rtcGetDeviceError(nullptr)));
-    rtcSetDeviceErrorFunction(impl_->device, on_error, impl_.get());
+        throw Error(std::string("embree: cannot create a device: ") + error_name(embree_library().rtcGetDeviceError(nullptr)));
+    embree_library().rtcSetDeviceErrorFunction(impl_->device, on_error, impl_.get());
 }
 
 Device::~Device() {
-    if (impl_ && impl_->device) rtcReleaseDevice(impl_->device);
+    if (impl_ && impl_->device) embree_library().rtcReleaseDevice(impl_->device);
 }
 
 Device::Device(Device&&) noexcept = default;
 Device& Device::operator=(Device&& other) noexcept {
     if (this != &other) {
-        if (impl_ && impl_->device) rtcReleaseDevice(impl_->device);
+        if (impl_ && impl_->device) embree_library().rtcReleaseDevice(impl_->device);
         impl_ = std::move(other.impl_);
     }
     return *this;

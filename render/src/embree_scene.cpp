@@ -63,18 +63,18 @@ std::vector<float> copy_scalars(std::span<const float> scalars, std::size_t coun
 
 Scene::Impl::~Impl() {
     for (auto& g : geometries)
-        if (g->geometry) rtcReleaseGeometry(g->geometry);
-    if (scene) rtcReleaseScene(scene);
+        if (g->geometry) embree_library().rtcReleaseGeometry(g->geometry);
+    if (scene) embree_library().rtcReleaseScene(scene);
 }
 
 Scene::Scene(const Device& device, BuildQuality quality) : impl_(std::make_unique<Impl>()) {
     impl_->device = &device;
     impl_->quality = quality == BuildQuality::fast ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM;
-    impl_->scene = rtcNewScene(device.handle());
+    impl_->scene = embree_library().rtcNewScene(device.handle());
     device.check("creating a scene");
-    rtcSetSceneBuildQuality(impl_->scene, static_cast<RTCBuildQuality>(impl_->quality));
+    embree_library().rtcSetSceneBuildQuality(impl_->scene, static_cast<RTCBuildQuality>(impl_->quality));
     // Robust traversal: no cracks between neighbouring triangles of a fine mesh.
-    rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+    embree_library().rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
 }
 
 Scene::~Scene() = default;
@@ -119,17 +119,17 @@ std::size_t Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> sca
     g->scalars = copy_scalars(scalars, nv, "mesh", impl_->scalar_max);
 
     RTCDevice device = impl_->device->handle();
-    g->geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetGeometryBuildQuality(g->geometry, static_cast<RTCBuildQuality>(impl_->quality));
+    g->geometry = embree_library().rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    embree_library().rtcSetGeometryBuildQuality(g->geometry, static_cast<RTCBuildQuality>(impl_->quality));
     const unsigned nt = static_cast<unsigned>(mesh.triangle_count());
-    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g->vertices.data(), 0,
+    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g->vertices.data(), 0,
                                3 * sizeof(float), nv);
-    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g->indices.data(), 0,
+    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g->indices.data(), 0,
                                3 * sizeof(std::uint32_t), nt);
     // The normals and scalars stay ours (the tracer interpolates them at the hit): Embree sees
     // only what its BVH needs, and set_shading can swap them without a rebuild.
-    rtcCommitGeometry(g->geometry);
-    rtcAttachGeometryByID(impl_->scene, g->geometry, static_cast<unsigned>(impl_->geometries.size()));
+    embree_library().rtcCommitGeometry(g->geometry);
+    embree_library().rtcAttachGeometryByID(impl_->scene, g->geometry, static_cast<unsigned>(impl_->geometries.size()));
     impl_->device->check("adding a mesh");
 
     grow(impl_->bounds, lo, hi);
@@ -257,14 +257,14 @@ void Scene::add_points(const PointCloud& points, std::span<const float> scalars,
     g->scalars = copy_scalars(scalars, np, "points", impl_->scalar_max);
 
     RTCDevice device = impl_->device->handle();
-    g->geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
-    rtcSetGeometryBuildQuality(g->geometry, static_cast<RTCBuildQuality>(impl_->quality));
-    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g->vertices.data(), 0,
+    g->geometry = embree_library().rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
+    embree_library().rtcSetGeometryBuildQuality(g->geometry, static_cast<RTCBuildQuality>(impl_->quality));
+    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g->vertices.data(), 0,
                                4 * sizeof(float), np);
-    rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, g->normals.data(), 0,
+    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, g->normals.data(), 0,
                                3 * sizeof(float), np);
-    rtcCommitGeometry(g->geometry);
-    rtcAttachGeometryByID(impl_->scene, g->geometry, static_cast<unsigned>(impl_->geometries.size()));
+    embree_library().rtcCommitGeometry(g->geometry);
+    embree_library().rtcAttachGeometryByID(impl_->scene, g->geometry, static_cast<unsigned>(impl_->geometries.size()));
     impl_->device->check("adding points");
 
     grow(impl_->bounds, lo, hi);
@@ -278,7 +278,7 @@ void Scene::commit(int threads) {
     Timer timer;
     // Embree's builder runs on TBB, inside the arena it is called from.
     tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
-    arena.execute([&] { rtcCommitScene(impl_->scene); });
+    arena.execute([&] { embree_library().rtcCommitScene(impl_->scene); });
     impl_->device->check("building the BVH");
     impl_->build_seconds = timer.seconds();
     impl_->committed = true;

@@ -83,7 +83,7 @@ Surface surface_at(const Context& c, const Ray& ray, double tnear = 0) {
     rh.ray.mask = 0xFFFFFFFFu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(c.scene->scene, &ictx, &rh);
+    embree_library().rtcIntersect1(c.scene->scene, &ictx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
 
     const SceneGeometry& g = *c.scene->geometries[rh.hit.geomID];
@@ -175,7 +175,7 @@ Rgb shade(Context& c, const Surface& s, const Ray& ray, std::size_t& shadow_rays
         shadow.mask = 0xFFFFFFFFu;
         RTCIntersectContext sctx;
         rtcInitIntersectContext(&sctx);
-        rtcOccluded1(c.scene->scene, &sctx, &shadow);
+        embree_library().rtcOccluded1(c.scene->scene, &sctx, &shadow);
         ++shadow_rays;
         lights[1].visible = shadow.tfar >= 0;  // Embree sets tfar to -inf when occluded
     }

@@ -1,6 +1,6 @@
 #pragma once
 // Private: what the tracer needs to know about each geometry of a Scene.
-#include <embree3/rtcore.h>
+#include "embree_library.hpp"
 
 #include <cstdint>
 #include <memory>
