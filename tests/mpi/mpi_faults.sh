@@ -1,7 +1,8 @@
 #!/bin/sh
 # The failures of extract --mpi: a rank killed half way through makes mpirun exit non-zero within
 # 30 s and leaves an existing output untouched; a full disk (ulimit -f) fails cleanly, leaving no
-# output and no temporary; what --mpi cannot do is refused (usage errors exit 2).
+# output and no temporary; what --mpi cannot do is refused (usage errors exit 2); an isokit without
+# its isokit-mpi says so.
 # usage: mpi_faults.sh ISOKIT MPIEXEC WORKDIR
 set -eu
 isokit=$1
@@ -62,6 +63,14 @@ head -c 64 /dev/zero > "$out/flat.raw"  # 4 x 4 x 4 u8: 3 cell rows
 expect 1 "run at most 3 ranks" "$mpiexec" --oversubscribe -np 4 "$isokit" extract "$out/flat.raw" --dims 4,4,4 \
   --type u8 --iso 1 --mpi -o "$out/x.ply"
 rm "$out/flat.raw"
+only -e out.ply
+
+# isokit hands a --mpi rank over to isokit-mpi, the program beside it; an isokit copied without it
+# says so (exit 1) and writes nothing.
+mkdir "$out/alone"
+cp "$isokit" "$out/alone/isokit"
+expect 1 "isokit-mpi" "$mpiexec" -np 1 "$out/alone/isokit" extract "$vol" --iso 8000 --mpi -o "$out/x.ply"
+rm -r "$out/alone"
 only -e out.ply
 echo "ok: every --mpi fault handled cleanly"
 rm -rf "$out"
