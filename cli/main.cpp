@@ -4,12 +4,16 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <csignal>
 
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <iterator>
 #include <new>
+#include <string_view>
+#include <utility>
 
 #include "commands.hpp"
 #include "isokit/error.hpp"
@@ -45,17 +49,21 @@ int run(int argc, char** argv) {
     app.set_version_flag("--version", isokit::version);
     app.require_subcommand(1);
 
-    // One line per subcommand (see commands.hpp).
-    register_info(app);
-    register_filter(app);
-    register_extract(app);
-    register_points(app);
-    register_render(app);
-    register_compare(app);
-    register_bench(app);
-    register_bake(app);
-    register_plan(app);
-    register_merge(app);
+    // One line per subcommand (see commands.hpp), in --help's order. A command line that names one
+    // gets only that one: building every subcommand's options (CLI11 allocates a few thousand
+    // strings) was ~1.7 ms of each run's start-up (issue 16). Anything else (--help, --version, a
+    // misspelt or missing subcommand) gets them all, so help and errors list every command.
+    using Register = void (*)(CLI::App&);
+    static constexpr std::pair<std::string_view, Register> commands[] = {
+        {"info", register_info},       {"filter", register_filter}, {"extract", register_extract},
+        {"points", register_points},   {"render", register_render}, {"compare", register_compare},
+        {"bench", register_bench},     {"bake", register_bake},     {"plan", register_plan},
+        {"merge", register_merge}};
+    const std::string_view named = argc > 1 ? argv[1] : "";
+    const bool known = std::any_of(std::begin(commands), std::end(commands),
+                                   [&](const auto& c) { return c.first == named; });
+    for (const auto& [name, add] : commands)
+        if (!known || name == named) add(app);
 
     try {
         app.parse(argc, argv);
