@@ -18,13 +18,26 @@ isokit_module(core
   src/mesh.cpp
   src/otsu_threshold.cpp
   src/mesh_components.cpp
+  src/openmesh/openmesh_library.cpp
   src/uninitialized_buffer.cpp
   src/volume.cpp
   src/world_frame.cpp)
 configure_file(include/isokit/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/isokit/version.hpp @ONLY)
 target_include_directories(isokit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 find_package(TBB REQUIRED)
-target_link_libraries(isokit_core PRIVATE TBB::tbb)  # value_range's parallel pass
+target_link_libraries(isokit_core PRIVATE TBB::tbb ${CMAKE_DL_LIBS})  # value_range's parallel pass; the plug-in loader
+target_compile_definitions(isokit_core PRIVATE ISOKIT_PLUGIN_INSTALL_DIR="${ISOKIT_PLUGIN_INSTALL_DIR}"
+  ISOKIT_PLUGIN_RELATIVE_DIR="${ISOKIT_PLUGIN_RELATIVE_DIR}")
+
+# isokit-openmesh.so: OBJ/OFF writing and the openmesh decimator, loaded by the modules that need
+# them on first use (src/openmesh/openmesh_plugin.hpp), so that no other process maps OpenMesh.
+find_package(OpenMesh REQUIRED)
+add_library(isokit_openmesh MODULE src/openmesh/openmesh_plugin.cpp)
+set_target_properties(isokit_openmesh PROPERTIES PREFIX "" OUTPUT_NAME isokit-openmesh
+  LIBRARY_OUTPUT_DIRECTORY ${ISOKIT_PLUGIN_BUILD_DIR} CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(isokit_openmesh PRIVATE isokit::core OpenMeshCore OpenMeshTools)
+target_link_options(isokit_openmesh PRIVATE LINKER:--exclude-libs,ALL LINKER:--no-undefined)
+install(TARGETS isokit_openmesh LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/isokit)
 
 find_package(ZLIB REQUIRED)
 isokit_module(io
@@ -111,7 +124,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/export_deps.cmake)
 
 # Baking support: texture atlas, MikkTSpace tangents, decimation, the normal-map bake.
 find_package(meshoptimizer REQUIRED)
-find_package(OpenMesh REQUIRED)
 isokit_module(bake
   src/bake/atlas.cpp
   src/bake/bake_figures.cpp
@@ -121,8 +133,9 @@ isokit_module(bake
   src/bake/normal_map_bake.cpp
   src/bake/tangents.cpp)
 target_link_libraries(isokit_bake PUBLIC isokit::core isokit::gradient isokit::surface isokit::metrics
-  PRIVATE meshoptimizer::meshoptimizer OpenMeshCore OpenMeshTools TBB::tbb)
+  PRIVATE meshoptimizer::meshoptimizer TBB::tbb)
 target_include_directories(isokit_bake PRIVATE ${STB_INCLUDE_DIR})
+add_dependencies(isokit_bake isokit_openmesh)  # what links bake can run the openmesh decimator
 
 # Out-of-core and blocked extraction: plane sources, the slab sweep, streamed PLY, part files.
 isokit_module(stream

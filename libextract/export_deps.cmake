@@ -9,10 +9,10 @@
 # call.
 find_package(draco REQUIRED)
 find_package(meshoptimizer REQUIRED)
-find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 target_include_directories(isokit_export PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(isokit_export
   PUBLIC isokit::core
-  PRIVATE draco::draco_static meshoptimizer::meshoptimizer OpenMeshCore nlohmann_json::nlohmann_json)
+  PRIVATE draco::draco_static meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
+add_dependencies(isokit_export isokit_openmesh)  # OBJ/OFF: what links export can write them

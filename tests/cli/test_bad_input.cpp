@@ -439,3 +439,24 @@ TEST_CASE("bad input: full device (/dev/full as the output)", "[bad-input]") {
     CHECK(r.code == 1);
     CHECK(matches(r.err, "isokit: error: .*/dev/full"));
 }
+
+TEST_CASE("bad input: OBJ output from an isokit copied without its OpenMesh plug-in", "[bad-input]") {
+    // OBJ/OFF go through isokit-openmesh.so, loaded from LIBDIR/isokit beside the program's folder:
+    // a copy of the program alone says what is missing and where it looked, exits 1 and keeps the
+    // previous output; PLY, which needs no plug-in, still works.
+    Folder bin, dir;
+    const std::string copy = bin / "isokit";
+    fs::copy_file(ISOKIT_CLI, copy);
+    const std::string out = dir / "out.obj", err = bin / "err.txt";
+    write_bytes(out, kPrevious);
+    const auto before = listing(dir.path);
+    const std::string run = quoted(copy) + " extract --quiet sample:sphere:16x16x16 -o ";
+    const int status = std::system((run + quoted(out) + " 2>" + quoted(err)).c_str());
+    CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 1));
+    const std::string message = read_bytes(err);
+    CHECK(matches(message, "isokit: error: .*out\\.obj: OBJ output needs isokit's OpenMesh plug-in.*looked at .*isokit-openmesh\\.so"));
+    CHECK(read_bytes(out) == kPrevious);
+    CHECK(listing(dir.path) == before);
+    const int ply = std::system((run + quoted(dir / "out.ply") + " >/dev/null").c_str());
+    CHECK((WIFEXITED(ply) && WEXITSTATUS(ply) == 0));
+}

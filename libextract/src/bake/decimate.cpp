@@ -1,11 +1,6 @@
 #include "isokit/bake/decimate.hpp"
 
 #include <meshoptimizer.h>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
-#include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
-#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
-#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -18,7 +13,9 @@
 #include <iterator>
 #include <unordered_map>
 
+#include "../openmesh/openmesh_plugin.hpp"
 #include "edge_collapse.hpp"
+#include "fine_side.hpp"
 #include "isokit/error.hpp"
 #include "isokit/mesh_components.hpp"
 #include "isokit/metrics/timer.hpp"
@@ -26,13 +23,6 @@
 namespace isokit {
 
 namespace {
-
-// A coarse face keeps the side of the fine surface when its geometric normal agrees with the fine
-// normals of its corners (which are fine vertices): their sum, so that one corner on a crease does
-// not veto an otherwise sound face.
-bool keeps_side(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& na, const Vec3& nb, const Vec3& nc) {
-    return dot(cross(b - a, c - a), na + nb + nc) > 0;
-}
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
     return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
@@ -154,87 +144,13 @@ TriangleMesh decimate_meshopt(const TriangleMesh& fine, std::size_t target, int 
     return {};
 }
 
-using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
-
-// Refuses a collapse after which a face around the moved vertex would leave the side of the fine
-// surface (keeps_side against the fine vertex normals, kept in a vertex property).
-template <class MeshT>
-class ModFineSideT : public OpenMesh::Decimater::ModBaseT<MeshT> {
-public:
-    DECIMATING_MODULE(ModFineSideT, MeshT, FineSide);
-    explicit ModFineSideT(MeshT& mesh) : Base(mesh, true) {}
-    void set_normals(OpenMesh::VPropHandleT<Vec3> normals) { normals_ = normals; }
-
-    float collapse_priority(const CollapseInfo& ci) override {
-        MeshT& m = Base::mesh();
-        auto p = [&](typename MeshT::VertexHandle v) {
-            const auto& q = v == ci.v0 ? ci.p1 : m.point(v);
-            return Vec3{q[0], q[1], q[2]};
-        };
-        for (auto f = m.cvf_iter(ci.v0); f.is_valid(); ++f) {
-            if (*f == ci.fl || *f == ci.fr) continue;
-            auto fv = m.cfv_iter(*f);
-            const auto a = *fv, b = *++fv, c = *++fv;
-            auto n = [&](typename MeshT::VertexHandle v) { return m.property(normals_, v == ci.v0 ? ci.v1 : v); };
-            if (!keeps_side(p(a), p(b), p(c), n(a), n(b), n(c))) return float(Base::ILLEGAL_COLLAPSE);
-        }
-        return float(Base::LEGAL_COLLAPSE);
-    }
-
-private:
-    OpenMesh::VPropHandleT<Vec3> normals_;
-};
-
+// OpenMesh's Decimater (ModQuadric, ModNormalFlipping, ModAspectRatio and the fine-side test), in
+// the OpenMesh plug-in (src/openmesh/openmesh_plugin.hpp).
 TriangleMesh decimate_openmesh(const TriangleMesh& fine, std::size_t target) {
-    OMesh m;
-    std::vector<OMesh::VertexHandle> handles(fine.vertex_count());
-    OpenMesh::VPropHandleT<std::uint32_t> origin;
-    OpenMesh::VPropHandleT<Vec3> normals;
-    m.add_property(origin);
-    m.add_property(normals);
-    for (std::size_t v = 0; v < fine.vertex_count(); ++v) {
-        const auto& p = fine.positions[v];
-        handles[v] = m.add_vertex(OMesh::Point(p[0], p[1], p[2]));
-        m.property(origin, handles[v]) = static_cast<std::uint32_t>(v);
-        m.property(normals, handles[v]) = to_double(fine.normals[v]);
-    }
-    for (std::size_t t = 0; t < fine.triangle_count(); ++t) {
-        const std::uint32_t* v = &fine.indices[3 * t];
-        if (!m.add_face(handles[v[0]], handles[v[1]], handles[v[2]]).is_valid())
-            throw Error("decimate: the mesh is not edge-manifold at triangle " + std::to_string(t) +
-                        " (OpenMesh refused it)");
-    }
-    m.request_face_normals();  // ModNormalFlipping compares against them (and would say so on stderr)
-    m.update_face_normals();
-    m.request_vertex_status();
-    m.request_edge_status();
-    m.request_face_status();
-    for (const auto v : m.vertices())
-        if (m.is_boundary(v)) m.status(v).set_locked(true);
-
-    using Decimater = OpenMesh::Decimater::DecimaterT<OMesh>;
-    Decimater dec(m);
-    OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
-    OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle flipping;
-    OpenMesh::Decimater::ModAspectRatioT<OMesh>::Handle aspect;
-    typename ModFineSideT<OMesh>::Handle side;
-    dec.add(quadric);
-    dec.add(flipping);
-    dec.add(aspect);
-    dec.add(side);
-    dec.module(quadric).unset_max_err();
-    // Progressive limits between one collapse and the next; the fine-surface side is ModFineSideT's.
-    dec.module(flipping).set_max_normal_deviation(60.0);
-    dec.module(aspect).set_aspect_ratio(10.0f);
-    dec.module(side).set_normals(normals);
-    dec.initialize();
-    dec.decimate_to_faces(0, target);
-    m.garbage_collection();
-
     std::vector<std::uint32_t> indices;
-    indices.reserve(3 * m.n_faces());
-    for (const auto f : m.faces())
-        for (const auto v : m.fv_range(f)) indices.push_back(m.property(origin, v));
+    std::string error;
+    if (!openmesh_plugin("the openmesh decimator").decimate(fine, target, indices, error))
+        throw Error("decimate: " + error);
     return compact(fine, std::move(indices));
 }
 

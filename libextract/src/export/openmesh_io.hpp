@@ -1,5 +1,6 @@
 #pragma once
-// OBJ and OFF through OpenMesh's own writers (positions and vertex normals). OpenMesh stores a
+// OBJ and OFF through OpenMesh's own writers (positions and vertex normals), in the OpenMesh
+// plug-in (src/openmesh/openmesh_plugin.hpp). OpenMesh stores a
 // half-edge mesh, so a non-manifold triangle is refused with an Error rather than dropped.
 // Write-only: OpenMesh 9.0's OBJ reader corrupts the heap on damaged input (found by
 // tests/export/test_corruption.cpp), so isokit does not read OBJ/OFF.
