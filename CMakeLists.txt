@@ -41,10 +41,13 @@ include(GNUInstallDirs)
 # isokit's plug-ins (the OpenMesh one, libextract/src/openmesh/openmesh_plugin.hpp) live in
 # LIBDIR/isokit; the loader looks there relative to the program or Python module that loads them
 # (bin/ and LIBDIR/isokit installed, build/<folder>/ and build/LIBDIR/isokit while built), then at
-# the absolute install path. No run path: an empty entry in one would search the working directory.
+# the absolute install path, so that a tree installed with another --prefix still finds them. No run path: an empty entry in one would search the working directory.
 set(ISOKIT_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/isokit)
 set(ISOKIT_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/isokit)
 file(RELATIVE_PATH ISOKIT_PLUGIN_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${ISOKIT_PLUGIN_INSTALL_DIR})
+# ... and relative to the Python module's lib/pythonX.Y/dist-packages (python/CMakeLists.txt).
+file(RELATIVE_PATH ISOKIT_PLUGIN_FROM_PYTHON_DIR ${CMAKE_INSTALL_PREFIX}/lib/python/dist-packages
+  ${ISOKIT_PLUGIN_INSTALL_DIR})
 add_subdirectory(libextract)
 add_subdirectory(samples)
 add_subdirectory(render)

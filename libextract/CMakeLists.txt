@@ -27,7 +27,7 @@ target_include_directories(isokit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
 find_package(TBB REQUIRED)
 target_link_libraries(isokit_core PRIVATE TBB::tbb ${CMAKE_DL_LIBS})  # value_range's parallel pass; the plug-in loader
 target_compile_definitions(isokit_core PRIVATE ISOKIT_PLUGIN_INSTALL_DIR="${ISOKIT_PLUGIN_INSTALL_DIR}"
-  ISOKIT_PLUGIN_RELATIVE_DIR="${ISOKIT_PLUGIN_RELATIVE_DIR}")
+  ISOKIT_PLUGIN_RELATIVE_DIR="${ISOKIT_PLUGIN_RELATIVE_DIR}" ISOKIT_PLUGIN_FROM_PYTHON_DIR="${ISOKIT_PLUGIN_FROM_PYTHON_DIR}")
 
 # isokit-openmesh.so: OBJ/OFF writing and the openmesh decimator, loaded by the modules that need
 # them on first use (src/openmesh/openmesh_plugin.hpp), so that no other process maps OpenMesh.

@@ -147,6 +147,20 @@ def test_write_ascii_ply_holds_x_y_z(tmp_path):
     assert tri == [3] + faces[0].tolist()
 
 
+def test_write_obj_through_the_openmesh_plugin(tmp_path):
+    # OBJ goes through isokit-openmesh.so, which the module finds relative to its own folder.
+    verts, faces, normals, _ = small_mesh()
+    path = tmp_path / "m.obj"
+    isokit.write_mesh(str(path), verts, faces, normals)
+    lines = path.read_text().splitlines()
+    v = [l for l in lines if l.startswith("v ")]
+    f = [l for l in lines if l.startswith("f ")]
+    assert len(v) == len(verts) and len(f) == len(faces)
+    np.testing.assert_allclose(np.array(v[0].split()[1:], dtype=np.float64), verts[0][::-1], rtol=1e-6)
+    first = [int(c.split("/")[0]) - 1 for c in f[0].split()[1:]]  # OBJ counts from 1
+    assert first == faces[0].tolist()
+
+
 def glb_json(path):
     data = path.read_bytes()
     magic, version, length = struct.unpack_from("<4sII", data, 0)

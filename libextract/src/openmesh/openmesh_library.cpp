@@ -31,7 +31,11 @@ std::string own_folder() {
 }
 
 const OpenMeshPlugin* load(std::string& where, std::string& why) {
-    const std::string candidates[] = {own_folder() + "/" ISOKIT_PLUGIN_RELATIVE_DIR "/" + kOpenMeshPluginFile,
+    // From a program in bin/ (or build/<folder>/), from the Python module in lib/pythonX.Y/dist-packages,
+    // then the configured install directory.
+    const std::string folder = own_folder();
+    const std::string candidates[] = {folder + "/" ISOKIT_PLUGIN_RELATIVE_DIR "/" + kOpenMeshPluginFile,
+                                      folder + "/" ISOKIT_PLUGIN_FROM_PYTHON_DIR "/" + kOpenMeshPluginFile,
                                       std::string(ISOKIT_PLUGIN_INSTALL_DIR "/") + kOpenMeshPluginFile};
     for (const std::string& file : candidates) {
         where += (where.empty() ? "" : ", ") + file;
