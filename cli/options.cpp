@@ -325,6 +325,10 @@ void add_export_options(CLI::App& cmd, ExportCliOptions& o, bool points) {
         ->check(CLI::IsMember({"ply", "gltf", "glb", "obj", "off"}))
         ->group(group);
     cmd.add_flag("--ascii", o.ascii, "PLY: ASCII instead of binary")->group(group);
+    cmd.add_flag("--sync", o.sync,
+                 "wait until the output is on the disk (fsync) before it replaces the old file; by default it is "
+                 "complete and in place when isokit returns, and the kernel writes it back")
+        ->group(group);
     if (!points) {
         cmd.add_flag("--draco", o.draco.enabled, "glTF/GLB: KHR_draco_mesh_compression")->group(group);
         cmd.add_option("--draco-position-bits", o.draco.position_bits, "Draco quantisation of positions")
@@ -356,6 +360,7 @@ void add_export_options(CLI::App& cmd, ExportCliOptions& o, bool points) {
 
 ExportOptions resolve_export(const ExportCliOptions& o, bool points, bool json) {
     ExportOptions e;
+    e.durable = o.sync;
     ExportFormat requested = ExportFormat::automatic;
     if (o.format == "ply") requested = ExportFormat::ply;
     else if (o.format == "gltf") requested = ExportFormat::gltf;

@@ -92,6 +92,7 @@ struct ExportCliOptions {
     std::string output;
     std::string format;  // ply | gltf | glb | obj | off; empty: from the extension
     bool ascii = false;
+    bool sync = false;   // --sync: ExportOptions::durable
     DracoOptions draco;  // the library's defaults (export_options.hpp says why)
     MeshoptOptions meshopt;
 };

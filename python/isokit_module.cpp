@@ -382,7 +382,7 @@ std::vector<Vec3f> rows_from(const py::handle& obj, const char* what, bool rever
 
 void write_mesh_py(const std::string& path, const py::handle& verts, const py::object& faces, const py::handle& normals,
                    const std::string& axes, const std::optional<std::string>& format, bool ascii, bool draco,
-                   bool meshopt, int position_bits, int normal_bits) {
+                   bool meshopt, int position_bits, int normal_bits, bool sync) {
     if (axes != "zyx" && axes != "xyz") throw py::value_error("axes: '" + axes + "' (expected 'zyx' or 'xyz')");
     const bool reverse = axes == "zyx";
     ExportOptions options;
@@ -390,6 +390,7 @@ void write_mesh_py(const std::string& path, const py::handle& verts, const py::o
     options.ascii = ascii;
     options.draco.enabled = draco;
     options.meshopt.enabled = meshopt;
+    options.durable = sync;
     if (position_bits > 0) options.draco.position_bits = options.meshopt.position_bits = position_bits;
     if (normal_bits > 0) options.draco.normal_bits = options.meshopt.normal_bits = normal_bits;
     TriangleMesh mesh;
@@ -609,11 +610,12 @@ raw: Goss's taps as the paper prints them, not normalised to the exact slope of 
     m.def("write_mesh", &write_mesh_py, py::arg("path"), py::arg("verts"), py::arg("faces"), py::arg("normals"),
           py::kw_only(), py::arg("axes") = "zyx", py::arg("format") = py::none(), py::arg("ascii") = false,
           py::arg("draco") = false, py::arg("meshopt") = false, py::arg("position_bits") = 0,
-          py::arg("normal_bits") = 0,
+          py::arg("normal_bits") = 0, py::arg("sync") = false,
           R"(Writes a mesh (faces (F, 3)) or, with faces None, oriented points, atomically: .ply, .gltf, .glb,
 .obj, .off (or `format`). axes "zyx" (default): verts and normals are in marching_cubes' order for a
 C-order volume and are written as (x, y, z); "xyz": written as given. ascii (PLY), draco or meshopt
-(glTF/GLB) with position_bits / normal_bits (0: isokit's defaults), as the CLI's options.)");
+(glTF/GLB) with position_bits / normal_bits (0: isokit's defaults), as the CLI's options; sync:
+wait until the file is on the disk (fsync) before it replaces the old one, as the CLI's --sync.)");
 
     py::class_<Baked>(m, "BakedSurface",
                       R"(The result of isokit.bake: a decimated mesh with a tangent-space normal map.

@@ -24,7 +24,7 @@ std::string folder_of(const std::string& path) {
 }
 }  // namespace
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+AtomicFile::AtomicFile(std::string path, bool durable) : path_(std::move(path)), durable_(durable) {
     // A file-size limit must surface as a write error (EFBIG) naming the file, not kill the process.
     std::signal(SIGXFSZ, SIG_IGN);
     struct stat st {};
@@ -70,11 +70,10 @@ void AtomicFile::write(const void* data, std::size_t size) {
     if (appended_ - written_back_ >= kWritebackStep) start_writeback(appended_);
 }
 
-// The disk write of what is already written starts now, while the caller packs the rest, instead
-// of all of it waiting for the fsync of commit(): the sync that makes the file durable then waits
-// mostly for the tail (Marschner-Lobb 512^3 PLY, 100 MB: write stage 0.13-0.16 -> 0.12 s; an 11 MB
-// file gains nothing, its fsync is the flush's fixed cost). Advice only: failures are ignored here
-// and the fsync reports them.
+// The disk write of what is already written starts now, while the caller packs the rest: a durable
+// commit then waits mostly for the tail (Marschner-Lobb 512^3 PLY, 100 MB: write stage 0.13-0.16
+// -> 0.12 s), and by a rename without fsync every block is allocated and on its way. Advice only:
+// failures are ignored here (a durable commit's fsync reports them).
 void AtomicFile::start_writeback(std::uint64_t end) {
 #ifdef __linux__
     if (direct_ || std::fflush(file_) != 0) return;
@@ -98,7 +97,8 @@ void AtomicFile::write_at(std::uint64_t offset, const void* data, std::size_t si
 void AtomicFile::sync() {
     if (!file_) throw Error(path_ + ": sync after close");
     if (std::fflush(file_) != 0) throw Error(path_ + ": write failed: " + describe_errno(errno));
-    if (!direct_ && ::fsync(fileno(file_)) != 0) throw Error(path_ + ": sync failed: " + describe_errno(errno));
+    if (durable_ && !direct_ && ::fsync(fileno(file_)) != 0)
+        throw Error(path_ + ": sync failed: " + describe_errno(errno));
 }
 
 void AtomicFile::commit() {
@@ -106,7 +106,9 @@ void AtomicFile::commit() {
     const bool flushed = std::fflush(file_) == 0;
     const int err = errno;
     if (!flushed) throw Error(path_ + ": write failed: " + describe_errno(err));
-    if (!direct_ && ::fsync(fileno(file_)) != 0) throw Error(path_ + ": sync failed: " + describe_errno(errno));
+    if (durable_ && !direct_ && ::fsync(fileno(file_)) != 0)
+        throw Error(path_ + ": sync failed: " + describe_errno(errno));
+    if (!durable_) start_writeback(appended_);
     const bool closed = std::fclose(file_) == 0;
     file_ = nullptr;
     if (!closed) throw Error(path_ + ": close failed: " + describe_errno(errno));
@@ -115,8 +117,8 @@ void AtomicFile::commit() {
     committed_ = true;
 }
 
-void write_file_atomically(const std::string& path, std::string_view content) {
-    AtomicFile f(path);
+void write_file_atomically(const std::string& path, std::string_view content, bool durable) {
+    AtomicFile f(path, durable);
     f.write(content);
     f.commit();
 }

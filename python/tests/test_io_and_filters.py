@@ -161,6 +161,15 @@ def test_write_obj_through_the_openmesh_plugin(tmp_path):
     assert first == faces[0].tolist()
 
 
+def test_write_sync_gives_the_same_bytes(tmp_path):
+    verts, faces, normals, _ = small_mesh()
+    plain, synced = tmp_path / "a.glb", tmp_path / "b.glb"
+    isokit.write_mesh(str(plain), verts, faces, normals)
+    synced.write_bytes(b"old")
+    isokit.write_mesh(str(synced), verts, faces, normals, sync=True)
+    assert synced.read_bytes() == plain.read_bytes()
+
+
 def glb_json(path):
     data = path.read_bytes()
     magic, version, length = struct.unpack_from("<4sII", data, 0)

@@ -53,6 +53,25 @@ TEST_CASE("extract on a real file with an explicit iso gives the same bytes for 
     CHECK(read_text(dir.path / "t1.ply") == read_text(dir.path / "t2.ply"));
 }
 
+TEST_CASE("extract with --sync writes the same bytes, replacing an older file, for every output format") {
+    // --sync only adds the wait for the disk (fsync) before each rename; the bytes and the
+    // atomic replacement are the same.
+    TempDir dir;
+    for (const std::string ext : {"ply", "glb", "gltf", "obj"}) {
+        const std::string plain = dir / ("plain." + ext), synced = dir / ("synced." + ext);
+        isokit::test::write_bytes(synced, "old");
+        run_json("extract sample:sphere:24x24x24 -g goss:4 -o '" + plain + "' --json");
+        const json j = run_json("extract sample:sphere:24x24x24 -g goss:4 --sync -o '" + synced + "' --json");
+        CHECK(j.at("triangles").get<std::size_t>() > 0);
+        INFO(ext);
+        std::string text = read_text(synced);
+        if (ext == "gltf") text.replace(text.find("synced.bin"), 6, "plain");  // the .bin it names
+        CHECK(text == read_text(plain));
+    }
+    // The .gltf's .bin, written alongside, too.
+    CHECK(read_text(dir.path / "synced.bin") == read_text(dir.path / "plain.bin"));
+}
+
 TEST_CASE("an iso outside the value range warns and writes a valid empty output") {
     TempDir dir;
     for (const char* name : {"empty.ply", "empty.glb"}) {

@@ -591,7 +591,7 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         put_u32(head, static_cast<std::uint32_t>(total));
         put_u32(head, static_cast<std::uint32_t>(text.size()));
         put_u32(head, 0x4E4F534A);  // "JSON"
-        AtomicFile file(path);
+        AtomicFile file(path, o.durable);
         file.write(head);
         file.write(text);
         if (has_bin) {
@@ -607,7 +607,7 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
     if (is_device(path)) {
         // No folder to put a .bin in beside a device: embed the buffer.
         if (has_bin) doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(d.blob.flatten());
-        write_file_atomically(path, doc.dump(2) + "\n");
+        write_file_atomically(path, doc.dump(2) + "\n", o.durable);
         return;
     }
     // The .gltf, its .bin and its PNGs: every write error is met before any of them is renamed.
@@ -617,7 +617,7 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         std::filesystem::path bin = target;
         bin.replace_extension(".bin");
         doc["buffers"][0]["uri"] = percent_encode(bin.filename().string());
-        files.push_back(std::make_unique<AtomicFile>(bin.string()));
+        files.push_back(std::make_unique<AtomicFile>(bin.string(), o.durable));
         d.blob.write_to(*files.back());
     }
     for (std::size_t k = 0; k < images.size(); ++k) {
@@ -625,10 +625,10 @@ void write_document(const std::string& path, const std::vector<Part>& parts, con
         png.replace_extension();
         png += "_normal" + std::to_string(k) + ".png";
         doc["images"][images[k].first]["uri"] = percent_encode(png.filename().string());
-        files.push_back(std::make_unique<AtomicFile>(png.string()));
+        files.push_back(std::make_unique<AtomicFile>(png.string(), o.durable));
         files.back()->write(images[k].second.data(), images[k].second.size());
     }
-    files.push_back(std::make_unique<AtomicFile>(path));
+    files.push_back(std::make_unique<AtomicFile>(path, o.durable));
     files.back()->write(doc.dump(2) + "\n");
     for (auto& f : files) f->sync();
     for (auto& f : files) f->commit();

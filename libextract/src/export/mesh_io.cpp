@@ -86,7 +86,7 @@ void write_any(const std::string& path, const GeometryView& g, const ExportOptio
             return;
         case ExportFormat::obj:
         case ExportFormat::off:
-            write_openmesh(path, g, f);
+            write_openmesh(path, g, f, o.durable);
             return;
         case ExportFormat::automatic:
             break;

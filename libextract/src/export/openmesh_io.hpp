@@ -12,7 +12,7 @@
 
 namespace isokit {
 
-// format: ExportFormat::obj or ExportFormat::off. Written atomically.
-void write_openmesh(const std::string& path, const GeometryView& geometry, ExportFormat format);
+// format: ExportFormat::obj or ExportFormat::off. Written atomically (`durable`: AtomicFile's).
+void write_openmesh(const std::string& path, const GeometryView& geometry, ExportFormat format, bool durable);
 
 }  // namespace isokit

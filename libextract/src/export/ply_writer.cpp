@@ -147,7 +147,7 @@ void write_binary_body(AtomicFile& file, const GeometryView& g) {
 
 void write_ply(const std::string& path, const GeometryView& g, const ExportOptions& o) {
     check_geometry(path, g);
-    AtomicFile file(path);
+    AtomicFile file(path, o.durable);
     file.write(header(g, o));
     if (!o.ascii) {
         write_binary_body(file, g);

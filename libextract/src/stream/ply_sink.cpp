@@ -19,7 +19,7 @@ constexpr std::size_t kChunk = std::size_t(1) << 20;
 }  // namespace
 
 struct PlySink::File {
-    explicit File(std::string path) : file(std::move(path)) {}
+    File(std::string path, bool durable) : file(std::move(path), durable) {}
     AtomicFile file;
     std::vector<unsigned char> buffer;
 };
@@ -37,7 +37,7 @@ PlySink::PlySink(std::string path, ExportOptions options, bool points)
 PlySink::~PlySink() = default;
 
 void PlySink::begin(std::uint64_t vertices, std::uint64_t triangles) {
-    file_ = std::make_unique<File>(path_);
+    file_ = std::make_unique<File>(path_, options_.durable);
     if (points_ && triangles > 0) throw Error(path_ + ": a point cloud's PLY has no faces");
     const std::string header = ply_header(std::size_t(vertices),
                                           points_ ? std::nullopt : std::optional<std::size_t>(triangles), options_);

@@ -62,6 +62,10 @@ struct ExportOptions {
     MeshoptOptions meshopt;
     ExportMetadata metadata;
     std::string generator = std::string("isokit ") + version;  // glTF asset.generator, PLY comment
+    // fsync every file before it replaces the old one: on the disk when the writer returns, and a
+    // failing device reported. Off: complete and renamed into place, written back by the kernel
+    // afterwards (atomic_file.hpp).
+    bool durable = false;
     // The volume's placement: a column-major 4x4 matrix (glTF node.matrix) taking the mesh's
     // coordinates to the scene's. isokit's meshes are already in physical units (origin + index *
     // spacing), so the default is the identity and is not written. Use it for what a volume
