@@ -31,6 +31,7 @@
 #include "edge_rows.hpp"
 #include "iso_classifier.hpp"
 #include "isokit/error.hpp"
+#include "isokit/uninitialized_buffer.hpp"
 #include "isokit/metrics/timer.hpp"
 #include "isokit/surface/marching_cubes_slab.hpp"
 
@@ -78,11 +79,11 @@ void allocate(V& v, std::size_t n) {
     using T = typename V::value_type;
     const std::size_t bytes = n * sizeof(T);
 #ifdef __linux__
-    constexpr std::size_t kHuge = std::size_t(2) << 20, kHeader = 16, kPage = 4096;
+    constexpr std::size_t kHuge = kHugePage, kHeader = 16, kPage = 4096;
     constexpr int kMadvCollapse = 25;        // Linux >= 6.1 (MADV_COLLAPSE; older kernels refuse it)
     constexpr int kMadvPopulateWrite = 23;   // Linux >= 5.14
     constexpr std::size_t kOwnMapping = std::size_t(34) << 20;  // above glibc's largest mmap threshold
-    const bool huge = bytes >= kHuge / 2;  // worth a huge page (at most 1 MiB spare)
+    const bool huge = worth_a_huge_page(bytes);
     if (huge) {
         const std::size_t reserved = std::max(bytes, kOwnMapping);
         v.reserve((((reserved + 2 * kHeader + kHuge - 1) & ~(kHuge - 1)) - 2 * kHeader) / sizeof(T));
@@ -92,11 +93,9 @@ void allocate(V& v, std::size_t n) {
     const bool whole = huge && data % kHuge == kHeader;  // its mapping starts on a boundary
     const std::uintptr_t begin = whole ? data - kHeader : (data + kHuge - 1) & ~(kHuge - 1);
     const std::uintptr_t limit = (data + v.capacity() * sizeof(T) + (whole ? kHuge - 1 : 0)) & ~(kHuge - 1);
-    // The last huge page only where the array fills at least half of it: touched, a huge page
-    // holds all its 2 MiB, so a short tail on one would cost up to 2 MiB of memory an array (3.4
-    // MiB of the torus mesh's 10); on 4 KiB pages it costs a fault per page instead.
+    // The last huge page only where the array fills enough of it (worth_a_huge_page).
     std::uintptr_t end = (data + bytes) & ~(kHuge - 1);
-    if (data + bytes - end >= kHuge / 2) end += kHuge;
+    if (worth_a_huge_page(data + bytes - end)) end += kHuge;
     end = std::min(end, limit);
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
     // malloc wrote the block's header before the advice, so the first 2 MiB would be populated
