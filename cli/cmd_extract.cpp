@@ -84,7 +84,7 @@ void run_extract(const ExtractOptions& o) {
 
     const Timer total;
     Progress progress(o.report);
-    const ExtractionInput in = read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress,
+    ExtractionInput in = read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress,
                                                      "the surface is empty");
     Volume closed;
     const Volume& v = volume_to_extract(o.scene, in.loaded.volume, closed);
@@ -99,7 +99,7 @@ void run_extract(const ExtractOptions& o) {
 
     progress.stage("marching cubes, " + filter.name);
     Timer t;
-    const GradientField field(v, filter);
+    std::optional<GradientField> field(std::in_place, v, filter);
     std::vector<Surface> surfaces;
     std::size_t fine_triangles = 0;
     double decimate_seconds = 0;
@@ -107,7 +107,7 @@ void run_extract(const ExtractOptions& o) {
     for (double iso : isos) {
         Surface s;
         s.iso = iso;
-        s.mesh = marching_cubes(v, iso, field, mc, &stats);
+        s.mesh = marching_cubes(v, iso, *field, mc, &stats);
         sum.normals_seconds += stats.normals_seconds;
         sum.gradient_points += stats.gradient_points;
         if (o.scene.components.active())
@@ -129,6 +129,12 @@ void run_extract(const ExtractOptions& o) {
         surfaces.push_back(std::move(s));
     }
     const double extract_seconds = t.seconds();
+    // Writing needs the mesh and the volume's header only: the voxels (the file's mapping, a
+    // reader's buffer) are freed before the write's buffers come, which made the write the job's
+    // peak (MRbrain: volume + mesh + the PLY's 2 MiB of buffers; issue 16).
+    field.reset();
+    release_voxels(closed);
+    release_voxels(in.loaded.volume);
 
     exp.metadata.unit = world_unit(o.scene, in.loaded, o.volume);
     exp.metadata.space = v.space;

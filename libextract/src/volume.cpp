@@ -120,6 +120,11 @@ std::size_t check_voxel_budget(Dims dims, VoxelType type, std::string_view what,
     return count * size;
 }
 
+void release_voxels(Volume& v) {
+    v.external.reset();
+    std::visit([](auto& voxels) { std::decay_t<decltype(voxels)>().swap(voxels); }, v.voxels);
+}
+
 Volume make_volume(Dims dims, VoxelType type, std::string_view what, std::size_t max_bytes) {
     check_voxel_budget(dims, type, what, max_bytes);
     const std::size_t count = dims[0] * dims[1] * dims[2];

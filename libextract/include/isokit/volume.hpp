@@ -132,6 +132,12 @@ std::size_t check_voxel_budget(Dims dims, VoxelType type, std::string_view what,
 // Throws Error prefixed with `what` (usually the file name).
 void validate_geometry(const Dims& dims, const Vec3& spacing, std::string_view what);
 
+// Frees v's voxels (its own vector, or its share of the external memory: a mapping, a reader's
+// buffer) and keeps the rest, the voxel type included; dims and byte_size() still describe the
+// volume, but view_of / visit / data() must not be used after it. For a caller done with the
+// voxels that goes on to write or report (extract's write stage holds the mesh, not the volume).
+void release_voxels(Volume& v);
+
 // Bytes of physical memory of this machine (sysconf); the default limit for allocations.
 std::size_t physical_memory_bytes();
 
