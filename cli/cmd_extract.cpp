@@ -85,7 +85,7 @@ void run_extract(const ExtractOptions& o) {
     const Timer total;
     Progress progress(o.report);
     ExtractionInput in = read_extraction_input(o.volume, first_iso(o.scene), o.gradient, o.report.quiet, progress,
-                                                     "the surface is empty");
+                                               "the surface is empty");
     Volume closed;
     const Volume& v = volume_to_extract(o.scene, in.loaded.volume, closed);
     const ChosenFilter& chosen = in.chosen;

@@ -55,13 +55,13 @@ int run(int argc, char** argv) {
     // misspelt or missing subcommand) gets them all, so help and errors list every command.
     using Register = void (*)(CLI::App&);
     static constexpr std::pair<std::string_view, Register> commands[] = {
-        {"info", register_info},       {"filter", register_filter}, {"extract", register_extract},
-        {"points", register_points},   {"render", register_render}, {"compare", register_compare},
-        {"bench", register_bench},     {"bake", register_bake},     {"plan", register_plan},
+        {"info", register_info},     {"filter", register_filter}, {"extract", register_extract},
+        {"points", register_points}, {"render", register_render}, {"compare", register_compare},
+        {"bench", register_bench},   {"bake", register_bake},     {"plan", register_plan},
         {"merge", register_merge}};
     const std::string_view named = argc > 1 ? argv[1] : "";
-    const bool known = std::any_of(std::begin(commands), std::end(commands),
-                                   [&](const auto& c) { return c.first == named; });
+    const bool known =
+        std::any_of(std::begin(commands), std::end(commands), [&](const auto& c) { return c.first == named; });
     for (const auto& [name, add] : commands)
         if (!known || name == named) add(app);
 

@@ -45,7 +45,8 @@ static void on_error(void* user, RTCError code, const char* text) {
 Device::Device() : impl_(std::make_unique<Impl>()) {
     impl_->device = embree_library().rtcNewDevice("verbose=0");
     if (!impl_->device)
-        throw Error(std::string("embree: cannot create a device: ") + error_name(embree_library().rtcGetDeviceError(nullptr)));
+        throw Error(std::string("embree: cannot create a device: ") +
+                    error_name(embree_library().rtcGetDeviceError(nullptr)));
     embree_library().rtcSetDeviceErrorFunction(impl_->device, on_error, impl_.get());
 }
 

@@ -25,7 +25,9 @@ EmbreeLibrary load() {
     EmbreeLibrary lib;
     const auto bind = [&](auto& slot, const char* name) {
         void* f = dlsym(handle, name);
-        if (!f) throw Error(std::string("embree: ") + ISOKIT_EMBREE_SONAME + " has no " + name + "; isokit needs Embree 3.13");
+        if (!f)
+            throw Error(std::string("embree: ") + ISOKIT_EMBREE_SONAME + " has no " + name +
+                        "; isokit needs Embree 3.13");
         slot = reinterpret_cast<std::remove_reference_t<decltype(slot)>>(f);
     };
 #define ISOKIT_EMBREE_BIND(name) bind(lib.name, #name);

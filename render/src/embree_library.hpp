@@ -9,11 +9,14 @@
 
 namespace isokit::render {
 
-#define ISOKIT_EMBREE_FUNCTIONS(X)                                                                   \
-    X(rtcNewDevice) X(rtcReleaseDevice) X(rtcGetDeviceError) X(rtcSetDeviceErrorFunction)            \
-    X(rtcNewScene) X(rtcReleaseScene) X(rtcSetSceneBuildQuality) X(rtcSetSceneFlags) X(rtcCommitScene) \
-    X(rtcNewGeometry) X(rtcReleaseGeometry) X(rtcSetGeometryBuildQuality) X(rtcSetSharedGeometryBuffer) \
-    X(rtcCommitGeometry) X(rtcAttachGeometryByID) X(rtcIntersect1) X(rtcOccluded1)
+// clang-format off
+#define ISOKIT_EMBREE_FUNCTIONS(X)                                                                 \
+    X(rtcNewDevice) X(rtcReleaseDevice) X(rtcGetDeviceError) X(rtcSetDeviceErrorFunction)          \
+    X(rtcNewScene) X(rtcReleaseScene) X(rtcSetSceneBuildQuality) X(rtcSetSceneFlags)              \
+    X(rtcCommitScene) X(rtcNewGeometry) X(rtcReleaseGeometry) X(rtcSetGeometryBuildQuality)       \
+    X(rtcSetSharedGeometryBuffer) X(rtcCommitGeometry) X(rtcAttachGeometryByID)                   \
+    X(rtcIntersect1) X(rtcOccluded1)
+// clang-format on
 
 struct EmbreeLibrary {
 #define ISOKIT_EMBREE_MEMBER(name) decltype(&::name) name = nullptr;

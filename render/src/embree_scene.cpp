@@ -122,10 +122,10 @@ std::size_t Scene::add_mesh(const TriangleMesh& mesh, std::span<const float> sca
     g->geometry = embree_library().rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     embree_library().rtcSetGeometryBuildQuality(g->geometry, static_cast<RTCBuildQuality>(impl_->quality));
     const unsigned nt = static_cast<unsigned>(mesh.triangle_count());
-    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g->vertices.data(), 0,
-                               3 * sizeof(float), nv);
-    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g->indices.data(), 0,
-                               3 * sizeof(std::uint32_t), nt);
+    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                g->vertices.data(), 0, 3 * sizeof(float), nv);
+    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                g->indices.data(), 0, 3 * sizeof(std::uint32_t), nt);
     // The normals and scalars stay ours (the tracer interpolates them at the hit): Embree sees
     // only what its BVH needs, and set_shading can swap them without a rebuild.
     embree_library().rtcCommitGeometry(g->geometry);
@@ -259,10 +259,10 @@ void Scene::add_points(const PointCloud& points, std::span<const float> scalars,
     RTCDevice device = impl_->device->handle();
     g->geometry = embree_library().rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
     embree_library().rtcSetGeometryBuildQuality(g->geometry, static_cast<RTCBuildQuality>(impl_->quality));
-    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g->vertices.data(), 0,
-                               4 * sizeof(float), np);
-    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, g->normals.data(), 0,
-                               3 * sizeof(float), np);
+    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                g->vertices.data(), 0, 4 * sizeof(float), np);
+    embree_library().rtcSetSharedGeometryBuffer(g->geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3,
+                                                g->normals.data(), 0, 3 * sizeof(float), np);
     embree_library().rtcCommitGeometry(g->geometry);
     embree_library().rtcAttachGeometryByID(impl_->scene, g->geometry, static_cast<unsigned>(impl_->geometries.size()));
     impl_->device->check("adding points");

@@ -454,7 +454,9 @@ TEST_CASE("bad input: OBJ output from an isokit copied without its OpenMesh plug
     const int status = std::system((run + quoted(out) + " 2>" + quoted(err)).c_str());
     CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 1));
     const std::string message = read_bytes(err);
-    CHECK(matches(message, "isokit: error: .*out\\.obj: OBJ output needs isokit's OpenMesh plug-in.*looked at .*isokit-openmesh\\.so"));
+    CHECK(matches(
+        message,
+        "isokit: error: .*out\\.obj: OBJ output needs isokit's OpenMesh plug-in.*looked at .*isokit-openmesh\\.so"));
     CHECK(read_bytes(out) == kPrevious);
     CHECK(listing(dir.path) == before);
     const int ply = std::system((run + quoted(dir / "out.ply") + " >/dev/null").c_str());

@@ -18,8 +18,8 @@ std::string own_folder() {
     Dl_info info{};
     link_map* map = nullptr;
     std::string path;
-    if (dladdr1(reinterpret_cast<void*>(&own_folder), &info, reinterpret_cast<void**>(&map), RTLD_DL_LINKMAP) &&
-        map && map->l_name && *map->l_name)
+    if (dladdr1(reinterpret_cast<void*>(&own_folder), &info, reinterpret_cast<void**>(&map), RTLD_DL_LINKMAP) && map &&
+        map->l_name && *map->l_name)
         path = map->l_name;
     else {
         char buf[4096];
@@ -62,8 +62,8 @@ const OpenMeshPlugin& openmesh_plugin(const std::string& needed_by) {
     static std::string where, why;
     static const OpenMeshPlugin* const plugin = load(where, why);
     if (!plugin)
-        throw Error(needed_by + " needs isokit's OpenMesh plug-in, which did not load (looked at " + where + "): " + why +
-                    "; the plug-in is built and installed with isokit and needs Debian's libopenmesh9");
+        throw Error(needed_by + " needs isokit's OpenMesh plug-in, which did not load (looked at " + where +
+                    "): " + why + "; the plug-in is built and installed with isokit and needs Debian's libopenmesh9");
     return *plugin;
 }
 
