@@ -36,7 +36,7 @@ add_library(isokit_openmesh MODULE src/openmesh/openmesh_plugin.cpp)
 set_target_properties(isokit_openmesh PROPERTIES PREFIX "" OUTPUT_NAME isokit-openmesh
   LIBRARY_OUTPUT_DIRECTORY ${ISOKIT_PLUGIN_BUILD_DIR} CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(isokit_openmesh PRIVATE isokit::core OpenMeshCore OpenMeshTools)
-target_link_options(isokit_openmesh PRIVATE LINKER:--exclude-libs,ALL LINKER:--no-undefined)
+target_link_options(isokit_openmesh PRIVATE LINKER:--exclude-libs,ALL)
 install(TARGETS isokit_openmesh LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/isokit)
 
 find_package(ZLIB REQUIRED)
