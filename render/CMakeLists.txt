@@ -31,6 +31,13 @@ target_include_directories(isokit_render SYSTEM PRIVATE $<TARGET_PROPERTY:embree
 target_compile_definitions(isokit_render PRIVATE ISOKIT_EMBREE_SONAME="$<TARGET_SONAME_FILE_NAME:embree>"
   ISOKIT_EMBREE_FILE="$<TARGET_FILE:embree>")
 target_link_libraries(isokit_render PUBLIC isokit::core PRIVATE TBB::tbb ${CMAKE_DL_LIBS})
+# Sanitizer builds link Embree instead: LeakSanitizer misreads the dynamic TLS that a dlopen'd
+# Embree gives TBB's worker threads (its tracer crashes at exit, LLVM's DTLS tracking), while a
+# linked one uses static TLS. Only the binding differs (embree_library.cpp).
+if(ISOKIT_SANITIZE)
+  target_link_libraries(isokit_render PRIVATE embree)
+  target_compile_definitions(isokit_render PRIVATE ISOKIT_EMBREE_LINKED)
+endif()
 set_target_properties(isokit_render PROPERTIES EXPORT_NAME render)
 
 install(TARGETS isokit_render EXPORT isokitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

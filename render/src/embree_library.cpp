@@ -10,6 +10,16 @@ namespace isokit::render {
 
 namespace {
 
+#ifdef ISOKIT_EMBREE_LINKED
+// Sanitizer builds (render/CMakeLists.txt): the linked functions.
+EmbreeLibrary load() {
+    EmbreeLibrary lib;
+#define ISOKIT_EMBREE_BIND(name) lib.name = &::name;
+    ISOKIT_EMBREE_FUNCTIONS(ISOKIT_EMBREE_BIND)
+#undef ISOKIT_EMBREE_BIND
+    return lib;
+}
+#else
 // The soname first (where the system's loader would look), then the file the build found, for an
 // Embree installed outside the loader's path.
 void* open_embree() {
@@ -35,6 +45,8 @@ EmbreeLibrary load() {
 #undef ISOKIT_EMBREE_BIND
     return lib;
 }
+
+#endif
 
 }  // namespace
 
