@@ -120,6 +120,8 @@ nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
     j["predicted_error"] = c.predicted_error;
     j["estimate"] = {{"iso", iso},
                      {"sigma", c.sigma},
+                     {"residual_sigma", c.residual_sigma},
+                     {"rounding_sigma", c.rounding_sigma},
                      {"sigma_fraction", c.sigma_fraction},
                      {"surface_slope", c.surface_slope},
                      {"relative_noise", c.relative_noise},
@@ -134,8 +136,12 @@ nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
 
 void print_auto_choice(const AutoFilterChoice& c, double iso) {
     print_field("iso", format_number(iso));
-    print_field("noise sigma", format_number(c.sigma) + " (" + format_number(100 * c.sigma_fraction) +
-                                   " % of the value range; 3-D Immerkaer residual, MAD)");
+    print_field("noise sigma",
+                format_number(c.sigma) + " (" + format_number(100 * c.sigma_fraction) + " % of the value range; " +
+                    (c.rounding_sigma > c.residual_sigma
+                         ? "the value step's rounding floor, above the residual's " + format_number(c.residual_sigma)
+                         : std::string("3-D Immerkaer residual, MAD")) +
+                    ")");
     print_field("surface slope",
                 format_number(c.surface_slope) + " (median at " + std::to_string(c.vertices) + " surface vertices)");
     print_field("relative noise", format_number(c.relative_noise) + " voxels");

@@ -4,8 +4,9 @@
 //       for every case (or cases FIRST..LAST, counted from 0, to split the run): what auto picks, the measured mean
 //       angular error of the marching-cubes vertex normals with that pick, the best of all fixed filters (every
 //       candidate auto weighs, each run as a fixed choice) and the ratio; then the worst and the average ratio.
-//   evaluate_auto_filter explain SAMPLE NOISE
-//       every candidate's estimated error (and its bias and noise shares) next to its measured error.
+//   evaluate_auto_filter explain CASE
+//       for case CASE (counted from 0, as in the table): every candidate's estimated error (and its
+//       bias and noise shares) next to its measured error.
 //   evaluate_auto_filter time VOLUME [ISO]
 //       the time of the choice against one extraction (marching cubes with normals, all cores,
 //       median of 5) of the chosen filter.
@@ -261,9 +262,11 @@ int run_cases(const std::string& out_path, std::size_t first, std::size_t last) 
     return 0;
 }
 
-// Every candidate's estimate next to its measured error, for one sample case.
-int run_explain(const std::string& spec, double noise) {
-    const Case c = sample_case(spec.c_str(), noise);
+// Every candidate's estimate next to its measured error, for one case of the table (by its index).
+int run_explain(std::size_t index) {
+    std::vector<Case> cases = all_cases();
+    if (index >= cases.size()) throw Error("there are " + std::to_string(cases.size()) + " cases");
+    const Case c = std::move(cases[index]);
     const AutoFilterChoice choice = choose_filter(c.volume, c.iso);
     std::vector<FilterSpec> fixed;
     for (const auto& r : choice.ranking) fixed.push_back(parse_filter(r.name));
@@ -341,12 +344,12 @@ int main(int argc, char** argv) {
         const std::vector<std::string> a(argv + 1, argv + argc);
         if (!a.empty() && a[0] == "cases" && a.size() <= 2) return run_cases(a.size() == 2 ? a[1] : "", 0, SIZE_MAX);
         if (a.size() == 4 && a[0] == "cases") return run_cases(a[1], std::stoul(a[2]), std::stoul(a[3]));
-        if (a.size() == 3 && a[0] == "explain") return run_explain(a[1], std::stod(a[2]));
+        if (a.size() == 2 && a[0] == "explain") return run_explain(std::stoul(a[1]));
         if (!a.empty() && a[0] == "time" && (a.size() == 2 || a.size() == 3))
             return run_time(a[1], a.size() == 3 ? a[2] : "");
         std::cerr << "usage: evaluate_auto_filter cases [OUT.md [FIRST LAST]]\n"
                      "       evaluate_auto_filter time VOLUME [ISO]\n"
-                     "       evaluate_auto_filter explain SAMPLE NOISE\n";
+                     "       evaluate_auto_filter explain CASE\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "evaluate_auto_filter: " << e.what() << '\n';

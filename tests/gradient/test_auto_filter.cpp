@@ -216,3 +216,92 @@ TEST_CASE("auto on clear-cut cases: sharp for clean detail, smooth for heavy noi
     for (const auto& [name, e] : eb) best = std::min(best, e);
     CHECK(eb.at(b.name) <= 1.1 * best);
 }
+
+TEST_CASE("the risk estimate sees what clamping at the faces costs each filter", "[auto]") {
+    // A tilted plane through the whole box: every filter is exact on a ramp inside the volume, so
+    // each one's whole error is where it reaches past a face and reads the face voxel repeated.
+    // The reference reads the ramp continued (odd reflection is exact on a ramp), so the estimate
+    // must match those errors, vertex group by vertex group (the errors sit next to the faces).
+    const Vec3 g{0.3, 0.5, 0.8};
+    Volume v = make_volume({32, 32, 32}, VoxelType::f32, "tilted plane");
+    auto& data = std::get<std::vector<float>>(v.voxels);
+    for (std::size_t k = 0; k < 32; ++k)
+        for (std::size_t j = 0; j < 32; ++j)
+            for (std::size_t i = 0; i < 32; ++i)
+                data[v.index(i, j, k)] = float(g[0] * double(i) + g[1] * double(j) + g[2] * double(k));
+    const double iso = 25.3;  // the plane crosses four faces' borders and runs near two more
+    const AutoFilterChoice c = choose_filter(v, iso);
+    FilterBenchmarkOptions o;
+    o.repeat = 1;
+    const auto specs = parse_filter_list("central,goss:4:7,goss:8:11,farid7");
+    const FilterBenchmark b = benchmark_filters(
+        v, iso, specs, [&](const Vec3&) { return g; }, o);
+    std::map<std::string, double> estimate;
+    for (const auto& r : c.ranking) estimate[r.name] = r.predicted_error;
+    for (const auto& r : b.rows) {
+        REQUIRE(r.error);
+        INFO(r.name << ": estimated " << estimate.at(r.name) << " deg, measured " << r.error->mean);
+        CHECK(r.error->mean > 0.05);  // the faces cost every filter something
+        CHECK(estimate.at(r.name) == Approx(r.error->mean).epsilon(0.15));
+    }
+    CHECK(estimate.at("goss:8:11") > 1.25 * estimate.at("central"));
+}
+
+TEST_CASE("rounding to the value step sets a floor under the noise", "[auto]") {
+    Volume u8 = make_volume({8, 8, 8}, VoxelType::u8, "u8");
+    u8.scale = 0.25;
+    CHECK(rounding_sigma(u8) == Approx(0.25 / std::sqrt(12.0)));
+    Volume whole = make_volume({8, 8, 8}, VoxelType::f32, "whole numbers in floats");
+    auto& w = std::get<std::vector<float>>(whole.voxels);
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = float(int(i % 7) - 3);
+    CHECK(rounding_sigma(whole) == Approx(1 / std::sqrt(12.0)));
+    w[100] = 0.5f;  // one fraction: not rounded data
+    CHECK(rounding_sigma(whole) == 0);
+
+    // A clean ellipsoid on thick slices, stored as u8: the residual sees half the rounding error's
+    // variance (the error depends on the value alone, so it is constant along the level sets), the
+    // floor sees all of it. Without the floor auto took goss:2:7+s0.5 at 7x farid7's error.
+    const Vec3 centre{32, 32, 40}, axes{24, 18, 32};
+    auto radius = [&](const Vec3& p) {
+        double r = 0;
+        for (int i = 0; i < 3; ++i) r += (p[i] - centre[i]) * (p[i] - centre[i]) / (axes[i] * axes[i]);
+        return std::sqrt(r);
+    };
+    Volume v = make_volume({64, 64, 32}, VoxelType::u8, "rounded ellipsoid");
+    v.spacing = {1, 1, 2.5};
+    const double lo = 1 - radius(v.position(0, 0, 0)), hi = 1;
+    v.scale = (hi - lo) / 255, v.offset = lo;
+    auto& u = std::get<std::vector<std::uint8_t>>(v.voxels);
+    for (std::size_t k = 0; k < 32; ++k)
+        for (std::size_t j = 0; j < 64; ++j)
+            for (std::size_t i = 0; i < 64; ++i) {
+                const double f = 1 - radius(v.position(double(i), double(j), double(k)));
+                u[v.index(i, j, k)] = std::uint8_t(std::clamp(std::round((f - lo) / v.scale), 0.0, 255.0));
+            }
+    const AutoFilterChoice c = choose_filter(v, 0.0);
+    INFO(c.reason);
+    CHECK(c.rounding_sigma == Approx(v.scale / std::sqrt(12.0)));
+    CHECK(c.residual_sigma < 0.9 * c.rounding_sigma);
+    CHECK(c.sigma == c.rounding_sigma);
+    FilterBenchmarkOptions o;
+    o.repeat = 1;
+    const auto specs = parse_filter_list("central,sobel,zucker-hummel,farid5,farid7,goss:4:7,goss:8:11," + c.name);
+    const FilterBenchmark b = benchmark_filters(
+        v, 0.0, specs,
+        [&](const Vec3& p) {
+            const double r = std::max(radius(p), 1e-12);
+            Vec3 g;
+            for (int i = 0; i < 3; ++i) g[i] = -(p[i] - centre[i]) / (axes[i] * axes[i] * r);
+            return g;
+        },
+        o);
+    std::map<std::string, double> e;
+    for (const auto& r : b.rows) {
+        REQUIRE(r.error);
+        e[r.name] = r.error->mean;
+    }
+    double best = INFINITY;
+    for (const auto& [name, err] : e) best = std::min(best, err);
+    INFO(c.name << " " << e.at(c.name) << " deg, best " << best);
+    CHECK(e.at(c.name) <= 1.1 * best);
+}

@@ -54,8 +54,10 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     c.timings.range = stage.seconds();
     stage.reset();
     std::size_t residual_samples = 0;
-    c.sigma = residual_noise_sigma(volume, kAutoFilterResidualSamples, &residual_samples);
+    c.residual_sigma = residual_noise_sigma(volume, kAutoFilterResidualSamples, &residual_samples);
     c.residual_samples = residual_samples;
+    c.rounding_sigma = rounding_sigma(volume);
+    c.sigma = std::max(c.residual_sigma, c.rounding_sigma);
     c.timings.noise = stage.seconds();
     c.sigma_fraction = range[1] > range[0] ? c.sigma / (range[1] - range[0]) : 0.0;
 
@@ -66,7 +68,7 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     const std::vector<SurfaceVertex> vertices = sample_surface_vertices(volume, iso, max_vertices);
     c.timings.vertices = stage.seconds();
     stage.reset();
-    const RiskEstimate risk = estimate_filter_risks(volume, vertices, filters, c.sigma);
+    const RiskEstimate risk = estimate_filter_risks(volume, vertices, filters, c.sigma, c.residual_sigma);
     c.timings.risks = stage.seconds();
     c.vertices = risk.vertices;
     c.surface_slope = risk.surface_slope;
@@ -99,14 +101,18 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     c.predicted_error = c.ranking.front().predicted_error;
 
     const AutoFilterCandidate& best = c.ranking.front();
-    std::string why = "Noise sigma " + fixed(c.sigma, 4) + " (" + fixed(100 * c.sigma_fraction, 2) +
-                      " % of the value range) moves the surface by " + fixed(c.relative_noise, 3) + " voxels. At " +
-                      std::to_string(c.vertices) + " surface vertices each of the " + std::to_string(specs.size()) +
-                      " candidates was compared with the derivative of the sinc interpolant, its known noise "
-                      "share removed: " +
-                      c.name + " has the least estimated mean normal error, " + fixed(best.predicted_error, 2) +
-                      " deg (bias alone " + fixed(best.bias_error, 2) + ", noise alone " + fixed(best.noise_error, 2) +
-                      ")";
+    std::string why =
+        "Noise sigma " + fixed(c.sigma, 4) + " (" + fixed(100 * c.sigma_fraction, 2) + " % of the value range" +
+        (c.rounding_sigma > c.residual_sigma
+             ? std::string(", the floor rounding to the value step sets; the residual shows ") +
+                   fixed(c.residual_sigma, 4)
+             : std::string()) +
+        ") moves the surface by " + fixed(c.relative_noise, 3) + " voxels. At " + std::to_string(c.vertices) +
+        " surface vertices each of the " + std::to_string(specs.size()) +
+        " candidates was compared with the derivative of the sinc interpolant, its known noise "
+        "share removed: " +
+        c.name + " has the least estimated mean normal error, " + fixed(best.predicted_error, 2) + " deg (bias alone " +
+        fixed(best.bias_error, 2) + ", noise alone " + fixed(best.noise_error, 2) + ")";
     for (std::size_t i = 1; i < c.ranking.size() && i < 4; ++i)
         why += "; " + c.ranking[i].name + " " + fixed(c.ranking[i].predicted_error, 2);
     why += ". ";

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "isokit/error.hpp"
+#include "isokit/gradient/kernel.hpp"
 
 namespace isokit {
 
@@ -24,7 +25,13 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kReach = 7;
 constexpr int kAlong = 2 * kReach + 2;   // offsets -7 .. 8
 constexpr int kAcross = 2 * kReach + 1;  // offsets -7 .. 7
-constexpr int kLobes = 8;                // Lanczos window: sinc(x) sinc(x / 8), |x| < 8
+// The reference's Kaiser window reaches zero 8 voxels out (one beyond the box, as Goss's window
+// does beyond his taps) with alpha 9: its derivative's response stays within 0.3 % of the ideal up
+// to 0.64 pi, and flat to 0.2 % there, where the 8-lobe Lanczos window it replaces was 2-7 % low
+// from 0.06 pi on -- an error as large as the best filters' on smooth clean data, which the estimate
+// then could not see past.
+constexpr double kWindowHalf = kReach + 1;
+constexpr double kReferenceAlpha = 9.0;
 // Relative uncertainty of the noise variance sigma^2 from the residual estimate (its MAD scale
 // meets structure and non-Gaussian noise, such as quantisation, as well as noise).
 constexpr double kSigmaUncertainty = 0.15;
@@ -37,27 +44,25 @@ struct Box {
 
 double sinc(double x) { return x == 0 ? 1.0 : std::sin(kPi * x) / (kPi * x); }
 double sinc_derivative(double x) { return x == 0 ? 0.0 : (std::cos(kPi * x) - sinc(x)) / x; }
-double lanczos(double x) { return std::abs(x) >= kLobes ? 0.0 : sinc(x) * sinc(x / kLobes); }
-double lanczos_derivative(double x) {
-    if (std::abs(x) >= kLobes) return 0.0;
-    return sinc_derivative(x) * sinc(x / kLobes) + sinc(x) * sinc_derivative(x / kLobes) / kLobes;
+// The Kaiser window at any offset u (Goss's window, continued between the taps).
+double window(double u) {
+    const double s = u / kWindowHalf;
+    if (std::abs(s) >= 1) return 0.0;
+    return std::exp(log_bessel_i0(kReferenceAlpha * std::sqrt(1 - s * s)) - log_bessel_i0(kReferenceAlpha));
 }
 
 // The reference at fraction t along the edge: interpolation weights St(x) and derivative weights
-// Dt(x) for x = -7..8 along the edge (a partition of unity, and exact on linear ramps), and the
-// derivative weights D0(m), m = -7..7, across it at the grid line.
+// Dt(x) for x = -7..8 along the edge (the windowed sinc and the windowed ideal derivative, made a
+// partition of unity and exact on linear ramps), and the derivative weights D0(m), m = -7..7,
+// across it at the grid line (Goss's filter with 15 taps: the same windowed ideal derivative at t = 0).
 struct Reference {
     std::array<double, kAlong> st{}, dt{};
 };
 
 std::array<double, kAcross> reference_across() {
+    const Kernel k = goss(2 * kReach, kReferenceAlpha);
     std::array<double, kAcross> d{};
-    double slope = 0;
-    for (int m = -kReach; m <= kReach; ++m) {
-        d[static_cast<std::size_t>(m + kReach)] = lanczos_derivative(-m);
-        slope += m * lanczos_derivative(-m);
-    }
-    for (double& w : d) w /= slope;
+    for (int m = -kReach; m <= kReach; ++m) d[static_cast<std::size_t>(m + kReach)] = k.at(-m);  // weight of v(i + m)
     return d;
 }
 
@@ -66,8 +71,9 @@ Reference reference_along(double t) {
     double sum = 0, dsum = 0;
     for (int x = -kReach; x <= kReach + 1; ++x) {
         const std::size_t i = static_cast<std::size_t>(x + kReach);
-        r.st[i] = lanczos(t - x);
-        r.dt[i] = lanczos_derivative(t - x);
+        const double w = window(t - x);
+        r.st[i] = sinc(t - x) * w;
+        r.dt[i] = sinc_derivative(t - x) * w;
         sum += r.st[i];
     }
     for (double& w : r.st) w /= sum;
@@ -205,6 +211,26 @@ void fill_box(const VolumeView<T>& v, const SurfaceVertex& s, Box& box) {
         }
 }
 
+// The voxel at grid point c, the volume continued beyond its faces by odd reflection about the
+// face voxel (f(-n) = 2 f(0) - f(n), and likewise at the far face): the continuation keeps value and
+// slope at the face, so the reference's derivative stays right next to it, where a clamped
+// continuation would halve it. Reflected indices beyond a small volume's far face are clamped.
+template <class T>
+double continued(const VolumeView<T>& v, std::array<long, 3> c) {
+    for (int a = 0; a < 3; ++a) {
+        const long n = long(v.dims[a]);
+        if (c[a] >= 0 && c[a] < n) continue;
+        const long face = c[a] < 0 ? 0 : n - 1;
+        std::array<long, 3> at_face = c, mirrored = c;
+        at_face[a] = face;
+        mirrored[a] = std::clamp(2 * face - c[a], 0L, n - 1);
+        return 2 * continued(v, at_face) - continued(v, mirrored);
+    }
+    return v.scale *
+               static_cast<double>(v.data[std::size_t(c[0]) + v.sy * std::size_t(c[1]) + v.sz * std::size_t(c[2])]) +
+           v.offset;
+}
+
 // A smoothing kernel applied across the component's axis, reduced from the box once per vertex:
 // along[x] = sum s(j)s(k) box(x, j, k) (for the component along the edge), across1[p][m] =
 // sum s(n)s(k) box(p + n, m, k) and across2[p][m] = sum s(n)s(j) box(p + n, j, m) (the components
@@ -333,6 +359,51 @@ Evaluation evaluate_stencil(const GradientFilter& f, const Box& box, double t, c
     return ev;
 }
 
+// Vertices grouped by how near their edge lies to a face of the volume, in voxels (0 .. kReach, at
+// kReach no filter reads past a face). Clamping at the faces makes the filters' bias there unlike
+// their bias inside, so each group gets its own mean squared bias; neighbouring distances share a
+// group until it holds kMinGroup vertices, so that no group's mean rests on a handful of noisy
+// terms.
+struct FaceGroups {
+    std::vector<std::size_t> of;    // the group of each vertex
+    std::vector<std::size_t> size;  // vertices in each group
+    std::size_t count = 0;
+};
+
+constexpr std::size_t kMinGroup = 128;
+
+FaceGroups face_groups(const Dims& dims, const std::vector<SurfaceVertex>& vertices) {
+    auto distance = [&](const SurfaceVertex& s) {
+        const std::size_t c[3] = {s.i, s.j, s.k};
+        std::size_t d = kReach;
+        for (int a = 0; a < 3; ++a) {
+            const std::size_t far = dims[a] - 1 - c[a] - (a == s.axis ? 1 : 0);  // the edge's far end
+            d = std::min({d, c[a], far});
+        }
+        return d;
+    };
+    std::array<std::size_t, kReach + 1> at{};
+    std::vector<std::size_t> d(vertices.size());
+    for (std::size_t v = 0; v < vertices.size(); ++v) ++at[d[v] = distance(vertices[v])];
+    std::array<std::size_t, kReach + 1> label{};
+    std::size_t next = 0, open = 0;
+    for (std::size_t k = 0; k < kReach; ++k) {
+        label[k] = next;
+        open += at[k];
+        if (open >= kMinGroup) ++next, open = 0;
+    }
+    label[kReach] = next;  // the inside, with what is left open before it
+    if (open + at[kReach] < kMinGroup && next > 0)
+        for (std::size_t& l : label)
+            if (l == next) l = next - 1;
+    FaceGroups g;
+    g.count = label[kReach] + 1;
+    g.size.assign(g.count, 0);
+    g.of.resize(vertices.size());
+    for (std::size_t v = 0; v < vertices.size(); ++v) ++g.size[g.of[v] = label[d[v]]];
+    return g;
+}
+
 }  // namespace
 
 std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double iso, std::size_t max_vertices) {
@@ -358,7 +429,7 @@ std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double 
 }
 
 RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<SurfaceVertex>& vertices,
-                                   const std::vector<GradientFilter>& filters, double sigma) {
+                                   const std::vector<GradientFilter>& filters, double sigma, double sigma_low) {
     RiskEstimate out;
     out.sigma = sigma;
     out.risks.resize(filters.size());
@@ -421,14 +492,26 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 for (double w : ref.st) st2 += w * w;
                 const double ref_across2 = st2 * d0_2;
                 ref_gain[v] = {ref_along2, ref_across2};
+                // The reference reads the volume continued beyond its faces (the filters read it
+                // clamped, as extraction does): near a face it is then still the gradient there.
+                const int e = s.axis, e1 = (e + 1) % 3, e2 = (e + 2) % 3;
+                const long base[3] = {long(s.i), long(s.j), long(s.k)};
+                auto value = [&](int x, int y, int z) {
+                    std::array<long, 3> c;
+                    c[e] = base[e] + x, c[e1] = base[e1] + y, c[e2] = base[e2] + z;
+                    if (c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < long(view.dims[0]) && c[1] < long(view.dims[1]) &&
+                        c[2] < long(view.dims[2]))
+                        return box.at(x, y, z);
+                    return continued(view, c);
+                };
                 std::array<double, 3> gr{};
                 for (int x = -kReach; x <= kReach + 1; ++x) {
                     const std::size_t i = static_cast<std::size_t>(x + kReach);
-                    gr[0] += ref.dt[i] * box.at(x, 0, 0);
+                    gr[0] += ref.dt[i] * value(x, 0, 0);
                     double a1 = 0, a2 = 0;
                     for (int m = -kReach; m <= kReach; ++m) {
-                        a1 += d0[static_cast<std::size_t>(m + kReach)] * box.at(x, m, 0);
-                        a2 += d0[static_cast<std::size_t>(m + kReach)] * box.at(x, 0, m);
+                        a1 += d0[static_cast<std::size_t>(m + kReach)] * value(x, m, 0);
+                        a2 += d0[static_cast<std::size_t>(m + kReach)] * value(x, 0, m);
                     }
                     gr[1] += ref.st[i] * a1;
                     gr[2] += ref.st[i] * a2;
@@ -470,6 +553,9 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     };
     std::vector<double> energy(filters.size()), energy_margin(filters.size()), gain(filters.size()),
         own_gain(filters.size()), total(filters.size());
+    const FaceGroups groups = face_groups(volume.dims, vertices);
+    std::vector<double> group_energy(filters.size() * groups.count), group_gain(filters.size() * groups.count),
+        group_bias2(filters.size() * groups.count);
     // The surface direction and slope come from one filter: first Farid7 (the least noise), then
     // the filter that estimate ranks best (noise and detail balanced), until the ranking settles.
     std::size_t direction = nf - 1;
@@ -504,13 +590,19 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         // Each candidate's perpendicular difference energy and its noise gain, summed over the vertices.
         parallel_filters([&](std::size_t f) {
             double e = 0, e2 = 0, g = 0, own = 0;
+            double* ge = &group_energy[f * groups.count];
+            double* gg = &group_gain[f * groups.count];
+            std::fill(ge, ge + groups.count, 0.0);
+            std::fill(gg, gg + groups.count, 0.0);
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
                 const Vec3 diff = o.g - g_ref[v];
                 const double along = dot(diff, dir[v]);
                 const double x = dot(diff, diff) - along * along;
+                const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
                 e += x, e2 += x * x;
-                g += o.diff_along * along_w[v] + o.diff_across * across_w[v];
+                g += xg;
+                ge[groups.of[v]] += x, gg[groups.of[v]] += xg;
                 own += o.own_along * along_w[v] + o.own_across * across_w[v];
             }
             energy[f] = e, gain[f] = g, own_gain[f] = own;
@@ -530,7 +622,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         // effective variance is what is refitted (filters near the unnormalisable limit, such as
         // goss:2:5, carry several times the reference's noise, and theirs does not feel the
         // crossing the same way).
-        const double residual2 = sigma * sigma;
+        const double high2 = sigma * sigma, low2 = std::min(sigma_low, sigma) * std::min(sigma_low, sigma);
         double reference_gain = 0;
         for (std::size_t v = 0; v < nv; ++v)
             reference_gain += ref_gain[v][0] * along_w[v] + ref_gain[v][1] * across_w[v];
@@ -539,25 +631,32 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             if (gain[f] > 0 && own_gain[f] <= reference_gain)
                 ratios.push_back((energy[f] + energy_margin[f]) / gain[f]);
         const double band = (1 + kSigmaUncertainty) * (1 + kSigmaUncertainty);
-        s2 = residual2;
-        if (!ratios.empty() && residual2 > 0)
-            s2 = std::clamp(*std::min_element(ratios.begin(), ratios.end()), residual2 / band, residual2 * band);
+        s2 = high2;
+        if (!ratios.empty() && high2 > 0)
+            s2 = std::clamp(*std::min_element(ratios.begin(), ratios.end()), low2 / band, high2 * band);
         out.sigma = std::sqrt(s2);
         const double median2 = variance_at(s2);
         out.surface_slope = std::sqrt(median2);
         const double min_spacing = std::min({sp[0], sp[1], sp[2]});
         out.relative_noise = median2 > 0 ? out.sigma / (std::sqrt(median2) * min_spacing) : 0.0;
         parallel_filters([&](std::size_t f) {
-            // The squared bias, in gradient units, spread evenly over the surface: relative to the
-            // slope it weighs most where the slope is least, as noise does.
-            const double bias2 = std::max(0.0, (energy[f] - s2 * gain[f]) / double(nv));
+            // The squared bias, in gradient units, spread evenly over each group of vertices (at one
+            // distance from the faces): relative to the slope it weighs most where the slope is
+            // least, as noise does.
+            double* b2 = &group_bias2[f * groups.count];
+            double mean = 0;
+            for (std::size_t k = 0; k < groups.count; ++k) {
+                const std::size_t i = f * groups.count + k;
+                b2[k] = std::max(0.0, (group_energy[i] - s2 * group_gain[i]) / double(groups.size[k]));
+                mean += b2[k] * double(groups.size[k]);
+            }
             double sum = 0;
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
                 const double q = s2 * (o.own_along * along_w[v] + o.own_across * across_w[v]) / slope2[v];
-                sum += h(bias2 / slope2[v] + q);
+                sum += h(b2[groups.of[v]] / slope2[v] + q);
             }
-            out.risks[f].bias2 = bias2;
+            out.risks[f].bias2 = mean / double(nv);
             total[f] = sum;
         });
         std::size_t best = 0;
@@ -569,11 +668,11 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // The shares of the final estimate: bias alone and noise alone.
     parallel_filters([&](std::size_t f) {
         double noise = 0, bias = 0;
-        const double bias2 = out.risks[f].bias2;
+        const double* b2 = &group_bias2[f * groups.count];
         for (std::size_t v = 0; v < nv; ++v) {
             const Sampled& o = at[f * nv + v];
             noise += h(s2 * (o.own_along * along_w[v] + o.own_across * across_w[v]) / slope2[v]);
-            bias += h(bias2 / slope2[v]);
+            bias += h(b2[groups.of[v]] / slope2[v]);
         }
         FilterRisk& risk = out.risks[f];
         risk.error = deg * total[f] / double(nv);

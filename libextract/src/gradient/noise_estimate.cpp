@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 #include "isokit/gradient/gradient_field.hpp"
@@ -82,6 +83,9 @@ std::vector<std::size_t> crossing_points(const VolumeView<T>& v, double iso) {
     return pts;
 }
 
+// Voxels rounding_sigma reads (spread evenly) to see whether floating-point voxels hold whole numbers.
+constexpr std::size_t kRoundingProbes = std::size_t(1) << 16;
+
 FilterSpec spec_of(const char* text) { return parse_filter(text); }
 
 }  // namespace
@@ -103,6 +107,25 @@ double residual_noise_sigma(const Volume& volume, std::size_t max_samples, std::
     const double sigma = visit(volume, [&](const auto& view) { return residual_sigma_typed(view, max_samples, n); });
     if (used) *used = n;
     return sigma;
+}
+
+double rounding_sigma(const Volume& volume) {
+    return visit(volume, [](const auto& view) {
+        using T = std::remove_cv_t<std::remove_reference_t<decltype(*view.data)>>;
+        if constexpr (std::is_integral_v<T>) {
+            return std::abs(view.scale) / std::sqrt(12.0);
+        } else {
+            // Floating-point voxels that all hold whole numbers (CT in Hounsfield units, often
+            // converted to float) were rounded to integers on the way: the same floor, step 1.
+            const std::size_t n = view.dims[0] * view.dims[1] * view.dims[2];
+            const std::size_t step = std::max<std::size_t>(1, n / kRoundingProbes);
+            for (std::size_t i = 0; i < n; i += step) {
+                const double x = static_cast<double>(view.data[i]);
+                if (x != std::round(x)) return 0.0;
+            }
+            return n > 0 ? std::abs(view.scale) / std::sqrt(12.0) : 0.0;
+        }
+    });
 }
 
 NoiseEstimate estimate_noise(const Volume& volume, double iso, std::size_t max_crossings) {

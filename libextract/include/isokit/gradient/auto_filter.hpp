@@ -37,7 +37,9 @@ struct AutoFilterChoice {
     FilterSpec spec;
     std::string name;
     double predicted_error = 0;                // degrees
-    double sigma = 0;                          // noise sigma, value units (robust residual estimate)
+    double sigma = 0;                          // noise sigma, value units: the larger of the two below
+    double residual_sigma = 0;                 // the robust residual estimate (noise_estimate.hpp)
+    double rounding_sigma = 0;                 // the floor the value step sets (rounded data), or 0
     double sigma_fraction = 0;                 // sigma / value range (the samples' --noise)
     double surface_slope = 0;                  // median |grad f| at the sampled vertices, value units per physical unit
     double relative_noise = 0;                 // voxels noise moves the surface (sigma / slope per voxel)

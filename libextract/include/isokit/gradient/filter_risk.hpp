@@ -4,20 +4,25 @@
 //
 // At a deterministic spread of marching-cubes vertices (iso crossings of grid edges) every filter's
 // gradient is evaluated exactly as extraction does it -- at the edge's two grid points, linearly
-// interpolated to the vertex -- and compared with a reference: the derivative of the 8-lobe Lanczos
-// (windowed sinc) interpolant of the voxels, evaluated at the vertex itself. For band-limited data
-// that is the gradient there, so the difference is the filter's own bias (its departure from the
-// ideal derivative, its smoothing, and the error of interpolating gradients linearly) plus noise.
+// interpolated to the vertex -- and compared with a reference: the Kaiser-windowed ideal derivative
+// (15 taps, alpha 9, the windowed sinc along the edge) at the vertex itself, reading the volume
+// continued beyond its faces by odd reflection (which keeps value and slope at a face, where the
+// clamped reading the filters get halves the slope). For band-limited data that is the gradient
+// there, so the difference is the filter's own bias (its departure from the ideal derivative, its
+// smoothing, clamping at the faces, and the error of interpolating gradients linearly) plus noise.
 // The noise part of |difference|^2 is known for a linear filter: sigma^2 times the squared norm
 // of the difference's voxel weights, perpendicular to the surface. Subtracting it leaves an
 // estimate of the squared bias, as in Stein's unbiased risk estimate:
 //     bias^2 ~ mean over vertices of |(g_F - g_R) perp|^2 - sigma^2 |w_F - w_R|^2 perp
+// (the mean taken within groups of vertices at one distance from the volume's faces, since
+// clamping makes the bias there unlike the bias inside)
 //     risk_F = mean over vertices of h((bias^2 + sigma^2 |w_F|^2 perp) / |grad f|^2)
 // with h(T) the mean angle between a unit vector and itself plus a Gaussian error of total
-// perpendicular variance T (tabulated). sigma starts from the robust residual estimate
-// (noise_estimate.hpp) and is refitted within +-15 % to what the differences show (the least,
-// over the candidates whose own noise is below the reference's, of |difference|^2 / its noise
-// gain: each is an upper bound on the effective noise variance). The surface direction and
+// perpendicular variance T (tabulated). sigma starts from the robust residual estimate and, for
+// rounded data, the value step's floor (noise_estimate.hpp), and is refitted within them (+-15 %)
+// to what the differences show (the least, over the candidates whose own noise is below the
+// reference's, of |difference|^2 / its noise gain: each is an upper bound on the effective noise
+// variance). The surface direction and
 // slope |grad f| (noise share removed) come from Farid7 first, then from the best-ranked filter.
 #include <cstddef>
 #include <vector>
@@ -55,9 +60,11 @@ struct RiskEstimate {
     std::size_t vertices = 0;       // surface vertices the estimate used
 };
 
-// The risk of each filter at the vertices, for noise of standard deviation `sigma` (value units).
-// With no vertex, every risk is 0. Results do not depend on the thread count.
+// The risk of each filter at the vertices, for noise of standard deviation `sigma` (value units),
+// refitted within [sigma_low, sigma] widened by the estimate's uncertainty (sigma_low = sigma for a
+// single estimate; rounded data give the residual and the rounding floor, between which the noise the
+// normals feel lies). With no vertex, every risk is 0. Results do not depend on the thread count.
 RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<SurfaceVertex>& vertices,
-                                   const std::vector<GradientFilter>& filters, double sigma);
+                                   const std::vector<GradientFilter>& filters, double sigma, double sigma_low);
 
 }  // namespace isokit

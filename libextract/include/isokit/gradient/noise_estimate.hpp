@@ -46,6 +46,14 @@ struct NoiseEstimate {
 double residual_noise_sigma(const Volume& volume, std::size_t max_samples = std::size_t(1) << 21,
                             std::size_t* used = nullptr);
 
+// The standard deviation of rounding to the voxels' value step, |scale| / sqrt(12) for integer voxels
+// (the rounding error of a continuous signal spreads evenly over one step), and for floating-point
+// voxels that all hold whole numbers (step 1, times scale); 0 for other floating-point data: a floor
+// under the noise of any rounded volume. The residual above misses part of it on clean
+// data: a rounding error that depends on the value alone is constant along the level sets, and
+// D2x D2y D2z cancels whatever is affine along one axis.
+double rounding_sigma(const Volume& volume);
+
 // The whole estimate for the surface at `iso`. With no crossing of iso, surface_slope, relative_noise
 // and detail are 0. Uses at most `max_crossings` surface points, spread evenly (deterministic).
 // Throws Error for NaN/Inf voxels (naming volume.source).
