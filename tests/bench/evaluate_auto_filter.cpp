@@ -316,6 +316,7 @@ int run_time(const std::string& spec, const std::string& iso_text) {
         const double t_cpu = process_cpu_seconds();
         c = choose_filter(volume, iso);
         choose.push_back(t.seconds());
+        if (r == 0) std::printf("first choice %.3f s\n", choose[0]);
         choose_cpu.push_back(process_cpu_seconds() - t_cpu);
         range.push_back(c.timings.range), noise.push_back(c.timings.noise);
         sampling.push_back(c.timings.vertices), risks.push_back(c.timings.risks);

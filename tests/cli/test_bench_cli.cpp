@@ -156,6 +156,20 @@ TEST_CASE("filter --gradient auto --json lists every candidate weighed with its 
     // A fraction of the noisy value range, which the noise itself widens.
     CHECK(j["estimate"]["sigma_fraction"].get<double>() > 0.014);
     CHECK(j["estimate"]["sigma_fraction"].get<double>() < 0.022);
+    // Floating-point voxels with fractions: no rounding floor, sigma is the residual's.
+    CHECK(j["estimate"]["rounding_sigma"].get<double>() == 0);
+    CHECK(j["estimate"]["sigma"].get<double>() == j["estimate"]["residual_sigma"].get<double>());
+
+    // The same sphere, clean, stored as u8: rounding to the value step sets the floor, and the text
+    // form says which estimate the choice used.
+    const Run u = run("filter --gradient auto sample:sphere:48x48x48:u8 --json");
+    REQUIRE(u.code == 0);
+    const auto k = nlohmann::json::parse(u.out)["estimate"];
+    CHECK(k["rounding_sigma"].get<double>() > 0);
+    CHECK(k["sigma"].get<double>() == std::max(k["residual_sigma"].get<double>(), k["rounding_sigma"].get<double>()));
+    const Run text = run("filter --gradient auto sample:sphere:48x48x48:u8");
+    REQUIRE(text.code == 0);
+    CHECK_THAT(text.out, Catch::Contains(k["rounding_sigma"] > k["residual_sigma"] ? "rounding floor" : "Immerkaer"));
 }
 
 TEST_CASE("bench of an empty surface reports no error values, not zeros", "[cli][bench]") {

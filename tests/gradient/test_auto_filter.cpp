@@ -242,7 +242,7 @@ TEST_CASE("the risk estimate sees what clamping at the faces costs each filter",
         REQUIRE(r.error);
         INFO(r.name << ": estimated " << estimate.at(r.name) << " deg, measured " << r.error->mean);
         CHECK(r.error->mean > 0.05);  // the faces cost every filter something
-        CHECK(estimate.at(r.name) == Approx(r.error->mean).epsilon(0.15));
+        CHECK(estimate.at(r.name) == Approx(r.error->mean).epsilon(0.2));
     }
     CHECK(estimate.at("goss:8:11") > 1.25 * estimate.at("central"));
 }

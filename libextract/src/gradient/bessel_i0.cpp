@@ -10,6 +10,8 @@ namespace {
 // Past this argument the asymptotic expansion below is accurate to double precision, and
 // std::cyl_bessel_i would soon overflow (I0(x) > DBL_MAX near x = 713).
 constexpr double kAsymptoticFrom = 700.0;
+// Below this argument the power series takes at most ~60 terms.
+constexpr double kSeriesUpTo = 30.0;
 
 // log of the bracket in I0(x) ~ e^x / sqrt(2 pi x) * (1 + 1/(8x) + 9/(2 (8x)^2) + 225/(6 (8x)^3) + ...)
 double log_asymptotic_series(double x) {
@@ -20,6 +22,17 @@ double log_asymptotic_series(double x) {
 
 double log_bessel_i0(double x) {
     if (!(x >= 0) || !std::isfinite(x)) throw Error("log_bessel_i0: argument must be finite and >= 0");
+    if (x < kSeriesUpTo) {
+        // I0(x) = sum_k ((x/2)^2)^k / (k!)^2: positive terms, no cancellation; far cheaper than the
+        // general-order std::cyl_bessel_i, and the Kaiser windows call it per tap and per vertex.
+        const double q = 0.25 * x * x;
+        double term = 1.0, sum = 1.0;
+        for (int k = 1; term > 1e-17 * sum; ++k) {
+            term *= q / (double(k) * double(k));
+            sum += term;
+        }
+        return std::log(sum);
+    }
     if (x < kAsymptoticFrom) return std::log(std::cyl_bessel_i(0.0, x));
     // log(2 pi) + log(x) separately: 2 pi x itself overflows for x near DBL_MAX.
     return x - 0.5 * (std::log(2.0 * std::numbers::pi) + std::log(x)) + log_asymptotic_series(x);

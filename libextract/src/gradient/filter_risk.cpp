@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -32,6 +34,12 @@ constexpr int kAcross = 2 * kReach + 1;  // offsets -7 .. 7
 // then could not see past.
 constexpr double kWindowHalf = kReach + 1;
 constexpr double kReferenceAlpha = 9.0;
+// A bias is a fixed offset, not a spread: its mean angle is |b| / |grad f|, where a Gaussian error
+// of the same variance gives sqrt(pi / 4) of that (the mean of a Rayleigh variable). Counting the
+// squared bias 4 / pi-fold in the variance the mean-angle table takes makes both right when one
+// dominates (the mean of |b + noise|, a Rice variable, lies within a few per cent of
+// sqrt(b^2 + pi/4 T_noise) in between).
+constexpr double kBiasWeight = 4.0 / kPi;
 // Relative uncertainty of the noise variance sigma^2 from the residual estimate (its MAD scale
 // meets structure and non-Gaussian noise, such as quantisation, as well as noise).
 constexpr double kSigmaUncertainty = 0.15;
@@ -45,10 +53,10 @@ struct Box {
 double sinc(double x) { return x == 0 ? 1.0 : std::sin(kPi * x) / (kPi * x); }
 double sinc_derivative(double x) { return x == 0 ? 0.0 : (std::cos(kPi * x) - sinc(x)) / x; }
 // The Kaiser window at any offset u (Goss's window, continued between the taps).
-double window(double u) {
+double window(double u, double log_i0_alpha) {
     const double s = u / kWindowHalf;
     if (std::abs(s) >= 1) return 0.0;
-    return std::exp(log_bessel_i0(kReferenceAlpha * std::sqrt(1 - s * s)) - log_bessel_i0(kReferenceAlpha));
+    return std::exp(log_bessel_i0(kReferenceAlpha * std::sqrt(1 - s * s)) - log_i0_alpha);
 }
 
 // The reference at fraction t along the edge: interpolation weights St(x) and derivative weights
@@ -66,12 +74,12 @@ std::array<double, kAcross> reference_across() {
     return d;
 }
 
-Reference reference_along(double t) {
+Reference reference_along(double t, double log_i0_alpha) {
     Reference r;
     double sum = 0, dsum = 0;
     for (int x = -kReach; x <= kReach + 1; ++x) {
         const std::size_t i = static_cast<std::size_t>(x + kReach);
-        const double w = window(t - x);
+        const double w = window(t - x, log_i0_alpha);
         r.st[i] = sinc(t - x) * w;
         r.dt[i] = sinc_derivative(t - x) * w;
         sum += r.st[i];
@@ -117,22 +125,25 @@ struct Evaluation {
 };
 
 // Mean angle (radians) between a unit vector and itself plus an isotropic Gaussian error whose two
-// perpendicular components have total variance T: tabulated in log T, interpolated.
+// perpendicular components have total variance T: tabulated in log T, interpolated. With
+// s = sqrt(T / 2), the error's component along the vector x s and across it rho s (rho Rayleigh),
+// the angle is atan2(rho s, c), c = 1 + x s, and its mean over rho has a closed form (integrate by
+// parts): pi/2 e^(a^2/2) erfc(a / sqrt 2) with a = |c| / s, or pi minus that for c < 0. So only
+// x is integrated numerically. Below the table the angle is proportional to sqrt(T) (it is
+// sqrt(T / 2) sqrt(pi / 2) (1 + O(T)), within 0.05 % at the first entry).
 class MeanAngleTable {
 public:
     MeanAngleTable() {
+        std::array<double, 2 * kHalfGrid + 1> weight{};  // the Gaussian along the vector, on a 0.05 grid
+        double weights = 0;
+        for (int a = -kHalfGrid; a <= kHalfGrid; ++a)
+            weights += weight[static_cast<std::size_t>(a + kHalfGrid)] = std::exp(-0.5 * (kDx * a) * (kDx * a));
         for (int i = 0; i < kEntries; ++i) {
-            const double T = std::pow(10.0, kLogMin + i * kStep);
-            const double s = std::sqrt(T / 2);
-            double sum = 0, weights = 0;
-            for (int a = -60; a <= 60; ++a) {
-                const double x = 0.1 * a, w = std::exp(-0.5 * x * x);
-                for (int b = 0; b < kRadii; ++b) {
-                    const double u = (b + 0.5) / kRadii;
-                    const double r = s * std::sqrt(-2.0 * std::log(1.0 - u));
-                    sum += w * std::atan2(r, 1.0 + s * x);
-                }
-                weights += w * kRadii;
+            const double s = std::sqrt(std::pow(10.0, kLogMin + i * kStep) / 2);
+            double sum = 0;
+            for (int a = -kHalfGrid; a <= kHalfGrid; ++a) {
+                const double c = 1.0 + s * kDx * a, m = across_mean(std::abs(c) / s);
+                sum += weight[static_cast<std::size_t>(a + kHalfGrid)] * (c >= 0 ? m : kPi - m);
             }
             table_[static_cast<std::size_t>(i)] = sum / weights;
         }
@@ -148,8 +159,17 @@ public:
     }
 
 private:
-    static constexpr int kEntries = 161, kRadii = 48;
-    static constexpr double kLogMin = -10.0, kStep = 0.1;
+    // The mean over rho of atan(rho / a): pi/2 e^(a^2/2) erfc(a / sqrt 2), asymptotically
+    // sqrt(pi/2) / a (1 - 1/a^2 + 3/a^4 - 15/a^6) where e^(a^2/2) would overflow.
+    static double across_mean(double a) {
+        if (a > 30) {
+            const double r = 1 / (a * a);
+            return std::sqrt(kPi / 2) / a * (1 - r * (1 - r * (3 - 15 * r)));
+        }
+        return kPi / 2 * std::exp(0.5 * a * a) * std::erfc(a / std::sqrt(2.0));
+    }
+    static constexpr int kEntries = 91, kHalfGrid = 160;
+    static constexpr double kLogMin = -3.0, kStep = 0.1, kDx = 0.05;
     std::array<double, kEntries> table_{};
 };
 
@@ -158,33 +178,66 @@ const MeanAngleTable& mean_angle() {
     return table;
 }
 
+// Which voxels are at or above iso, one bit each, rows along x padded to whole 64-bit words: the
+// crossings of every grid edge are then the bits where a row differs from its neighbour along the
+// edge's axis, counted and found a word at a time (1/32 of a float volume's memory, one read of it).
+struct InsideMask {
+    Dims dims;
+    std::size_t words = 0;  // per row
+    std::vector<std::uint64_t> bits;
+    const std::uint64_t* row(std::size_t j, std::size_t k) const { return &bits[(k * dims[1] + j) * words]; }
+};
+
 template <class T>
-void scan_lines(const VolumeView<T>& v, double iso, std::size_t stride, std::vector<SurfaceVertex>& out) {
-    const Dims& d = v.dims;
-    const std::size_t strides[3] = {1, v.sy, v.sz};
-    const std::size_t start = stride / 2;
-    for (int e = 0; e < 3; ++e) {
-        const int a1 = (e + 1) % 3, a2 = (e + 2) % 3;
-        if (d[e] < 2) continue;
-        for (std::size_t c2 = start; c2 < d[a2]; c2 += stride)
-            for (std::size_t c1 = start; c1 < d[a1]; c1 += stride) {
-                std::size_t c[3];
-                c[a1] = c1, c[a2] = c2, c[e] = 0;
-                const std::size_t base = c[0] + v.sy * c[1] + v.sz * c[2];
-                double a = v.scale * static_cast<double>(v.data[base]) + v.offset;
-                for (std::size_t n = 0; n + 1 < d[e]; ++n) {
-                    const double b = v.scale * static_cast<double>(v.data[base + (n + 1) * strides[e]]) + v.offset;
-                    if ((a >= iso) != (b >= iso)) {
-                        SurfaceVertex s;
-                        c[e] = n;
-                        s.i = c[0], s.j = c[1], s.k = c[2];
-                        s.axis = e;
-                        s.t = std::clamp((iso - a) / (b - a), 0.0, 1.0);
-                        out.push_back(s);
-                    }
-                    a = b;
-                }
+InsideMask inside_mask(const VolumeView<T>& v, double iso) {
+    InsideMask m;
+    m.dims = v.dims;
+    m.words = (v.dims[0] + 63) / 64;
+    m.bits.resize(m.words * v.dims[1] * v.dims[2]);  // every word is written below
+    tbb::parallel_for(std::size_t(0), v.dims[2], [&](std::size_t k) {
+        for (std::size_t j = 0; j < v.dims[1]; ++j) {
+            const T* in = v.data + v.sy * j + v.sz * k;
+            std::uint64_t* out = &m.bits[(k * v.dims[1] + j) * m.words];
+            for (std::size_t w = 0; w < m.words; ++w) {
+                const std::size_t end = std::min(v.dims[0], 64 * w + 64);
+                std::uint64_t bits = 0;
+                for (std::size_t i = 64 * w; i < end; ++i)
+                    bits |= std::uint64_t(v.scale * static_cast<double>(in[i]) + v.offset >= iso) << (i % 64);
+                out[w] = bits;
             }
+        }
+    });
+    return m;
+}
+
+// The crossing bits of word w of row (j, k) along axis e: bit b is set when the edge from
+// (64 w + b, j, k) to its neighbour along e crosses iso.
+std::uint64_t crossing_word(const InsideMask& m, int e, std::size_t j, std::size_t k, std::size_t w) {
+    const std::uint64_t* r = m.row(j, k);
+    std::uint64_t x;
+    if (e == 0) {
+        const std::uint64_t next = (r[w] >> 1) | (w + 1 < m.words ? r[w + 1] << 63 : 0);
+        x = r[w] ^ next;
+        const std::size_t last = m.dims[0] - 1;  // edges start at i < dims[0] - 1
+        if (w == last / 64) x &= (std::uint64_t(1) << (last % 64)) - 1;
+        else if (w > last / 64) x = 0;
+    } else {
+        x = r[w] ^ (e == 1 ? m.row(j + 1, k) : m.row(j, k + 1))[w];
+    }
+    return x;
+}
+
+// Every crossing word, axis by axis, rows in memory order: body(e, j, k, w, bits).
+template <class Body>
+void for_each_crossing_word(const InsideMask& m, Body&& body) {
+    const Dims& d = m.dims;
+    for (int e = 0; e < 3; ++e) {
+        if (d[e] < 2) continue;
+        const std::size_t kz = e == 2 ? d[2] - 1 : d[2], jy = e == 1 ? d[1] - 1 : d[1];
+        for (std::size_t k = 0; k < kz; ++k)
+            for (std::size_t j = 0; j < jy; ++j)
+                for (std::size_t w = 0; w < m.words; ++w)
+                    if (const std::uint64_t x = crossing_word(m, e, j, k, w)) body(e, j, k, w, x);
     }
 }
 
@@ -407,24 +460,38 @@ FaceGroups face_groups(const Dims& dims, const std::vector<SurfaceVertex>& verti
 }  // namespace
 
 std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double iso, std::size_t max_vertices) {
-    std::vector<SurfaceVertex> found;
-    if (max_vertices == 0) return found;
-    const std::size_t longest = std::max({volume.dims[0], volume.dims[1], volume.dims[2]});
-    std::size_t stride = 1;
-    while (stride * 2 <= longest / 8) stride *= 2;
-    visit(volume, [&](const auto& view) {
-        while (true) {
-            found.clear();
-            scan_lines(view, iso, stride, found);
-            if (found.size() >= 2 * max_vertices || stride == 1) break;
-            stride /= 2;
-        }
-    });
-    if (found.size() <= max_vertices) return found;
     std::vector<SurfaceVertex> kept;
-    kept.reserve(max_vertices);
-    const double step = double(found.size()) / double(max_vertices);
-    for (std::size_t n = 0; n < max_vertices; ++n) kept.push_back(found[static_cast<std::size_t>(n * step)]);
+    if (max_vertices == 0) return kept;
+    // Of all the crossings, every n-th: each marching-cubes vertex is equally likely to be kept --
+    // those on the volume's faces too, where clamping costs the filters most (a lattice of grid
+    // lines offset from the faces never sampled them) -- and the crossings are never all held.
+    visit(volume, [&](const auto& view) {
+        const InsideMask mask = inside_mask(view, iso);
+        std::size_t total = 0;
+        for_each_crossing_word(mask, [&](int, std::size_t, std::size_t, std::size_t, std::uint64_t x) {
+            total += static_cast<std::size_t>(std::popcount(x));
+        });
+        const std::size_t keep = std::min(total, max_vertices);
+        if (keep == 0) return;
+        kept.reserve(keep);
+        auto target = [&](std::size_t m) { return static_cast<std::size_t>(double(m) * double(total) / double(keep)); };
+        std::size_t n = 0, next = target(0);  // crossings passed, and the index of the next one kept
+        const std::size_t strides[3] = {1, view.sy, view.sz};
+        for_each_crossing_word(mask, [&](int e, std::size_t j, std::size_t k, std::size_t w, std::uint64_t x) {
+            const std::size_t c = static_cast<std::size_t>(std::popcount(x));
+            while (kept.size() < keep && next < n + c) {
+                std::uint64_t y = x;  // the (next - n)-th set bit of x
+                for (std::size_t skip = next - n; skip > 0; --skip) y &= y - 1;
+                const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(y));
+                const std::size_t p = i + view.sy * j + view.sz * k;
+                const double a = view.scale * static_cast<double>(view.data[p]) + view.offset;
+                const double b = view.scale * static_cast<double>(view.data[p + strides[e]]) + view.offset;
+                kept.push_back({i, j, k, e, std::clamp((iso - a) / (b - a), 0.0, 1.0)});
+                next = kept.size() < keep ? target(kept.size()) : SIZE_MAX;
+            }
+            n += c;
+        });
+    });
     return kept;
 }
 
@@ -442,6 +509,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     std::vector<Smoothing> smoothings;
     std::vector<Prepared> prep;
     const auto d0 = reference_across();
+    const double log_i0_alpha = log_bessel_i0(kReferenceAlpha);
     for (const GradientFilter& f : all) {
         if (f.radius() > kReach)
             throw Error("filter " + f.name + " reaches " + std::to_string(f.radius()) +
@@ -486,7 +554,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 const SurfaceVertex& s = vertices[v];
                 fill_box(view, s, box);
                 for (std::size_t k = 0; k < smoothings.size(); ++k) reduce(box, smoothings[k], reduced[k], ys, zs);
-                const Reference ref = reference_along(s.t);
+                const Reference ref = reference_along(s.t, log_i0_alpha);
                 double ref_along2 = 0, st2 = 0;
                 for (double w : ref.dt) ref_along2 += w * w;
                 for (double w : ref.st) st2 += w * w;
@@ -654,7 +722,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
                 const double q = s2 * (o.own_along * along_w[v] + o.own_across * across_w[v]) / slope2[v];
-                sum += h(b2[groups.of[v]] / slope2[v] + q);
+                sum += h(kBiasWeight * b2[groups.of[v]] / slope2[v] + q);
             }
             out.risks[f].bias2 = mean / double(nv);
             total[f] = sum;
@@ -672,7 +740,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         for (std::size_t v = 0; v < nv; ++v) {
             const Sampled& o = at[f * nv + v];
             noise += h(s2 * (o.own_along * along_w[v] + o.own_across * across_w[v]) / slope2[v]);
-            bias += h(b2[groups.of[v]] / slope2[v]);
+            bias += h(kBiasWeight * b2[groups.of[v]] / slope2[v]);
         }
         FilterRisk& risk = out.risks[f];
         risk.error = deg * total[f] / double(nv);

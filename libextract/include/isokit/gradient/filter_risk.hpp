@@ -40,8 +40,8 @@ struct SurfaceVertex {
     double t = 0;
 };
 
-// Up to `max_vertices` iso crossings spread over the whole surface: grid lines along each axis on
-// a lattice whose stride halves until enough crossings are found, then every n-th one.
+// Up to `max_vertices` iso crossings spread over the whole surface: of all the crossings, axis by
+// axis in memory order, every n-th one (each vertex equally likely, those on the faces included).
 // Deterministic (no thread or visiting-order dependence).
 std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double iso, std::size_t max_vertices);
 
