@@ -316,7 +316,9 @@ int run_time(const std::string& spec, const std::string& iso_text) {
         const double t_cpu = process_cpu_seconds();
         c = choose_filter(volume, iso);
         choose.push_back(t.seconds());
-        if (r == 0) std::printf("first choice %.3f s\n", choose[0]);
+        if (r == 0)
+            std::printf("first choice %.3f s (range %.3f, noise %.3f, vertices %.3f, risks %.3f)\n", choose[0],
+                        c.timings.range, c.timings.noise, c.timings.vertices, c.timings.risks);
         choose_cpu.push_back(process_cpu_seconds() - t_cpu);
         range.push_back(c.timings.range), noise.push_back(c.timings.noise);
         sampling.push_back(c.timings.vertices), risks.push_back(c.timings.risks);

@@ -14,6 +14,7 @@
 
 #include "isokit/error.hpp"
 #include "isokit/gradient/kernel.hpp"
+#include "isokit/uninitialized_buffer.hpp"
 
 namespace isokit {
 
@@ -541,7 +542,10 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         Vec3 g;
         double own_along, own_across, diff_along, diff_across;
     };
-    std::unique_ptr<Sampled[]> at(new Sampled[nf * nv]);  // every entry is written below
+    // Every entry is written below. About 10 MB, on huge pages: on a virtual machine its 2,500
+    // first touches on 4 KiB pages cost ~25 ms, as much as the rest of the estimate.
+    const std::shared_ptr<void> at_memory = uninitialized_buffer(nf * nv * sizeof(Sampled));
+    Sampled* const at = static_cast<Sampled*>(at_memory.get());
     std::vector<Vec3> g_ref(nv);
     std::vector<std::array<double, 2>> ref_gain(nv);  // the reference's own variance along and across
     const Vec3 sp = volume.spacing;
