@@ -659,9 +659,24 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             for (double& g2 : slope2) g2 = std::max(g2, 0.05 * median2);
             return median2;
         };
+        // Farid7's perpendicular difference energy at each vertex and its noise gain: the baseline
+        // each candidate's margin is measured from.
+        std::vector<double> base_x(nv);
+        double base_gain = 0;
+        for (std::size_t v = 0; v < nv; ++v) {
+            const Sampled& o = at[(nf - 1) * nv + v];
+            const Vec3 base = o.g - g_ref[v];
+            const double along = dot(base, dir[v]);
+            base_x[v] = dot(base, base) - along * along;
+            base_gain += o.diff_along * along_w[v] + o.diff_across * across_w[v];
+        }
         // Each candidate's perpendicular difference energy and its noise gain, summed over the vertices.
         parallel_filters([&](std::size_t f) {
-            double e = 0, e2 = 0, g = 0, own = 0;
+            double g = 0;
+            for (std::size_t v = 0; v < nv; ++v)
+                g += at[f * nv + v].diff_along * along_w[v] + at[f * nv + v].diff_across * across_w[v];
+            const double to_base = base_gain > 0 ? g / base_gain : 0.0;
+            double e = 0, d = 0, d2 = 0, own = 0;
             double* ge = &group_energy[f * groups.count];
             double* gg = &group_gain[f * groups.count];
             std::fill(ge, ge + groups.count, 0.0);
@@ -672,14 +687,20 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 const double along = dot(diff, dir[v]);
                 const double x = dot(diff, diff) - along * along;
                 const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
-                e += x, e2 += x * x;
-                g += xg;
+                e += x;
+                const double y = x - base_x[v] * to_base;
+                d += y, d2 += y * y;
                 ge[groups.of[v]] += x, gg[groups.of[v]] += xg;
                 own += o.own_along * along_w[v] + o.own_across * across_w[v];
             }
             energy[f] = e, gain[f] = g, own_gain[f] = own;
-            // Two standard errors of the energy (the spread of its per-vertex terms).
-            energy_margin[f] = 2 * std::sqrt(std::max(0.0, e2 - e * e / double(nv)));
+            // Two standard errors of what sets this candidate's ratio energy / gain apart from
+            // Farid7's: the per-vertex energy less Farid7's scaled by the gains' ratio. The
+            // reference's own noise energy, the bulk of every candidate's, is common to both and
+            // cancels there, and from the bias estimates with the refitted sigma^2; only the
+            // candidate's own share can make the least ratio fall below the effective variance by
+            // chance.
+            energy_margin[f] = 2 * std::sqrt(std::max(0.0, d2 - d * d / double(nv)));
         });
         // sigma^2 is known only as well as the residual estimate (kSigmaUncertainty), and every
         // bias estimate subtracts sigma^2 times the large noise gain of the reference (whose
@@ -687,10 +708,11 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         // cross iso). So sigma^2 is refitted, within that uncertainty, to what the differences show.
         // Each candidate's energy / gain is sigma^2 plus its bias^2 / gain: an upper bound on the
         // effective noise variance, so the least is the tightest -- counted with two standard
-        // errors of its energy, so that the least of a hundred estimates does not fall below the
-        // variance by chance (the bias of the lower quartile, the rule this replaces, came from
-        // the biased candidates it includes). Only candidates whose own noise
-        // is below the reference's count: their difference's noise is the reference's, whose
+        // errors of its own share (energy_margin), so that the least of a hundred estimates does
+        // not fall below the variance by chance (the bias of the lower quartile, an earlier rule,
+        // came from the biased candidates it includes; two standard errors of the whole energy,
+        // the next, over-subtracted on clean rounded data until every bias read 0). Only
+        // candidates whose own noise is below the reference's count: their difference's noise is the reference's, whose
         // effective variance is what is refitted (filters near the unnormalisable limit, such as
         // goss:2:5, carry several times the reference's noise, and theirs does not feel the
         // crossing the same way).
