@@ -1,9 +1,10 @@
 // How close `--gradient auto` comes to the best fixed filter, case by case (issue 15).
 //
-//   evaluate_auto_filter cases [OUT.md [FIRST LAST]]
+//   evaluate_auto_filter cases [OUT.md [FIRST LAST [SEED]]]
 //       for every case (or cases FIRST..LAST, counted from 0, to split the run): what auto picks, the measured mean
 //       angular error of the marching-cubes vertex normals with that pick, the best of all fixed filters (every
 //       candidate auto weighs, each run as a fixed choice) and the ratio; then the worst and the average ratio.
+//       SEED (default 7) draws the noise: another seed gives the same volumes with fresh noise.
 //   evaluate_auto_filter explain CASE
 //       for case CASE (counted from 0, as in the table): every candidate's estimated error (and its
 //       bias and noise shares) next to its measured error.
@@ -51,10 +52,10 @@ struct Case {
     GradientFunction truth;
 };
 
-Case sample_case(const char* spec, double noise) {
+Case sample_case(const char* spec, double noise, std::uint64_t seed) {
     SampleSpec s = parse_sample_spec(spec);
     s.noise = noise;
-    s.seed = 7;
+    s.seed = seed;
     Sample m = make_sample(s);
     char name[160];
     std::snprintf(name, sizeof name, "%s noise %g", spec, noise);
@@ -203,12 +204,13 @@ std::vector<Field> generated_fields() {
     return out;
 }
 
-std::vector<Case> all_cases() {
+// `seed` draws the noise: 7 gives the table in BENCHMARKS.md; any other, fresh noise on the same volumes.
+std::vector<Case> all_cases(std::uint64_t seed = 7) {
     std::vector<Case> out;
     for (const char* v : {"sample:sphere:80x80x80", "sample:torus:160x160x80", "sample:marschner-lobb:48x48x48",
                           "sample:marschner-lobb:80x80x80"})
-        for (double n : {0.0, 0.01, 0.03, 0.07}) out.push_back(sample_case(v, n));
-    std::uint64_t seed = 11;
+        for (double n : {0.0, 0.01, 0.03, 0.07}) out.push_back(sample_case(v, n, seed));
+    seed += 4;
     for (const Field& f : generated_fields()) {
         for (double n : {0.0, 0.005, 0.02, 0.05}) out.push_back(field_case(f, n, VoxelType::f32, seed++));
         out.push_back(field_case(f, 0.0, VoxelType::u8, seed++));
@@ -219,14 +221,14 @@ std::vector<Case> all_cases() {
     return out;
 }
 
-int run_cases(const std::string& out_path, std::size_t first, std::size_t last) {
+int run_cases(const std::string& out_path, std::size_t first, std::size_t last, std::uint64_t seed = 7) {
     const std::vector<FilterSpec> fixed = auto_filter_candidates();
     std::ostringstream md;
     md << "| case | auto picks | auto error | best fixed filter | best error | ratio |\n|---|---|---|---|---|---|\n";
     double sum_ratio = 0, worst = 0, sum_auto = 0, sum_best = 0;
     int over = 0, n = 0;
     char buf[512];
-    const std::vector<Case> cases = all_cases();
+    const std::vector<Case> cases = all_cases(seed);
     for (std::size_t i = first; i <= last && i < cases.size(); ++i) {
         const Case& c = cases[i];
         const AutoFilterChoice choice = choose_filter(c.volume, c.iso);
@@ -346,11 +348,12 @@ int main(int argc, char** argv) {
     try {
         const std::vector<std::string> a(argv + 1, argv + argc);
         if (!a.empty() && a[0] == "cases" && a.size() <= 2) return run_cases(a.size() == 2 ? a[1] : "", 0, SIZE_MAX);
-        if (a.size() == 4 && a[0] == "cases") return run_cases(a[1], std::stoul(a[2]), std::stoul(a[3]));
+        if ((a.size() == 4 || a.size() == 5) && a[0] == "cases")
+            return run_cases(a[1], std::stoul(a[2]), std::stoul(a[3]), a.size() == 5 ? std::stoull(a[4]) : 7);
         if (a.size() == 2 && a[0] == "explain") return run_explain(std::stoul(a[1]));
         if (!a.empty() && a[0] == "time" && (a.size() == 2 || a.size() == 3))
             return run_time(a[1], a.size() == 3 ? a[2] : "");
-        std::cerr << "usage: evaluate_auto_filter cases [OUT.md [FIRST LAST]]\n"
+        std::cerr << "usage: evaluate_auto_filter cases [OUT.md [FIRST LAST [SEED]]]\n"
                      "       evaluate_auto_filter time VOLUME [ISO]\n"
                      "       evaluate_auto_filter explain CASE\n";
         return 2;

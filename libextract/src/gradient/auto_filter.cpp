@@ -109,8 +109,8 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
              : std::string()) +
         ") moves the surface by " + fixed(c.relative_noise, 3) + " voxels. At " + std::to_string(c.vertices) +
         " surface vertices each of the " + std::to_string(specs.size()) +
-        " candidates was compared with the derivative of the sinc interpolant, its known noise "
-        "share removed: " +
+        " candidates was compared with a windowed ideal derivative reading the volume continued past its "
+        "faces, its known noise share removed: " +
         c.name + " has the least estimated mean normal error, " + fixed(best.predicted_error, 2) + " deg (bias alone " +
         fixed(best.bias_error, 2) + ", noise alone " + fixed(best.noise_error, 2) + ")";
     for (std::size_t i = 1; i < c.ranking.size() && i < 4; ++i)

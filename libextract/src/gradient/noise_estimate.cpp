@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <type_traits>
 #include <vector>
 
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/metrics/angular_error.hpp"
+#include "isokit/uninitialized_buffer.hpp"
 
 namespace isokit {
 
@@ -33,8 +35,13 @@ double residual_sigma_typed(const VolumeView<T>& v, std::size_t max_samples, std
     const std::size_t interior = (d[0] - 2) * (d[1] - 2) * (d[2] - 2);
     const std::size_t step = lattice_stride(interior, max_samples);
     static constexpr double w[3] = {1.0, -2.0, 1.0};
-    std::vector<double> r;
-    r.reserve(std::min(interior, max_samples + max_samples / 2 + 64));
+    // At most (ceil(n^(1/3) / step))^3 residuals. A few MB for the median alone: from
+    // uninitialized_buffer, on huge pages, since a fresh process pays ~10 us for every 4 KiB page.
+    std::size_t capacity = 1;
+    for (int a = 0; a < 3; ++a) capacity *= (d[a] - 2 + step - 1) / step;
+    const std::shared_ptr<void> memory = uninitialized_buffer(capacity * sizeof(double));
+    double* const r = static_cast<double*>(memory.get());
+    std::size_t count = 0;
     for (std::size_t k = 1; k + 1 < d[2]; k += step)
         for (std::size_t j = 1; j + 1 < d[1]; j += step)
             for (std::size_t i = 1; i + 1 < d[0]; i += step) {
@@ -46,12 +53,12 @@ double residual_sigma_typed(const VolumeView<T>& v, std::size_t max_samples, std
                         s += wzy * (static_cast<double>(row[0]) - 2.0 * static_cast<double>(row[1]) +
                                     static_cast<double>(row[2]));
                     }
-                r.push_back(std::abs(s));
+                r[count++] = std::abs(s);
             }
-    used = r.size();
-    if (r.empty()) return 0.0;
-    const std::size_t mid = r.size() / 2;
-    std::nth_element(r.begin(), r.begin() + mid, r.end());
+    used = count;
+    if (count == 0) return 0.0;
+    const std::size_t mid = count / 2;
+    std::nth_element(r, r + mid, r + count);
     // MAD of a zero-mean Gaussian is 0.6745 sigma; white noise passes D2x D2y D2z with gain 6^(3/2).
     const double mad = r[mid];
     return std::abs(v.scale) * 1.482602218505602 * mad / std::pow(6.0, 1.5);

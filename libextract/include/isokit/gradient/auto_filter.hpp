@@ -4,8 +4,8 @@
 // Goss leaves alpha to the user's eye, "if the noise and aliasing characteristics of the data can be
 // estimated, a value of alpha can be selected to optimize the gradient filter response". isokit
 // estimates, from the voxels alone, each candidate's mean normal error at the surface
-// (filter_risk.hpp: the difference from a sinc-interpolant reference at sampled vertices, with its
-// exactly known noise share removed, plus the candidate's own noise) and picks the least. The
+// (filter_risk.hpp: the difference from a windowed ideal-derivative reference at sampled vertices,
+// with its exactly known noise share removed, plus the candidate's own noise) and picks the least. The
 // candidates span every family: central, Sobel, Zucker-Hummel, Farid 5/7, and Goss with taps 5-11
 // and alpha 0-16, central and Goss also with Gaussian smoothing across the axis (sigma 0.5-2).
 // No table calibrated on isokit's samples enters the choice.
