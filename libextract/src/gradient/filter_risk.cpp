@@ -38,7 +38,7 @@ constexpr double kReferenceAlpha = 9.0;
 // A bias is a fixed offset, not a spread: its mean angle is |b| / |grad f|, where a Gaussian error
 // of the same variance gives sqrt(pi / 4) of that (the mean of a Rayleigh variable). Counting the
 // squared bias 4 / pi-fold in the variance the mean-angle table takes makes both right when one
-// dominates (the mean of |b + noise|, a Rice variable, lies within a few per cent of
+// dominates (the mean of |b + noise|, a Rice variable, lies within 4.5 % of
 // sqrt(b^2 + pi/4 T_noise) in between).
 constexpr double kBiasWeight = 4.0 / kPi;
 // Relative uncertainty of the noise variance sigma^2 from the residual estimate (its MAD scale
