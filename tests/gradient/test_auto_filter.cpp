@@ -9,6 +9,7 @@
 #include <map>
 
 #include "isokit/gradient/auto_filter.hpp"
+#include "isokit/gradient/filter_risk.hpp"
 #include "isokit/gradient/noise_estimate.hpp"
 #include "isokit/metrics/filter_benchmark.hpp"
 #include "isokit/samples/sample.hpp"
@@ -304,4 +305,47 @@ TEST_CASE("rounding to the value step sets a floor under the noise", "[auto]") {
     for (const auto& [name, err] : e) best = std::min(best, err);
     INFO(c.name << " " << e.at(c.name) << " deg, best " << best);
     CHECK(e.at(c.name) <= 1.1 * best);
+}
+
+TEST_CASE("the surface sample is every crossing, in order, on any shape of volume", "[auto]") {
+    // Against a plain scan of every grid edge: rows that end inside, on and past 64-bit words,
+    // thin and single-voxel volumes. With room for all, the sample is all of them, axis by axis in
+    // memory order; with room for fewer, every n-th of that list.
+    for (const Dims d : {Dims{1, 1, 1}, Dims{2, 1, 1}, Dims{3, 3, 1}, Dims{63, 2, 3}, Dims{64, 3, 2}, Dims{65, 2, 2},
+                         Dims{130, 3, 4}}) {
+        Volume v = make_volume(d, VoxelType::u8, "random");
+        auto& u = std::get<std::vector<std::uint8_t>>(v.voxels);
+        for (std::size_t n = 0; n < u.size(); ++n) u[n] = std::uint8_t((n * 2654435761u >> 13) % 200);
+        const double iso = 99.5;
+        std::vector<SurfaceVertex> all;
+        for (int e = 0; e < 3; ++e)
+            for (std::size_t k = 0; k < d[2]; ++k)
+                for (std::size_t j = 0; j < d[1]; ++j)
+                    for (std::size_t i = 0; i < d[0]; ++i) {
+                        std::size_t c[3] = {i, j, k};
+                        if (c[e] + 1 >= d[e]) continue;
+                        const double a = v.value(i, j, k);
+                        ++c[e];
+                        const double b = v.value(c[0], c[1], c[2]);
+                        if ((a >= iso) != (b >= iso)) all.push_back({i, j, k, e, (iso - a) / (b - a)});
+                    }
+        INFO(d[0] << "x" << d[1] << "x" << d[2] << ": " << all.size() << " crossings");
+        const auto same = [](const SurfaceVertex& p, const SurfaceVertex& q) {
+            return p.i == q.i && p.j == q.j && p.k == q.k && p.axis == q.axis && p.t == q.t;
+        };
+        const std::vector<SurfaceVertex> got = sample_surface_vertices(v, iso, all.size() + 5);
+        REQUIRE(got.size() == all.size());
+        for (std::size_t n = 0; n < all.size(); ++n) CHECK(same(got[n], all[n]));
+        if (all.size() >= 10) {
+            const std::vector<SurfaceVertex> some = sample_surface_vertices(v, iso, all.size() / 3);
+            REQUIRE(some.size() == all.size() / 3);
+            for (std::size_t n = 0; n < some.size(); ++n)
+                CHECK(
+                    same(some[n], all[static_cast<std::size_t>(double(n) * double(all.size()) / double(some.size()))]));
+        }
+        // The whole choice works on every one of them (no surface: the paper's filter).
+        const AutoFilterChoice c = choose_filter(v, iso);
+        CHECK(c.vertices == std::min(all.size(), kAutoFilterVertices));
+        if (all.empty()) CHECK((c.spec.kind == FilterKind::goss && c.spec.taps == 7 && c.spec.alpha == 4));
+    }
 }
