@@ -29,17 +29,17 @@ constexpr int kReach = 7;
 constexpr int kAlong = 2 * kReach + 2;   // offsets -7 .. 8
 constexpr int kAcross = 2 * kReach + 1;  // offsets -7 .. 7
 // The reference's Kaiser window reaches zero 8 voxels out (one beyond the box, as Goss's window
-// does beyond his taps) with alpha 9: its derivative's response stays within 0.3 % of the ideal up
-// to 0.64 pi, and flat to 0.2 % there, where the 8-lobe Lanczos window it replaces was 2-7 % low
-// from 0.06 pi on -- an error as large as the best filters' on smooth clean data, which the estimate
-// then could not see past.
+// does beyond his taps) with alpha 9: its derivative's response stays within 0.32 % of the ideal up
+// to 0.64 pi (`isokit filter --gradient goss:9:15 --response r.csv`), where the 8-lobe Lanczos
+// derivative it replaces was 2-7 % low from 0.06 pi on (tests/bench/reference_checks.py) -- an error
+// as large as the best filters' on smooth clean data, which the estimate then could not see past.
 constexpr double kWindowHalf = kReach + 1;
 constexpr double kReferenceAlpha = 9.0;
 // A bias is a fixed offset, not a spread: its mean angle is |b| / |grad f|, where a Gaussian error
 // of the same variance gives sqrt(pi / 4) of that (the mean of a Rayleigh variable). Counting the
 // squared bias 4 / pi-fold in the variance the mean-angle table takes makes both right when one
 // dominates (the mean of |b + noise|, a Rice variable, lies within 4.5 % of
-// sqrt(b^2 + pi/4 T_noise) in between).
+// sqrt(b^2 + pi/4 T_noise) in between: tests/bench/reference_checks.py).
 constexpr double kBiasWeight = 4.0 / kPi;
 // Relative uncertainty of the noise variance sigma^2 from the residual estimate (its MAD scale
 // meets structure and non-Gaussian noise, such as quantisation, as well as noise).
@@ -672,26 +672,28 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         }
         // Each candidate's perpendicular difference energy and its noise gain, summed over the vertices.
         parallel_filters([&](std::size_t f) {
-            double g = 0;
-            for (std::size_t v = 0; v < nv; ++v)
-                g += at[f * nv + v].diff_along * along_w[v] + at[f * nv + v].diff_across * across_w[v];
-            const double to_base = base_gain > 0 ? g / base_gain : 0.0;
-            double e = 0, d = 0, d2 = 0, own = 0;
+            // The gains first: the margin below measures each vertex against Farid7's energy
+            // scaled by the ratio of the two gains.
+            double g = 0, own = 0;
             double* ge = &group_energy[f * groups.count];
             double* gg = &group_gain[f * groups.count];
             std::fill(ge, ge + groups.count, 0.0);
             std::fill(gg, gg + groups.count, 0.0);
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
-                const Vec3 diff = o.g - g_ref[v];
+                const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
+                g += xg, gg[groups.of[v]] += xg;
+                own += o.own_along * along_w[v] + o.own_across * across_w[v];
+            }
+            const double to_base = base_gain > 0 ? g / base_gain : 0.0;
+            double e = 0, d = 0, d2 = 0;
+            for (std::size_t v = 0; v < nv; ++v) {
+                const Vec3 diff = at[f * nv + v].g - g_ref[v];
                 const double along = dot(diff, dir[v]);
                 const double x = dot(diff, diff) - along * along;
-                const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
-                e += x;
                 const double y = x - base_x[v] * to_base;
-                d += y, d2 += y * y;
-                ge[groups.of[v]] += x, gg[groups.of[v]] += xg;
-                own += o.own_along * along_w[v] + o.own_across * across_w[v];
+                e += x, d += y, d2 += y * y;
+                ge[groups.of[v]] += x;
             }
             energy[f] = e, gain[f] = g, own_gain[f] = own;
             // Two standard errors of what sets this candidate's ratio energy / gain apart from

@@ -119,9 +119,7 @@ double residual_noise_sigma(const Volume& volume, std::size_t max_samples, std::
 double rounding_sigma(const Volume& volume) {
     return visit(volume, [](const auto& view) {
         using T = std::remove_cv_t<std::remove_reference_t<decltype(*view.data)>>;
-        if constexpr (std::is_integral_v<T>) {
-            return std::abs(view.scale) / std::sqrt(12.0);
-        } else {
+        if constexpr (std::is_floating_point_v<T>) {
             // Floating-point voxels that all hold whole numbers (CT in Hounsfield units, often
             // converted to float) were rounded to integers on the way: the same floor, step 1.
             const std::size_t n = view.dims[0] * view.dims[1] * view.dims[2];
@@ -130,8 +128,8 @@ double rounding_sigma(const Volume& volume) {
                 const double x = static_cast<double>(view.data[i]);
                 if (x != std::round(x)) return 0.0;
             }
-            return n > 0 ? std::abs(view.scale) / std::sqrt(12.0) : 0.0;
         }
+        return std::abs(view.scale) / std::sqrt(12.0);
     });
 }
 
