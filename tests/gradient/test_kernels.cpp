@@ -135,6 +135,13 @@ TEST_CASE("log I0 is finite and accurate across the overflow point of I0") {
     CHECK_THROWS_AS(log_bessel_i0(-1.0), Error);
 }
 
+TEST_CASE("I0 by its series matches the library's Bessel function below 30") {
+    for (double x : {0.0, 1e-8, 0.5, 3.0, 9.0, 17.5, 29.9})
+        CHECK(bessel_i0(x) == Approx(std::cyl_bessel_i(0.0, x)).epsilon(1e-14));
+    CHECK_THROWS_AS(bessel_i0(30.0), Error);
+    CHECK_THROWS_AS(bessel_i0(-1e-9), Error);
+}
+
 TEST_CASE("frequency response of the center difference is |sin(2 pi f)|") {
     const auto r = frequency_response(central_difference(), 64);
     REQUIRE(r.size() == 65);

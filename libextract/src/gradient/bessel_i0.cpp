@@ -20,19 +20,22 @@ double log_asymptotic_series(double x) {
 }
 }  // namespace
 
+double bessel_i0(double x) {
+    if (!(x >= 0) || !(x < kSeriesUpTo)) throw Error("bessel_i0: argument must be in [0, 30)");
+    // I0(x) = sum_k ((x/2)^2)^k / (k!)^2: positive terms, no cancellation; far cheaper than the
+    // general-order std::cyl_bessel_i, and the Kaiser windows call it per tap and per vertex.
+    const double q = 0.25 * x * x;
+    double term = 1.0, sum = 1.0;
+    for (int k = 1; term > 1e-17 * sum; ++k) {
+        term *= q / (double(k) * double(k));
+        sum += term;
+    }
+    return sum;
+}
+
 double log_bessel_i0(double x) {
     if (!(x >= 0) || !std::isfinite(x)) throw Error("log_bessel_i0: argument must be finite and >= 0");
-    if (x < kSeriesUpTo) {
-        // I0(x) = sum_k ((x/2)^2)^k / (k!)^2: positive terms, no cancellation; far cheaper than the
-        // general-order std::cyl_bessel_i, and the Kaiser windows call it per tap and per vertex.
-        const double q = 0.25 * x * x;
-        double term = 1.0, sum = 1.0;
-        for (int k = 1; term > 1e-17 * sum; ++k) {
-            term *= q / (double(k) * double(k));
-            sum += term;
-        }
-        return std::log(sum);
-    }
+    if (x < kSeriesUpTo) return std::log(bessel_i0(x));
     if (x < kAsymptoticFrom) return std::log(std::cyl_bessel_i(0.0, x));
     // log(2 pi) + log(x) separately: 2 pi x itself overflows for x near DBL_MAX.
     return x - 0.5 * (std::log(2.0 * std::numbers::pi) + std::log(x)) + log_asymptotic_series(x);

@@ -30,6 +30,9 @@ double goss_window(int n, int M, double alpha);
 
 // log I0(x) for x >= 0, finite for every finite x (I0 itself overflows a double near x = 713).
 double log_bessel_i0(double x);
+// I0(x) itself, for 0 <= x < 30 (by its power series: no overflow, no log and exp round it, for
+// windows evaluated per vertex). Throws Error outside that range.
+double bessel_i0(double x);
 
 // The slope a kernel gives the unit ramp v(i) = i: sum_m h(-m) m (1 for a normalised derivative).
 double ramp_slope(const Kernel& k);
