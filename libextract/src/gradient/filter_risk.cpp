@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -51,13 +52,11 @@ struct Box {
     double at(int x, int y, int z) const { return v[((x + kReach) * kAcross + (y + kReach)) * kAcross + (z + kReach)]; }
 };
 
-double sinc(double x) { return x == 0 ? 1.0 : std::sin(kPi * x) / (kPi * x); }
-double sinc_derivative(double x) { return x == 0 ? 0.0 : (std::cos(kPi * x) - sinc(x)) / x; }
-// The Kaiser window at any offset u (Goss's window, continued between the taps).
-double window(double u, double log_i0_alpha) {
+// The Kaiser window at any offset u (Goss's window, continued between the taps), over I0(alpha).
+double window(double u) {
     const double s = u / kWindowHalf;
     if (std::abs(s) >= 1) return 0.0;
-    return std::exp(log_bessel_i0(kReferenceAlpha * std::sqrt(1 - s * s)) - log_i0_alpha);
+    return bessel_i0(kReferenceAlpha * std::sqrt(1 - s * s));
 }
 
 // The reference at fraction t along the edge: interpolation weights St(x) and derivative weights
@@ -75,14 +74,19 @@ std::array<double, kAcross> reference_across() {
     return d;
 }
 
-Reference reference_along(double t, double log_i0_alpha) {
+Reference reference_along(double t) {
     Reference r;
+    // sinc(u) and its derivative (cos(pi u) - sinc(u)) / u at u = t - x: for integer x,
+    // sin(pi (t - x)) = (-1)^x sin(pi t) and likewise the cosine, so one sine and cosine serve every
+    // tap. The weights are normalised below, so the window's 1 / I0(alpha) is left out.
+    const double sin_t = std::sin(kPi * t), cos_t = std::cos(kPi * t);
     double sum = 0, dsum = 0;
     for (int x = -kReach; x <= kReach + 1; ++x) {
         const std::size_t i = static_cast<std::size_t>(x + kReach);
-        const double w = window(t - x, log_i0_alpha);
-        r.st[i] = sinc(t - x) * w;
-        r.dt[i] = sinc_derivative(t - x) * w;
+        const double u = t - x, sign = (x % 2 == 0) ? 1.0 : -1.0, w = window(u);
+        const double sinc = u == 0 ? 1.0 : sign * sin_t / (kPi * u);
+        r.st[i] = sinc * w;
+        r.dt[i] = (u == 0 ? 0.0 : (sign * cos_t - sinc) / u) * w;
         sum += r.st[i];
     }
     for (double& w : r.st) w /= sum;
@@ -114,6 +118,7 @@ double lag_one(const Kernel& k) {
 struct Prepared {
     const GradientFilter* filter;
     int smoothing = -1;                                 // index into the distinct smoothing kernels (separable filters)
+    int derivative = -1;                                // and into the distinct derivative kernels
     double h0 = 0, h1 = 0, s0 = 0, s1 = 0, centre = 0;  // sum h^2, sum h(n)h(n+1), same for s, s(0)
     double across_inner = 0;                            // sum_m h(-m) D0(m)
 };
@@ -148,9 +153,28 @@ public:
             }
             table_[static_cast<std::size_t>(i)] = sum / weights;
         }
+        for (std::size_t n = 0; n < fine_.size(); ++n) {
+            const int octave = kFineFirstOctave + static_cast<int>(n / kPerOctave);
+            fine_[n] = logarithmic(std::ldexp(1.0 + double(n % kPerOctave) / kPerOctave, octave));
+        }
     }
+    // The table is read for every filter and vertex in each pass, so it is read without a
+    // logarithm: T's exponent and leading mantissa bits index a table at kPerOctave steps an octave,
+    // interpolated linearly in T by the remaining bits (steps of at most 6 %: within 2e-4 of the
+    // table in log T, taken from it once). std::log10 took a tenth of the estimate's time.
     double operator()(double T) const {
         if (!(T > 0)) return 0.0;
+        if (T < kFineMin) return fine_[0] * std::sqrt(T / kFineMin);  // proportional to sqrt(T)
+        if (T >= kFineMax) return fine_.back();
+        const std::uint64_t bits = std::bit_cast<std::uint64_t>(T);
+        const std::size_t n = static_cast<std::size_t>((bits >> kFractionBits) - kFirstIndex);
+        const double f = double(bits & kFractionMask) * (1.0 / double(kFractionMask + 1));
+        return fine_[n] + f * (fine_[n + 1] - fine_[n]);
+    }
+
+private:
+    // The table proper, in log10 T.
+    double logarithmic(double T) const {
         const double p = (std::log10(T) - kLogMin) / kStep;
         if (p <= 0) return table_[0] * std::sqrt(T / std::pow(10.0, kLogMin));  // proportional to sqrt(T)
         if (p >= kEntries - 1) return table_.back();
@@ -158,8 +182,6 @@ public:
         const double f = p - i;
         return (1 - f) * table_[static_cast<std::size_t>(i)] + f * table_[static_cast<std::size_t>(i + 1)];
     }
-
-private:
     // The mean over rho of atan(rho / a): pi/2 e^(a^2/2) erfc(a / sqrt 2), asymptotically
     // sqrt(pi/2) / a (1 - 1/a^2 + 3/a^4 - 15/a^6) where e^(a^2/2) would overflow.
     static double across_mean(double a) {
@@ -171,7 +193,15 @@ private:
     }
     static constexpr int kEntries = 91, kHalfGrid = 160;
     static constexpr double kLogMin = -3.0, kStep = 0.1, kDx = 0.05;
+    // The fast table: 2^-10 (just below the log table's first entry) to 2^20 (past its last).
+    static constexpr int kFineFirstOctave = -10, kFineOctaves = 30, kOctaveBits = 4;
+    static constexpr std::size_t kPerOctave = std::size_t(1) << kOctaveBits;
+    static constexpr int kFractionBits = 52 - kOctaveBits;
+    static constexpr std::uint64_t kFractionMask = (std::uint64_t(1) << kFractionBits) - 1;
+    static constexpr double kFineMin = 1.0 / 1024, kFineMax = 1024.0 * 1024.0;
+    static constexpr std::uint64_t kFirstIndex = std::bit_cast<std::uint64_t>(kFineMin) >> kFractionBits;
     std::array<double, kEntries> table_{};
+    std::array<double, kFineOctaves * kPerOctave + 1> fine_{};
 };
 
 const MeanAngleTable& mean_angle() {
@@ -200,10 +230,20 @@ InsideMask inside_mask(const VolumeView<T>& v, double iso) {
             const T* in = v.data + v.sy * j + v.sz * k;
             std::uint64_t* out = &m.bits[(k * v.dims[1] + j) * m.words];
             for (std::size_t w = 0; w < m.words; ++w) {
-                const std::size_t end = std::min(v.dims[0], 64 * w + 64);
+                // One byte a voxel first (a loop the compiler vectorises), then eight bytes at a time
+                // to eight bits: multiplying 0/1 bytes by this constant gathers byte b's bit into bit
+                // 56 + b, with no carries between them (byte b is the word's b-th from its low end).
+                static_assert(std::endian::native == std::endian::little);
+                const std::size_t begin = 64 * w, n = std::min<std::size_t>(64, v.dims[0] - begin);
+                unsigned char inside[64] = {};
+                for (std::size_t i = 0; i < n; ++i)
+                    inside[i] = v.scale * static_cast<double>(in[begin + i]) + v.offset >= iso;
                 std::uint64_t bits = 0;
-                for (std::size_t i = 64 * w; i < end; ++i)
-                    bits |= std::uint64_t(v.scale * static_cast<double>(in[i]) + v.offset >= iso) << (i % 64);
+                for (std::size_t b = 0; b < 8; ++b) {
+                    std::uint64_t bytes;
+                    std::memcpy(&bytes, inside + 8 * b, 8);
+                    bits |= ((bytes * 0x0102040810204080ULL) >> 56) << (8 * b);
+                }
                 out[w] = bits;
             }
         }
@@ -228,18 +268,30 @@ std::uint64_t crossing_word(const InsideMask& m, int e, std::size_t j, std::size
     return x;
 }
 
-// Every crossing word, axis by axis, rows in memory order: body(e, j, k, w, bits).
-template <class Body>
-void for_each_crossing_word(const InsideMask& m, Body&& body) {
+// The rows of grid edges along axis e: (j, k) with j < rows_j and k < rows_k (an edge's far end
+// must lie in the volume). No rows when the axis has a single voxel.
+std::array<std::size_t, 2> edge_rows(const Dims& d, int e) {
+    if (d[e] < 2) return {0, 0};
+    return {e == 1 ? d[1] - 1 : d[1], e == 2 ? d[2] - 1 : d[2]};
+}
+
+// The crossings in every row of edges, axis by axis, rows in memory order (counted in parallel:
+// the counts do not depend on who counts them).
+std::vector<std::uint32_t> crossings_per_row(const InsideMask& m) {
     const Dims& d = m.dims;
+    std::vector<std::uint32_t> counts(3 * d[1] * d[2], 0);
     for (int e = 0; e < 3; ++e) {
-        if (d[e] < 2) continue;
-        const std::size_t kz = e == 2 ? d[2] - 1 : d[2], jy = e == 1 ? d[1] - 1 : d[1];
-        for (std::size_t k = 0; k < kz; ++k)
-            for (std::size_t j = 0; j < jy; ++j)
+        const auto [rows_j, rows_k] = edge_rows(d, e);
+        tbb::parallel_for(std::size_t(0), rows_k, [&, e = e, rows_j = rows_j](std::size_t k) {
+            for (std::size_t j = 0; j < rows_j; ++j) {
+                std::uint32_t n = 0;
                 for (std::size_t w = 0; w < m.words; ++w)
-                    if (const std::uint64_t x = crossing_word(m, e, j, k, w)) body(e, j, k, w, x);
+                    n += static_cast<std::uint32_t>(std::popcount(crossing_word(m, e, j, k, w)));
+                counts[(std::size_t(e) * d[2] + k) * d[1] + j] = n;
+            }
+        });
     }
+    return counts;
 }
 
 template <class T>
@@ -315,11 +367,16 @@ void reduce(const Box& box, const Smoothing& sm, Reduced& out, std::vector<doubl
     y.resize(kAlong * kAcross);  // the entries within the reach are written below
     z.resize(kAlong * kAcross);
     auto cell = [](int x, int a) { return static_cast<std::size_t>((x + kReach) * kAcross + a + kReach); };
-    for (int x = -R; x <= R + 1; ++x)
-        for (int a = -R; a <= R; ++a) {
-            y[cell(x, a)] = symmetric_sum(s, r, [&](int n) { return box.at(x, a, n); });  // along local axis 2
-            z[cell(x, a)] = symmetric_sum(s, r, [&](int n) { return box.at(x, n, a); });  // along local axis 1
-        }
+    // y (smoothed along local axis 2) is read at a = -r..r for every x (the component along the
+    // edge) and at every a for x = -r..r + 1 (across it, at either end); z (along local axis 1) only
+    // there. Only those entries are formed: a narrow kernel skips most of the box.
+    for (int x = -R; x <= R + 1; ++x) {
+        const bool near = x >= -r && x <= r + 1;
+        for (int a = near ? -R : -r; a <= (near ? R : r); ++a)
+            y[cell(x, a)] = symmetric_sum(s, r, [&](int n) { return box.at(x, a, n); });
+        if (near)
+            for (int a = -R; a <= R; ++a) z[cell(x, a)] = symmetric_sum(s, r, [&](int n) { return box.at(x, n, a); });
+    }
     for (int x = -R; x <= R + 1; ++x)
         out.along[static_cast<std::size_t>(x + kReach)] = symmetric_sum(s, r, [&](int n) { return y[cell(x, n)]; });
     for (int p = 0; p < 2; ++p)
@@ -334,8 +391,26 @@ void reduce(const Box& box, const Smoothing& sm, Reduced& out, std::vector<doubl
         }
 }
 
-Evaluation evaluate_separable(const Prepared& f, const Reduced& red, double t, const Reference& ref, double ref_along2,
-                              double ref_across2) {
+// <filter, reference> along the edge: the interpolated derivative A(x) = (1-t) h(-x) + t h(1-x)
+// against Dt. It depends on the derivative kernel alone, so each distinct one is met once a vertex.
+double inner_along(const Kernel& h, double t, const Reference& ref) {
+    double sum = 0;
+    for (int x = -h.radius(); x <= h.radius() + 1; ++x)
+        sum += ((1 - t) * tap(h, -x) + t * tap(h, 1 - x)) * ref.dt[static_cast<std::size_t>(x + kReach)];
+    return sum;
+}
+
+// The same across it: the interpolated smoothing B(x) = (1-t) s(x) + t s(x-1) against St.
+double inner_across(const Kernel& s, double t, const Reference& ref) {
+    double sum = 0;
+    for (int x = -s.radius(); x <= s.radius() + 1; ++x)
+        sum += ((1 - t) * tap(s, x) + t * tap(s, x - 1)) * ref.st[static_cast<std::size_t>(x + kReach)];
+    return sum;
+}
+
+// a_dt and b_st: inner_along of the filter's derivative and inner_across of its smoothing.
+Evaluation evaluate_separable(const Prepared& f, const Reduced& red, double t, double a_dt, double b_st,
+                              double ref_along2, double ref_across2) {
     const Kernel& h = f.filter->derivative;
     const int rd = h.radius();
     Evaluation ev;
@@ -351,16 +426,6 @@ Evaluation evaluate_separable(const Prepared& f, const Reduced& red, double t, c
     const double same = (1 - t) * (1 - t) + t * t, cross = 2 * t * (1 - t);
     ev.own_along = (same * f.h0 + cross * f.h1) * f.s0 * f.s0;
     ev.own_across = (same * f.s0 + cross * f.s1) * f.h0 * f.s0;
-    // <filter, reference>: along the edge the interpolated derivative A(x) = (1-t) h(-x) + t h(1-x)
-    // meets Dt; across it the interpolated smoothing B(x) = (1-t) s(x) + t s(x-1) meets St.
-    const Kernel& s = f.filter->smoothing;
-    double a_dt = 0, b_st = 0;
-    const int reach = std::max(rd, s.radius());  // beyond it both interpolated kernels are zero
-    for (int x = -reach; x <= reach + 1; ++x) {
-        const std::size_t i = static_cast<std::size_t>(x + kReach);
-        a_dt += ((1 - t) * tap(h, -x) + t * tap(h, 1 - x)) * ref.dt[i];
-        b_st += ((1 - t) * tap(s, x) + t * tap(s, x - 1)) * ref.st[i];
-    }
     ev.diff_along = ev.own_along + ref_along2 - 2 * a_dt * f.centre * f.centre;
     ev.diff_across = ev.own_across + ref_across2 - 2 * b_st * f.across_inner * f.centre;
     return ev;
@@ -465,33 +530,46 @@ std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double 
     if (max_vertices == 0) return kept;
     // Of all the crossings, every n-th: each marching-cubes vertex is equally likely to be kept --
     // those on the volume's faces too, where clamping costs the filters most (a lattice of grid
-    // lines offset from the faces never sampled them) -- and the crossings are never all held.
+    // lines offset from the faces never sampled them) -- and the crossings are never all held:
+    // counted row by row, they are then walked only in the rows that hold a kept one.
     visit(volume, [&](const auto& view) {
         const InsideMask mask = inside_mask(view, iso);
+        const std::vector<std::uint32_t> counts = crossings_per_row(mask);
         std::size_t total = 0;
-        for_each_crossing_word(mask, [&](int, std::size_t, std::size_t, std::size_t, std::uint64_t x) {
-            total += static_cast<std::size_t>(std::popcount(x));
-        });
+        for (std::uint32_t c : counts) total += c;
         const std::size_t keep = std::min(total, max_vertices);
         if (keep == 0) return;
         kept.reserve(keep);
         auto target = [&](std::size_t m) { return static_cast<std::size_t>(double(m) * double(total) / double(keep)); };
         std::size_t n = 0, next = target(0);  // crossings passed, and the index of the next one kept
         const std::size_t strides[3] = {1, view.sy, view.sz};
-        for_each_crossing_word(mask, [&](int e, std::size_t j, std::size_t k, std::size_t w, std::uint64_t x) {
-            const std::size_t c = static_cast<std::size_t>(std::popcount(x));
-            while (kept.size() < keep && next < n + c) {
-                std::uint64_t y = x;  // the (next - n)-th set bit of x
-                for (std::size_t skip = next - n; skip > 0; --skip) y &= y - 1;
-                const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(y));
-                const std::size_t p = i + view.sy * j + view.sz * k;
-                const double a = view.scale * static_cast<double>(view.data[p]) + view.offset;
-                const double b = view.scale * static_cast<double>(view.data[p + strides[e]]) + view.offset;
-                kept.push_back({i, j, k, e, std::clamp((iso - a) / (b - a), 0.0, 1.0)});
-                next = kept.size() < keep ? target(kept.size()) : SIZE_MAX;
-            }
-            n += c;
-        });
+        const Dims& d = view.dims;
+        for (int e = 0; e < 3 && kept.size() < keep; ++e) {
+            const auto [rows_j, rows_k] = edge_rows(d, e);
+            for (std::size_t k = 0; k < rows_k; ++k)
+                for (std::size_t j = 0; j < rows_j; ++j) {
+                    const std::uint32_t in_row = counts[(std::size_t(e) * d[2] + k) * d[1] + j];
+                    if (next >= n + in_row) {  // no kept crossing in this row
+                        n += in_row;
+                        continue;
+                    }
+                    for (std::size_t w = 0; w < mask.words; ++w) {
+                        const std::uint64_t x = crossing_word(mask, e, j, k, w);
+                        const std::size_t c = static_cast<std::size_t>(std::popcount(x));
+                        while (kept.size() < keep && next < n + c) {
+                            std::uint64_t y = x;  // the (next - n)-th set bit of x
+                            for (std::size_t skip = next - n; skip > 0; --skip) y &= y - 1;
+                            const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(y));
+                            const std::size_t p = i + view.sy * j + view.sz * k;
+                            const double a = view.scale * static_cast<double>(view.data[p]) + view.offset;
+                            const double b = view.scale * static_cast<double>(view.data[p + strides[e]]) + view.offset;
+                            kept.push_back({i, j, k, e, std::clamp((iso - a) / (b - a), 0.0, 1.0)});
+                            next = kept.size() < keep ? target(kept.size()) : SIZE_MAX;
+                        }
+                        n += c;
+                    }
+                }
+        }
     });
     return kept;
 }
@@ -508,9 +586,9 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     std::vector<GradientFilter> all = filters;
     all.push_back(make_filter(parse_filter("farid7")));
     std::vector<Smoothing> smoothings;
+    std::vector<Kernel> derivatives;
     std::vector<Prepared> prep;
     const auto d0 = reference_across();
-    const double log_i0_alpha = log_bessel_i0(kReferenceAlpha);
     for (const GradientFilter& f : all) {
         if (f.radius() > kReach)
             throw Error("filter " + f.name + " reaches " + std::to_string(f.radius()) +
@@ -522,6 +600,10 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             if (s == smoothings.size()) smoothings.push_back({f.smoothing, 0});
             smoothings[s].reach = std::max({smoothings[s].reach, f.derivative.radius(), f.smoothing.radius()});
             p.smoothing = static_cast<int>(s);
+            std::size_t d = 0;
+            while (d < derivatives.size() && derivatives[d].taps != f.derivative.taps) ++d;
+            if (d == derivatives.size()) derivatives.push_back(f.derivative);
+            p.derivative = static_cast<int>(d);
             p.h0 = sum_squares(f.derivative), p.h1 = lag_one(f.derivative);
             p.s0 = sum_squares(f.smoothing), p.s1 = lag_one(f.smoothing);
             p.centre = f.smoothing.at(0);
@@ -538,14 +620,28 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // and of its difference from the reference, per unit sigma^2 in voxel units, along the edge's
     // axis and across it (the components' weights are orthogonal, odd along their own axis and
     // even across, so the covariance is diagonal).
+    // Stored as floats, the difference from the reference rather than the gradient: the passes
+    // below read every entry several times, and at 28 bytes a filter and vertex (the estimate's
+    // figures need far less than float's 7 digits; the difference keeps them relative to itself)
+    // those reads, not arithmetic, set their pace. The own variances sit apart, since the risk
+    // pass reads only them.
     struct Sampled {
-        Vec3 g;
-        double own_along, own_across, diff_along, diff_across;
+        std::array<float, 3> d;  // g_F - g_R, physical units
+        float diff_along, diff_across;
     };
-    // Every entry is written below. About 10 MB, on huge pages: on a virtual machine its 2,500
-    // first touches on 4 KiB pages cost ~25 ms, as much as the rest of the estimate.
+    struct OwnGain {
+        float along, across;
+    };
+    // Every entry is written below. About 5 MB, on huge pages: on a virtual machine each first
+    // touch of a 4 KiB page costs ~10 us.
     const std::shared_ptr<void> at_memory = uninitialized_buffer(nf * nv * sizeof(Sampled));
     Sampled* const at = static_cast<Sampled*>(at_memory.get());
+    const std::shared_ptr<void> own_memory = uninitialized_buffer(nf * nv * sizeof(OwnGain));
+    OwnGain* const own_at = static_cast<OwnGain*>(own_memory.get());
+    auto difference = [&](std::size_t f, std::size_t v) {
+        const std::array<float, 3>& d = at[f * nv + v].d;
+        return Vec3{double(d[0]), double(d[1]), double(d[2])};
+    };
     std::vector<Vec3> g_ref(nv);
     std::vector<std::array<double, 2>> ref_gain(nv);  // the reference's own variance along and across
     const Vec3 sp = volume.spacing;
@@ -553,12 +649,15 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 32), [&](const tbb::blocked_range<std::size_t>& r) {
             Box box;
             std::vector<Reduced> reduced(smoothings.size());
-            std::vector<double> ys, zs;
+            std::vector<double> ys, zs, a_dt(derivatives.size()), b_st(smoothings.size());
             for (std::size_t v = r.begin(); v != r.end(); ++v) {
                 const SurfaceVertex& s = vertices[v];
                 fill_box(view, s, box);
                 for (std::size_t k = 0; k < smoothings.size(); ++k) reduce(box, smoothings[k], reduced[k], ys, zs);
-                const Reference ref = reference_along(s.t, log_i0_alpha);
+                const Reference ref = reference_along(s.t);
+                for (std::size_t d = 0; d < derivatives.size(); ++d) a_dt[d] = inner_along(derivatives[d], s.t, ref);
+                for (std::size_t k = 0; k < smoothings.size(); ++k)
+                    b_st[k] = inner_across(smoothings[k].kernel, s.t, ref);
                 double ref_along2 = 0, st2 = 0;
                 for (double w : ref.dt) ref_along2 += w * w;
                 for (double w : ref.st) st2 += w * w;
@@ -602,9 +701,14 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                     const Evaluation ev =
                         prep[f].filter->separable
                             ? evaluate_separable(prep[f], reduced[static_cast<std::size_t>(prep[f].smoothing)], s.t,
-                                                 ref, ref_along2, ref_across2)
+                                                 a_dt[static_cast<std::size_t>(prep[f].derivative)],
+                                                 b_st[static_cast<std::size_t>(prep[f].smoothing)], ref_along2,
+                                                 ref_across2)
                             : evaluate_stencil(*prep[f].filter, box, s.t, ref, d0, ref_along2, ref_across2);
-                    at[f * nv + v] = {physical(ev.g), ev.own_along, ev.own_across, ev.diff_along, ev.diff_across};
+                    const Vec3 d = physical(ev.g) - g_ref[v];
+                    at[f * nv + v] = {
+                        {float(d[0]), float(d[1]), float(d[2])}, float(ev.diff_along), float(ev.diff_across)};
+                    own_at[f * nv + v] = {float(ev.own_along), float(ev.own_across)};
                 }
             }
         });
@@ -616,6 +720,10 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // weights of a variance along the edge's axis (along) and across it (across), physical units.
     std::vector<Vec3> dir(nv);
     std::vector<double> slope2(nv), along_w(nv), across_w(nv);
+    struct Scaled {
+        double along, across, bias;
+    };
+    std::vector<Scaled> scaled(nv);
     auto inverse_square = [&](int a) { return 1.0 / (sp[a] * sp[a]); };
     auto parallel_filters = [&](auto&& body) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, filters.size()),
@@ -634,7 +742,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     double s2 = sigma * sigma;
     for (int pass = 0; pass < 3; ++pass) {
         for (std::size_t v = 0; v < nv; ++v) {
-            const Vec3& g = at[direction * nv + v].g;
+            const Vec3 g = difference(direction, v) + g_ref[v];
             const double len = std::sqrt(dot(g, g));
             dir[v] = len > 0 ? (1.0 / len) * g : Vec3{0, 0, 0};
             const int e = vertices[v].axis, a1 = (e + 1) % 3, a2 = (e + 2) % 3;
@@ -644,11 +752,12 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         }
         auto variance_at = [&](double noise2) {
             for (std::size_t v = 0; v < nv; ++v) {
-                const Sampled& d = at[direction * nv + v];
+                const OwnGain& o = own_at[direction * nv + v];
+                const Vec3 g = difference(direction, v) + g_ref[v];
                 const int e = vertices[v].axis;
-                const double g2 = dot(d.g, d.g);
-                const double own = d.own_along * inverse_square(e) +
-                                   d.own_across * (inverse_square((e + 1) % 3) + inverse_square((e + 2) % 3));
+                const double g2 = dot(g, g);
+                const double own = o.along * inverse_square(e) +
+                                   o.across * (inverse_square((e + 1) % 3) + inverse_square((e + 2) % 3));
                 slope2[v] = std::max(g2 - noise2 * own, 0.1 * g2);
             }
             // A floor on the slope keeps the few vertices where the surface is nearly flat in value
@@ -662,39 +771,40 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         // Farid7's perpendicular difference energy at each vertex and its noise gain: the baseline
         // each candidate's margin is measured from.
         std::vector<double> base_x(nv);
-        double base_gain = 0;
+        double base_gain = 0, base_sum = 0, base_squares = 0;
         for (std::size_t v = 0; v < nv; ++v) {
             const Sampled& o = at[(nf - 1) * nv + v];
-            const Vec3 base = o.g - g_ref[v];
+            const Vec3 base = difference(nf - 1, v);
             const double along = dot(base, dir[v]);
             base_x[v] = dot(base, base) - along * along;
+            base_sum += base_x[v], base_squares += base_x[v] * base_x[v];
             base_gain += o.diff_along * along_w[v] + o.diff_across * across_w[v];
         }
         // Each candidate's perpendicular difference energy and its noise gain, summed over the vertices.
         parallel_filters([&](std::size_t f) {
-            // The gains first: the margin below measures each vertex against Farid7's energy
-            // scaled by the ratio of the two gains.
-            double g = 0, own = 0;
+            // One read of the filter's entries: the margin below measures each vertex's energy x
+            // against Farid7's b scaled by the ratio c of the two gains, known only at the end, so
+            // the sums of x, x^2 and x b are kept and sum (x - c b)^2 formed from them.
+            double g = 0, own = 0, e = 0, e2 = 0, eb = 0;
             double* ge = &group_energy[f * groups.count];
             double* gg = &group_gain[f * groups.count];
             std::fill(ge, ge + groups.count, 0.0);
             std::fill(gg, gg + groups.count, 0.0);
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
+                const OwnGain& w = own_at[f * nv + v];
                 const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
                 g += xg, gg[groups.of[v]] += xg;
-                own += o.own_along * along_w[v] + o.own_across * across_w[v];
-            }
-            const double to_base = base_gain > 0 ? g / base_gain : 0.0;
-            double e = 0, d = 0, d2 = 0;
-            for (std::size_t v = 0; v < nv; ++v) {
-                const Vec3 diff = at[f * nv + v].g - g_ref[v];
+                own += w.along * along_w[v] + w.across * across_w[v];
+                const Vec3 diff{double(o.d[0]), double(o.d[1]), double(o.d[2])};
                 const double along = dot(diff, dir[v]);
                 const double x = dot(diff, diff) - along * along;
-                const double y = x - base_x[v] * to_base;
-                e += x, d += y, d2 += y * y;
+                e += x, e2 += x * x, eb += x * base_x[v];
                 ge[groups.of[v]] += x;
             }
+            const double to_base = base_gain > 0 ? g / base_gain : 0.0;
+            const double d = e - to_base * base_sum;
+            const double d2 = e2 - 2 * to_base * eb + to_base * to_base * base_squares;
             energy[f] = e, gain[f] = g, own_gain[f] = own;
             // Two standard errors of what sets this candidate's ratio energy / gain apart from
             // Farid7's: the per-vertex energy less Farid7's scaled by the gains' ratio. The
@@ -735,6 +845,9 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         out.surface_slope = std::sqrt(median2);
         const double min_spacing = std::min({sp[0], sp[1], sp[2]});
         out.relative_noise = median2 > 0 ? out.sigma / (std::sqrt(median2) * min_spacing) : 0.0;
+        // What turns a filter's own variances and squared bias at a vertex into the table's T.
+        for (std::size_t v = 0; v < nv; ++v)
+            scaled[v] = {s2 * along_w[v] / slope2[v], s2 * across_w[v] / slope2[v], kBiasWeight / slope2[v]};
         parallel_filters([&](std::size_t f) {
             // The squared bias, in gradient units, spread evenly over each group of vertices (at one
             // distance from the faces): relative to the slope it weighs most where the slope is
@@ -748,9 +861,9 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             }
             double sum = 0;
             for (std::size_t v = 0; v < nv; ++v) {
-                const Sampled& o = at[f * nv + v];
-                const double q = s2 * (o.own_along * along_w[v] + o.own_across * across_w[v]) / slope2[v];
-                sum += h(kBiasWeight * b2[groups.of[v]] / slope2[v] + q);
+                const OwnGain& o = own_at[f * nv + v];
+                const Scaled& w = scaled[v];
+                sum += h(w.bias * b2[groups.of[v]] + o.along * w.along + o.across * w.across);
             }
             out.risks[f].bias2 = mean / double(nv);
             total[f] = sum;
@@ -766,9 +879,10 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         double noise = 0, bias = 0;
         const double* b2 = &group_bias2[f * groups.count];
         for (std::size_t v = 0; v < nv; ++v) {
-            const Sampled& o = at[f * nv + v];
-            noise += h(s2 * (o.own_along * along_w[v] + o.own_across * across_w[v]) / slope2[v]);
-            bias += h(kBiasWeight * b2[groups.of[v]] / slope2[v]);
+            const OwnGain& o = own_at[f * nv + v];
+            const Scaled& w = scaled[v];
+            noise += h(o.along * w.along + o.across * w.across);
+            bias += h(w.bias * b2[groups.of[v]]);
         }
         FilterRisk& risk = out.risks[f];
         risk.error = deg * total[f] / double(nv);
