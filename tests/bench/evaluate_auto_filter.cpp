@@ -11,6 +11,9 @@
 //   evaluate_auto_filter time VOLUME [ISO]
 //       the time of the choice against one extraction (marching cubes with normals, all cores,
 //       median of 5) of the chosen filter.
+//   evaluate_auto_filter repeat N VOLUME [ISO]
+//       the choice alone, N times, for a profiler (`perf record build/tests/evaluate_auto_filter repeat
+//       100 ...`): the volume is made once, so the choice dominates the profile.
 //
 // The cases: isokit's held-out validation set (sphere 80^3, torus 160x160x80, Marschner-Lobb 48^3
 // and 80^3 at noise 0, 1, 3 and 7 %, seed 7), and volumes generated here that isokit's samples do
@@ -298,7 +301,7 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
-int run_time(const std::string& spec, const std::string& iso_text) {
+int run_time(const std::string& spec, const std::string& iso_text, int repeat = 0) {
     Volume volume;
     double iso = 0;
     if (is_sample_spec(spec)) {
@@ -310,6 +313,10 @@ int run_time(const std::string& spec, const std::string& iso_text) {
         iso = otsu_threshold(volume, 256, spec);
     }
     if (!iso_text.empty()) iso = std::stod(iso_text);
+    if (repeat > 0) {
+        for (int r = 0; r < repeat; ++r) std::printf("%s\n", choose_filter(volume, iso).name.c_str());
+        return 0;
+    }
     std::vector<double> choose, extract, choose_cpu, extract_cpu, range, noise, sampling, risks;
     AutoFilterChoice c;
     std::size_t vertices = 0;
@@ -353,8 +360,11 @@ int main(int argc, char** argv) {
         if (a.size() == 2 && a[0] == "explain") return run_explain(std::stoul(a[1]));
         if (!a.empty() && a[0] == "time" && (a.size() == 2 || a.size() == 3))
             return run_time(a[1], a.size() == 3 ? a[2] : "");
+        if (!a.empty() && a[0] == "repeat" && (a.size() == 3 || a.size() == 4))
+            return run_time(a[2], a.size() == 4 ? a[3] : "", std::max(1, std::stoi(a[1])));
         std::cerr << "usage: evaluate_auto_filter cases [OUT.md [FIRST LAST [SEED]]]\n"
                      "       evaluate_auto_filter time VOLUME [ISO]\n"
+                     "       evaluate_auto_filter repeat N VOLUME [ISO]\n"
                      "       evaluate_auto_filter explain CASE\n";
         return 2;
     } catch (const std::exception& e) {
