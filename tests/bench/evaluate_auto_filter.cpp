@@ -5,9 +5,9 @@
 //       angular error of the marching-cubes vertex normals with that pick, the best of all fixed filters (every
 //       candidate auto weighs, each run as a fixed choice) and the ratio; then the worst and the average ratio.
 //       SEED (default 7) draws the noise: another seed gives the same volumes with fresh noise.
-//   evaluate_auto_filter explain CASE
-//       for case CASE (counted from 0, as in the table): every candidate's estimated error (and its
-//       bias and noise shares) next to its measured error.
+//   evaluate_auto_filter explain CASE [SEED]
+//       for case CASE (counted from 0, as in the table; SEED as for cases): every candidate's
+//       estimated error (and its bias and noise shares) next to its measured error.
 //   evaluate_auto_filter time VOLUME [ISO]
 //       the time of the choice against one extraction (marching cubes with normals, all cores,
 //       median of 5) of the chosen filter.
@@ -268,8 +268,8 @@ int run_cases(const std::string& out_path, std::size_t first, std::size_t last, 
 }
 
 // Every candidate's estimate next to its measured error, for one case of the table (by its index).
-int run_explain(std::size_t index) {
-    std::vector<Case> cases = all_cases();
+int run_explain(std::size_t index, std::uint64_t seed) {
+    std::vector<Case> cases = all_cases(seed);
     if (index >= cases.size()) throw Error("there are " + std::to_string(cases.size()) + " cases");
     const Case c = std::move(cases[index]);
     const AutoFilterChoice choice = choose_filter(c.volume, c.iso);
@@ -357,7 +357,8 @@ int main(int argc, char** argv) {
         if (!a.empty() && a[0] == "cases" && a.size() <= 2) return run_cases(a.size() == 2 ? a[1] : "", 0, SIZE_MAX);
         if ((a.size() == 4 || a.size() == 5) && a[0] == "cases")
             return run_cases(a[1], std::stoul(a[2]), std::stoul(a[3]), a.size() == 5 ? std::stoull(a[4]) : 7);
-        if (a.size() == 2 && a[0] == "explain") return run_explain(std::stoul(a[1]));
+        if ((a.size() == 2 || a.size() == 3) && a[0] == "explain")
+            return run_explain(std::stoul(a[1]), a.size() == 3 ? std::stoull(a[2]) : 7);
         if (!a.empty() && a[0] == "time" && (a.size() == 2 || a.size() == 3))
             return run_time(a[1], a.size() == 3 ? a[2] : "");
         if (!a.empty() && a[0] == "repeat" && (a.size() == 3 || a.size() == 4))
@@ -365,7 +366,7 @@ int main(int argc, char** argv) {
         std::cerr << "usage: evaluate_auto_filter cases [OUT.md [FIRST LAST [SEED]]]\n"
                      "       evaluate_auto_filter time VOLUME [ISO]\n"
                      "       evaluate_auto_filter repeat N VOLUME [ISO]\n"
-                     "       evaluate_auto_filter explain CASE\n";
+                     "       evaluate_auto_filter explain CASE [SEED]\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "evaluate_auto_filter: " << e.what() << '\n';

@@ -222,7 +222,10 @@ TEST_CASE("the risk estimate sees what clamping at the faces costs each filter",
     // A tilted plane through the whole box: every filter is exact on a ramp inside the volume, so
     // each one's whole error is where it reaches past a face and reads the face voxel repeated.
     // The reference reads the ramp continued (odd reflection is exact on a ramp), so the estimate
-    // must match those errors, vertex group by vertex group (the errors sit next to the faces).
+    // must match those errors. It does so to a few percent only if it keeps each vertex's own bias
+    // (on clean data nothing blurs it: spread evenly over a group, the bias of the few vertices
+    // that reach past a face would count for far more mean angle) and takes the slope there from
+    // the reference (the clamped filter sees it too shallow).
     const Vec3 g{0.3, 0.5, 0.8};
     Volume v = make_volume({32, 32, 32}, VoxelType::f32, "tilted plane");
     auto& data = std::get<std::vector<float>>(v.voxels);
@@ -243,7 +246,7 @@ TEST_CASE("the risk estimate sees what clamping at the faces costs each filter",
         REQUIRE(r.error);
         INFO(r.name << ": estimated " << estimate.at(r.name) << " deg, measured " << r.error->mean);
         CHECK(r.error->mean > 0.05);  // the faces cost every filter something
-        CHECK(estimate.at(r.name) == Approx(r.error->mean).epsilon(0.2));
+        CHECK(estimate.at(r.name) == Approx(r.error->mean).epsilon(0.05));
     }
     CHECK(estimate.at("goss:8:11") > 1.25 * estimate.at("central"));
 }

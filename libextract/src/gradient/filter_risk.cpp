@@ -484,8 +484,9 @@ Evaluation evaluate_stencil(const GradientFilter& f, const Box& box, double t, c
 // group until it holds kMinGroup vertices, so that no group's mean rests on a handful of noisy
 // terms.
 struct FaceGroups {
-    std::vector<std::size_t> of;    // the group of each vertex
-    std::vector<std::size_t> size;  // vertices in each group
+    std::vector<std::size_t> distance;  // each vertex's distance from the nearest face, voxels (at most kReach)
+    std::vector<std::size_t> of;        // the group of each vertex
+    std::vector<std::size_t> size;      // vertices in each group
     std::size_t count = 0;
 };
 
@@ -520,6 +521,7 @@ FaceGroups face_groups(const Dims& dims, const std::vector<SurfaceVertex>& verti
     g.size.assign(g.count, 0);
     g.of.resize(vertices.size());
     for (std::size_t v = 0; v < vertices.size(); ++v) ++g.size[g.of[v] = label[d[v]]];
+    g.distance = std::move(d);
     return g;
 }
 
@@ -734,8 +736,13 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     std::vector<double> energy(filters.size()), energy_margin(filters.size()), gain(filters.size()),
         own_gain(filters.size()), total(filters.size());
     const FaceGroups groups = face_groups(volume.dims, vertices);
-    std::vector<double> group_energy(filters.size() * groups.count), group_gain(filters.size() * groups.count),
-        group_bias2(filters.size() * groups.count);
+    // Per filter and vertex: the perpendicular difference energy x and its noise gain, kept from the
+    // energy pass for the bias pass; and the squared bias the estimate settles on there.
+    struct Energy {
+        float x, gain, gain2;  // gain2: the trace of the squared perpendicular noise covariance
+    };
+    std::vector<Energy> energy_at(nf * nv);
+    std::vector<float> bias2_at(nf * nv);
     // The surface direction and slope come from one filter: first Farid7 (the least noise), then
     // the filter that estimate ranks best (noise and detail balanced), until the ranking settles.
     std::size_t direction = nf - 1;
@@ -759,6 +766,18 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 const double own = o.along * inverse_square(e) +
                                    o.across * (inverse_square((e + 1) % 3) + inverse_square((e + 2) % 3));
                 slope2[v] = std::max(g2 - noise2 * own, 0.1 * g2);
+                if (groups.distance[v] < std::size_t(all[direction].radius())) {
+                    // The filter reads past a face here and, clamped there, sees the slope too
+                    // shallow (on a ramp, half of it at the face). The reference, reading the volume
+                    // continued, does not: its slope along the direction, its noise share removed.
+                    const double p = dot(g_ref[v], dir[v]);
+                    double noise = 0;
+                    for (int L = 0; L < 3; ++L) {
+                        const int a = (e + L) % 3;
+                        noise += ref_gain[v][L == 0 ? 0 : 1] * inverse_square(a) * dir[v][a] * dir[v][a];
+                    }
+                    slope2[v] = std::max(p * p - noise2 * noise, 0.1 * p * p);
+                }
             }
             // A floor on the slope keeps the few vertices where the surface is nearly flat in value
             // (saddles, the volume border) from dominating the ratios.
@@ -786,21 +805,31 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             // against Farid7's b scaled by the ratio c of the two gains, known only at the end, so
             // the sums of x, x^2 and x b are kept and sum (x - c b)^2 formed from them.
             double g = 0, own = 0, e = 0, e2 = 0, eb = 0;
-            double* ge = &group_energy[f * groups.count];
-            double* gg = &group_gain[f * groups.count];
-            std::fill(ge, ge + groups.count, 0.0);
-            std::fill(gg, gg + groups.count, 0.0);
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
                 const OwnGain& w = own_at[f * nv + v];
                 const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
-                g += xg, gg[groups.of[v]] += xg;
+                g += xg;
                 own += w.along * along_w[v] + w.across * across_w[v];
                 const Vec3 diff{double(o.d[0]), double(o.d[1]), double(o.d[2])};
                 const double along = dot(diff, dir[v]);
                 const double x = dot(diff, diff) - along * along;
                 e += x, e2 += x * x, eb += x * base_x[v];
-                ge[groups.of[v]] += x;
+                // The difference's noise covariance is diagonal in the edge's frame (c below, per unit
+                // sigma^2); projected across the direction d its squared trace is
+                // sum_a c_a^2 (1 - d_a^2)^2 + sum_(a != b) c_a c_b d_a^2 d_b^2.
+                const int ax = vertices[v].axis;
+                std::array<double, 3> c{}, d2{};
+                for (int L = 0; L < 3; ++L) {
+                    const int a = (ax + L) % 3;
+                    c[std::size_t(a)] = (L == 0 ? o.diff_along : o.diff_across) * inverse_square(a);
+                    d2[std::size_t(a)] = dir[v][a] * dir[v][a];
+                }
+                double xg2 = 0;
+                for (std::size_t a = 0; a < 3; ++a)
+                    for (std::size_t b = 0; b < 3; ++b)
+                        xg2 += a == b ? c[a] * c[a] * (1 - d2[a]) * (1 - d2[a]) : c[a] * c[b] * d2[a] * d2[b];
+                energy_at[f * nv + v] = {float(x), float(xg), float(xg2)};
             }
             const double to_base = base_gain > 0 ? g / base_gain : 0.0;
             const double d = e - to_base * base_sum;
@@ -849,23 +878,53 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         for (std::size_t v = 0; v < nv; ++v)
             scaled[v] = {s2 * along_w[v] / slope2[v], s2 * across_w[v] / slope2[v], kBiasWeight / slope2[v]};
         parallel_filters([&](std::size_t f) {
-            // The squared bias, in gradient units, spread evenly over each group of vertices (at one
-            // distance from the faces): relative to the slope it weighs most where the slope is
-            // least, as noise does.
-            double* b2 = &group_bias2[f * groups.count];
-            double mean = 0;
-            for (std::size_t k = 0; k < groups.count; ++k) {
-                const std::size_t i = f * groups.count + k;
-                b2[k] = std::max(0.0, (group_energy[i] - s2 * group_gain[i]) / double(groups.size[k]));
-                mean += b2[k] * double(groups.size[k]);
-            }
-            double sum = 0;
+            // The squared bias at each vertex, in gradient units: its excess energy x - sigma^2 gain,
+            // shrunk toward the mean excess of its group of vertices (at one distance from the
+            // faces) as far as noise makes it uncertain (empirical Bayes: the weight on the vertex's
+            // own excess is the spread of the true biases over that spread plus the excess's noise
+            // variance). With noise the mean of the group serves every vertex, since one vertex's
+            // excess is mostly noise; on clean data each vertex keeps its own, which matters because
+            // the mean angle grows as the square root of the squared bias: a bias concentrated on a
+            // few vertices (where the surface meets a face at a grazing angle, say) costs far less
+            // mean angle than the same mean squared bias spread evenly.
+            const std::size_t G = groups.count;
+            const Energy* en = &energy_at[f * nv];
+            float* b2 = &bias2_at[f * nv];
+            auto excess = [&](std::size_t v) { return double(en[v].x) - s2 * double(en[v].gain); };
+            // The variance of one vertex's excess from noise: x is the squared length of the
+            // perpendicular bias b plus Gaussian noise of covariance C, so 2 tr(C^2) + 4 b'Cb,
+            // the last taken as 2 |b|^2 tr C.
+            auto noise_variance = [&](std::size_t v, double b2_mean) {
+                return 2 * s2 * s2 * double(en[v].gain2) + 2 * s2 * double(en[v].gain) * std::max(b2_mean, 0.0);
+            };
+            std::array<double, kReach + 1> mean{}, spread{}, noise2{};
+            for (std::size_t v = 0; v < nv; ++v) mean[groups.of[v]] += excess(v);
+            for (std::size_t k = 0; k < G; ++k) mean[k] /= double(groups.size[k]);
             for (std::size_t v = 0; v < nv; ++v) {
+                const std::size_t k = groups.of[v];
+                const double d = excess(v) - mean[k], n = noise_variance(v, mean[k]);
+                spread[k] += d * d - n, noise2[k] += n * n;
+            }
+            // The spread of the biases themselves, per group: what the excesses spread beyond their
+            // noise, less two standard errors of that sum were there no spread of biases at all (so
+            // that noise does not pass for one). The excess is about exponential then (a squared
+            // length in the plane), its squared deviation of variance 8 n^2 for noise variance n.
+            std::array<double, kReach + 1> true_spread{};
+            for (std::size_t k = 0; k < G; ++k)
+                true_spread[k] = std::max(0.0, (spread[k] - 2 * std::sqrt(8 * noise2[k])) / double(groups.size[k]));
+            double sum = 0, bias2_sum = 0;
+            for (std::size_t v = 0; v < nv; ++v) {
+                const std::size_t k = groups.of[v];
+                const double n = noise_variance(v, mean[k]),
+                             weight = n > 0 ? true_spread[k] / (true_spread[k] + n) : 1.0;
+                const double bias2 = std::max(0.0, mean[k] + weight * (excess(v) - mean[k]));
+                b2[v] = float(bias2);
+                bias2_sum += bias2;
                 const OwnGain& o = own_at[f * nv + v];
                 const Scaled& w = scaled[v];
-                sum += h(w.bias * b2[groups.of[v]] + o.along * w.along + o.across * w.across);
+                sum += h(w.bias * bias2 + o.along * w.along + o.across * w.across);
             }
-            out.risks[f].bias2 = mean / double(nv);
+            out.risks[f].bias2 = bias2_sum / double(nv);
             total[f] = sum;
         });
         std::size_t best = 0;
@@ -877,12 +936,12 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // The shares of the final estimate: bias alone and noise alone.
     parallel_filters([&](std::size_t f) {
         double noise = 0, bias = 0;
-        const double* b2 = &group_bias2[f * groups.count];
+        const float* b2 = &bias2_at[f * nv];
         for (std::size_t v = 0; v < nv; ++v) {
             const OwnGain& o = own_at[f * nv + v];
             const Scaled& w = scaled[v];
             noise += h(o.along * w.along + o.across * w.across);
-            bias += h(w.bias * b2[groups.of[v]]);
+            bias += h(w.bias * double(b2[v]));
         }
         FilterRisk& risk = out.risks[f];
         risk.error = deg * total[f] / double(nv);

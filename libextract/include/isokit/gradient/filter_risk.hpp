@@ -15,15 +15,18 @@
 // estimate of the squared bias, as in Stein's unbiased risk estimate:
 //     bias^2 ~ mean over vertices of |(g_F - g_R) perp|^2 - sigma^2 |w_F - w_R|^2 perp
 // (the mean taken within groups of vertices at one distance from the volume's faces, since
-// clamping makes the bias there unlike the bias inside)
+// clamping makes the bias there unlike the bias inside; each vertex's own excess is shrunk toward
+// its group's mean as far as noise makes it uncertain, so that on clean data every vertex keeps
+// its own bias)
 //     risk_F = mean over vertices of h((bias^2 + sigma^2 |w_F|^2 perp) / |grad f|^2)
 // with h(T) the mean angle between a unit vector and itself plus a Gaussian error of total
 // perpendicular variance T (tabulated). sigma starts from the robust residual estimate and, for
 // rounded data, the value step's floor (noise_estimate.hpp), and is refitted within them (+-15 %)
 // to what the differences show (the least, over the candidates whose own noise is below the
 // reference's, of |difference|^2 / its noise gain: each is an upper bound on the effective noise
-// variance). The surface direction and
-// slope |grad f| (noise share removed) come from Farid7 first, then from the best-ranked filter.
+// variance). The surface direction and slope |grad f| (noise share removed) come from Farid7
+// first, then from the best-ranked filter; where that filter reads past a face, the slope comes
+// from the reference.
 #include <cstddef>
 #include <vector>
 
