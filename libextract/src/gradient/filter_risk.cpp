@@ -52,7 +52,8 @@ struct Box {
     double at(int x, int y, int z) const { return v[((x + kReach) * kAcross + (y + kReach)) * kAcross + (z + kReach)]; }
 };
 
-// The Kaiser window at any offset u (Goss's window, continued between the taps), over I0(alpha).
+// The Kaiser window at any offset u (Goss's window, continued between the taps), times I0(alpha):
+// left unnormalised, since every weight built from it is normalised anyway.
 double window(double u) {
     const double s = u / kWindowHalf;
     if (std::abs(s) >= 1) return 0.0;
@@ -230,9 +231,10 @@ InsideMask inside_mask(const VolumeView<T>& v, double iso) {
             const T* in = v.data + v.sy * j + v.sz * k;
             std::uint64_t* out = &m.bits[(k * v.dims[1] + j) * m.words];
             for (std::size_t w = 0; w < m.words; ++w) {
-                // One byte a voxel first (a loop the compiler vectorises), then eight bytes at a time
-                // to eight bits: multiplying 0/1 bytes by this constant gathers byte b's bit into bit
-                // 56 + b, with no carries between them (byte b is the word's b-th from its low end).
+                // One byte a voxel first (no dependence from one voxel to the next, where or-ing
+                // shifted bits into one word chained them), then eight bytes at a time to eight bits: multiplying 0/1
+                // bytes by this constant gathers byte b's bit into bit 56 + b, with no carries between them (byte b is
+                // the word's b-th from its low end).
                 static_assert(std::endian::native == std::endian::little);
                 const std::size_t begin = 64 * w, n = std::min<std::size_t>(64, v.dims[0] - begin);
                 unsigned char inside[64] = {};
@@ -625,21 +627,25 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // Stored as floats, the difference from the reference rather than the gradient: the passes
     // below read every entry several times, and at 28 bytes a filter and vertex (the estimate's
     // figures need far less than float's 7 digits; the difference keeps them relative to itself)
-    // those reads, not arithmetic, set their pace. The own variances sit apart, since the risk
-    // pass reads only them.
+    // those reads, not arithmetic, set their pace. What the risk passes read sits apart (Shares):
+    // the own variances, and the energy pass's results kept for the bias pass.
     struct Sampled {
         std::array<float, 3> d;  // g_F - g_R, physical units
         float diff_along, diff_across;
     };
-    struct OwnGain {
-        float along, across;
+    struct Shares {
+        float own_along, own_across;  // the filter's own noise variances (the vertex pass)
+        float x, gain, gain2;         // perpendicular difference energy, its noise gain, and the trace of
+                                      // the squared perpendicular noise covariance (the energy pass)
+        float bias2;                  // the squared bias the estimate settles on (the bias pass)
     };
-    // Every entry is written below. About 5 MB, on huge pages: on a virtual machine each first
-    // touch of a 4 KiB page costs ~10 us.
+    // Every entry is written before it is read. About 8 MB in all, on huge pages: on a virtual
+    // machine each first touch of a 4 KiB page costs ~10 us (five arrays on small pages cost
+    // 1,000 faults, 10 ms).
     const std::shared_ptr<void> at_memory = uninitialized_buffer(nf * nv * sizeof(Sampled));
     Sampled* const at = static_cast<Sampled*>(at_memory.get());
-    const std::shared_ptr<void> own_memory = uninitialized_buffer(nf * nv * sizeof(OwnGain));
-    OwnGain* const own_at = static_cast<OwnGain*>(own_memory.get());
+    const std::shared_ptr<void> shares_memory = uninitialized_buffer(nf * nv * sizeof(Shares));
+    Shares* const shares = static_cast<Shares*>(shares_memory.get());
     auto difference = [&](std::size_t f, std::size_t v) {
         const std::array<float, 3>& d = at[f * nv + v].d;
         return Vec3{double(d[0]), double(d[1]), double(d[2])};
@@ -710,7 +716,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                     const Vec3 d = physical(ev.g) - g_ref[v];
                     at[f * nv + v] = {
                         {float(d[0]), float(d[1]), float(d[2])}, float(ev.diff_along), float(ev.diff_across)};
-                    own_at[f * nv + v] = {float(ev.own_along), float(ev.own_across)};
+                    shares[f * nv + v].own_along = float(ev.own_along);
+                    shares[f * nv + v].own_across = float(ev.own_across);
                 }
             }
         });
@@ -736,13 +743,6 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     std::vector<double> energy(filters.size()), energy_margin(filters.size()), gain(filters.size()),
         own_gain(filters.size()), total(filters.size());
     const FaceGroups groups = face_groups(volume.dims, vertices);
-    // Per filter and vertex: the perpendicular difference energy x and its noise gain, kept from the
-    // energy pass for the bias pass; and the squared bias the estimate settles on there.
-    struct Energy {
-        float x, gain, gain2;  // gain2: the trace of the squared perpendicular noise covariance
-    };
-    std::vector<Energy> energy_at(nf * nv);
-    std::vector<float> bias2_at(nf * nv);
     // The surface direction and slope come from one filter: first Farid7 (the least noise), then
     // the filter that estimate ranks best (noise and detail balanced), until the ranking settles.
     std::size_t direction = nf - 1;
@@ -759,12 +759,12 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
         }
         auto variance_at = [&](double noise2) {
             for (std::size_t v = 0; v < nv; ++v) {
-                const OwnGain& o = own_at[direction * nv + v];
+                const Shares& o = shares[direction * nv + v];
                 const Vec3 g = difference(direction, v) + g_ref[v];
                 const int e = vertices[v].axis;
                 const double g2 = dot(g, g);
-                const double own = o.along * inverse_square(e) +
-                                   o.across * (inverse_square((e + 1) % 3) + inverse_square((e + 2) % 3));
+                const double own = o.own_along * inverse_square(e) +
+                                   o.own_across * (inverse_square((e + 1) % 3) + inverse_square((e + 2) % 3));
                 slope2[v] = std::max(g2 - noise2 * own, 0.1 * g2);
                 if (groups.distance[v] < std::size_t(all[direction].radius())) {
                     // The filter reads past a face here and, clamped there, sees the slope too
@@ -807,10 +807,10 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             double g = 0, own = 0, e = 0, e2 = 0, eb = 0;
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
-                const OwnGain& w = own_at[f * nv + v];
+                Shares& w = shares[f * nv + v];
                 const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
                 g += xg;
-                own += w.along * along_w[v] + w.across * across_w[v];
+                own += w.own_along * along_w[v] + w.own_across * across_w[v];
                 const Vec3 diff{double(o.d[0]), double(o.d[1]), double(o.d[2])};
                 const double along = dot(diff, dir[v]);
                 const double x = dot(diff, diff) - along * along;
@@ -829,7 +829,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 for (std::size_t a = 0; a < 3; ++a)
                     for (std::size_t b = 0; b < 3; ++b)
                         xg2 += a == b ? c[a] * c[a] * (1 - d2[a]) * (1 - d2[a]) : c[a] * c[b] * d2[a] * d2[b];
-                energy_at[f * nv + v] = {float(x), float(xg), float(xg2)};
+                w.x = float(x), w.gain = float(xg), w.gain2 = float(xg2);
             }
             const double to_base = base_gain > 0 ? g / base_gain : 0.0;
             const double d = e - to_base * base_sum;
@@ -888,8 +888,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             // few vertices (where the surface meets a face at a grazing angle, say) costs far less
             // mean angle than the same mean squared bias spread evenly.
             const std::size_t G = groups.count;
-            const Energy* en = &energy_at[f * nv];
-            float* b2 = &bias2_at[f * nv];
+            Shares* en = &shares[f * nv];
             auto excess = [&](std::size_t v) { return double(en[v].x) - s2 * double(en[v].gain); };
             // The variance of one vertex's excess from noise: x is the squared length of the
             // perpendicular bias b plus Gaussian noise of covariance C, so 2 tr(C^2) + 4 b'Cb,
@@ -918,11 +917,11 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 const double n = noise_variance(v, mean[k]),
                              weight = n > 0 ? true_spread[k] / (true_spread[k] + n) : 1.0;
                 const double bias2 = std::max(0.0, mean[k] + weight * (excess(v) - mean[k]));
-                b2[v] = float(bias2);
+                en[v].bias2 = float(bias2);
                 bias2_sum += bias2;
-                const OwnGain& o = own_at[f * nv + v];
+                const Shares& o = en[v];
                 const Scaled& w = scaled[v];
-                sum += h(w.bias * bias2 + o.along * w.along + o.across * w.across);
+                sum += h(w.bias * bias2 + o.own_along * w.along + o.own_across * w.across);
             }
             out.risks[f].bias2 = bias2_sum / double(nv);
             total[f] = sum;
@@ -936,12 +935,12 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // The shares of the final estimate: bias alone and noise alone.
     parallel_filters([&](std::size_t f) {
         double noise = 0, bias = 0;
-        const float* b2 = &bias2_at[f * nv];
+
         for (std::size_t v = 0; v < nv; ++v) {
-            const OwnGain& o = own_at[f * nv + v];
+            const Shares& o = shares[f * nv + v];
             const Scaled& w = scaled[v];
-            noise += h(o.along * w.along + o.across * w.across);
-            bias += h(w.bias * double(b2[v]));
+            noise += h(o.own_along * w.along + o.own_across * w.across);
+            bias += h(w.bias * double(o.bias2));
         }
         FilterRisk& risk = out.risks[f];
         risk.error = deg * total[f] / double(nv);
