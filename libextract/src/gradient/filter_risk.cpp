@@ -625,9 +625,9 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // axis and across it (the components' weights are orthogonal, odd along their own axis and
     // even across, so the covariance is diagonal).
     // Stored as floats, the difference from the reference rather than the gradient: the passes
-    // below read every entry several times, and at 28 bytes a filter and vertex (the estimate's
-    // figures need far less than float's 7 digits; the difference keeps them relative to itself)
-    // those reads, not arithmetic, set their pace. What the risk passes read sits apart (Shares):
+    // below read every entry several times, and at 56 bytes a filter and vertex in doubles those
+    // reads, not arithmetic, set their pace (the estimate's figures need far less than float's 7
+    // digits; the difference keeps them relative to itself). What the risk passes read sits apart (Shares):
     // the own variances, and the energy pass's results kept for the bias pass.
     struct Sampled {
         std::array<float, 3> d;  // g_F - g_R, physical units
