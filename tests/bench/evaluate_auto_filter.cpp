@@ -7,7 +7,8 @@
 //       SEED (default 7) draws the noise: another seed gives the same volumes with fresh noise.
 //   evaluate_auto_filter explain CASE [SEED]
 //       for case CASE (counted from 0, as in the table; SEED as for cases): every candidate's
-//       estimated error (and its bias and noise shares) next to its measured error.
+//       estimated error (and its bias and noise shares) next to its measured error, and the surface
+//       slope the estimate used next to the true median |grad f| at the same vertices.
 //   evaluate_auto_filter time VOLUME [ISO]
 //       the time of the choice against one extraction (marching cubes with normals, all cores,
 //       median of 5) of the chosen filter.
@@ -36,6 +37,7 @@
 #include "isokit/atomic_file.hpp"
 #include "isokit/error.hpp"
 #include "isokit/gradient/auto_filter.hpp"
+#include "isokit/gradient/filter_risk.hpp"
 #include "isokit/gradient/gradient_field.hpp"
 #include "isokit/io/read_volume.hpp"
 #include "isokit/metrics/filter_benchmark.hpp"
@@ -267,6 +269,11 @@ int run_cases(const std::string& out_path, std::size_t first, std::size_t last, 
     return 0;
 }
 
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
 // Every candidate's estimate next to its measured error, for one case of the table (by its index).
 int run_explain(std::size_t index, std::uint64_t seed) {
     std::vector<Case> cases = all_cases(seed);
@@ -285,6 +292,15 @@ int run_explain(std::size_t index, std::uint64_t seed) {
         std::printf("%-20s %9.2f %9.2f %9.2f %9.2f\n", choice.ranking[i].name.c_str(),
                     choice.ranking[i].predicted_error, choice.ranking[i].bias_error, choice.ranking[i].noise_error,
                     b.rows[i].error->mean);
+    std::vector<double> slopes;  // the true |grad f| at the vertices the estimate sampled
+    for (const SurfaceVertex& v : sample_surface_vertices(c.volume, c.iso, kAutoFilterVertices)) {
+        Vec3 p = c.volume.position(double(v.i), double(v.j), double(v.k));
+        p[static_cast<std::size_t>(v.axis)] += v.t * c.volume.spacing[static_cast<std::size_t>(v.axis)];
+        const Vec3 g = c.truth(p);
+        slopes.push_back(std::sqrt(dot(g, g)));
+    }
+    std::printf("surface slope: the estimate's %.4g, the true median %.4g at the same vertices\n", choice.surface_slope,
+                slopes.empty() ? 0.0 : median(slopes));
     return 0;
 }
 
@@ -294,11 +310,6 @@ double process_cpu_seconds() {
     timespec t{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
 }
 
 int run_time(const std::string& spec, const std::string& iso_text, int repeat = 0) {

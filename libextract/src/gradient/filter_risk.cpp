@@ -8,7 +8,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -231,21 +230,10 @@ InsideMask inside_mask(const VolumeView<T>& v, double iso) {
             const T* in = v.data + v.sy * j + v.sz * k;
             std::uint64_t* out = &m.bits[(k * v.dims[1] + j) * m.words];
             for (std::size_t w = 0; w < m.words; ++w) {
-                // One byte a voxel first (no dependence from one voxel to the next, where or-ing
-                // shifted bits into one word chained them), then eight bytes at a time to eight bits: multiplying 0/1
-                // bytes by this constant gathers byte b's bit into bit 56 + b, with no carries between them (byte b is
-                // the word's b-th from its low end).
-                static_assert(std::endian::native == std::endian::little);
-                const std::size_t begin = 64 * w, n = std::min<std::size_t>(64, v.dims[0] - begin);
-                unsigned char inside[64] = {};
-                for (std::size_t i = 0; i < n; ++i)
-                    inside[i] = v.scale * static_cast<double>(in[begin + i]) + v.offset >= iso;
+                const std::size_t end = std::min(v.dims[0], 64 * w + 64);
                 std::uint64_t bits = 0;
-                for (std::size_t b = 0; b < 8; ++b) {
-                    std::uint64_t bytes;
-                    std::memcpy(&bytes, inside + 8 * b, 8);
-                    bits |= ((bytes * 0x0102040810204080ULL) >> 56) << (8 * b);
-                }
+                for (std::size_t i = 64 * w; i < end; ++i)
+                    bits |= std::uint64_t(v.scale * static_cast<double>(in[i]) + v.offset >= iso) << (i % 64);
                 out[w] = bits;
             }
         }
@@ -547,31 +535,32 @@ std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double 
         auto target = [&](std::size_t m) { return static_cast<std::size_t>(double(m) * double(total) / double(keep)); };
         std::size_t n = 0, next = target(0);  // crossings passed, and the index of the next one kept
         const std::size_t strides[3] = {1, view.sy, view.sz};
+        // The kept crossings of one row, in order.
+        auto keep_in_row = [&](int e, std::size_t j, std::size_t k) {
+            for (std::size_t w = 0; w < mask.words; ++w) {
+                const std::uint64_t x = crossing_word(mask, e, j, k, w);
+                const std::size_t c = static_cast<std::size_t>(std::popcount(x));
+                while (kept.size() < keep && next < n + c) {
+                    std::uint64_t y = x;  // the (next - n)-th set bit of x
+                    for (std::size_t skip = next - n; skip > 0; --skip) y &= y - 1;
+                    const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(y));
+                    const std::size_t p = i + view.sy * j + view.sz * k;
+                    const double a = view.scale * static_cast<double>(view.data[p]) + view.offset;
+                    const double b = view.scale * static_cast<double>(view.data[p + strides[e]]) + view.offset;
+                    kept.push_back({i, j, k, e, std::clamp((iso - a) / (b - a), 0.0, 1.0)});
+                    next = kept.size() < keep ? target(kept.size()) : SIZE_MAX;
+                }
+                n += c;
+            }
+        };
         const Dims& d = view.dims;
         for (int e = 0; e < 3 && kept.size() < keep; ++e) {
             const auto [rows_j, rows_k] = edge_rows(d, e);
             for (std::size_t k = 0; k < rows_k; ++k)
                 for (std::size_t j = 0; j < rows_j; ++j) {
                     const std::uint32_t in_row = counts[(std::size_t(e) * d[2] + k) * d[1] + j];
-                    if (next >= n + in_row) {  // no kept crossing in this row
-                        n += in_row;
-                        continue;
-                    }
-                    for (std::size_t w = 0; w < mask.words; ++w) {
-                        const std::uint64_t x = crossing_word(mask, e, j, k, w);
-                        const std::size_t c = static_cast<std::size_t>(std::popcount(x));
-                        while (kept.size() < keep && next < n + c) {
-                            std::uint64_t y = x;  // the (next - n)-th set bit of x
-                            for (std::size_t skip = next - n; skip > 0; --skip) y &= y - 1;
-                            const std::size_t i = 64 * w + static_cast<std::size_t>(std::countr_zero(y));
-                            const std::size_t p = i + view.sy * j + view.sz * k;
-                            const double a = view.scale * static_cast<double>(view.data[p]) + view.offset;
-                            const double b = view.scale * static_cast<double>(view.data[p + strides[e]]) + view.offset;
-                            kept.push_back({i, j, k, e, std::clamp((iso - a) / (b - a), 0.0, 1.0)});
-                            next = kept.size() < keep ? target(kept.size()) : SIZE_MAX;
-                        }
-                        n += c;
-                    }
+                    if (next < n + in_row) keep_in_row(e, j, k);
+                    else n += in_row;  // no kept crossing in this row
                 }
         }
     });
@@ -729,6 +718,9 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // weights of a variance along the edge's axis (along) and across it (across), physical units.
     std::vector<Vec3> dir(nv);
     std::vector<double> slope2(nv), along_w(nv), across_w(nv);
+    // And the weights of the squared trace of that perpendicular covariance: for variances a along
+    // and c across (per axis, before the spacing), a^2 w[0] + a c w[1] + c^2 w[2].
+    std::vector<std::array<double, 3>> square_w(nv);
     struct Scaled {
         double along, across, bias;
     };
@@ -756,6 +748,16 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
             along_w[v] = (1 - dir[v][e] * dir[v][e]) * inverse_square(e);
             across_w[v] =
                 (1 - dir[v][a1] * dir[v][a1]) * inverse_square(a1) + (1 - dir[v][a2] * dir[v][a2]) * inverse_square(a2);
+            // The covariance is diagonal in the edge's frame, C = diag(a i_e, c i_a1, c i_a2) with
+            // i the inverse squared spacings; projected across the direction d by P = I - d d',
+            // its squared trace is sum_ab C_a C_b P_ab^2.
+            auto p2 = [&](int a, int b) {
+                const double p = (a == b ? 1.0 : 0.0) - dir[v][a] * dir[v][b];
+                return p * p;
+            };
+            const double ie = inverse_square(e), i1 = inverse_square(a1), i2 = inverse_square(a2);
+            square_w[v] = {ie * ie * p2(e, e), 2 * ie * (i1 * p2(e, a1) + i2 * p2(e, a2)),
+                           i1 * i1 * p2(a1, a1) + i2 * i2 * p2(a2, a2) + 2 * i1 * i2 * p2(a1, a2)};
         }
         auto variance_at = [&](double noise2) {
             for (std::size_t v = 0; v < nv; ++v) {
@@ -815,21 +817,9 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 const double along = dot(diff, dir[v]);
                 const double x = dot(diff, diff) - along * along;
                 e += x, e2 += x * x, eb += x * base_x[v];
-                // The difference's noise covariance is diagonal in the edge's frame (c below, per unit
-                // sigma^2); projected across the direction d its squared trace is
-                // sum_a c_a^2 (1 - d_a^2)^2 + sum_(a != b) c_a c_b d_a^2 d_b^2.
-                const int ax = vertices[v].axis;
-                std::array<double, 3> c{}, d2{};
-                for (int L = 0; L < 3; ++L) {
-                    const int a = (ax + L) % 3;
-                    c[std::size_t(a)] = (L == 0 ? o.diff_along : o.diff_across) * inverse_square(a);
-                    d2[std::size_t(a)] = dir[v][a] * dir[v][a];
-                }
-                double xg2 = 0;
-                for (std::size_t a = 0; a < 3; ++a)
-                    for (std::size_t b = 0; b < 3; ++b)
-                        xg2 += a == b ? c[a] * c[a] * (1 - d2[a]) * (1 - d2[a]) : c[a] * c[b] * d2[a] * d2[b];
-                w.x = float(x), w.gain = float(xg), w.gain2 = float(xg2);
+                const std::array<double, 3>& q = square_w[v];
+                const double a = o.diff_along, c = o.diff_across;
+                w.x = float(x), w.gain = float(xg), w.gain2 = float(a * a * q[0] + a * c * q[1] + c * c * q[2]);
             }
             const double to_base = base_gain > 0 ? g / base_gain : 0.0;
             const double d = e - to_base * base_sum;
@@ -935,7 +925,6 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     // The shares of the final estimate: bias alone and noise alone.
     parallel_filters([&](std::size_t f) {
         double noise = 0, bias = 0;
-
         for (std::size_t v = 0; v < nv; ++v) {
             const Shares& o = shares[f * nv + v];
             const Scaled& w = scaled[v];
