@@ -7,8 +7,9 @@
 //       SEED (default 7) draws the noise: another seed gives the same volumes with fresh noise.
 //   evaluate_auto_filter explain CASE [SEED]
 //       for case CASE (counted from 0, as in the table; SEED as for cases): every candidate's
-//       estimated error (and its bias and noise shares) next to its measured error, and the surface
-//       slope the estimate used next to the true median |grad f| at the same vertices.
+//       estimated error (and its bias and noise shares) next to its measured error, the surface
+//       slope the estimate used next to the true median |grad f| at the same vertices, and (on noisy
+//       cases) the noise at the vertices along the edge and across it against the unconditional.
 //   evaluate_auto_filter time VOLUME [ISO]
 //       the time of the choice against one extraction (marching cubes with normals, all cores,
 //       median of 5) of the chosen filter.
@@ -19,7 +20,8 @@
 // The cases: isokit's held-out validation set (sphere 80^3, torus 160x160x80, Marschner-Lobb 48^3
 // and 80^3 at noise 0, 1, 3 and 7 %, seed 7), and volumes generated here that isokit's samples do
 // not contain -- an ellipsoid and a metaball blend on anisotropic grids, a gyroid, a wavy height
-// field -- at noise 0 to 5 %, stored as f32, u16 and u8 (quantised after the noise).
+// field and (cases 48-55, added later so the first 48 keep their numbers) a rolling one -- at noise
+// 0 to 5 %, stored as f32, u16 and u8 (quantised after the noise).
 #include <time.h>
 
 #include <algorithm>
@@ -55,6 +57,7 @@ struct Case {
     Volume volume;
     double iso = 0;
     GradientFunction truth;
+    double sigma = std::nan("");  // the added noise's standard deviation, where known
 };
 
 Case sample_case(const char* spec, double noise, std::uint64_t seed) {
@@ -122,7 +125,7 @@ Case field_case(const Field& field, double noise, VoxelType type, std::uint64_t 
     char name[200];
     std::snprintf(name, sizeof name, "%s %s noise %g", field.name.c_str(), std::string(type_name(type)).c_str(), noise);
     v.source = name;
-    return {name, std::move(v), field.iso, field.grad};
+    return {name, std::move(v), field.iso, field.grad, sd};
 }
 
 std::vector<Field> generated_fields() {
@@ -206,6 +209,18 @@ std::vector<Field> generated_fields() {
                        },
                        0.0});
     }
+    {  // a second, gentler height field with a tilt, added after the table's first 48 cases
+        out.push_back(
+            {"rolling height field 72x72x48 spacing 1,1,0.7",
+             {72, 72, 48},
+             {1, 1, 0.7},
+             [](const Vec3& p) { return 16 + 4 * std::sin(p[0] / 9) * std::cos(p[1] / 11) + 0.05 * p[0] - p[2]; },
+             [](const Vec3& p) {
+                 return Vec3{4.0 / 9 * std::cos(p[0] / 9) * std::cos(p[1] / 11) + 0.05,
+                             -4.0 / 11 * std::sin(p[0] / 9) * std::sin(p[1] / 11), -1.0};
+             },
+             0.0});
+    }
     return out;
 }
 
@@ -285,9 +300,9 @@ int run_explain(std::size_t index, std::uint64_t seed) {
     FilterBenchmarkOptions opt;
     opt.repeat = 1;
     const FilterBenchmark b = benchmark_filters(c.volume, c.iso, fixed, c.truth, opt);
-    std::printf("%s: sigma %.4g, relative noise %.3f, %zu vertices\n%-20s %9s %9s %9s %9s\n", c.name.c_str(),
-                choice.sigma, choice.relative_noise, choice.vertices, "candidate", "estimate", "bias", "noise",
-                "measured");
+    std::printf("%s: sigma %.4g (the added noise's %.4g), relative noise %.3f, %zu vertices\n%-20s %9s %9s %9s %9s\n",
+                c.name.c_str(), choice.sigma, c.sigma, choice.relative_noise, choice.vertices, "candidate", "estimate",
+                "bias", "noise", "measured");
     for (std::size_t i = 0; i < fixed.size(); ++i)
         std::printf("%-20s %9.2f %9.2f %9.2f %9.2f\n", choice.ranking[i].name.c_str(),
                     choice.ranking[i].predicted_error, choice.ranking[i].bias_error, choice.ranking[i].noise_error,
@@ -301,6 +316,43 @@ int run_explain(std::size_t index, std::uint64_t seed) {
     }
     std::printf("surface slope: the estimate's %.4g, the true median %.4g at the same vertices\n", choice.surface_slope,
                 slopes.empty() ? 0.0 : median(slopes));
+    // The selection's share of the noise along the edge (filter_risk.cpp, SelectionTable): each
+    // filter's measured mean squared error along the edge and across it at those vertices (voxel
+    // units), against the unconditional noise variance sigma^2 sum w^2 of its weights. Noise alone
+    // should give 1 across; bias adds to both, so only noisy cases say something.
+    if (choice.relative_noise > 0.1) {
+        std::printf("noise at the vertices, measured / unconditional (along the edge, across):");
+        const double s2 = choice.sigma * choice.sigma;
+        for (const char* name : {"central", "farid7"}) {
+            const GradientFilter f = make_filter(parse_filter(name));
+            const GradientField field(c.volume, f);
+            auto lag = [](const Kernel& k, int m) {
+                double a = 0;
+                for (int n = -k.radius(); n + m <= k.radius(); ++n) a += k.at(n) * k.at(n + m);
+                return a;
+            };
+            const double h0 = lag(f.derivative, 0), h1 = lag(f.derivative, 1), q0 = lag(f.smoothing, 0),
+                         q1 = lag(f.smoothing, 1);
+            double along = 0, across = 0, along_unconditional = 0, across_unconditional = 0;
+            for (const SurfaceVertex& v : sample_surface_vertices(c.volume, c.iso, kAutoFilterVertices)) {
+                Vec3 p = c.volume.position(double(v.i), double(v.j), double(v.k));
+                p[static_cast<std::size_t>(v.axis)] += v.t * c.volume.spacing[static_cast<std::size_t>(v.axis)];
+                const Vec3 g = c.truth(p), gf = field.interpolate(p);
+                double err[3];
+                for (int L = 0; L < 3; ++L) {
+                    const std::size_t a = static_cast<std::size_t>((v.axis + L) % 3);
+                    err[L] = (gf[a] - g[a]) * c.volume.spacing[a];
+                }
+                // Trilinear interpolation between the edge's two grid points mixes their weights.
+                const double same = (1 - v.t) * (1 - v.t) + v.t * v.t, mixed = 2 * v.t * (1 - v.t);
+                along += err[0] * err[0], across += 0.5 * (err[1] * err[1] + err[2] * err[2]);
+                along_unconditional += s2 * (same * h0 + mixed * h1) * q0 * q0;
+                across_unconditional += s2 * (same * q0 + mixed * q1) * h0 * q0;
+            }
+            std::printf(" %s %.2f, %.2f;", name, along / along_unconditional, across / across_unconditional);
+        }
+        std::printf("\n");
+    }
     return 0;
 }
 

@@ -196,6 +196,59 @@ TEST_CASE("the risk estimate matches the measured error of noise-dominated filte
     }
 }
 
+TEST_CASE("the risk estimate counts the noise a vertex's selection adds along its edge", "[auto]") {
+    // At relative noise above 1 a vertex exists where noise carried the edge's two values across
+    // iso, so their difference is noisier there than anywhere else (1.4x along the edge for an
+    // unsmoothed derivative). Without that share every filter's error was estimated about twice
+    // too high (farid7 14.7 deg against 7.0 measured on this sphere), most of it read as bias.
+    const Sample s = sample("sample:sphere:80x80x80", 0.03, 7);
+    const AutoFilterChoice c = choose_filter(s.volume, s.iso);
+    CHECK(c.relative_noise > 1);
+    const auto measured = mean_errors(s, "central,zucker-hummel,farid7,goss:4:5+s0.8");
+    for (const auto& [spec, error] : measured) {
+        const std::string name = spec;  // a structured binding cannot be captured by clang 14
+        const auto it = std::find_if(c.ranking.begin(), c.ranking.end(), [&](const auto& r) { return r.name == name; });
+        REQUIRE(it != c.ranking.end());
+        INFO(name << ": estimated " << it->predicted_error << " deg (bias " << it->bias_error << "), measured "
+                  << error);
+        CHECK(it->predicted_error == Approx(error).epsilon(0.2));
+        CHECK(it->bias_error < 0.5 * it->noise_error);  // a sphere's normals carry almost no bias
+    }
+}
+
+TEST_CASE("on a rounded tilted plane the estimates match the measured errors", "[auto]") {
+    // A tilted plane stored as u8: inside the volume every filter is exact on the ramp and only the
+    // rounding errs; where a filter reaches past a face it reads the face voxel repeated and is
+    // biased. Rounding is not white noise (it depends on the value alone), yet the refitted noise
+    // variance must keep every estimate near the measured error. Refitting it on the vertices far
+    // from the faces only, tried for the rounded height field, broke this: central+s1.2 came out
+    // at 2.4x its measured error.
+    const Vec3 g{0.3, 0.5, 0.8};
+    Volume v = make_volume({40, 40, 40}, VoxelType::u8, "rounded tilted plane");
+    const double top = g[0] * 39 + g[1] * 39 + g[2] * 39;
+    v.scale = top / 255, v.offset = 0;
+    auto& data = std::get<std::vector<std::uint8_t>>(v.voxels);
+    for (std::size_t k = 0; k < 40; ++k)
+        for (std::size_t j = 0; j < 40; ++j)
+            for (std::size_t i = 0; i < 40; ++i)
+                data[v.index(i, j, k)] =
+                    std::uint8_t(std::round((g[0] * double(i) + g[1] * double(j) + g[2] * double(k)) / v.scale));
+    const double iso = 31.3;
+    const AutoFilterChoice c = choose_filter(v, iso);
+    FilterBenchmarkOptions o;
+    o.repeat = 1;
+    const auto specs = parse_filter_list("central,sobel,farid7,goss:4:7,goss:8:11,central+s1.2");
+    const FilterBenchmark b = benchmark_filters(
+        v, iso, specs, [&](const Vec3&) { return g; }, o);
+    std::map<std::string, double> estimate;
+    for (const auto& r : c.ranking) estimate[r.name] = r.predicted_error;
+    for (const auto& r : b.rows) {
+        REQUIRE(r.error);
+        INFO(r.name << ": estimated " << estimate.at(r.name) << " deg, measured " << r.error->mean);
+        CHECK(estimate.at(r.name) == Approx(r.error->mean).epsilon(0.3));
+    }
+}
+
 TEST_CASE("auto on clear-cut cases: sharp for clean detail, smooth for heavy noise", "[auto]") {
     // Clean torus: the waves reward a sharp filter; no cross smoothing, near the best measured.
     const Sample clean = sample("sample:torus:128x128x64", 0.0);

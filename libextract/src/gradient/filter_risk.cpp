@@ -128,6 +128,7 @@ struct Prepared {
 struct Evaluation {
     std::array<double, 3> g{};
     double own_along = 0, own_across = 0, diff_along = 0, diff_across = 0;
+    double edge_step = 0;  // the along component's weight on the edge's far voxel less that on its near one
 };
 
 // Mean angle (radians) between a unit vector and itself plus an isotropic Gaussian error whose two
@@ -206,6 +207,64 @@ private:
 
 const MeanAngleTable& mean_angle() {
     static const MeanAngleTable table;  // immutable once built
+    return table;
+}
+
+// The noise the selection of a vertex adds along its edge. A vertex exists only where the noisy
+// values of the edge's two voxels straddle iso, and that selects their noises n0 and n1: their
+// difference tends to carry the values across, so at the vertices its variance exceeds the
+// 2 sigma^2 of any other pair of voxels, while their sum stays free. Measured (explain's "noise
+// along the edge"): an unsmoothed derivative's noise along the edge is 1.15x the unconditional
+// at relative noise 0.4 and 1.4x from 1.4 on; across the edge it is 1.0x.
+// With the field a ramp of slope g per voxel along the edge, crossing at an offset spread evenly
+// over the line, and Gaussian noise: E[(n1 - n0)^2 | crossing] = 2 sigma^2 (1 + 2 k(r)),
+// r = sigma / |g|, so weights w0 on n0 and w1 on n1 gain k (w1 - w0)^2 sigma^2 (k(0) = 0, k(inf) = 1/2;
+// a Monte Carlo of the ramp agrees to 0.005). At a = u g (sigma = 1, b = g - a for the crossing
+// offset u), E[(n1 - n0)^2; crossing] and P(crossing) are sums of truncated Gaussian moments;
+// k integrates them over a, tabulated in log r.
+class SelectionTable {
+public:
+    SelectionTable() {
+        for (int i = 0; i < kEntries; ++i)
+            table_[static_cast<std::size_t>(i)] = k_at(std::pow(10.0, kLogMin + kStep * i));
+    }
+    double operator()(double r) const {
+        if (!(r > 0)) return 0.0;
+        if (!std::isfinite(r)) return 0.5;
+        const double p = (std::log10(r) - kLogMin) / kStep;
+        if (p <= 0) return table_[0];
+        if (p >= kEntries - 1) return table_.back();
+        const int i = static_cast<int>(p);
+        const double f = p - i;
+        return (1 - f) * table_[static_cast<std::size_t>(i)] + f * table_[static_cast<std::size_t>(i + 1)];
+    }
+
+private:
+    static double k_at(double r) {
+        const double g = 1 / r;
+        auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+        auto pdf = [](double x) { return std::exp(-0.5 * x * x) / std::sqrt(2 * kPi); };
+        // Both voxels' noises independent: the crossing is n0 < a, n1 > -b or n0 > a, n1 < -b, and
+        // E[n^2; n < x] = cdf(x) - x pdf(x). Simpson's rule over a in [-8, g + 8], beyond which no
+        // crossing has weight (64 intervals agree with 600 to 5 digits).
+        const double lo = -8, hi = g + 8, h = (hi - lo) / kPoints;
+        double moment = 0, mass = 0;
+        for (int q = 0; q <= kPoints; ++q) {
+            const double a = lo + h * q, b = g - a, w = (q == 0 || q == kPoints) ? 1 : (q % 2 ? 4 : 2);
+            const double pa = cdf(a), pb = cdf(b), qa = cdf(-a), qb = cdf(-b), fa = pdf(a), fb = pdf(b);
+            moment +=
+                w * ((pa - a * fa) * pb + pa * (pb - b * fb) + (qa + a * fa) * qb + qa * (qb + b * fb) + 4 * fa * fb);
+            mass += w * (pa * pb + qa * qb);
+        }
+        return std::max(0.0, (moment / mass / 2 - 1) / 2);
+    }
+    static constexpr int kEntries = 41, kPoints = 64;
+    static constexpr double kLogMin = -1.0, kStep = 0.075;  // r from 0.1 (k 1e-6) to 100 (k 0.49998)
+    std::array<double, kEntries> table_{};
+};
+
+const SelectionTable& selection() {
+    static const SelectionTable table;  // immutable once built
     return table;
 }
 
@@ -417,6 +476,8 @@ Evaluation evaluate_separable(const Prepared& f, const Reduced& red, double t, d
     ev.own_along = (same * f.h0 + cross * f.h1) * f.s0 * f.s0;
     ev.own_across = (same * f.s0 + cross * f.s1) * f.h0 * f.s0;
     ev.diff_along = ev.own_along + ref_along2 - 2 * a_dt * f.centre * f.centre;
+    ev.edge_step =
+        (((1 - t) * tap(h, -1) + t * tap(h, 0)) - ((1 - t) * tap(h, 0) + t * tap(h, 1))) * f.centre * f.centre;
     ev.diff_across = ev.own_across + ref_across2 - 2 * b_st * f.across_inner * f.centre;
     return ev;
 }
@@ -457,7 +518,11 @@ Evaluation evaluate_stencil(const GradientFilter& f, const Box& box, double t, c
                 const double kc = weight(x, b, c, false);  // across: dy = x, dx = b (derivative offset)
                 along2 += ka * ka;
                 across2 += kc * kc;
-                if (b == 1 && c == 1) inner_along += ka * ref.dt[static_cast<std::size_t>(x + kReach)];
+                if (b == 1 && c == 1) {
+                    inner_along += ka * ref.dt[static_cast<std::size_t>(x + kReach)];
+                    if (x == 0) ev.edge_step -= ka;
+                    if (x == 1) ev.edge_step += ka;
+                }
                 if (c == 1)
                     inner_across += kc * ref.st[static_cast<std::size_t>(x + kReach)] * d0[std::size_t(b - 1 + kReach)];
             }
@@ -694,14 +759,27 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                     return p;
                 };
                 g_ref[v] = physical(gr);
+                auto evaluate = [&](std::size_t f) {
+                    return prep[f].filter->separable
+                               ? evaluate_separable(prep[f], reduced[static_cast<std::size_t>(prep[f].smoothing)], s.t,
+                                                    a_dt[static_cast<std::size_t>(prep[f].derivative)],
+                                                    b_st[static_cast<std::size_t>(prep[f].smoothing)], ref_along2,
+                                                    ref_across2)
+                               : evaluate_stencil(*prep[f].filter, box, s.t, ref, d0, ref_along2, ref_across2);
+                };
+                // The selection's noise along the edge (SelectionTable). Its ramp slope: Farid7's
+                // along the edge (the least noise), or the reference's with its noise removed where
+                // that is steeper (Farid7 sees a third of Marschner-Lobb's slope, and the selection
+                // at three times the relative noise would be counted on the reference's differences).
+                const double farid7_along = evaluate(nf - 1).g[0];
+                const double slope_along =
+                    std::sqrt(std::max(farid7_along * farid7_along, gr[0] * gr[0] - sigma * sigma * ref_along2));
+                const double k = selection()(sigma / slope_along);
+                const double ref_step = ref.dt[std::size_t(kReach + 1)] - ref.dt[std::size_t(kReach)];
                 for (std::size_t f = 0; f < nf; ++f) {
-                    const Evaluation ev =
-                        prep[f].filter->separable
-                            ? evaluate_separable(prep[f], reduced[static_cast<std::size_t>(prep[f].smoothing)], s.t,
-                                                 a_dt[static_cast<std::size_t>(prep[f].derivative)],
-                                                 b_st[static_cast<std::size_t>(prep[f].smoothing)], ref_along2,
-                                                 ref_across2)
-                            : evaluate_stencil(*prep[f].filter, box, s.t, ref, d0, ref_along2, ref_across2);
+                    Evaluation ev = evaluate(f);
+                    ev.own_along += k * ev.edge_step * ev.edge_step;
+                    ev.diff_along += k * (ev.edge_step - ref_step) * (ev.edge_step - ref_step);
                     const Vec3 d = physical(ev.g) - g_ref[v];
                     at[f * nv + v] = {
                         {float(d[0]), float(d[1]), float(d[2])}, float(ev.diff_along), float(ev.diff_across)};
