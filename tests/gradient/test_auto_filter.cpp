@@ -39,6 +39,26 @@ std::map<std::string, double> mean_errors(const Sample& s, const char* filters) 
     return out;
 }
 
+// Each filter's estimated (by `--gradient auto`) and measured mean normal error, degrees, on a
+// volume whose gradient is known.
+std::map<std::string, std::pair<double, double>> estimated_and_measured(const Volume& v, double iso,
+                                                                        const char* filters,
+                                                                        const GradientFunction& truth) {
+    const AutoFilterChoice c = choose_filter(v, iso);
+    FilterBenchmarkOptions o;
+    o.repeat = 1;
+    const FilterBenchmark b = benchmark_filters(v, iso, parse_filter_list(filters), truth, o);
+    std::map<std::string, std::pair<double, double>> out;
+    for (const auto& r : b.rows) {
+        REQUIRE(r.error);
+        const auto it =
+            std::find_if(c.ranking.begin(), c.ranking.end(), [&](const auto& q) { return q.name == r.name; });
+        REQUIRE(it != c.ranking.end());
+        out[r.name] = {it->predicted_error, r.error->mean};
+    }
+    return out;
+}
+
 }  // namespace
 
 TEST_CASE("default benchmark list leaves out the unnormalisable Goss filters", "[bench]") {
@@ -233,19 +253,11 @@ TEST_CASE("on a rounded tilted plane the estimates match the measured errors", "
             for (std::size_t i = 0; i < 40; ++i)
                 data[v.index(i, j, k)] =
                     std::uint8_t(std::round((g[0] * double(i) + g[1] * double(j) + g[2] * double(k)) / v.scale));
-    const double iso = 31.3;
-    const AutoFilterChoice c = choose_filter(v, iso);
-    FilterBenchmarkOptions o;
-    o.repeat = 1;
-    const auto specs = parse_filter_list("central,sobel,farid7,goss:4:7,goss:8:11,central+s1.2");
-    const FilterBenchmark b = benchmark_filters(
-        v, iso, specs, [&](const Vec3&) { return g; }, o);
-    std::map<std::string, double> estimate;
-    for (const auto& r : c.ranking) estimate[r.name] = r.predicted_error;
-    for (const auto& r : b.rows) {
-        REQUIRE(r.error);
-        INFO(r.name << ": estimated " << estimate.at(r.name) << " deg, measured " << r.error->mean);
-        CHECK(estimate.at(r.name) == Approx(r.error->mean).epsilon(0.3));
+    const auto errors = estimated_and_measured(v, 31.3, "central,sobel,farid7,goss:4:7,goss:8:11,central+s1.2",
+                                               [&](const Vec3&) { return g; });
+    for (const auto& [name, e] : errors) {
+        INFO(name << ": estimated " << e.first << " deg, measured " << e.second);
+        CHECK(e.first == Approx(e.second).epsilon(0.3));
     }
 }
 
@@ -286,22 +298,15 @@ TEST_CASE("the risk estimate sees what clamping at the faces costs each filter",
         for (std::size_t j = 0; j < 32; ++j)
             for (std::size_t i = 0; i < 32; ++i)
                 data[v.index(i, j, k)] = float(g[0] * double(i) + g[1] * double(j) + g[2] * double(k));
-    const double iso = 25.3;  // the plane crosses four faces' borders and runs near two more
-    const AutoFilterChoice c = choose_filter(v, iso);
-    FilterBenchmarkOptions o;
-    o.repeat = 1;
-    const auto specs = parse_filter_list("central,goss:4:7,goss:8:11,farid7");
-    const FilterBenchmark b = benchmark_filters(
-        v, iso, specs, [&](const Vec3&) { return g; }, o);
-    std::map<std::string, double> estimate;
-    for (const auto& r : c.ranking) estimate[r.name] = r.predicted_error;
-    for (const auto& r : b.rows) {
-        REQUIRE(r.error);
-        INFO(r.name << ": estimated " << estimate.at(r.name) << " deg, measured " << r.error->mean);
-        CHECK(r.error->mean > 0.05);  // the faces cost every filter something
-        CHECK(estimate.at(r.name) == Approx(r.error->mean).epsilon(0.05));
+    // The plane crosses four faces' borders and runs near two more.
+    const auto errors =
+        estimated_and_measured(v, 25.3, "central,goss:4:7,goss:8:11,farid7", [&](const Vec3&) { return g; });
+    for (const auto& [name, e] : errors) {
+        INFO(name << ": estimated " << e.first << " deg, measured " << e.second);
+        CHECK(e.second > 0.05);  // the faces cost every filter something
+        CHECK(e.first == Approx(e.second).epsilon(0.05));
     }
-    CHECK(estimate.at("goss:8:11") > 1.25 * estimate.at("central"));
+    CHECK(errors.at("goss:8:11").first > 1.25 * errors.at("central").first);
 }
 
 TEST_CASE("rounding to the value step sets a floor under the noise", "[auto]") {
