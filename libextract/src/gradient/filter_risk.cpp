@@ -213,9 +213,10 @@ const MeanAngleTable& mean_angle() {
 // The noise the selection of a vertex adds along its edge. A vertex exists only where the noisy
 // values of the edge's two voxels straddle iso, and that selects their noises n0 and n1: their
 // difference tends to carry the values across, so at the vertices its variance exceeds the
-// 2 sigma^2 of any other pair of voxels, while their sum stays free. Measured (explain's "noise
-// along the edge"): an unsmoothed derivative's noise along the edge is 1.15x the unconditional
-// at relative noise 0.4 and 1.4x from 1.4 on; across the edge it is 1.0x.
+// 2 sigma^2 of any other pair of voxels, while their sum stays free. Measured (`evaluate_auto_filter
+// explain`, "noise at the vertices"): an unsmoothed derivative's noise along the edge is 1.15x the
+// unconditional at relative noise 0.4 and 1.4x from 1.4 on; across the edge it is 1.0x. Counted
+// as bias, that excess had doubled every estimate at relative noise above 1.
 // With the field a ramp of slope g per voxel along the edge, crossing at an offset spread evenly
 // over the line, and Gaussian noise: E[(n1 - n0)^2 | crossing] = 2 sigma^2 (1 + 2 k(r)),
 // r = sigma / |g|, so weights w0 on n0 and w1 on n1 gain k (w1 - w0)^2 sigma^2 (k(0) = 0, k(inf) = 1/2;
@@ -769,8 +770,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 };
                 // The selection's noise along the edge (SelectionTable). Its ramp slope: Farid7's
                 // along the edge (the least noise), or the reference's with its noise removed where
-                // that is steeper (Farid7 sees a third of Marschner-Lobb's slope, and the selection
-                // at three times the relative noise would be counted on the reference's differences).
+                // that is steeper. Farid7 sees a fifth to a third of Marschner-Lobb's slope, and k at
+                // that many times the relative noise wiped out every bias on Marschner-Lobb 48^3.
                 const double farid7_along = evaluate(nf - 1).g[0];
                 const double slope_along =
                     std::sqrt(std::max(farid7_along * farid7_along, gr[0] * gr[0] - sigma * sigma * ref_along2));
