@@ -307,11 +307,15 @@ int run_explain(std::size_t index, std::uint64_t seed) {
         std::printf("%-20s %9.2f %9.2f %9.2f %9.2f\n", choice.ranking[i].name.c_str(),
                     choice.ranking[i].predicted_error, choice.ranking[i].bias_error, choice.ranking[i].noise_error,
                     b.rows[i].error->mean);
-    std::vector<double> slopes;  // the true |grad f| at the vertices the estimate sampled
-    for (const SurfaceVertex& v : sample_surface_vertices(c.volume, c.iso, kAutoFilterVertices)) {
+    // The vertices the estimate sampled, their positions, and the true |grad f| there.
+    const std::vector<SurfaceVertex> vertices = sample_surface_vertices(c.volume, c.iso, kAutoFilterVertices);
+    std::vector<Vec3> positions;
+    std::vector<double> slopes;
+    for (const SurfaceVertex& v : vertices) {
         Vec3 p = c.volume.position(double(v.i), double(v.j), double(v.k));
         p[static_cast<std::size_t>(v.axis)] += v.t * c.volume.spacing[static_cast<std::size_t>(v.axis)];
         const Vec3 g = c.truth(p);
+        positions.push_back(p);
         slopes.push_back(std::sqrt(dot(g, g)));
     }
     std::printf("surface slope: the estimate's %.4g, the true median %.4g at the same vertices\n", choice.surface_slope,
@@ -334,10 +338,9 @@ int run_explain(std::size_t index, std::uint64_t seed) {
             const double h0 = lag(f.derivative, 0), h1 = lag(f.derivative, 1), q0 = lag(f.smoothing, 0),
                          q1 = lag(f.smoothing, 1);
             double along = 0, across = 0, along_unconditional = 0, across_unconditional = 0;
-            for (const SurfaceVertex& v : sample_surface_vertices(c.volume, c.iso, kAutoFilterVertices)) {
-                Vec3 p = c.volume.position(double(v.i), double(v.j), double(v.k));
-                p[static_cast<std::size_t>(v.axis)] += v.t * c.volume.spacing[static_cast<std::size_t>(v.axis)];
-                const Vec3 g = c.truth(p), gf = field.interpolate(p);
+            for (std::size_t n = 0; n < vertices.size(); ++n) {
+                const SurfaceVertex& v = vertices[n];
+                const Vec3 g = c.truth(positions[n]), gf = field.interpolate(positions[n]);
                 double err[3];
                 for (int L = 0; L < 3; ++L) {
                     const std::size_t a = static_cast<std::size_t>((v.axis + L) % 3);

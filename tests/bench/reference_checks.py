@@ -6,9 +6,14 @@
    response comes from `isokit filter --gradient goss:9:15 --response r.csv`.
 2. The mean of |b + n| (n a 2-D Gaussian of unit variance per component: a Rice variable) against
    sqrt(b^2 + pi/2), the approximation behind counting a squared bias 4/pi-fold: within 4.5 %.
+3. The selection term k(r) (SelectionTable): the closed form, with 64 and with 600 Simpson
+   intervals, against a Monte Carlo of the ramp it models (slope 1 per voxel along the edge, noise
+   r, the crossing anywhere on the line): k = (E[(n1 - n0)^2 | crossing] / (2 r^2) - 1) / 2.
 
 usage: /usr/bin/python3 tests/bench/reference_checks.py
 """
+from math import erfc, exp, pi, sqrt
+
 import numpy as np
 
 LOBES = 8
@@ -43,5 +48,44 @@ def main():
     print(f"Rice mean vs sqrt(b^2 + pi/2): worst relative difference {worst:.4f}")
 
 
+def selection_k(r, intervals):
+    """SelectionTable's k_at: Simpson over the crossing offset a = u g (sigma = 1, g = 1 / r)."""
+    g = 1 / r
+    cdf = lambda x: 0.5 * erfc(-x / sqrt(2))
+    pdf = lambda x: exp(-0.5 * x * x) / sqrt(2 * pi)
+    lo, hi = -8.0, g + 8.0
+    h = (hi - lo) / intervals
+    moment = mass = 0.0
+    for q in range(intervals + 1):
+        a = lo + h * q
+        b = g - a
+        w = 1 if q in (0, intervals) else (4 if q % 2 else 2)
+        pa, pb, qa, qb, fa, fb = cdf(a), cdf(b), cdf(-a), cdf(-b), pdf(a), pdf(b)
+        moment += w * ((pa - a * fa) * pb + pa * (pb - b * fb) + (qa + a * fa) * qb + qa * (qb + b * fb) + 4 * fa * fb)
+        mass += w * (pa * pb + qa * qb)
+    return max(0.0, (moment / mass / 2 - 1) / 2)
+
+
+def selection_monte_carlo(r, rng, samples=2_000_000):
+    span = 8 + 4 * r  # crossings farther out have no weight
+    u = rng.uniform(-span, span + 1, samples)
+    n0, n1 = rng.normal(0, r, samples), rng.normal(0, r, samples)
+    crossing = (-u + n0) * (1 - u + n1) < 0
+    d = (n1 - n0)[crossing]
+    return (np.mean(d * d) / (2 * r * r) - 1) / 2
+
+
+def selection_checks():
+    rng = np.random.default_rng(1)
+    print("selection k(r): closed form (64 / 600 intervals) against a Monte Carlo of the ramp")
+    worst_mc = worst_intervals = 0.0
+    for r in (0.3, 0.5, 1.0, 1.4, 2.0, 5.0, 10.0):
+        k64, k600, mc = selection_k(r, 64), selection_k(r, 600), selection_monte_carlo(r, rng)
+        worst_mc, worst_intervals = max(worst_mc, abs(k64 - mc)), max(worst_intervals, abs(k64 - k600))
+        print(f"  r {r:5.1f}: {k64:.5f} / {k600:.5f}, Monte Carlo {mc:.4f}")
+    print(f"  worst |closed form - Monte Carlo| {worst_mc:.4f}, |64 - 600 intervals| {worst_intervals:.1e}")
+
+
 if __name__ == "__main__":
+    selection_checks()
     main()

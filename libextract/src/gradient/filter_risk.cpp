@@ -131,6 +131,14 @@ struct Evaluation {
     double edge_step = 0;  // the along component's weight on the edge's far voxel less that on its near one
 };
 
+// Linear interpolation in a table at fractional index p, 0 < p < N - 1.
+template <std::size_t N>
+double interpolate(const std::array<double, N>& table, double p) {
+    const std::size_t i = static_cast<std::size_t>(p);
+    const double f = p - double(i);
+    return (1 - f) * table[i] + f * table[i + 1];
+}
+
 // Mean angle (radians) between a unit vector and itself plus an isotropic Gaussian error whose two
 // perpendicular components have total variance T: tabulated in log T, interpolated. With
 // s = sqrt(T / 2), the error's component along the vector x s and across it rho s (rho Rayleigh),
@@ -179,9 +187,7 @@ private:
         const double p = (std::log10(T) - kLogMin) / kStep;
         if (p <= 0) return table_[0] * std::sqrt(T / std::pow(10.0, kLogMin));  // proportional to sqrt(T)
         if (p >= kEntries - 1) return table_.back();
-        const int i = static_cast<int>(p);
-        const double f = p - i;
-        return (1 - f) * table_[static_cast<std::size_t>(i)] + f * table_[static_cast<std::size_t>(i + 1)];
+        return interpolate(table_, p);
     }
     // The mean over rho of atan(rho / a): pi/2 e^(a^2/2) erfc(a / sqrt 2), asymptotically
     // sqrt(pi/2) / a (1 - 1/a^2 + 3/a^4 - 15/a^6) where e^(a^2/2) would overflow.
@@ -219,10 +225,10 @@ const MeanAngleTable& mean_angle() {
 // as bias, that excess had doubled every estimate at relative noise above 1.
 // With the field a ramp of slope g per voxel along the edge, crossing at an offset spread evenly
 // over the line, and Gaussian noise: E[(n1 - n0)^2 | crossing] = 2 sigma^2 (1 + 2 k(r)),
-// r = sigma / |g|, so weights w0 on n0 and w1 on n1 gain k (w1 - w0)^2 sigma^2 (k(0) = 0, k(inf) = 1/2;
-// a Monte Carlo of the ramp agrees to 0.005). At a = u g (sigma = 1, b = g - a for the crossing
-// offset u), E[(n1 - n0)^2; crossing] and P(crossing) are sums of truncated Gaussian moments;
-// k integrates them over a, tabulated in log r.
+// r = sigma / |g|, so weights w0 on n0 and w1 on n1 gain k (w1 - w0)^2 sigma^2 (k(0) = 0,
+// k(inf) = 1/2; a Monte Carlo of the ramp agrees to 0.003: tests/bench/reference_checks.py). At
+// a = u g (sigma = 1, b = g - a for the crossing offset u), E[(n1 - n0)^2; crossing] and
+// P(crossing) are sums of truncated Gaussian moments; k integrates them over a, tabulated in log r.
 class SelectionTable {
 public:
     SelectionTable() {
@@ -235,9 +241,7 @@ public:
         const double p = (std::log10(r) - kLogMin) / kStep;
         if (p <= 0) return table_[0];
         if (p >= kEntries - 1) return table_.back();
-        const int i = static_cast<int>(p);
-        const double f = p - i;
-        return (1 - f) * table_[static_cast<std::size_t>(i)] + f * table_[static_cast<std::size_t>(i + 1)];
+        return interpolate(table_, p);
     }
 
 private:
@@ -247,7 +251,7 @@ private:
         auto pdf = [](double x) { return std::exp(-0.5 * x * x) / std::sqrt(2 * kPi); };
         // Both voxels' noises independent: the crossing is n0 < a, n1 > -b or n0 > a, n1 < -b, and
         // E[n^2; n < x] = cdf(x) - x pdf(x). Simpson's rule over a in [-8, g + 8], beyond which no
-        // crossing has weight (64 intervals agree with 600 to 5 digits).
+        // crossing has weight (64 intervals agree with 600 to 1e-14, reference_checks.py).
         const double lo = -8, hi = g + 8, h = (hi - lo) / kPoints;
         double moment = 0, mass = 0;
         for (int q = 0; q <= kPoints; ++q) {
@@ -772,13 +776,14 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
                 // along the edge (the least noise), or the reference's with its noise removed where
                 // that is steeper. Farid7 sees a fifth to a third of Marschner-Lobb's slope, and k at
                 // that many times the relative noise wiped out every bias on Marschner-Lobb 48^3.
-                const double farid7_along = evaluate(nf - 1).g[0];
+                const Evaluation farid7 = evaluate(nf - 1);  // also the last entry below
+                const double farid7_along = farid7.g[0];
                 const double slope_along =
                     std::sqrt(std::max(farid7_along * farid7_along, gr[0] * gr[0] - sigma * sigma * ref_along2));
                 const double k = selection()(sigma / slope_along);
                 const double ref_step = ref.dt[std::size_t(kReach + 1)] - ref.dt[std::size_t(kReach)];
                 for (std::size_t f = 0; f < nf; ++f) {
-                    Evaluation ev = evaluate(f);
+                    Evaluation ev = f + 1 == nf ? farid7 : evaluate(f);
                     ev.own_along += k * ev.edge_step * ev.edge_step;
                     ev.diff_along += k * (ev.edge_step - ref_step) * (ev.edge_step - ref_step);
                     const Vec3 d = physical(ev.g) - g_ref[v];
