@@ -110,7 +110,8 @@ nlohmann::json auto_candidate_json(const AutoFilterCandidate& c) {
     return {{"name", c.name},
             {"predicted_error", c.predicted_error},
             {"bias_error", c.bias_error},
-            {"noise_error", c.noise_error}};
+            {"noise_error", c.noise_error},
+            {"noise_factor", c.noise_factor}};
 }
 
 nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
@@ -126,7 +127,8 @@ nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
                      {"surface_slope", c.surface_slope},
                      {"relative_noise", c.relative_noise},
                      {"vertices", c.vertices},
-                     {"residual_samples", c.residual_samples}};
+                     {"residual_samples", c.residual_samples},
+                     {"rounding_draws", c.rounding_draws}};
     nlohmann::json candidates = nlohmann::json::array();
     for (const auto& r : c.ranking) candidates.push_back(auto_candidate_json(r));
     j["candidates"] = candidates;  // every candidate weighed, best first
@@ -145,6 +147,9 @@ void print_auto_choice(const AutoFilterChoice& c, double iso) {
     print_field("surface slope",
                 format_number(c.surface_slope) + " (median at " + std::to_string(c.vertices) + " surface vertices)");
     print_field("relative noise", format_number(c.relative_noise) + " voxels");
+    if (c.rounding_draws > 0)
+        print_field("rounding", "not dithered by noise: noise gains measured on the data rounded again (" +
+                                    std::to_string(c.rounding_draws) + " draws)");
     print_field("choice", c.name + "  (estimated mean normal error " + format_number(c.predicted_error) + " deg)");
     std::string next;
     for (std::size_t i = 1; i < c.ranking.size() && i < 5; ++i) {

@@ -159,6 +159,9 @@ TEST_CASE("filter --gradient auto --json lists every candidate weighed with its 
     // Floating-point voxels with fractions: no rounding floor, sigma is the residual's.
     CHECK(j["estimate"]["rounding_sigma"].get<double>() == 0);
     CHECK(j["estimate"]["sigma"].get<double>() == j["estimate"]["residual_sigma"].get<double>());
+    // Nor a rounding bootstrap: every candidate's noise is white noise's.
+    CHECK(j["estimate"]["rounding_draws"].get<int>() == 0);
+    for (const auto& w : j["candidates"]) CHECK(w["noise_factor"].get<double>() == 1.0);
 
     // The same sphere, clean, stored as u8: rounding to the value step sets the floor, and the text
     // form says which estimate the choice used.
@@ -167,9 +170,17 @@ TEST_CASE("filter --gradient auto --json lists every candidate weighed with its 
     const auto k = nlohmann::json::parse(u.out)["estimate"];
     CHECK(k["rounding_sigma"].get<double>() > 0);
     CHECK(k["sigma"].get<double>() == std::max(k["residual_sigma"].get<double>(), k["rounding_sigma"].get<double>()));
+    // Clean, the rounding is not dithered: the bootstrap measured the candidates' noise, and the
+    // text form says so.
+    CHECK(k["rounding_draws"].get<int>() > 100);
+    const auto candidates = nlohmann::json::parse(u.out)["candidates"];
+    double farthest = 0;  // the factor farthest from white noise's 1
+    for (const auto& w : candidates) farthest = std::max(farthest, std::abs(w["noise_factor"].get<double>() - 1));
+    CHECK(farthest > 0.05);
     const Run text = run("filter --gradient auto sample:sphere:48x48x48:u8");
     REQUIRE(text.code == 0);
     CHECK_THAT(text.out, Catch::Contains(k["rounding_sigma"] > k["residual_sigma"] ? "rounding floor" : "Immerkaer"));
+    CHECK_THAT(text.out, Catch::Contains("rounded again"));
 }
 
 TEST_CASE("bench of an empty surface reports no error values, not zeros", "[cli][bench]") {

@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "isokit/gradient/auto_filter.hpp"
@@ -57,6 +58,47 @@ std::map<std::string, std::pair<double, double>> estimated_and_measured(const Vo
         out[r.name] = {it->predicted_error, r.error->mean};
     }
     return out;
+}
+
+// The measured mean normal error of one filter on a volume whose gradient is known.
+double measured_error(const Volume& v, double iso, const std::string& filter, const GradientFunction& truth) {
+    FilterBenchmarkOptions o;
+    o.repeat = 1;
+    const FilterBenchmark b = benchmark_filters(v, iso, parse_filter_list(filter), truth, o);
+    REQUIRE(b.rows.size() == 1);
+    REQUIRE(b.rows[0].error);
+    return b.rows[0].error->mean;
+}
+
+// A wavy height field z = 12 + 3 sin(x / 8) cos(y / 10) + 0.04 x, stored as u8 with no noise:
+// rounding alone errs, and on so smooth a field not as white noise would.
+struct HeightField {
+    Volume volume;
+    GradientFunction gradient;
+};
+HeightField rounded_height_field() {
+    const Dims d{56, 56, 40};
+    const Vec3 spacing{1, 1, 0.8};
+    auto f = [](const Vec3& p) { return 12 + 3 * std::sin(p[0] / 8) * std::cos(p[1] / 10) + 0.04 * p[0] - p[2]; };
+    HeightField h{make_volume(d, VoxelType::u8, "rounded height field"), [](const Vec3& p) {
+                      return Vec3{3.0 / 8 * std::cos(p[0] / 8) * std::cos(p[1] / 10) + 0.04,
+                                  -3.0 / 10 * std::sin(p[0] / 8) * std::sin(p[1] / 10), -1.0};
+                  }};
+    h.volume.spacing = spacing;
+    double lo = INFINITY, hi = -INFINITY;
+    std::vector<double> values(h.volume.voxel_count());
+    for (std::size_t k = 0; k < d[2]; ++k)
+        for (std::size_t j = 0; j < d[1]; ++j)
+            for (std::size_t i = 0; i < d[0]; ++i) {
+                const double x = f(h.volume.position(double(i), double(j), double(k)));
+                values[h.volume.index(i, j, k)] = x;
+                lo = std::min(lo, x), hi = std::max(hi, x);
+            }
+    h.volume.scale = (hi - lo) / 255, h.volume.offset = lo;
+    auto& data = std::get<std::vector<std::uint8_t>>(h.volume.voxels);
+    for (std::size_t n = 0; n < values.size(); ++n)
+        data[n] = std::uint8_t(std::round((values[n] - lo) / h.volume.scale));
+    return h;
 }
 
 }  // namespace
@@ -178,10 +220,14 @@ TEST_CASE("auto's choice does not depend on the thread count", "[auto]") {
     Sample torus = sample("sample:torus:96x96x48", 0.03, 9);
     torus.volume.spacing = {0.8, 1.0, 1.5};
     const Sample ml = sample("sample:marschner-lobb:48x48x48", 0.02, 9);
-    for (const Sample* s : {&ml, static_cast<const Sample*>(&torus)}) {
-        auto run = [&](int threads) {
+    // And a clean rounded height field, where the rounding bootstrap runs.
+    const HeightField rounded = rounded_height_field();
+    const std::pair<const Volume*, double> volumes[] = {
+        {&ml.volume, ml.iso}, {&torus.volume, torus.iso}, {&rounded.volume, 0.0}};
+    for (const auto& [volume, iso] : volumes) {
+        auto run = [&, volume = volume, iso = iso](int threads) {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-            return choose_filter(s->volume, s->iso);
+            return choose_filter(*volume, iso);
         };
         const AutoFilterChoice one = run(1), two = run(2), four = run(4);
         CHECK(one.name == two.name);
@@ -259,6 +305,41 @@ TEST_CASE("on a rounded tilted plane the estimates match the measured errors", "
         INFO(name << ": estimated " << e.first << " deg, measured " << e.second);
         CHECK(e.first == Approx(e.second).epsilon(0.3));
     }
+}
+
+TEST_CASE("on rounded clean data the noise gains come from a bootstrap of the rounding", "[auto]") {
+    // On a smooth field rounded to u8 without noise, the rounding error is a sawtooth of the value
+    // and aliases to the frequencies the slope sets: a sharp filter's noise is not the sigma^2 |w|^2
+    // of white noise, and the smoothers' differences from the reference would read as bias (before
+    // the bootstrap auto took goss:16:9+s0.8 on such a field, 2.8x the best filter's error). The
+    // bootstrap must run here, move the factors off 1, and bring every estimate within 40 % of the
+    // measured error (white noise put sobel at 1.58x, farid5 1.46x; the bootstrap 1.36x and 1.30x)
+    // and auto's pick within 10 % of the best of them.
+    const HeightField h = rounded_height_field();
+    const std::vector<SurfaceVertex> vertices = sample_surface_vertices(h.volume, 0.0, kAutoFilterVertices);
+    const char* names = "central,sobel,farid5,farid7,goss:8:9,central+s1.2,central+s2";
+    std::vector<GradientFilter> filters;
+    for (const FilterSpec& s : parse_filter_list(names)) filters.push_back(make_filter(s));
+    const double step = h.volume.scale, floor = step / std::sqrt(12.0);
+    const RiskEstimate r = estimate_filter_risks(h.volume, 0.0, vertices, filters, floor, 0.5 * floor, step);
+    CHECK(r.rounding_draws > 400);  // of 500: nearly every shifted edge still crosses
+    CHECK(r.risks[3].noise_factor != 1.0);
+    // Noise beyond the rounding that dithers it (sigma_low above a step) turns the bootstrap off.
+    const RiskEstimate white = estimate_filter_risks(h.volume, 0.0, vertices, filters, 2 * step, 2 * step, step);
+    CHECK(white.rounding_draws == 0);
+    CHECK(white.risks[3].noise_factor == 1.0);
+
+    const auto errors = estimated_and_measured(h.volume, 0.0, names, h.gradient);
+    double best = INFINITY;
+    for (const auto& [name, e] : errors) {
+        INFO(name << ": estimated " << e.first << " deg, measured " << e.second);
+        CHECK(e.first == Approx(e.second).epsilon(0.4));
+        best = std::min(best, e.second);
+    }
+    const AutoFilterChoice c = choose_filter(h.volume, 0.0);
+    INFO(c.reason);
+    const double picked = measured_error(h.volume, 0.0, c.name, h.gradient);
+    CHECK(picked <= 1.1 * best);
 }
 
 TEST_CASE("auto on clear-cut cases: sharp for clean detail, smooth for heavy noise", "[auto]") {

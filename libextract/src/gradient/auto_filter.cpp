@@ -1,6 +1,7 @@
 #include "isokit/gradient/auto_filter.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "isokit/gradient/filter_risk.hpp"
@@ -68,11 +69,13 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     const std::vector<SurfaceVertex> vertices = sample_surface_vertices(volume, iso, max_vertices);
     c.timings.vertices = stage.seconds();
     stage.reset();
-    const RiskEstimate risk = estimate_filter_risks(volume, vertices, filters, c.sigma, c.residual_sigma);
+    const RiskEstimate risk = estimate_filter_risks(volume, iso, vertices, filters, c.sigma, c.residual_sigma,
+                                                    std::sqrt(12.0) * c.rounding_sigma);
     c.timings.risks = stage.seconds();
     c.vertices = risk.vertices;
     c.surface_slope = risk.surface_slope;
     c.relative_noise = risk.relative_noise;
+    c.rounding_draws = risk.rounding_draws;
 
     if (vertices.empty()) {
         FilterSpec paper;
@@ -86,8 +89,8 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
         return c;
     }
     for (std::size_t i = 0; i < specs.size(); ++i)
-        c.ranking.push_back(
-            {filter_name(specs[i]), risk.risks[i].error, risk.risks[i].bias_error, risk.risks[i].noise_error});
+        c.ranking.push_back({filter_name(specs[i]), risk.risks[i].error, risk.risks[i].bias_error,
+                             risk.risks[i].noise_error, risk.risks[i].noise_factor});
     // Ties go to the earlier, cheaper candidate: the list starts with the small filters.
     std::vector<std::size_t> order(specs.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -110,9 +113,13 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
         ") moves the surface by " + fixed(c.relative_noise, 3) + " voxels. At " + std::to_string(c.vertices) +
         " surface vertices each of the " + std::to_string(specs.size()) +
         " candidates was compared with a windowed ideal derivative reading the volume continued past its "
-        "faces, its known noise share removed: " +
-        c.name + " has the least estimated mean normal error, " + fixed(best.predicted_error, 2) + " deg (bias alone " +
-        fixed(best.bias_error, 2) + ", noise alone " + fixed(best.noise_error, 2) + ")";
+        "faces, its known noise share removed" +
+        (c.rounding_draws > 0 ? "; with too little noise to dither the rounding, its error is not white noise, so each "
+                                "candidate's noise was measured on the data rounded again at " +
+                                    std::to_string(c.rounding_draws) + " vertices"
+                              : std::string()) +
+        ": " + c.name + " has the least estimated mean normal error, " + fixed(best.predicted_error, 2) +
+        " deg (bias alone " + fixed(best.bias_error, 2) + ", noise alone " + fixed(best.noise_error, 2) + ")";
     for (std::size_t i = 1; i < c.ranking.size() && i < 4; ++i)
         why += "; " + c.ranking[i].name + " " + fixed(c.ranking[i].predicted_error, 2);
     why += ". ";

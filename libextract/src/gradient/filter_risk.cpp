@@ -44,6 +44,30 @@ constexpr double kBiasWeight = 4.0 / kPi;
 // Relative uncertainty of the noise variance sigma^2 from the residual estimate (its MAD scale
 // meets structure and non-Gaussian noise, such as quantisation, as well as noise).
 constexpr double kSigmaUncertainty = 0.15;
+// The rounding bootstrap draws once at every kRoundingEvery-th vertex (500 of the 1,500 auto
+// samples: each factor's relative standard error is then about 1 / sqrt(500), 4.5 %, and mostly
+// common to every filter, since they all read the same draws), and tries at most kRoundingAttempts
+// shifts for one whose rounded edge crosses iso.
+constexpr std::size_t kRoundingEvery = 3;
+constexpr int kRoundingAttempts = 16;
+// The smoothing of the data the bootstrap rounds again: enough to leave the rounding's sawtooth
+// far below a step (its response at pi is 1.5e-5), little enough to keep the field's curvature (on
+// a wave of 30 voxels, 96 %).
+constexpr double kFieldSmoothing = 1.5;
+constexpr int kFieldRadius = 5;
+
+// A small counter-based generator (splitmix64): each draw seeded by its vertex alone, so the draws
+// do not depend on which thread makes them.
+struct SplitMix {
+    std::uint64_t state;
+    std::uint64_t next() {
+        std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return double(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+};
 
 struct Box {
     std::array<double, kAlong * kAcross * kAcross> v;
@@ -273,6 +297,79 @@ const SelectionTable& selection() {
     return table;
 }
 
+// The box smoothed by a Gaussian of kFieldSmoothing voxels along each axis, the kernel truncated
+// at the box's faces and renormalised there: a smooth field with the data's slope and curvature,
+// to round again in the rounding bootstrap. The weights for every position on a line of the box's
+// two lengths are formed once.
+class BoxSmoothing {
+public:
+    BoxSmoothing() {
+        for (int L = 0; L < 2; ++L) {
+            const int n = L == 0 ? kAlong : kAcross;
+            for (int i = 0; i < n; ++i) {
+                double sum = 0;
+                for (int d = -kFieldRadius; d <= kFieldRadius; ++d)
+                    if (i + d >= 0 && i + d < n) sum += std::exp(-0.5 * d * d / (kFieldSmoothing * kFieldSmoothing));
+                for (int d = -kFieldRadius; d <= kFieldRadius; ++d)
+                    weights_[L][std::size_t(i)][std::size_t(d + kFieldRadius)] =
+                        i + d >= 0 && i + d < n ? std::exp(-0.5 * d * d / (kFieldSmoothing * kFieldSmoothing)) / sum
+                                                : 0.0;
+            }
+        }
+    }
+    // The passes along x and y run their innermost loop over whole contiguous rows, which the
+    // compiler vectorises; only the pass along z (rows of 15) is a plain dot product a voxel.
+    void operator()(const Box& in, Box& out) const {
+        // Cell (x, y, z) sits at (x * kAcross + y) * kAcross + z.
+        constexpr int plane = kAcross * kAcross;
+        Box tmp;
+        const double* from = in.v.data();
+        double* to = tmp.v.data();
+        for (int x = 0; x < kAlong; ++x) {
+            double* row = to + x * plane;
+            std::fill(row, row + plane, 0.0);
+            for (int j = std::max(0, x - kFieldRadius); j <= std::min(kAlong - 1, x + kFieldRadius); ++j) {
+                const double w = weight(0, x, j);
+                const double* src = from + j * plane;
+                for (int c = 0; c < plane; ++c) row[c] += w * src[c];
+            }
+        }
+        from = tmp.v.data(), to = out.v.data();
+        for (int x = 0; x < kAlong; ++x)
+            for (int y = 0; y < kAcross; ++y) {
+                double* row = to + x * plane + y * kAcross;
+                std::fill(row, row + kAcross, 0.0);
+                for (int j = std::max(0, y - kFieldRadius); j <= std::min(kAcross - 1, y + kFieldRadius); ++j) {
+                    const double w = weight(1, y, j);
+                    const double* src = from + x * plane + j * kAcross;
+                    for (int z = 0; z < kAcross; ++z) row[z] += w * src[z];
+                }
+            }
+        from = out.v.data(), to = tmp.v.data();
+        for (int xy = 0; xy < kAlong * kAcross; ++xy) {
+            const double* src = from + xy * kAcross;
+            for (int z = 0; z < kAcross; ++z) {
+                double sum = 0;
+                for (int j = std::max(0, z - kFieldRadius); j <= std::min(kAcross - 1, z + kFieldRadius); ++j)
+                    sum += weight(1, z, j) * src[j];
+                to[xy * kAcross + z] = sum;
+            }
+        }
+        out.v = tmp.v;
+    }
+
+private:
+    // The weight of cell j in the smoothed value of cell i on a line along the edge (L = 0) or across it.
+    double weight(int L, int i, int j) const {
+        return weights_[std::size_t(L)][std::size_t(i)][std::size_t(j - i + kFieldRadius)];
+    }
+    std::array<std::array<std::array<double, 2 * kFieldRadius + 1>, kAlong>, 2> weights_{};
+};
+
+const BoxSmoothing& box_smoothing() {
+    static const BoxSmoothing smoothing;  // immutable once built
+    return smoothing;
+}
 // Which voxels are at or above iso, one bit each, rows along x padded to whole 64-bit words: the
 // crossings of every grid edge are then the bits where a row differs from its neighbour along the
 // edge's axis, counted and found a word at a time (1/32 of a float volume's memory, one read of it).
@@ -637,8 +734,9 @@ std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double 
     return kept;
 }
 
-RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<SurfaceVertex>& vertices,
-                                   const std::vector<GradientFilter>& filters, double sigma, double sigma_low) {
+RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::vector<SurfaceVertex>& vertices,
+                                   const std::vector<GradientFilter>& filters, double sigma, double sigma_low,
+                                   double value_step) {
     RiskEstimate out;
     out.sigma = sigma;
     out.risks.resize(filters.size());
@@ -712,89 +810,239 @@ RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<Surfa
     std::vector<Vec3> g_ref(nv);
     std::vector<std::array<double, 2>> ref_gain(nv);  // the reference's own variance along and across
     const Vec3 sp = volume.spacing;
+    // What evaluating every filter in one box takes, per thread.
+    struct Scratch {
+        Box box;
+        std::vector<Reduced> reduced;
+        std::vector<double> ys, zs, a_dt, b_st;
+    };
+    auto make_scratch = [&] {
+        Scratch sc;
+        sc.reduced.resize(smoothings.size());
+        sc.a_dt.resize(derivatives.size());
+        sc.b_st.resize(smoothings.size());
+        return sc;
+    };
+    // The reference at fraction t, with its squared weight norms along and across the edge and its
+    // weights' step across the edge (for the selection term).
+    struct AtT {
+        Reference ref;
+        double along2 = 0, across2 = 0, step = 0;
+    };
+    // The box's smoothings reduced and the inner products with the reference formed, once a box.
+    auto prepare = [&](Scratch& sc, double t) {
+        for (std::size_t k = 0; k < smoothings.size(); ++k) reduce(sc.box, smoothings[k], sc.reduced[k], sc.ys, sc.zs);
+        AtT a{reference_along(t)};
+        for (std::size_t d = 0; d < derivatives.size(); ++d) sc.a_dt[d] = inner_along(derivatives[d], t, a.ref);
+        for (std::size_t k = 0; k < smoothings.size(); ++k) sc.b_st[k] = inner_across(smoothings[k].kernel, t, a.ref);
+        double st2 = 0;
+        for (double w : a.ref.dt) a.along2 += w * w;
+        for (double w : a.ref.st) st2 += w * w;
+        a.across2 = st2 * d0_2;
+        a.step = a.ref.dt[std::size_t(kReach + 1)] - a.ref.dt[std::size_t(kReach)];
+        return a;
+    };
+    auto evaluate = [&](std::size_t f, const Scratch& sc, const AtT& a, double t) {
+        const Prepared& p = prep[f];
+        return p.filter->separable
+                   ? evaluate_separable(p, sc.reduced[static_cast<std::size_t>(p.smoothing)], t,
+                                        sc.a_dt[static_cast<std::size_t>(p.derivative)],
+                                        sc.b_st[static_cast<std::size_t>(p.smoothing)], a.along2, a.across2)
+                   : evaluate_stencil(*p.filter, sc.box, t, a.ref, d0, a.along2, a.across2);
+    };
+    // The reference's gradient (local axes, voxel units) from the voxels value(x, y, z) reads.
+    auto reference_gradient = [&](const AtT& a, auto&& value) {
+        std::array<double, 3> gr{};
+        for (int x = -kReach; x <= kReach + 1; ++x) {
+            const std::size_t i = static_cast<std::size_t>(x + kReach);
+            gr[0] += a.ref.dt[i] * value(x, 0, 0);
+            double a1 = 0, a2 = 0;
+            for (int m = -kReach; m <= kReach; ++m) {
+                a1 += d0[static_cast<std::size_t>(m + kReach)] * value(x, m, 0);
+                a2 += d0[static_cast<std::size_t>(m + kReach)] * value(x, 0, m);
+            }
+            gr[1] += a.ref.st[i] * a1;
+            gr[2] += a.ref.st[i] * a2;
+        }
+        return gr;
+    };
+    // Local axis L is volume axis (axis + L) % 3: physical units divide by its spacing.
+    auto physical = [&](int axis, const std::array<double, 3>& g) {
+        Vec3 p;
+        for (int L = 0; L < 3; ++L) {
+            const int a = (axis + L) % 3;
+            p[a] = g[static_cast<std::size_t>(L)] / sp[a];
+        }
+        return p;
+    };
+    // The selection's noise along the edge (SelectionTable). Its ramp slope: Farid7's along the
+    // edge (the least noise), or the reference's with its noise removed where that is steeper.
+    // Farid7 sees a fifth to a third of Marschner-Lobb's slope, and k at that many times the
+    // relative noise wiped out every bias on Marschner-Lobb 48^3.
+    auto selection_k = [&](const Evaluation& farid7, double ref_along, const AtT& a) {
+        const double slope_along =
+            std::sqrt(std::max(farid7.g[0] * farid7.g[0], ref_along * ref_along - sigma * sigma * a.along2));
+        return selection()(sigma / slope_along);
+    };
+    // Every filter evaluated in the prepared box, the selection term k added: body(f, evaluation).
+    // `farid7`, if given, is Farid7's evaluation there already made.
+    auto evaluate_all = [&](const Scratch& sc, const AtT& a, double t, double k, const Evaluation* farid7,
+                            auto&& body) {
+        for (std::size_t f = 0; f < nf; ++f) {
+            Evaluation ev = f + 1 == nf && farid7 ? *farid7 : evaluate(f, sc, a, t);
+            ev.own_along += k * ev.edge_step * ev.edge_step;
+            ev.diff_along += k * (ev.edge_step - a.step) * (ev.edge_step - a.step);
+            body(f, ev);
+        }
+    };
+    std::vector<double> rounding_factor(nf, 1.0), reference_factor(1, 1.0), selection_at(nv);
+    std::size_t rounding_draws = 0;
     visit(volume, [&](const auto& view) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 32), [&](const tbb::blocked_range<std::size_t>& r) {
-            Box box;
-            std::vector<Reduced> reduced(smoothings.size());
-            std::vector<double> ys, zs, a_dt(derivatives.size()), b_st(smoothings.size());
+            Scratch sc = make_scratch();
             for (std::size_t v = r.begin(); v != r.end(); ++v) {
                 const SurfaceVertex& s = vertices[v];
-                fill_box(view, s, box);
-                for (std::size_t k = 0; k < smoothings.size(); ++k) reduce(box, smoothings[k], reduced[k], ys, zs);
-                const Reference ref = reference_along(s.t);
-                for (std::size_t d = 0; d < derivatives.size(); ++d) a_dt[d] = inner_along(derivatives[d], s.t, ref);
-                for (std::size_t k = 0; k < smoothings.size(); ++k)
-                    b_st[k] = inner_across(smoothings[k].kernel, s.t, ref);
-                double ref_along2 = 0, st2 = 0;
-                for (double w : ref.dt) ref_along2 += w * w;
-                for (double w : ref.st) st2 += w * w;
-                const double ref_across2 = st2 * d0_2;
-                ref_gain[v] = {ref_along2, ref_across2};
+                fill_box(view, s, sc.box);
+                const AtT a = prepare(sc, s.t);
+                ref_gain[v] = {a.along2, a.across2};
                 // The reference reads the volume continued beyond its faces (the filters read it
                 // clamped, as extraction does): near a face it is then still the gradient there.
                 const int e = s.axis, e1 = (e + 1) % 3, e2 = (e + 2) % 3;
                 const long base[3] = {long(s.i), long(s.j), long(s.k)};
-                auto value = [&](int x, int y, int z) {
+                const std::array<double, 3> gr = reference_gradient(a, [&](int x, int y, int z) {
                     std::array<long, 3> c;
                     c[e] = base[e] + x, c[e1] = base[e1] + y, c[e2] = base[e2] + z;
                     if (c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < long(view.dims[0]) && c[1] < long(view.dims[1]) &&
                         c[2] < long(view.dims[2]))
-                        return box.at(x, y, z);
+                        return sc.box.at(x, y, z);
                     return continued(view, c);
-                };
-                std::array<double, 3> gr{};
-                for (int x = -kReach; x <= kReach + 1; ++x) {
-                    const std::size_t i = static_cast<std::size_t>(x + kReach);
-                    gr[0] += ref.dt[i] * value(x, 0, 0);
-                    double a1 = 0, a2 = 0;
-                    for (int m = -kReach; m <= kReach; ++m) {
-                        a1 += d0[static_cast<std::size_t>(m + kReach)] * value(x, m, 0);
-                        a2 += d0[static_cast<std::size_t>(m + kReach)] * value(x, 0, m);
-                    }
-                    gr[1] += ref.st[i] * a1;
-                    gr[2] += ref.st[i] * a2;
-                }
-                // Local axis L is volume axis (axis + L) % 3: physical units divide by its spacing.
-                auto physical = [&](const std::array<double, 3>& g) {
-                    Vec3 p;
-                    for (int L = 0; L < 3; ++L) {
-                        const int a = (s.axis + L) % 3;
-                        p[a] = g[static_cast<std::size_t>(L)] / sp[a];
-                    }
-                    return p;
-                };
-                g_ref[v] = physical(gr);
-                auto evaluate = [&](std::size_t f) {
-                    return prep[f].filter->separable
-                               ? evaluate_separable(prep[f], reduced[static_cast<std::size_t>(prep[f].smoothing)], s.t,
-                                                    a_dt[static_cast<std::size_t>(prep[f].derivative)],
-                                                    b_st[static_cast<std::size_t>(prep[f].smoothing)], ref_along2,
-                                                    ref_across2)
-                               : evaluate_stencil(*prep[f].filter, box, s.t, ref, d0, ref_along2, ref_across2);
-                };
-                // The selection's noise along the edge (SelectionTable). Its ramp slope: Farid7's
-                // along the edge (the least noise), or the reference's with its noise removed where
-                // that is steeper. Farid7 sees a fifth to a third of Marschner-Lobb's slope, and k at
-                // that many times the relative noise wiped out every bias on Marschner-Lobb 48^3.
-                const Evaluation farid7 = evaluate(nf - 1);  // also the last entry below
-                const double farid7_along = farid7.g[0];
-                const double slope_along =
-                    std::sqrt(std::max(farid7_along * farid7_along, gr[0] * gr[0] - sigma * sigma * ref_along2));
-                const double k = selection()(sigma / slope_along);
-                const double ref_step = ref.dt[std::size_t(kReach + 1)] - ref.dt[std::size_t(kReach)];
-                for (std::size_t f = 0; f < nf; ++f) {
-                    Evaluation ev = f + 1 == nf ? farid7 : evaluate(f);
-                    ev.own_along += k * ev.edge_step * ev.edge_step;
-                    ev.diff_along += k * (ev.edge_step - ref_step) * (ev.edge_step - ref_step);
-                    const Vec3 d = physical(ev.g) - g_ref[v];
+                });
+                g_ref[v] = physical(e, gr);
+                const Evaluation farid7 = evaluate(nf - 1, sc, a, s.t);
+                selection_at[v] = selection_k(farid7, gr[0], a);
+                evaluate_all(sc, a, s.t, selection_at[v], &farid7, [&](std::size_t f, const Evaluation& ev) {
+                    const Vec3 d = physical(e, ev.g) - g_ref[v];
                     at[f * nv + v] = {
                         {float(d[0]), float(d[1]), float(d[2])}, float(ev.diff_along), float(ev.diff_across)};
                     shares[f * nv + v].own_along = float(ev.own_along);
                     shares[f * nv + v].own_across = float(ev.own_across);
-                }
+                });
             }
         });
+        // Rounded data whose noise is too weak to dither the rounding: the error is then a function
+        // of the value (a sawtooth of it), not white noise, and on a smooth field it aliases to the
+        // frequencies the local slope and curvature set, which the filters feel unlike sigma^2 |w|^2
+        // says (on the rolling u8 height field of evaluate_auto_filter, sharp filters 1.6x the
+        // predicted angle, and the smoothers' differences from the reference read as 2 deg of bias
+        // they do not have). So the noise gains are measured instead, by a parametric bootstrap: at
+        // every kRoundingEvery-th vertex the data's box is smoothed (BoxSmoothing: the field's slope
+        // and curvature, the sawtooth gone), shifted by a random fraction of a step, the added
+        // noise drawn (triangular, of its variance) and rounded as the data were; kept where its
+        // edge still crosses iso, every filter and the reference read the error field (rounded less
+        // smooth) at the crossing, exactly as they read the data. Their errors perpendicular to the
+        // surface, against what sigma^2 |w|^2 predicts at the same draws, give each filter's factor
+        // on its own noise variance and on its difference's (one draw a vertex, the same draws for
+        // every filter, summed in vertex order). The factors' common level is left to the refit of
+        // sigma below (on the two u8 height fields the bootstrap's difference noise is 0.91x and
+        // 1.17x the data's, uniformly within 5 % over the candidates); a local quadratic fit in place
+        // of the smoothing matched the gentler field within 1 % but the wavier 1.36x, and its picks
+        // were worse (BENCHMARKS.md).
+        const double step = std::abs(value_step), added2 = std::max(0.0, sigma_low * sigma_low - step * step / 12);
+        if (!(step > 0) || added2 >= step * step) return;
+        const std::size_t draws = (nv + kRoundingEvery - 1) / kRoundingEvery;
+        struct Draw {
+            bool used = false;
+            double reference = 0, reference_model = 0;
+        };
+        std::vector<Draw> drawn(draws);
+        std::vector<double> own(draws * nf), own_model(draws * nf), diff(draws * nf), diff_model(draws * nf);
+        const double added = std::sqrt(added2), s2 = sigma * sigma, level = view.offset, per_step = 1 / step;
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, draws, 8), [&](const tbb::blocked_range<std::size_t>& r) {
+            Scratch sc = make_scratch();
+            Box field;
+            for (std::size_t m = r.begin(); m != r.end(); ++m) {
+                const std::size_t v = m * kRoundingEvery;
+                const SurfaceVertex& s = vertices[v];
+                const int e = s.axis;
+                const double length = std::sqrt(dot(g_ref[v], g_ref[v]));
+                if (!(length > 0)) continue;
+                fill_box(view, s, sc.box);
+                box_smoothing()(sc.box, field);
+                SplitMix rng{0x6a09e667f3bcc909ull ^ (std::uint64_t(v) * 0x9e3779b97f4a7c15ull)};
+                auto noise = [&] {
+                    return added > 0 ? added * std::sqrt(6.0) * (rng.uniform() + rng.uniform() - 1) : 0.0;
+                };
+                // Halves round up (std::round's away from zero costs a call a voxel; the tie is
+                // immaterial on a smoothed field).
+                auto rounded = [&](double f) { return level + step * std::floor((f - level) * per_step + 0.5); };
+                // The smoothed field shifted by up to half a step either way: kept where its rounded
+                // (and noisy) edge still crosses iso, as the data's did.
+                double t = -1, shift = 0;
+                for (int attempt = 0; attempt < kRoundingAttempts && t < 0; ++attempt) {
+                    shift = step * (rng.uniform() - 0.5);
+                    const double f0 = field.at(0, 0, 0) + shift, f1 = field.at(1, 0, 0) + shift;
+                    const double a = rounded(f0 + noise()), b = rounded(f1 + noise());
+                    if ((a >= iso) == (b >= iso)) continue;
+                    t = std::clamp((iso - a) / (b - a), 0.0, 1.0);
+                    // The box becomes the error field: rounded (and noisy) less smooth.
+                    for (std::size_t i = 0; i < field.v.size(); ++i) {
+                        const double f = field.v[i] + shift;
+                        sc.box.v[i] = rounded(f + noise()) - f;
+                    }
+                    sc.box.at(0, 0, 0) = a - f0, sc.box.at(1, 0, 0) = b - f1;
+                }
+                if (t < 0) continue;
+                const AtT a = prepare(sc, t);
+                const Vec3 reference =
+                    physical(e, reference_gradient(a, [&](int x, int y, int z) { return sc.box.at(x, y, z); }));
+                const Vec3 u = (1.0 / length) * g_ref[v];
+                auto perpendicular = [&](const Vec3& d) {
+                    const double along = dot(d, u);
+                    return dot(d, d) - along * along;
+                };
+                const int a1 = (e + 1) % 3, a2 = (e + 2) % 3;
+                auto inverse_square = [&](int i) { return 1.0 / (sp[i] * sp[i]); };
+                const double along_w = (1 - u[e] * u[e]) * inverse_square(e);
+                const double across_w =
+                    (1 - u[a1] * u[a1]) * inverse_square(a1) + (1 - u[a2] * u[a2]) * inverse_square(a2);
+                drawn[m] = {true, perpendicular(reference), s2 * (a.along2 * along_w + a.across2 * across_w)};
+                evaluate_all(sc, a, t, selection_at[v], nullptr, [&](std::size_t f, const Evaluation& ev) {
+                    const Vec3 d = physical(e, ev.g);
+                    own[m * nf + f] = perpendicular(d);
+                    own_model[m * nf + f] = s2 * (ev.own_along * along_w + ev.own_across * across_w);
+                    diff[m * nf + f] = perpendicular(d - reference);
+                    diff_model[m * nf + f] = s2 * (ev.diff_along * along_w + ev.diff_across * across_w);
+                });
+            }
+        });
+        double reference_sum = 0, reference_model_sum = 0;
+        std::vector<double> sums(4 * nf, 0.0);
+        for (std::size_t m = 0; m < draws; ++m) {
+            if (!drawn[m].used) continue;
+            ++rounding_draws;
+            reference_sum += drawn[m].reference, reference_model_sum += drawn[m].reference_model;
+            for (std::size_t f = 0; f < nf; ++f) {
+                sums[4 * f] += own[m * nf + f], sums[4 * f + 1] += own_model[m * nf + f];
+                sums[4 * f + 2] += diff[m * nf + f], sums[4 * f + 3] += diff_model[m * nf + f];
+            }
+        }
+        if (rounding_draws == 0) return;
+        auto ratio = [](double measured, double model) { return model > 0 ? measured / model : 1.0; };
+        reference_factor[0] = ratio(reference_sum, reference_model_sum);
+        for (std::size_t f = 0; f < nf; ++f) {
+            rounding_factor[f] = ratio(sums[4 * f], sums[4 * f + 1]);
+            const double c = ratio(sums[4 * f + 2], sums[4 * f + 3]);
+            for (std::size_t v = 0; v < nv; ++v) {
+                shares[f * nv + v].own_along *= float(rounding_factor[f]);
+                shares[f * nv + v].own_across *= float(rounding_factor[f]);
+                at[f * nv + v].diff_along *= float(c);
+                at[f * nv + v].diff_across *= float(c);
+            }
+        }
+        for (auto& gains : ref_gain) gains = {gains[0] * reference_factor[0], gains[1] * reference_factor[0]};
     });
+    out.rounding_draws = rounding_draws;
+    for (std::size_t f = 0; f < filters.size(); ++f) out.risks[f].noise_factor = rounding_factor[f];
 
     const MeanAngleTable& h = mean_angle();
     const double deg = 180.0 / kPi;

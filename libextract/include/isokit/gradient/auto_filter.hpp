@@ -23,6 +23,7 @@ struct AutoFilterCandidate {
     double predicted_error = 0;  // estimated mean angular error of the vertex normals, degrees
     double bias_error = 0;       // its share from the filter's bias alone, degrees
     double noise_error = 0;      // its share from noise alone, degrees
+    double noise_factor = 1;     // what the rounding bootstrap found its noise variance to be, over white noise's
 };
 
 // Wall time of each stage of the choice, seconds (for profiling; not part of the decision).
@@ -36,15 +37,16 @@ struct AutoFilterTimings {
 struct AutoFilterChoice {
     FilterSpec spec;
     std::string name;
-    double predicted_error = 0;                // degrees
-    double sigma = 0;                          // noise sigma, value units: the larger of the two below
-    double residual_sigma = 0;                 // the robust residual estimate (noise_estimate.hpp)
-    double rounding_sigma = 0;                 // the floor the value step sets (rounded data), or 0
-    double sigma_fraction = 0;                 // sigma / value range (the samples' --noise)
-    double surface_slope = 0;                  // median |grad f| at the sampled vertices, value units per physical unit
-    double relative_noise = 0;                 // voxels noise moves the surface (sigma / slope per voxel)
-    std::size_t vertices = 0;                  // surface vertices the estimate used
-    std::size_t residual_samples = 0;          // voxels the noise estimate used
+    double predicted_error = 0;        // degrees
+    double sigma = 0;                  // noise sigma, value units: the larger of the two below
+    double residual_sigma = 0;         // the robust residual estimate (noise_estimate.hpp)
+    double rounding_sigma = 0;         // the floor the value step sets (rounded data), or 0
+    double sigma_fraction = 0;         // sigma / value range (the samples' --noise)
+    double surface_slope = 0;          // median |grad f| at the sampled vertices, value units per physical unit
+    double relative_noise = 0;         // voxels noise moves the surface (sigma / slope per voxel)
+    std::size_t vertices = 0;          // surface vertices the estimate used
+    std::size_t residual_samples = 0;  // voxels the noise estimate used
+    std::size_t rounding_draws = 0;    // draws of the rounding bootstrap (0: not run, the noise dithers rounding)
     std::vector<AutoFilterCandidate> ranking;  // every candidate, best first
     std::string reason;                        // one paragraph: the evidence, the choice and why
     AutoFilterTimings timings;

@@ -26,7 +26,10 @@
 // reference's, of |difference|^2 / its noise gain: each is an upper bound on the effective noise
 // variance). The surface direction and slope |grad f| (noise share removed) come from Farid7
 // first, then from the best-ranked filter; where that filter reads past a face, the slope comes
-// from the reference.
+// from the reference. Rounded data whose noise is too weak to dither the rounding do not have white
+// noise: there each filter's noise gains are scaled by factors a bootstrap measures (the data
+// smoothed, shifted by a random fraction of a value step and rounded again, every filter read on
+// the error that leaves).
 #include <cstddef>
 #include <vector>
 
@@ -49,25 +52,31 @@ struct SurfaceVertex {
 std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double iso, std::size_t max_vertices);
 
 struct FilterRisk {
-    double error = 0;        // predicted mean angular error of the vertex normals, degrees
-    double bias_error = 0;   // the same with the noise left out, degrees
-    double noise_error = 0;  // the same with the bias left out, degrees
-    double bias2 = 0;        // mean squared perpendicular bias, (value units per physical unit)^2
+    double error = 0;         // predicted mean angular error of the vertex normals, degrees
+    double bias_error = 0;    // the same with the noise left out, degrees
+    double noise_error = 0;   // the same with the bias left out, degrees
+    double bias2 = 0;         // mean squared perpendicular bias, (value units per physical unit)^2
+    double noise_factor = 1;  // the rounding bootstrap's factor on sigma^2 |w|^2 (1 when not run)
 };
 
 struct RiskEstimate {
-    std::vector<FilterRisk> risks;  // one per filter, in the order given
-    double sigma = 0;               // noise sigma used, value units
-    double surface_slope = 0;       // median |grad f| at the vertices, value units per physical unit
-    double relative_noise = 0;      // sigma / (slope in value units per voxel): voxels noise moves the surface
-    std::size_t vertices = 0;       // surface vertices the estimate used
+    std::vector<FilterRisk> risks;   // one per filter, in the order given
+    double sigma = 0;                // noise sigma used, value units
+    double surface_slope = 0;        // median |grad f| at the vertices, value units per physical unit
+    double relative_noise = 0;       // sigma / (slope in value units per voxel): voxels noise moves the surface
+    std::size_t vertices = 0;        // surface vertices the estimate used
+    std::size_t rounding_draws = 0;  // draws the rounding bootstrap kept (0: not run, the noise dithers the rounding)
 };
 
-// The risk of each filter at the vertices, for noise of standard deviation `sigma` (value units),
-// refitted within [sigma_low, sigma] widened by the estimate's uncertainty (sigma_low = sigma for a
-// single estimate; rounded data give the residual and the rounding floor, between which the noise the
-// normals feel lies). With no vertex, every risk is 0. Results do not depend on the thread count.
-RiskEstimate estimate_filter_risks(const Volume& volume, const std::vector<SurfaceVertex>& vertices,
-                                   const std::vector<GradientFilter>& filters, double sigma, double sigma_low);
+// The risk of each filter at the vertices of the surface at `iso`, for noise of standard deviation
+// `sigma` (value units), refitted within [sigma_low, sigma] widened by the estimate's uncertainty
+// (sigma_low = sigma for a single estimate; rounded data give the residual and the rounding floor,
+// between which the noise the normals feel lies). `value_step` is the step between the values
+// rounded data can hold (0 if not rounded): where the noise beyond rounding is below it, rounding is
+// not white noise, and each filter's noise gain is scaled by what a bootstrap of the rounding measures.
+// With no vertex, every risk is 0. Results do not depend on the thread count.
+RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::vector<SurfaceVertex>& vertices,
+                                   const std::vector<GradientFilter>& filters, double sigma, double sigma_low,
+                                   double value_step);
 
 }  // namespace isokit
