@@ -337,10 +337,17 @@ int run_explain(std::size_t index, std::uint64_t seed) {
             };
             const double h0 = lag(f.derivative, 0), h1 = lag(f.derivative, 1), q0 = lag(f.smoothing, 0),
                          q1 = lag(f.smoothing, 1);
-            double along = 0, across = 0, along_unconditional = 0, across_unconditional = 0;
+            double along = 0, across = 0, along_unconditional = 0, across_unconditional = 0, angle = 0, rayleigh = 0;
             for (std::size_t n = 0; n < vertices.size(); ++n) {
                 const SurfaceVertex& v = vertices[n];
                 const Vec3 g = c.truth(positions[n]), gf = field.interpolate(positions[n]);
+                {
+                    const double gg = dot(g, g), cosine = dot(g, gf) / std::sqrt(gg * dot(gf, gf));
+                    angle += std::acos(std::clamp(cosine, -1.0, 1.0));
+                    const Vec3 e = gf - g;
+                    const double par = dot(e, g) / std::sqrt(gg);
+                    rayleigh += (dot(e, e) - par * par) / gg;
+                }
                 double err[3];
                 for (int L = 0; L < 3; ++L) {
                     const std::size_t a = static_cast<std::size_t>((v.axis + L) % 3);
@@ -352,7 +359,13 @@ int run_explain(std::size_t index, std::uint64_t seed) {
                 along_unconditional += s2 * (same * h0 + mixed * h1) * q0 * q0;
                 across_unconditional += s2 * (same * q0 + mixed * q1) * h0 * q0;
             }
-            std::printf(" %s %.2f, %.2f;", name, along / along_unconditional, across / across_unconditional);
+            // And the mean angle there against the Rayleigh mean of the measured perpendicular error,
+            // sqrt(pi / 4 mean |e perp|^2 / |grad f|^2): where the two agree, the mean-angle table is
+            // right and only the variance the estimate feeds it can be wrong.
+            const double pi = std::numbers::pi, count = double(vertices.size());
+            std::printf(" %s %.2f, %.2f (mean angle %.2f deg, Rayleigh mean of its perpendicular error %.2f);", name,
+                        along / along_unconditional, across / across_unconditional, 180 / pi * angle / count,
+                        180 / pi * std::sqrt(pi / 4 * rayleigh / count));
         }
         std::printf("\n");
     }
