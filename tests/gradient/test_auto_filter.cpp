@@ -342,6 +342,49 @@ TEST_CASE("on rounded clean data the noise gains come from a bootstrap of the ro
     CHECK(picked <= 1.1 * best);
 }
 
+TEST_CASE("the rounding bootstrap stays finite on masks, tiny volumes and iso on a level", "[auto]") {
+    auto finite = [](const AutoFilterChoice& c) {
+        bool ok = std::isfinite(c.predicted_error) && !c.ranking.empty();
+        for (const auto& r : c.ranking)
+            ok = ok && std::isfinite(r.predicted_error) && std::isfinite(r.noise_factor) && r.noise_factor > 0;
+        return ok;
+    };
+    // A binary mask (0 / 255): the smoothed field crosses iso within a voxel of the mask's edge.
+    Volume mask = make_volume({24, 24, 24}, VoxelType::u8, "mask");
+    auto& m = std::get<std::vector<std::uint8_t>>(mask.voxels);
+    for (std::size_t k = 0; k < 24; ++k)
+        for (std::size_t j = 0; j < 24; ++j)
+            for (std::size_t i = 0; i < 24; ++i) {
+                const double r2 = (i - 11.5) * (i - 11.5) + (j - 11.5) * (j - 11.5) + (k - 11.5) * (k - 11.5);
+                m[mask.index(i, j, k)] = r2 < 64 ? 255 : 0;
+            }
+    const AutoFilterChoice a = choose_filter(mask, 127.5);
+    INFO(a.reason);
+    CHECK(finite(a));
+    CHECK(a.rounding_draws > 0);
+    // Two voxels a side: every read is clamped, and the 2 draws' errors are exactly 0, which
+    // would zero every noise gain; under 100 draws the white model stays.
+    Volume tiny = make_volume({2, 2, 2}, VoxelType::u8, "tiny");
+    auto& t = std::get<std::vector<std::uint8_t>>(tiny.voxels);
+    for (std::size_t n = 0; n < t.size(); ++n) t[n] = std::uint8_t(n & 1 ? 200 : 10);
+    const AutoFilterChoice b = choose_filter(tiny, 100.0);
+    INFO(b.reason);
+    CHECK(finite(b));
+    CHECK(b.rounding_draws == 0);
+    for (const auto& q : b.ranking) CHECK(q.noise_factor == 1.0);
+    // Iso exactly on a value level of a rounded ramp: the shifted edges' crossings (value >= iso
+    // inside) are kept or not as the data's were, never divided by zero.
+    Volume ramp = make_volume({16, 16, 16}, VoxelType::u8, "ramp");
+    auto& r = std::get<std::vector<std::uint8_t>>(ramp.voxels);
+    for (std::size_t k = 0; k < 16; ++k)
+        for (std::size_t j = 0; j < 16; ++j)
+            for (std::size_t i = 0; i < 16; ++i) r[ramp.index(i, j, k)] = std::uint8_t(3 * i + 2 * j + k);
+    const AutoFilterChoice c = choose_filter(ramp, 40.0);
+    INFO(c.reason);
+    CHECK(finite(c));
+    CHECK(c.rounding_draws > 0);
+}
+
 TEST_CASE("auto on clear-cut cases: sharp for clean detail, smooth for heavy noise", "[auto]") {
     // Clean torus: the waves reward a sharp filter; no cross smoothing, near the best measured.
     const Sample clean = sample("sample:torus:128x128x64", 0.0);

@@ -50,6 +50,7 @@ constexpr double kSigmaUncertainty = 0.15;
 // shifts for one whose rounded edge crosses iso.
 constexpr std::size_t kRoundingEvery = 3;
 constexpr int kRoundingAttempts = 16;
+constexpr std::size_t kMinRoundingDraws = 100;  // each factor then within about 10 %
 // The smoothing of the data the bootstrap rounds again: enough to leave the rounding's sawtooth
 // far below a step (its response at pi is 1.5e-5), little enough to keep the field's curvature (on
 // a wave of 30 voxels, 96 %).
@@ -1026,7 +1027,12 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 sums[4 * f + 2] += diff[m * nf + f], sums[4 * f + 3] += diff_model[m * nf + f];
             }
         }
-        if (rounding_draws == 0) return;
+        // Too few draws measure nothing (a 2^3 volume keeps 2, whose errors can be exactly 0):
+        // below kMinRoundingDraws the white model stays.
+        if (rounding_draws < kMinRoundingDraws) {
+            rounding_draws = 0;
+            return;
+        }
         auto ratio = [](double measured, double model) { return model > 0 ? measured / model : 1.0; };
         reference_factor[0] = ratio(reference_sum, reference_model_sum);
         for (std::size_t f = 0; f < nf; ++f) {

@@ -46,7 +46,8 @@ struct AutoFilterChoice {
     double relative_noise = 0;         // voxels noise moves the surface (sigma / slope per voxel)
     std::size_t vertices = 0;          // surface vertices the estimate used
     std::size_t residual_samples = 0;  // voxels the noise estimate used
-    std::size_t rounding_draws = 0;    // draws of the rounding bootstrap (0: not run, the noise dithers rounding)
+    std::size_t rounding_draws =
+        0;  // draws of the rounding bootstrap (0: not run, as the noise dithers rounding or too few crossings)
     std::vector<AutoFilterCandidate> ranking;  // every candidate, best first
     std::string reason;                        // one paragraph: the evidence, the choice and why
     AutoFilterTimings timings;

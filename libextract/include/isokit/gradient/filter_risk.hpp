@@ -60,12 +60,13 @@ struct FilterRisk {
 };
 
 struct RiskEstimate {
-    std::vector<FilterRisk> risks;   // one per filter, in the order given
-    double sigma = 0;                // noise sigma used, value units
-    double surface_slope = 0;        // median |grad f| at the vertices, value units per physical unit
-    double relative_noise = 0;       // sigma / (slope in value units per voxel): voxels noise moves the surface
-    std::size_t vertices = 0;        // surface vertices the estimate used
-    std::size_t rounding_draws = 0;  // draws the rounding bootstrap kept (0: not run, the noise dithers the rounding)
+    std::vector<FilterRisk> risks;  // one per filter, in the order given
+    double sigma = 0;               // noise sigma used, value units
+    double surface_slope = 0;       // median |grad f| at the vertices, value units per physical unit
+    double relative_noise = 0;      // sigma / (slope in value units per voxel): voxels noise moves the surface
+    std::size_t vertices = 0;       // surface vertices the estimate used
+    std::size_t rounding_draws =
+        0;  // draws the rounding bootstrap kept (0: not run: the noise dithers the rounding, or under 100 draws)
 };
 
 // The risk of each filter at the vertices of the surface at `iso`, for noise of standard deviation
