@@ -1028,8 +1028,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             }
         }
         // Too few draws measure nothing (a 2^3 volume keeps 2, whose errors can be exactly 0):
-        // below kMinRoundingDraws the white model stays.
-        if (rounding_draws < kMinRoundingDraws) {
+        // below kMinRoundingDraws, or if even the reference saw no error, the white model stays.
+        if (rounding_draws < kMinRoundingDraws || !(reference_sum > 0)) {
             rounding_draws = 0;
             return;
         }
