@@ -52,8 +52,8 @@ constexpr std::size_t kRoundingEvery = 3;
 constexpr int kRoundingAttempts = 16;
 constexpr std::size_t kMinRoundingDraws = 100;  // each factor then within about 10 %
 // The smoothing of the data the bootstrap rounds again: enough to leave the rounding's sawtooth
-// far below a step (its response at pi is 1.5e-5), little enough to keep the field's curvature (on
-// a wave of 30 voxels, 96 %).
+// far below a step (its response at pi is 1.5e-5), little enough to keep the field's curvature
+// (96 % of it on a wave of 31 voxels, the evaluation's height field).
 constexpr double kFieldSmoothing = 1.5;
 constexpr int kFieldRadius = 5;
 
