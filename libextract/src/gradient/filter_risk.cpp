@@ -683,6 +683,275 @@ FaceGroups face_groups(const Dims& dims, const std::vector<SurfaceVertex>& verti
     return g;
 }
 
+// Every filter's gradient at one vertex's box as extraction computes it, with its noise
+// variances for white noise, and the reference's there: what the vertex pass and the rounding
+// bootstrap both evaluate. Built once an estimate from the filters (Farid7 last); throws Error for
+// a filter reaching past the box.
+class BoxEvaluator {
+public:
+    // What evaluating every filter in one box takes, per thread.
+    struct Scratch {
+        Box box;
+        std::vector<Reduced> reduced;
+        std::vector<double> ys, zs, a_dt, b_st;
+    };
+    // The reference at fraction t, with its squared weight norms along and across the edge and its
+    // weights' step across the edge (for the selection term).
+    struct AtT {
+        Reference ref;
+        double along2 = 0, across2 = 0, step = 0;
+    };
+
+    BoxEvaluator(const std::vector<GradientFilter>& all, const Vec3& spacing) : d0_(reference_across()), sp_(spacing) {
+        for (const GradientFilter& f : all) {
+            if (f.radius() > kReach)
+                throw Error("filter " + f.name + " reaches " + std::to_string(f.radius()) +
+                            " voxels; the risk estimate handles filters up to " + std::to_string(kReach));
+            Prepared p{&f};
+            if (f.separable) {
+                std::size_t s = 0;
+                while (s < smoothings_.size() && smoothings_[s].kernel.taps != f.smoothing.taps) ++s;
+                if (s == smoothings_.size()) smoothings_.push_back({f.smoothing, 0});
+                smoothings_[s].reach = std::max({smoothings_[s].reach, f.derivative.radius(), f.smoothing.radius()});
+                p.smoothing = static_cast<int>(s);
+                std::size_t d = 0;
+                while (d < derivatives_.size() && derivatives_[d].taps != f.derivative.taps) ++d;
+                if (d == derivatives_.size()) derivatives_.push_back(f.derivative);
+                p.derivative = static_cast<int>(d);
+                p.h0 = sum_squares(f.derivative), p.h1 = lag_one(f.derivative);
+                p.s0 = sum_squares(f.smoothing), p.s1 = lag_one(f.smoothing);
+                p.centre = f.smoothing.at(0);
+                for (int m = -kReach; m <= kReach; ++m)
+                    p.across_inner += tap(f.derivative, -m) * d0_[static_cast<std::size_t>(m + kReach)];
+            }
+            prep_.push_back(p);
+        }
+        for (double w : d0_) d0_2_ += w * w;
+    }
+
+    std::size_t size() const { return prep_.size(); }
+    const Vec3& spacing() const { return sp_; }
+
+    Scratch scratch() const {
+        Scratch sc;
+        sc.reduced.resize(smoothings_.size());
+        sc.a_dt.resize(derivatives_.size());
+        sc.b_st.resize(smoothings_.size());
+        return sc;
+    }
+
+    // The box's smoothings reduced and the inner products with the reference formed, once a box.
+    AtT prepare(Scratch& sc, double t) const {
+        for (std::size_t k = 0; k < smoothings_.size(); ++k)
+            reduce(sc.box, smoothings_[k], sc.reduced[k], sc.ys, sc.zs);
+        AtT a{reference_along(t)};
+        for (std::size_t d = 0; d < derivatives_.size(); ++d) sc.a_dt[d] = inner_along(derivatives_[d], t, a.ref);
+        for (std::size_t k = 0; k < smoothings_.size(); ++k) sc.b_st[k] = inner_across(smoothings_[k].kernel, t, a.ref);
+        double st2 = 0;
+        for (double w : a.ref.dt) a.along2 += w * w;
+        for (double w : a.ref.st) st2 += w * w;
+        a.across2 = st2 * d0_2_;
+        a.step = a.ref.dt[std::size_t(kReach + 1)] - a.ref.dt[std::size_t(kReach)];
+        return a;
+    }
+
+    Evaluation evaluate(std::size_t f, const Scratch& sc, const AtT& a, double t) const {
+        const Prepared& p = prep_[f];
+        return p.filter->separable
+                   ? evaluate_separable(p, sc.reduced[static_cast<std::size_t>(p.smoothing)], t,
+                                        sc.a_dt[static_cast<std::size_t>(p.derivative)],
+                                        sc.b_st[static_cast<std::size_t>(p.smoothing)], a.along2, a.across2)
+                   : evaluate_stencil(*p.filter, sc.box, t, a.ref, d0_, a.along2, a.across2);
+    }
+
+    // The reference's gradient (local axes, voxel units) from the voxels value(x, y, z) reads.
+    template <class Value>
+    std::array<double, 3> reference_gradient(const AtT& a, Value&& value) const {
+        std::array<double, 3> gr{};
+        for (int x = -kReach; x <= kReach + 1; ++x) {
+            const std::size_t i = static_cast<std::size_t>(x + kReach);
+            gr[0] += a.ref.dt[i] * value(x, 0, 0);
+            double a1 = 0, a2 = 0;
+            for (int m = -kReach; m <= kReach; ++m) {
+                a1 += d0_[static_cast<std::size_t>(m + kReach)] * value(x, m, 0);
+                a2 += d0_[static_cast<std::size_t>(m + kReach)] * value(x, 0, m);
+            }
+            gr[1] += a.ref.st[i] * a1;
+            gr[2] += a.ref.st[i] * a2;
+        }
+        return gr;
+    }
+
+    // Local axis L is volume axis (axis + L) % 3: physical units divide by its spacing.
+    Vec3 physical(int axis, const std::array<double, 3>& g) const {
+        Vec3 p;
+        for (int L = 0; L < 3; ++L) {
+            const int a = (axis + L) % 3;
+            p[a] = g[static_cast<std::size_t>(L)] / sp_[a];
+        }
+        return p;
+    }
+
+    // The selection's noise along the edge (SelectionTable) for noise sigma. Its ramp slope:
+    // Farid7's along the edge (the least noise), or the reference's with its noise removed where
+    // that is steeper. Farid7 sees a fifth to a third of Marschner-Lobb's slope, and k at that
+    // many times the relative noise wiped out every bias on Marschner-Lobb 48^3.
+    double selection_k(const Evaluation& farid7, double ref_along, const AtT& a, double sigma) const {
+        const double slope_along =
+            std::sqrt(std::max(farid7.g[0] * farid7.g[0], ref_along * ref_along - sigma * sigma * a.along2));
+        return selection()(sigma / slope_along);
+    }
+
+    // Every filter evaluated in the prepared box, the selection term k added: body(f, evaluation).
+    // `farid7`, if given, is Farid7's evaluation there already made.
+    template <class Body>
+    void evaluate_all(const Scratch& sc, const AtT& a, double t, double k, const Evaluation* farid7,
+                      Body&& body) const {
+        const std::size_t nf = prep_.size();
+        for (std::size_t f = 0; f < nf; ++f) {
+            Evaluation ev = f + 1 == nf && farid7 ? *farid7 : evaluate(f, sc, a, t);
+            ev.own_along += k * ev.edge_step * ev.edge_step;
+            ev.diff_along += k * (ev.edge_step - a.step) * (ev.edge_step - a.step);
+            body(f, ev);
+        }
+    }
+
+private:
+    std::vector<Smoothing> smoothings_;
+    std::vector<Kernel> derivatives_;
+    std::vector<Prepared> prep_;
+    std::array<double, kAcross> d0_;
+    double d0_2_ = 0;
+    Vec3 sp_;
+};
+
+// What the rounding bootstrap measured: each filter's factor on the white model's variance of its
+// own noise and of its difference from the reference, and the reference's own; all 1 with no draws.
+struct RoundingFactors {
+    std::vector<double> own, difference;
+    double reference = 1;
+    std::size_t draws = 0;  // kept (0: not run)
+};
+
+// Rounded data whose noise is too weak to dither the rounding: the error is then a function
+// of the value (a sawtooth of it), not white noise, and on a smooth field it aliases to the
+// frequencies the local slope and curvature set, which the filters feel unlike sigma^2 |w|^2
+// says (on the rolling u8 height field of evaluate_auto_filter, sharp filters 1.6x the
+// predicted angle, and the smoothers' differences from the reference read as 2 deg of bias
+// they do not have). So the noise gains are measured instead, by a parametric bootstrap: at
+// every kRoundingEvery-th vertex the data's box is smoothed (BoxSmoothing: the field's slope
+// and curvature, the sawtooth gone), shifted by a random fraction of a step, the added
+// noise drawn (triangular, of its variance) and rounded as the data were; kept where its
+// edge still crosses iso, every filter and the reference read the error field (rounded less
+// smooth) at the crossing, exactly as they read the data. Their errors perpendicular to the
+// surface, against what sigma^2 |w|^2 predicts at the same draws, give each filter's factor
+// on its own noise variance and on its difference's (one draw a vertex, the same draws for
+// every filter, summed in vertex order). The factors' common level is left to the refit of
+// sigma in estimate_filter_risks (on the two u8 height fields the bootstrap's difference noise is 0.91x and
+// 1.17x the data's, uniformly within 5 % over the candidates); a local quadratic fit in place
+// of the smoothing matched the gentler field within 1 % but the wavier 1.36x, and its picks
+// were worse (BENCHMARKS.md).
+// g_ref are the reference's gradients at the vertices (physical units), selection_at the
+// selection term there. Deterministic for any thread count.
+template <class T>
+RoundingFactors rounding_factors(const VolumeView<T>& view, double iso, const std::vector<SurfaceVertex>& vertices,
+                                 const std::vector<Vec3>& g_ref, const std::vector<double>& selection_at,
+                                 const BoxEvaluator& boxes, double sigma, double sigma_low, double value_step) {
+    RoundingFactors out;
+    const std::size_t nf = boxes.size(), nv = vertices.size();
+    out.own.assign(nf, 1.0), out.difference.assign(nf, 1.0);
+    const double step = std::abs(value_step), added2 = std::max(0.0, sigma_low * sigma_low - step * step / 12);
+    if (!(step > 0) || added2 >= step * step) return out;
+    const std::size_t draws = (nv + kRoundingEvery - 1) / kRoundingEvery;
+    struct Draw {
+        bool used = false;
+        double reference = 0, reference_model = 0;
+    };
+    std::vector<Draw> drawn(draws);
+    std::vector<double> own(draws * nf), own_model(draws * nf), diff(draws * nf), diff_model(draws * nf);
+    const double added = std::sqrt(added2), s2 = sigma * sigma, level = view.offset, per_step = 1 / step;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, draws, 8), [&](const tbb::blocked_range<std::size_t>& r) {
+        BoxEvaluator::Scratch sc = boxes.scratch();
+        Box field;
+        for (std::size_t m = r.begin(); m != r.end(); ++m) {
+            const std::size_t v = m * kRoundingEvery;
+            const SurfaceVertex& s = vertices[v];
+            const int e = s.axis;
+            const double length = std::sqrt(dot(g_ref[v], g_ref[v]));
+            if (!(length > 0)) continue;
+            fill_box(view, s, sc.box);
+            box_smoothing()(sc.box, field);
+            SplitMix rng{0x6a09e667f3bcc909ull ^ (std::uint64_t(v) * 0x9e3779b97f4a7c15ull)};
+            auto noise = [&] { return added > 0 ? added * std::sqrt(6.0) * (rng.uniform() + rng.uniform() - 1) : 0.0; };
+            // Halves round up (std::round's away from zero costs a call a voxel; the tie is
+            // immaterial on a smoothed field).
+            auto rounded = [&](double f) { return level + step * std::floor((f - level) * per_step + 0.5); };
+            // The smoothed field shifted by up to half a step either way: kept where its rounded
+            // (and noisy) edge still crosses iso, as the data's did.
+            double t = -1, shift = 0;
+            for (int attempt = 0; attempt < kRoundingAttempts && t < 0; ++attempt) {
+                shift = step * (rng.uniform() - 0.5);
+                const double f0 = field.at(0, 0, 0) + shift, f1 = field.at(1, 0, 0) + shift;
+                const double a = rounded(f0 + noise()), b = rounded(f1 + noise());
+                if ((a >= iso) == (b >= iso)) continue;
+                t = std::clamp((iso - a) / (b - a), 0.0, 1.0);
+                // The box becomes the error field: rounded (and noisy) less smooth.
+                for (std::size_t i = 0; i < field.v.size(); ++i) {
+                    const double f = field.v[i] + shift;
+                    sc.box.v[i] = rounded(f + noise()) - f;
+                }
+                sc.box.at(0, 0, 0) = a - f0, sc.box.at(1, 0, 0) = b - f1;
+            }
+            if (t < 0) continue;
+            const BoxEvaluator::AtT a = boxes.prepare(sc, t);
+            const Vec3 reference =
+                boxes.physical(e, boxes.reference_gradient(a, [&](int x, int y, int z) { return sc.box.at(x, y, z); }));
+            const Vec3 u = (1.0 / length) * g_ref[v];
+            auto perpendicular = [&](const Vec3& d) {
+                const double along = dot(d, u);
+                return dot(d, d) - along * along;
+            };
+            const int a1 = (e + 1) % 3, a2 = (e + 2) % 3;
+            const Vec3& sp = boxes.spacing();
+            auto inverse_square = [&](int i) { return 1.0 / (sp[i] * sp[i]); };
+            const double along_w = (1 - u[e] * u[e]) * inverse_square(e);
+            const double across_w = (1 - u[a1] * u[a1]) * inverse_square(a1) + (1 - u[a2] * u[a2]) * inverse_square(a2);
+            drawn[m] = {true, perpendicular(reference), s2 * (a.along2 * along_w + a.across2 * across_w)};
+            boxes.evaluate_all(sc, a, t, selection_at[v], nullptr, [&](std::size_t f, const Evaluation& ev) {
+                const Vec3 d = boxes.physical(e, ev.g);
+                own[m * nf + f] = perpendicular(d);
+                own_model[m * nf + f] = s2 * (ev.own_along * along_w + ev.own_across * across_w);
+                diff[m * nf + f] = perpendicular(d - reference);
+                diff_model[m * nf + f] = s2 * (ev.diff_along * along_w + ev.diff_across * across_w);
+            });
+        }
+    });
+    double reference_sum = 0, reference_model_sum = 0;
+    std::vector<double> sums(4 * nf, 0.0);
+    for (std::size_t m = 0; m < draws; ++m) {
+        if (!drawn[m].used) continue;
+        ++out.draws;
+        reference_sum += drawn[m].reference, reference_model_sum += drawn[m].reference_model;
+        for (std::size_t f = 0; f < nf; ++f) {
+            sums[4 * f] += own[m * nf + f], sums[4 * f + 1] += own_model[m * nf + f];
+            sums[4 * f + 2] += diff[m * nf + f], sums[4 * f + 3] += diff_model[m * nf + f];
+        }
+    }
+    // Too few draws measure nothing (a 2^3 volume keeps 2, whose errors can be exactly 0):
+    // below kMinRoundingDraws, or if even the reference saw no error, the white model stays.
+    if (out.draws < kMinRoundingDraws || !(reference_sum > 0)) {
+        out.draws = 0;
+        return out;
+    }
+    auto ratio = [](double measured, double model) { return model > 0 ? measured / model : 1.0; };
+    out.reference = ratio(reference_sum, reference_model_sum);
+    for (std::size_t f = 0; f < nf; ++f) {
+        out.own[f] = ratio(sums[4 * f], sums[4 * f + 1]);
+        out.difference[f] = ratio(sums[4 * f + 2], sums[4 * f + 3]);
+    }
+    return out;
+}
+
 }  // namespace
 
 std::vector<SurfaceVertex> sample_surface_vertices(const Volume& volume, double iso, std::size_t max_vertices) {
@@ -747,35 +1016,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     // The filters, and Farid7 last: the low-noise direction and slope the errors are measured against.
     std::vector<GradientFilter> all = filters;
     all.push_back(make_filter(parse_filter("farid7")));
-    std::vector<Smoothing> smoothings;
-    std::vector<Kernel> derivatives;
-    std::vector<Prepared> prep;
-    const auto d0 = reference_across();
-    for (const GradientFilter& f : all) {
-        if (f.radius() > kReach)
-            throw Error("filter " + f.name + " reaches " + std::to_string(f.radius()) +
-                        " voxels; the risk estimate handles filters up to " + std::to_string(kReach));
-        Prepared p{&f};
-        if (f.separable) {
-            std::size_t s = 0;
-            while (s < smoothings.size() && smoothings[s].kernel.taps != f.smoothing.taps) ++s;
-            if (s == smoothings.size()) smoothings.push_back({f.smoothing, 0});
-            smoothings[s].reach = std::max({smoothings[s].reach, f.derivative.radius(), f.smoothing.radius()});
-            p.smoothing = static_cast<int>(s);
-            std::size_t d = 0;
-            while (d < derivatives.size() && derivatives[d].taps != f.derivative.taps) ++d;
-            if (d == derivatives.size()) derivatives.push_back(f.derivative);
-            p.derivative = static_cast<int>(d);
-            p.h0 = sum_squares(f.derivative), p.h1 = lag_one(f.derivative);
-            p.s0 = sum_squares(f.smoothing), p.s1 = lag_one(f.smoothing);
-            p.centre = f.smoothing.at(0);
-            for (int m = -kReach; m <= kReach; ++m)
-                p.across_inner += tap(f.derivative, -m) * d0[static_cast<std::size_t>(m + kReach)];
-        }
-        prep.push_back(p);
-    }
-    double d0_2 = 0;
-    for (double w : d0) d0_2 += w * w;
+    const BoxEvaluator boxes(all, volume.spacing);
 
     const std::size_t nf = all.size(), nv = vertices.size();
     // Per vertex and filter: the filter's gradient (physical units) and the noise variances of it
@@ -811,106 +1052,21 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     std::vector<Vec3> g_ref(nv);
     std::vector<std::array<double, 2>> ref_gain(nv);  // the reference's own variance along and across
     const Vec3 sp = volume.spacing;
-    // What evaluating every filter in one box takes, per thread.
-    struct Scratch {
-        Box box;
-        std::vector<Reduced> reduced;
-        std::vector<double> ys, zs, a_dt, b_st;
-    };
-    auto make_scratch = [&] {
-        Scratch sc;
-        sc.reduced.resize(smoothings.size());
-        sc.a_dt.resize(derivatives.size());
-        sc.b_st.resize(smoothings.size());
-        return sc;
-    };
-    // The reference at fraction t, with its squared weight norms along and across the edge and its
-    // weights' step across the edge (for the selection term).
-    struct AtT {
-        Reference ref;
-        double along2 = 0, across2 = 0, step = 0;
-    };
-    // The box's smoothings reduced and the inner products with the reference formed, once a box.
-    auto prepare = [&](Scratch& sc, double t) {
-        for (std::size_t k = 0; k < smoothings.size(); ++k) reduce(sc.box, smoothings[k], sc.reduced[k], sc.ys, sc.zs);
-        AtT a{reference_along(t)};
-        for (std::size_t d = 0; d < derivatives.size(); ++d) sc.a_dt[d] = inner_along(derivatives[d], t, a.ref);
-        for (std::size_t k = 0; k < smoothings.size(); ++k) sc.b_st[k] = inner_across(smoothings[k].kernel, t, a.ref);
-        double st2 = 0;
-        for (double w : a.ref.dt) a.along2 += w * w;
-        for (double w : a.ref.st) st2 += w * w;
-        a.across2 = st2 * d0_2;
-        a.step = a.ref.dt[std::size_t(kReach + 1)] - a.ref.dt[std::size_t(kReach)];
-        return a;
-    };
-    auto evaluate = [&](std::size_t f, const Scratch& sc, const AtT& a, double t) {
-        const Prepared& p = prep[f];
-        return p.filter->separable
-                   ? evaluate_separable(p, sc.reduced[static_cast<std::size_t>(p.smoothing)], t,
-                                        sc.a_dt[static_cast<std::size_t>(p.derivative)],
-                                        sc.b_st[static_cast<std::size_t>(p.smoothing)], a.along2, a.across2)
-                   : evaluate_stencil(*p.filter, sc.box, t, a.ref, d0, a.along2, a.across2);
-    };
-    // The reference's gradient (local axes, voxel units) from the voxels value(x, y, z) reads.
-    auto reference_gradient = [&](const AtT& a, auto&& value) {
-        std::array<double, 3> gr{};
-        for (int x = -kReach; x <= kReach + 1; ++x) {
-            const std::size_t i = static_cast<std::size_t>(x + kReach);
-            gr[0] += a.ref.dt[i] * value(x, 0, 0);
-            double a1 = 0, a2 = 0;
-            for (int m = -kReach; m <= kReach; ++m) {
-                a1 += d0[static_cast<std::size_t>(m + kReach)] * value(x, m, 0);
-                a2 += d0[static_cast<std::size_t>(m + kReach)] * value(x, 0, m);
-            }
-            gr[1] += a.ref.st[i] * a1;
-            gr[2] += a.ref.st[i] * a2;
-        }
-        return gr;
-    };
-    // Local axis L is volume axis (axis + L) % 3: physical units divide by its spacing.
-    auto physical = [&](int axis, const std::array<double, 3>& g) {
-        Vec3 p;
-        for (int L = 0; L < 3; ++L) {
-            const int a = (axis + L) % 3;
-            p[a] = g[static_cast<std::size_t>(L)] / sp[a];
-        }
-        return p;
-    };
-    // The selection's noise along the edge (SelectionTable). Its ramp slope: Farid7's along the
-    // edge (the least noise), or the reference's with its noise removed where that is steeper.
-    // Farid7 sees a fifth to a third of Marschner-Lobb's slope, and k at that many times the
-    // relative noise wiped out every bias on Marschner-Lobb 48^3.
-    auto selection_k = [&](const Evaluation& farid7, double ref_along, const AtT& a) {
-        const double slope_along =
-            std::sqrt(std::max(farid7.g[0] * farid7.g[0], ref_along * ref_along - sigma * sigma * a.along2));
-        return selection()(sigma / slope_along);
-    };
-    // Every filter evaluated in the prepared box, the selection term k added: body(f, evaluation).
-    // `farid7`, if given, is Farid7's evaluation there already made.
-    auto evaluate_all = [&](const Scratch& sc, const AtT& a, double t, double k, const Evaluation* farid7,
-                            auto&& body) {
-        for (std::size_t f = 0; f < nf; ++f) {
-            Evaluation ev = f + 1 == nf && farid7 ? *farid7 : evaluate(f, sc, a, t);
-            ev.own_along += k * ev.edge_step * ev.edge_step;
-            ev.diff_along += k * (ev.edge_step - a.step) * (ev.edge_step - a.step);
-            body(f, ev);
-        }
-    };
-    std::vector<double> rounding_factor(nf, 1.0), reference_factor(1, 1.0), selection_at(nv);
-    std::size_t rounding_draws = 0;
+    std::vector<double> selection_at(nv);
+    RoundingFactors rounding;
     visit(volume, [&](const auto& view) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 32), [&](const tbb::blocked_range<std::size_t>& r) {
-            Scratch sc = make_scratch();
+            BoxEvaluator::Scratch sc = boxes.scratch();
             for (std::size_t v = r.begin(); v != r.end(); ++v) {
                 const SurfaceVertex& s = vertices[v];
                 fill_box(view, s, sc.box);
-                const AtT a = prepare(sc, s.t);
+                const BoxEvaluator::AtT a = boxes.prepare(sc, s.t);
                 ref_gain[v] = {a.along2, a.across2};
                 // The reference reads the volume continued beyond its faces (the filters read it
                 // clamped, as extraction does): near a face it is then still the gradient there.
                 const int e = s.axis, e1 = (e + 1) % 3, e2 = (e + 2) % 3;
                 const long base[3] = {long(s.i), long(s.j), long(s.k)};
-                const std::array<double, 3> gr = reference_gradient(a, [&](int x, int y, int z) {
+                const std::array<double, 3> gr = boxes.reference_gradient(a, [&](int x, int y, int z) {
                     std::array<long, 3> c;
                     c[e] = base[e] + x, c[e1] = base[e1] + y, c[e2] = base[e2] + z;
                     if (c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < long(view.dims[0]) && c[1] < long(view.dims[1]) &&
@@ -918,11 +1074,11 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                         return sc.box.at(x, y, z);
                     return continued(view, c);
                 });
-                g_ref[v] = physical(e, gr);
-                const Evaluation farid7 = evaluate(nf - 1, sc, a, s.t);
-                selection_at[v] = selection_k(farid7, gr[0], a);
-                evaluate_all(sc, a, s.t, selection_at[v], &farid7, [&](std::size_t f, const Evaluation& ev) {
-                    const Vec3 d = physical(e, ev.g) - g_ref[v];
+                g_ref[v] = boxes.physical(e, gr);
+                const Evaluation farid7 = boxes.evaluate(nf - 1, sc, a, s.t);
+                selection_at[v] = boxes.selection_k(farid7, gr[0], a, sigma);
+                boxes.evaluate_all(sc, a, s.t, selection_at[v], &farid7, [&](std::size_t f, const Evaluation& ev) {
+                    const Vec3 d = boxes.physical(e, ev.g) - g_ref[v];
                     at[f * nv + v] = {
                         {float(d[0]), float(d[1]), float(d[2])}, float(ev.diff_along), float(ev.diff_across)};
                     shares[f * nv + v].own_along = float(ev.own_along);
@@ -930,125 +1086,21 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 });
             }
         });
-        // Rounded data whose noise is too weak to dither the rounding: the error is then a function
-        // of the value (a sawtooth of it), not white noise, and on a smooth field it aliases to the
-        // frequencies the local slope and curvature set, which the filters feel unlike sigma^2 |w|^2
-        // says (on the rolling u8 height field of evaluate_auto_filter, sharp filters 1.6x the
-        // predicted angle, and the smoothers' differences from the reference read as 2 deg of bias
-        // they do not have). So the noise gains are measured instead, by a parametric bootstrap: at
-        // every kRoundingEvery-th vertex the data's box is smoothed (BoxSmoothing: the field's slope
-        // and curvature, the sawtooth gone), shifted by a random fraction of a step, the added
-        // noise drawn (triangular, of its variance) and rounded as the data were; kept where its
-        // edge still crosses iso, every filter and the reference read the error field (rounded less
-        // smooth) at the crossing, exactly as they read the data. Their errors perpendicular to the
-        // surface, against what sigma^2 |w|^2 predicts at the same draws, give each filter's factor
-        // on its own noise variance and on its difference's (one draw a vertex, the same draws for
-        // every filter, summed in vertex order). The factors' common level is left to the refit of
-        // sigma below (on the two u8 height fields the bootstrap's difference noise is 0.91x and
-        // 1.17x the data's, uniformly within 5 % over the candidates); a local quadratic fit in place
-        // of the smoothing matched the gentler field within 1 % but the wavier 1.36x, and its picks
-        // were worse (BENCHMARKS.md).
-        const double step = std::abs(value_step), added2 = std::max(0.0, sigma_low * sigma_low - step * step / 12);
-        if (!(step > 0) || added2 >= step * step) return;
-        const std::size_t draws = (nv + kRoundingEvery - 1) / kRoundingEvery;
-        struct Draw {
-            bool used = false;
-            double reference = 0, reference_model = 0;
-        };
-        std::vector<Draw> drawn(draws);
-        std::vector<double> own(draws * nf), own_model(draws * nf), diff(draws * nf), diff_model(draws * nf);
-        const double added = std::sqrt(added2), s2 = sigma * sigma, level = view.offset, per_step = 1 / step;
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, draws, 8), [&](const tbb::blocked_range<std::size_t>& r) {
-            Scratch sc = make_scratch();
-            Box field;
-            for (std::size_t m = r.begin(); m != r.end(); ++m) {
-                const std::size_t v = m * kRoundingEvery;
-                const SurfaceVertex& s = vertices[v];
-                const int e = s.axis;
-                const double length = std::sqrt(dot(g_ref[v], g_ref[v]));
-                if (!(length > 0)) continue;
-                fill_box(view, s, sc.box);
-                box_smoothing()(sc.box, field);
-                SplitMix rng{0x6a09e667f3bcc909ull ^ (std::uint64_t(v) * 0x9e3779b97f4a7c15ull)};
-                auto noise = [&] {
-                    return added > 0 ? added * std::sqrt(6.0) * (rng.uniform() + rng.uniform() - 1) : 0.0;
-                };
-                // Halves round up (std::round's away from zero costs a call a voxel; the tie is
-                // immaterial on a smoothed field).
-                auto rounded = [&](double f) { return level + step * std::floor((f - level) * per_step + 0.5); };
-                // The smoothed field shifted by up to half a step either way: kept where its rounded
-                // (and noisy) edge still crosses iso, as the data's did.
-                double t = -1, shift = 0;
-                for (int attempt = 0; attempt < kRoundingAttempts && t < 0; ++attempt) {
-                    shift = step * (rng.uniform() - 0.5);
-                    const double f0 = field.at(0, 0, 0) + shift, f1 = field.at(1, 0, 0) + shift;
-                    const double a = rounded(f0 + noise()), b = rounded(f1 + noise());
-                    if ((a >= iso) == (b >= iso)) continue;
-                    t = std::clamp((iso - a) / (b - a), 0.0, 1.0);
-                    // The box becomes the error field: rounded (and noisy) less smooth.
-                    for (std::size_t i = 0; i < field.v.size(); ++i) {
-                        const double f = field.v[i] + shift;
-                        sc.box.v[i] = rounded(f + noise()) - f;
-                    }
-                    sc.box.at(0, 0, 0) = a - f0, sc.box.at(1, 0, 0) = b - f1;
-                }
-                if (t < 0) continue;
-                const AtT a = prepare(sc, t);
-                const Vec3 reference =
-                    physical(e, reference_gradient(a, [&](int x, int y, int z) { return sc.box.at(x, y, z); }));
-                const Vec3 u = (1.0 / length) * g_ref[v];
-                auto perpendicular = [&](const Vec3& d) {
-                    const double along = dot(d, u);
-                    return dot(d, d) - along * along;
-                };
-                const int a1 = (e + 1) % 3, a2 = (e + 2) % 3;
-                auto inverse_square = [&](int i) { return 1.0 / (sp[i] * sp[i]); };
-                const double along_w = (1 - u[e] * u[e]) * inverse_square(e);
-                const double across_w =
-                    (1 - u[a1] * u[a1]) * inverse_square(a1) + (1 - u[a2] * u[a2]) * inverse_square(a2);
-                drawn[m] = {true, perpendicular(reference), s2 * (a.along2 * along_w + a.across2 * across_w)};
-                evaluate_all(sc, a, t, selection_at[v], nullptr, [&](std::size_t f, const Evaluation& ev) {
-                    const Vec3 d = physical(e, ev.g);
-                    own[m * nf + f] = perpendicular(d);
-                    own_model[m * nf + f] = s2 * (ev.own_along * along_w + ev.own_across * across_w);
-                    diff[m * nf + f] = perpendicular(d - reference);
-                    diff_model[m * nf + f] = s2 * (ev.diff_along * along_w + ev.diff_across * across_w);
-                });
-            }
-        });
-        double reference_sum = 0, reference_model_sum = 0;
-        std::vector<double> sums(4 * nf, 0.0);
-        for (std::size_t m = 0; m < draws; ++m) {
-            if (!drawn[m].used) continue;
-            ++rounding_draws;
-            reference_sum += drawn[m].reference, reference_model_sum += drawn[m].reference_model;
-            for (std::size_t f = 0; f < nf; ++f) {
-                sums[4 * f] += own[m * nf + f], sums[4 * f + 1] += own_model[m * nf + f];
-                sums[4 * f + 2] += diff[m * nf + f], sums[4 * f + 3] += diff_model[m * nf + f];
-            }
-        }
-        // Too few draws measure nothing (a 2^3 volume keeps 2, whose errors can be exactly 0):
-        // below kMinRoundingDraws, or if even the reference saw no error, the white model stays.
-        if (rounding_draws < kMinRoundingDraws || !(reference_sum > 0)) {
-            rounding_draws = 0;
-            return;
-        }
-        auto ratio = [](double measured, double model) { return model > 0 ? measured / model : 1.0; };
-        reference_factor[0] = ratio(reference_sum, reference_model_sum);
-        for (std::size_t f = 0; f < nf; ++f) {
-            rounding_factor[f] = ratio(sums[4 * f], sums[4 * f + 1]);
-            const double c = ratio(sums[4 * f + 2], sums[4 * f + 3]);
-            for (std::size_t v = 0; v < nv; ++v) {
-                shares[f * nv + v].own_along *= float(rounding_factor[f]);
-                shares[f * nv + v].own_across *= float(rounding_factor[f]);
-                at[f * nv + v].diff_along *= float(c);
-                at[f * nv + v].diff_across *= float(c);
-            }
-        }
-        for (auto& gains : ref_gain) gains = {gains[0] * reference_factor[0], gains[1] * reference_factor[0]};
+        rounding = rounding_factors(view, iso, vertices, g_ref, selection_at, boxes, sigma, sigma_low, value_step);
     });
-    out.rounding_draws = rounding_draws;
-    for (std::size_t f = 0; f < filters.size(); ++f) out.risks[f].noise_factor = rounding_factor[f];
+    if (rounding.draws > 0) {
+        for (std::size_t f = 0; f < nf; ++f)
+            for (std::size_t v = 0; v < nv; ++v) {
+                shares[f * nv + v].own_along *= float(rounding.own[f]);
+                shares[f * nv + v].own_across *= float(rounding.own[f]);
+                at[f * nv + v].diff_along *= float(rounding.difference[f]);
+                at[f * nv + v].diff_across *= float(rounding.difference[f]);
+            }
+        for (auto& gains : ref_gain) gains = {gains[0] * rounding.reference, gains[1] * rounding.reference};
+    }
+    out.rounding_draws = rounding.draws;
+    for (std::size_t f = 0; f < filters.size(); ++f)
+        out.risks[f].noise_factor = rounding.draws > 0 ? rounding.own[f] : 1.0;
 
     const MeanAngleTable& h = mean_angle();
     const double deg = 180.0 / kPi;
