@@ -104,10 +104,18 @@ render::Report report_page(const FilterComparison& c, const std::vector<CompareV
         per.figures.push_back({views[i].file, views[i].label + " (" + c.filters[i].filter.name + ")", 360});
         if (views[i].is_auto) {
             per.paragraphs.push_back("Why auto chose " + c.filters[i].filter.name + ": " + views[i].auto_reason);
+            // Where the rounding bootstrap ran, each candidate's measured noise over white noise's
+            // is part of the evidence too.
+            const auto& candidates = views[i].auto_candidates;
+            const bool bootstrap = std::any_of(candidates.begin(), candidates.end(),
+                                               [](const AutoFilterCandidate& k) { return k.noise_factor != 1.0; });
             render::ReportTable t{{"candidate auto weighed", "estimated mean error", "bias alone", "noise alone"}, {}};
-            for (const auto& k : views[i].auto_candidates)
+            if (bootstrap) t.header.push_back("rounding noise over white");
+            for (const auto& k : candidates) {
                 t.rows.push_back(
                     {k.name, fixed(k.predicted_error, 2), fixed(k.bias_error, 2), fixed(k.noise_error, 2)});
+                if (bootstrap) t.rows.back().push_back(fixed(k.noise_factor, 2));
+            }
             per.tables.push_back(t);
         }
     }

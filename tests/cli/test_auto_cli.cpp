@@ -68,3 +68,21 @@ TEST_CASE("compare's report lists the candidates auto weighed, as filter --gradi
     CHECK(html.find("candidate auto weighed") != std::string::npos);
     CHECK(html.find(theirs[1]["name"].get<std::string>()) != std::string::npos);
 }
+
+TEST_CASE("compare's report shows the rounding bootstrap's factors where it ran", "[cli][auto]") {
+    // A clean u8 sphere: rounding is not dithered, so auto measured each candidate's noise, and
+    // the report's table says by how much it differs from white noise's; on floats it does not.
+    TempDir dir;
+    const json u8 = isokit::test::run_cli_json(
+        "compare sample:sphere:40x40x40:u8 --filters central,auto --size 32x32 "
+        "--json -o " +
+        dir / "u8");
+    REQUIRE(u8["filters"].size() == 2);
+    bool moved = false;
+    for (const auto& k : u8["filters"][1]["auto_candidates"]) moved = moved || k["noise_factor"].get<double>() != 1.0;
+    CHECK(moved);
+    CHECK(isokit::test::read_text(dir / "u8/index.html").find("rounding noise over white") != std::string::npos);
+    isokit::test::run_cli_json("compare sample:sphere:40x40x40 --filters central,auto --size 32x32 --json -o " +
+                               dir / "f32");
+    CHECK(isokit::test::read_text(dir / "f32/index.html").find("rounding noise over white") == std::string::npos);
+}
