@@ -10,18 +10,12 @@
 #include <cstdint>
 #include <numbers>
 
+#include "isokit/counter_hash.hpp"
 #include "isokit/samples/sample.hpp"
 
 namespace isokit {
 
 namespace {
-
-// SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mix with full avalanche.
-std::uint64_t mix64(std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
 
 // Uniform in (0, 1), never 0 (Box-Muller takes its logarithm): the top 53 bits plus half an ulp.
 double open_unit(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53; }
@@ -29,7 +23,7 @@ double open_unit(std::uint64_t bits) { return (static_cast<double>(bits >> 11) +
 }  // namespace
 
 double gaussian_deviate(std::uint64_t seed, std::uint64_t index) {
-    constexpr std::uint64_t golden = 0x9e3779b97f4a7c15ULL;
+    constexpr std::uint64_t golden = kGoldenGamma;
     const std::uint64_t key = mix64(seed + golden);  // decorrelates neighbouring seeds
     const double u1 = open_unit(mix64(key + (2 * index + 1) * golden));
     const double u2 = open_unit(mix64(key + (2 * index + 2) * golden));

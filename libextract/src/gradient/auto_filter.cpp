@@ -57,7 +57,8 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     std::size_t residual_samples = 0;
     c.residual_sigma = residual_noise_sigma(volume, kAutoFilterResidualSamples, &residual_samples);
     c.residual_samples = residual_samples;
-    c.rounding_sigma = rounding_sigma(volume);
+    const double step = value_step(volume);
+    c.rounding_sigma = step / std::sqrt(12.0);
     c.sigma = std::max(c.residual_sigma, c.rounding_sigma);
     c.timings.noise = stage.seconds();
     c.sigma_fraction = range[1] > range[0] ? c.sigma / (range[1] - range[0]) : 0.0;
@@ -69,8 +70,7 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     const std::vector<SurfaceVertex> vertices = sample_surface_vertices(volume, iso, max_vertices);
     c.timings.vertices = stage.seconds();
     stage.reset();
-    const RiskEstimate risk = estimate_filter_risks(volume, iso, vertices, filters, c.sigma, c.residual_sigma,
-                                                    std::sqrt(12.0) * c.rounding_sigma);
+    const RiskEstimate risk = estimate_filter_risks(volume, iso, vertices, filters, c.sigma, c.residual_sigma, step);
     c.timings.risks = stage.seconds();
     c.vertices = risk.vertices;
     c.surface_slope = risk.surface_slope;

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <string>
 
+#include "isokit/counter_hash.hpp"
 #include "isokit/error.hpp"
 #include "isokit/gradient/kernel.hpp"
 #include "isokit/uninitialized_buffer.hpp"
@@ -55,20 +56,6 @@ constexpr std::size_t kMinRoundingDraws = 100;  // each factor then within about
 // far below a step (its response at pi is 1.5e-5), little enough to keep the field's curvature
 // (96 % of it on a wave of 31 voxels, the evaluation's height field).
 constexpr double kFieldSmoothing = 1.5;
-constexpr int kFieldRadius = 5;
-
-// A small counter-based generator (splitmix64): each draw seeded by its vertex alone, so the draws
-// do not depend on which thread makes them.
-struct SplitMix {
-    std::uint64_t state;
-    std::uint64_t next() {
-        std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return double(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-};
 
 struct Box {
     std::array<double, kAlong * kAcross * kAcross> v;
@@ -156,6 +143,22 @@ struct Evaluation {
     double edge_step = 0;  // the along component's weight on the edge's far voxel less that on its near one
 };
 
+// A table built on first use and immutable after (the static's initialisation is thread-safe).
+template <class Table>
+const Table& built_once() {
+    static const Table table;
+    return table;
+}
+
+// The weights that turn noise variances along a vertex's edge (axis e) and across it, per voxel,
+// into their share perpendicular to the surface direction u, in physical units: a variance along
+// axis a projects by 1 - u_a^2 and divides by its squared spacing.
+std::array<double, 2> perpendicular_weights(const Vec3& u, int e, const Vec3& spacing) {
+    const int a1 = (e + 1) % 3, a2 = (e + 2) % 3;
+    auto weight = [&](int a) { return (1 - u[a] * u[a]) / (spacing[a] * spacing[a]); };
+    return {weight(e), weight(a1) + weight(a2)};
+}
+
 // Linear interpolation in a table at fractional index p, 0 < p < N - 1.
 template <std::size_t N>
 double interpolate(const std::array<double, N>& table, double p) {
@@ -236,11 +239,6 @@ private:
     std::array<double, kFineOctaves * kPerOctave + 1> fine_{};
 };
 
-const MeanAngleTable& mean_angle() {
-    static const MeanAngleTable table;  // immutable once built
-    return table;
-}
-
 // The noise the selection of a vertex adds along its edge. A vertex exists only where the noisy
 // values of the edge's two voxels straddle iso, and that selects their noises n0 and n1: their
 // difference tends to carry the values across, so at the vertices its variance exceeds the
@@ -293,84 +291,71 @@ private:
     std::array<double, kEntries> table_{};
 };
 
-const SelectionTable& selection() {
-    static const SelectionTable table;  // immutable once built
-    return table;
-}
-
-// The box smoothed by a Gaussian of kFieldSmoothing voxels along each axis, the kernel truncated
+// The box smoothed by gaussian_smoothing(kFieldSmoothing) along each axis, the kernel truncated
 // at the box's faces and renormalised there: a smooth field with the data's slope and curvature,
 // to round again in the rounding bootstrap. The weights for every position on a line of the box's
 // two lengths are formed once.
 class BoxSmoothing {
 public:
-    BoxSmoothing() {
+    BoxSmoothing() : r_(gaussian_smoothing(kFieldSmoothing).radius()) {
+        const Kernel g = gaussian_smoothing(kFieldSmoothing);
         for (int L = 0; L < 2; ++L) {
             const int n = L == 0 ? kAlong : kAcross;
+            weights_[std::size_t(L)].assign(std::size_t(n * (2 * r_ + 1)), 0.0);
             for (int i = 0; i < n; ++i) {
                 double sum = 0;
-                for (int d = -kFieldRadius; d <= kFieldRadius; ++d)
-                    if (i + d >= 0 && i + d < n) sum += std::exp(-0.5 * d * d / (kFieldSmoothing * kFieldSmoothing));
-                for (int d = -kFieldRadius; d <= kFieldRadius; ++d)
-                    weights_[L][std::size_t(i)][std::size_t(d + kFieldRadius)] =
-                        i + d >= 0 && i + d < n ? std::exp(-0.5 * d * d / (kFieldSmoothing * kFieldSmoothing)) / sum
-                                                : 0.0;
+                for (int j = std::max(0, i - r_); j <= std::min(n - 1, i + r_); ++j) sum += g.at(j - i);
+                for (int j = std::max(0, i - r_); j <= std::min(n - 1, i + r_); ++j)
+                    weights_[std::size_t(L)][std::size_t(i * (2 * r_ + 1) + j - i + r_)] = g.at(j - i) / sum;
             }
         }
     }
-    // The passes along x and y run their innermost loop over whole contiguous rows, which the
-    // compiler vectorises; only the pass along z (rows of 15) is a plain dot product a voxel.
+    // Along x (in to out), y (out to tmp) and z (tmp to out). The first two run their innermost
+    // loop over whole contiguous rows, which the compiler vectorises; only the pass along z (rows
+    // of 15) is a plain dot product a voxel.
     void operator()(const Box& in, Box& out) const {
         // Cell (x, y, z) sits at (x * kAcross + y) * kAcross + z.
         constexpr int plane = kAcross * kAcross;
         Box tmp;
-        const double* from = in.v.data();
-        double* to = tmp.v.data();
         for (int x = 0; x < kAlong; ++x) {
-            double* row = to + x * plane;
+            double* row = out.v.data() + x * plane;
             std::fill(row, row + plane, 0.0);
-            for (int j = std::max(0, x - kFieldRadius); j <= std::min(kAlong - 1, x + kFieldRadius); ++j) {
+            for (int j = std::max(0, x - r_); j <= std::min(kAlong - 1, x + r_); ++j) {
                 const double w = weight(0, x, j);
-                const double* src = from + j * plane;
+                const double* src = in.v.data() + j * plane;
                 for (int c = 0; c < plane; ++c) row[c] += w * src[c];
             }
         }
-        from = tmp.v.data(), to = out.v.data();
         for (int x = 0; x < kAlong; ++x)
             for (int y = 0; y < kAcross; ++y) {
-                double* row = to + x * plane + y * kAcross;
+                double* row = tmp.v.data() + x * plane + y * kAcross;
                 std::fill(row, row + kAcross, 0.0);
-                for (int j = std::max(0, y - kFieldRadius); j <= std::min(kAcross - 1, y + kFieldRadius); ++j) {
+                for (int j = std::max(0, y - r_); j <= std::min(kAcross - 1, y + r_); ++j) {
                     const double w = weight(1, y, j);
-                    const double* src = from + x * plane + j * kAcross;
+                    const double* src = out.v.data() + x * plane + j * kAcross;
                     for (int z = 0; z < kAcross; ++z) row[z] += w * src[z];
                 }
             }
-        from = out.v.data(), to = tmp.v.data();
         for (int xy = 0; xy < kAlong * kAcross; ++xy) {
-            const double* src = from + xy * kAcross;
+            const double* src = tmp.v.data() + xy * kAcross;
             for (int z = 0; z < kAcross; ++z) {
                 double sum = 0;
-                for (int j = std::max(0, z - kFieldRadius); j <= std::min(kAcross - 1, z + kFieldRadius); ++j)
+                for (int j = std::max(0, z - r_); j <= std::min(kAcross - 1, z + r_); ++j)
                     sum += weight(1, z, j) * src[j];
-                to[xy * kAcross + z] = sum;
+                out.v[std::size_t(xy * kAcross + z)] = sum;
             }
         }
-        out.v = tmp.v;
     }
 
 private:
     // The weight of cell j in the smoothed value of cell i on a line along the edge (L = 0) or across it.
     double weight(int L, int i, int j) const {
-        return weights_[std::size_t(L)][std::size_t(i)][std::size_t(j - i + kFieldRadius)];
+        return weights_[std::size_t(L)][std::size_t(i * (2 * r_ + 1) + j - i + r_)];
     }
-    std::array<std::array<std::array<double, 2 * kFieldRadius + 1>, kAlong>, 2> weights_{};
+    int r_;
+    std::array<std::vector<double>, 2> weights_;
 };
 
-const BoxSmoothing& box_smoothing() {
-    static const BoxSmoothing smoothing;  // immutable once built
-    return smoothing;
-}
 // Which voxels are at or above iso, one bit each, rows along x padded to whole 64-bit words: the
 // crossings of every grid edge are then the bits where a row differs from its neighbour along the
 // edge's axis, counted and found a word at a time (1/32 of a float volume's memory, one read of it).
@@ -799,7 +784,7 @@ public:
     double selection_k(const Evaluation& farid7, double ref_along, const AtT& a, double sigma) const {
         const double slope_along =
             std::sqrt(std::max(farid7.g[0] * farid7.g[0], ref_along * ref_along - sigma * sigma * a.along2));
-        return selection()(sigma / slope_along);
+        return built_once<SelectionTable>()(sigma / slope_along);
     }
 
     // Every filter evaluated in the prepared box, the selection term k added: body(f, evaluation).
@@ -879,9 +864,12 @@ RoundingFactors rounding_factors(const VolumeView<T>& view, double iso, const st
             const int e = s.axis;
             const double length = std::sqrt(dot(g_ref[v], g_ref[v]));
             if (!(length > 0)) continue;
+            // The vertex pass read this box already; reading it again costs less than keeping 500
+            // boxes (14 MB) for the draws.
             fill_box(view, s, sc.box);
-            box_smoothing()(sc.box, field);
-            SplitMix rng{0x6a09e667f3bcc909ull ^ (std::uint64_t(v) * 0x9e3779b97f4a7c15ull)};
+            built_once<BoxSmoothing>()(sc.box, field);
+            // Each draw seeded by its vertex alone: the draws do not depend on which thread makes them.
+            SplitMix64 rng{0x6a09e667f3bcc909ull ^ (std::uint64_t(v) * kGoldenGamma)};
             auto noise = [&] { return added > 0 ? added * std::sqrt(6.0) * (rng.uniform() + rng.uniform() - 1) : 0.0; };
             // Halves round up (std::round's away from zero costs a call a voxel; the tie is
             // immaterial on a smoothed field).
@@ -911,11 +899,7 @@ RoundingFactors rounding_factors(const VolumeView<T>& view, double iso, const st
                 const double along = dot(d, u);
                 return dot(d, d) - along * along;
             };
-            const int a1 = (e + 1) % 3, a2 = (e + 2) % 3;
-            const Vec3& sp = boxes.spacing();
-            auto inverse_square = [&](int i) { return 1.0 / (sp[i] * sp[i]); };
-            const double along_w = (1 - u[e] * u[e]) * inverse_square(e);
-            const double across_w = (1 - u[a1] * u[a1]) * inverse_square(a1) + (1 - u[a2] * u[a2]) * inverse_square(a2);
+            const auto [along_w, across_w] = perpendicular_weights(u, e, boxes.spacing());
             drawn[m] = {true, perpendicular(reference), s2 * (a.along2 * along_w + a.across2 * across_w)};
             boxes.evaluate_all(sc, a, t, selection_at[v], nullptr, [&](std::size_t f, const Evaluation& ev) {
                 const Vec3 d = boxes.physical(e, ev.g);
@@ -1102,7 +1086,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     for (std::size_t f = 0; f < filters.size(); ++f)
         out.risks[f].noise_factor = rounding.draws > 0 ? rounding.own[f] : 1.0;
 
-    const MeanAngleTable& h = mean_angle();
+    const MeanAngleTable& h = built_once<MeanAngleTable>();
     const double deg = 180.0 / kPi;
     // Per vertex: the surface direction, the squared slope, and the perpendicular noise trace's
     // weights of a variance along the edge's axis (along) and across it (across), physical units.
@@ -1135,9 +1119,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             const double len = std::sqrt(dot(g, g));
             dir[v] = len > 0 ? (1.0 / len) * g : Vec3{0, 0, 0};
             const int e = vertices[v].axis, a1 = (e + 1) % 3, a2 = (e + 2) % 3;
-            along_w[v] = (1 - dir[v][e] * dir[v][e]) * inverse_square(e);
-            across_w[v] =
-                (1 - dir[v][a1] * dir[v][a1]) * inverse_square(a1) + (1 - dir[v][a2] * dir[v][a2]) * inverse_square(a2);
+            const std::array<double, 2> w = perpendicular_weights(dir[v], e, sp);
+            along_w[v] = w[0], across_w[v] = w[1];
             // The covariance is diagonal in the edge's frame, C = diag(a i_e, c i_a1, c i_a2) with
             // i the inverse squared spacings; projected across the direction d by P = I - d d',
             // its squared trace is sum_ab C_a C_b P_ab^2.

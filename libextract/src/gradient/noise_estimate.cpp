@@ -116,7 +116,7 @@ double residual_noise_sigma(const Volume& volume, std::size_t max_samples, std::
     return sigma;
 }
 
-double rounding_sigma(const Volume& volume) {
+double value_step(const Volume& volume) {
     return visit(volume, [](const auto& view) {
         using T = std::remove_cv_t<std::remove_reference_t<decltype(*view.data)>>;
         if constexpr (std::is_floating_point_v<T>) {
@@ -129,9 +129,11 @@ double rounding_sigma(const Volume& volume) {
                 if (x != std::round(x)) return 0.0;
             }
         }
-        return std::abs(view.scale) / std::sqrt(12.0);
+        return std::abs(view.scale);
     });
 }
+
+double rounding_sigma(const Volume& volume) { return value_step(volume) / std::sqrt(12.0); }
 
 NoiseEstimate estimate_noise(const Volume& volume, double iso, std::size_t max_crossings) {
     NoiseEstimate e;

@@ -53,6 +53,9 @@ double residual_noise_sigma(const Volume& volume, std::size_t max_samples = std:
 // data: a rounding error that depends on the value alone is constant along the level sets, and
 // D2x D2y D2z cancels whatever is affine along one axis.
 double rounding_sigma(const Volume& volume);
+// The step between the values rounded data can hold (|scale| for integer voxels, 1 for floats that
+// all hold whole numbers), or 0 for data not rounded: rounding_sigma is value_step / sqrt(12).
+double value_step(const Volume& volume);
 
 // The whole estimate for the surface at `iso`. With no crossing of iso, surface_slope, relative_noise
 // and detail are 0. Uses at most `max_crossings` surface points, spread evenly (deterministic).
