@@ -19,10 +19,12 @@ only() {  # only NAMES...: the folder holds exactly these files (no temporary le
 }
 
 # A rank killed once the emit pass has begun (the temporary output exists): the job ends non-zero
-# within 30 s, the old output stays.
+# within 30 s, the old output stays. The cross smoothing stretches the emit pass to ~2 s: without
+# it the pass took 0.05-0.09 s on an idle machine, under the 0.1 s poll below, and the job had
+# ended before the temporary was ever seen.
 echo old > "$out/out.ply"
-"$mpiexec" --oversubscribe -np 2 "$isokit" extract "$vol" --iso 8000 --gradient goss:4:65 --max-memory 100M \
-  --threads 1 --mpi -o "$out/out.ply" > "$out/mpirun.log" 2>&1 &
+"$mpiexec" --oversubscribe -np 2 "$isokit" extract "$vol" --iso 8000 --gradient goss:4:65 --cross-sigma 2 \
+  --max-memory 100M --threads 1 --mpi -o "$out/out.ply" > "$out/mpirun.log" 2>&1 &
 job=$!
 n=0
 until ls -A "$out" | grep -q '^\.out\.ply\.tmp-'; do
