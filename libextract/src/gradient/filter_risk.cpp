@@ -899,7 +899,9 @@ RoundingFactors rounding_factors(const VolumeView<T>& view, double iso, const st
                 const double along = dot(d, u);
                 return dot(d, d) - along * along;
             };
-            const auto [along_w, across_w] = perpendicular_weights(u, e, boxes.spacing());
+            // Plain copies, not a structured binding: clang 14 cannot capture one in a lambda.
+            const std::array<double, 2> w = perpendicular_weights(u, e, boxes.spacing());
+            const double along_w = w[0], across_w = w[1];
             drawn[m] = {true, perpendicular(reference), s2 * (a.along2 * along_w + a.across2 * across_w)};
             boxes.evaluate_all(sc, a, t, selection_at[v], nullptr, [&](std::size_t f, const Evaluation& ev) {
                 const Vec3 d = boxes.physical(e, ev.g);
