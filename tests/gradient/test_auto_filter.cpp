@@ -76,13 +76,14 @@ struct HeightField {
     Volume volume;
     GradientFunction gradient;
 };
-HeightField rounded_height_field() {
+// z = 12 + a sin(x / wx) cos(y / wy) + 0.04 x as the level set 0 of height - z, rounded to u8.
+HeightField rounded_height_field(double a = 3, double wx = 8, double wy = 10) {
     const Dims d{56, 56, 40};
     const Vec3 spacing{1, 1, 0.8};
-    auto f = [](const Vec3& p) { return 12 + 3 * std::sin(p[0] / 8) * std::cos(p[1] / 10) + 0.04 * p[0] - p[2]; };
-    HeightField h{make_volume(d, VoxelType::u8, "rounded height field"), [](const Vec3& p) {
-                      return Vec3{3.0 / 8 * std::cos(p[0] / 8) * std::cos(p[1] / 10) + 0.04,
-                                  -3.0 / 10 * std::sin(p[0] / 8) * std::sin(p[1] / 10), -1.0};
+    auto f = [=](const Vec3& p) { return 12 + a * std::sin(p[0] / wx) * std::cos(p[1] / wy) + 0.04 * p[0] - p[2]; };
+    HeightField h{make_volume(d, VoxelType::u8, "rounded height field"), [=](const Vec3& p) {
+                      return Vec3{a / wx * std::cos(p[0] / wx) * std::cos(p[1] / wy) + 0.04,
+                                  -a / wy * std::sin(p[0] / wx) * std::sin(p[1] / wy), -1.0};
                   }};
     h.volume.spacing = spacing;
     double lo = INFINITY, hi = -INFINITY;
@@ -340,6 +341,36 @@ TEST_CASE("on rounded clean data the noise gains come from a bootstrap of the ro
     INFO(c.reason);
     const double picked = measured_error(h.volume, 0.0, c.name, h.gradient);
     CHECK(picked <= 1.1 * best);
+}
+
+TEST_CASE("on rounded clean data the smoothers' biases survive the noise subtraction", "[auto]") {
+    // Shorter waves than the bootstrap test's field, rounded to u8 with no noise: the smoothers are
+    // biased (central+s2 1.8 deg, against 1.0 for central+s1.2), but their squared biases are a tenth
+    // of the reference's rounding noise, which a noise level known to 15 % subtracts away. Without
+    // the bias floor central+s2 was estimated at 0.99 deg, and auto took it (1.73x the best); the
+    // floor, measured on the data smoothed, must hold a real share of both heavy smoothers'
+    // estimates and bring them within 15 % of the measured error.
+    const HeightField h = rounded_height_field(2.5, 4.5, 5.5);
+    const char* names = "central,farid5,farid7,central+s1.2,central+s2,goss:16:5+s2,goss:8:9+s1.6";
+    const auto errors = estimated_and_measured(h.volume, 0.0, names, h.gradient);
+    const AutoFilterChoice c = choose_filter(h.volume, 0.0);
+    REQUIRE(c.rounding_draws > 0);
+    double best = INFINITY;
+    for (const auto& [name, e] : errors) {
+        const std::string n = name;  // a structured binding cannot be captured by clang 14
+        const auto it = std::find_if(c.ranking.begin(), c.ranking.end(), [&](const auto& r) { return r.name == n; });
+        REQUIRE(it != c.ranking.end());
+        INFO(n << ": estimated " << e.first << " deg (bias " << it->bias_error << ", noise " << it->noise_error
+               << ", floor " << it->floor_error << "), measured " << e.second);
+        CHECK(e.first == Approx(e.second).epsilon(0.4));
+        if (n == "central+s2" || n == "goss:16:5+s2") {
+            CHECK(it->floor_error > 0.3);
+            CHECK(e.first == Approx(e.second).epsilon(0.15));
+        }
+        best = std::min(best, e.second);
+    }
+    INFO(c.reason);
+    CHECK(measured_error(h.volume, 0.0, c.name, h.gradient) <= 1.1 * best);
 }
 
 TEST_CASE("the rounding bootstrap stays finite on masks, tiny volumes and iso on a level", "[auto]") {

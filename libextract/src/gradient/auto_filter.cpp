@@ -90,7 +90,7 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     }
     for (std::size_t i = 0; i < specs.size(); ++i)
         c.ranking.push_back({filter_name(specs[i]), risk.risks[i].error, risk.risks[i].bias_error,
-                             risk.risks[i].noise_error, risk.risks[i].noise_factor});
+                             risk.risks[i].noise_error, risk.risks[i].noise_factor, risk.risks[i].floor_error});
     // Ties go to the earlier, cheaper candidate: the list starts with the small filters.
     std::vector<std::size_t> order(specs.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -104,6 +104,8 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     c.predicted_error = c.ranking.front().predicted_error;
 
     const AutoFilterCandidate& best = c.ranking.front();
+    const auto raised = std::count_if(c.ranking.begin(), c.ranking.end(),
+                                      [](const AutoFilterCandidate& k) { return k.floor_error > 0.005; });
     std::string why =
         "Noise sigma " + fixed(c.sigma, 4) + " (" + fixed(100 * c.sigma_fraction, 2) + " % of the value range" +
         (c.rounding_sigma > c.residual_sigma
@@ -118,8 +120,11 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
                                 "candidate's noise was measured on the data rounded again at " +
                                     std::to_string(c.rounding_draws) + " vertices"
                               : std::string()) +
-        ": " + c.name + " has the least estimated mean normal error, " + fixed(best.predicted_error, 2) +
-        " deg (bias alone " + fixed(best.bias_error, 2) + ", noise alone " + fixed(best.noise_error, 2) + ")";
+        "; each candidate's bias was held at least to what it shows on the data smoothed, which raised " +
+        std::to_string(raised) + " of the estimates: " + c.name + " has the least estimated mean normal error, " +
+        fixed(best.predicted_error, 2) + " deg (bias alone " + fixed(best.bias_error, 2) + ", noise alone " +
+        fixed(best.noise_error, 2) +
+        (best.floor_error > 0.005 ? ", the floor adding " + fixed(best.floor_error, 2) : std::string()) + ")";
     for (std::size_t i = 1; i < c.ranking.size() && i < 4; ++i)
         why += "; " + c.ranking[i].name + " " + fixed(c.ranking[i].predicted_error, 2);
     why += ". ";

@@ -56,6 +56,12 @@ constexpr std::size_t kMinRoundingDraws = 100;  // each factor then within about
 // far below a step (its response at pi is 1.5e-5), little enough to keep the field's curvature
 // (96 % of it on a wave of 31 voxels, the evaluation's height field).
 constexpr double kFieldSmoothing = 1.5;
+// The bias floor is measured at every kFloorEvery-th vertex (125 of 1,500): each a second
+// evaluation of every filter, on a smoothed box, which at all 1,500 would more than double the
+// choice's cost (+19 ms on the 256x256x128 torus, one extraction being 20-24 ms); every 6th gave
+// the same 168 picks of evaluate_auto_filter at twice the cost. What raising the biases there adds
+// is added, so where no estimate is below its floor it adds no sampling noise.
+constexpr std::size_t kFloorEvery = 12;
 
 struct Box {
     std::array<double, kAlong * kAcross * kAcross> v;
@@ -293,8 +299,8 @@ private:
 
 // The box smoothed by gaussian_smoothing(kFieldSmoothing) along each axis, the kernel truncated
 // at the box's faces and renormalised there: a smooth field with the data's slope and curvature,
-// to round again in the rounding bootstrap. The weights for every position on a line of the box's
-// two lengths are formed once.
+// to round again in the rounding bootstrap, and to measure the bias floor on. The weights for
+// every position on a line of the box's two lengths are formed once.
 class BoxSmoothing {
 public:
     BoxSmoothing() : r_(gaussian_smoothing(kFieldSmoothing).radius()) {
@@ -810,6 +816,33 @@ private:
     Vec3 sp_;
 };
 
+// The bias floor at one vertex (edge axis e, fraction t): every filter's squared difference from
+// the reference, across the reference's direction, on the data's box smoothed (BoxSmoothing) into
+// `smoothed`. Noise and rounding's sawtooth barely reach a difference there (the smoothing's
+// response at pi is 1.5e-5), while the detail coarser than the smoothing keeps its bias: about a
+// lower bound of each filter's squared bias (finer detail is lost, and with it bias), which holds
+// where subtracting the noise from the data's differences loses the bias: on clean rounded data,
+// the reference's rounding noise is ten times the smoothers' squared biases, and a noise level
+// known to 15 % leaves nothing of them. (A bias the subtraction invents, where noise moves the
+// surface by two voxels, a floor cannot remove.) Writes row[f] for every filter; false (row
+// untouched) where the reference sees no slope.
+bool bias_floor(const BoxEvaluator& boxes, const Box& data, BoxEvaluator::Scratch& smoothed, double t, int e,
+                float* row) {
+    built_once<BoxSmoothing>()(data, smoothed.box);
+    const BoxEvaluator::AtT a = boxes.prepare(smoothed, t);
+    const Vec3 reference =
+        boxes.physical(e, boxes.reference_gradient(a, [&](int x, int y, int z) { return smoothed.box.at(x, y, z); }));
+    const double length = std::sqrt(dot(reference, reference));
+    if (!(length > 0)) return false;
+    const Vec3 u = (1.0 / length) * reference;
+    boxes.evaluate_all(smoothed, a, t, 0.0, nullptr, [&](std::size_t f, const Evaluation& ev) {
+        const Vec3 d = boxes.physical(e, ev.g) - reference;
+        const double along = dot(d, u);
+        row[f] = float(dot(d, d) - along * along);
+    });
+    return true;
+}
+
 // What the rounding bootstrap measured: each filter's factor on the white model's variance of its
 // own noise and of its difference from the reference, and the reference's own; all 1 with no draws.
 struct RoundingFactors {
@@ -1039,10 +1072,24 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     std::vector<std::array<double, 2>> ref_gain(nv);  // the reference's own variance along and across
     const Vec3 sp = volume.spacing;
     std::vector<double> selection_at(nv);
+    const FaceGroups groups = face_groups(volume.dims, vertices);
+    // The bias floor (bias_floor) at every kFloorEvery-th vertex whose box lies inside the volume:
+    // per such vertex, a row of nf. Where the box reaches past a face, the face voxels repeated
+    // there and smoothed into the box would bend what the filters read (on a tilted plane, exact
+    // for every filter inside the volume, central's estimate rose from 1.21 to 1.34 deg).
+    const std::size_t floors = (nv + kFloorEvery - 1) / kFloorEvery;
+    std::vector<float> floor_b2(floors * nf);
+    std::vector<char> floor_held(floors, 0);
+    // What a rise at the floor's vertices stands for: the vertices each one samples. Where no floor
+    // is held (a box past a face) the rise counts as 0, as a lower bound should.
+    const double per_sampled = double(nv) / double(std::max<std::size_t>(floors, 1));
+    auto floor_of = [&](std::size_t f, std::size_t v) {
+        return v % kFloorEvery == 0 && floor_held[v / kFloorEvery] ? double(floor_b2[v / kFloorEvery * nf + f]) : 0.0;
+    };
     RoundingFactors rounding;
     visit(volume, [&](const auto& view) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 32), [&](const tbb::blocked_range<std::size_t>& r) {
-            BoxEvaluator::Scratch sc = boxes.scratch();
+            BoxEvaluator::Scratch sc = boxes.scratch(), smoothed = boxes.scratch();
             for (std::size_t v = r.begin(); v != r.end(); ++v) {
                 const SurfaceVertex& s = vertices[v];
                 fill_box(view, s, sc.box);
@@ -1070,6 +1117,10 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                     shares[f * nv + v].own_along = float(ev.own_along);
                     shares[f * nv + v].own_across = float(ev.own_across);
                 });
+                if (v % kFloorEvery == 0 && groups.distance[v] >= std::size_t(kReach)) {
+                    const std::size_t m = v / kFloorEvery;
+                    floor_held[m] = bias_floor(boxes, sc.box, smoothed, s.t, e, &floor_b2[m * nf]);
+                }
             }
         });
         rounding = rounding_factors(view, iso, vertices, g_ref, selection_at, boxes, sigma, sigma_low, value_step);
@@ -1109,8 +1160,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                           });
     };
     std::vector<double> energy(filters.size()), energy_margin(filters.size()), gain(filters.size()),
-        own_gain(filters.size()), total(filters.size());
-    const FaceGroups groups = face_groups(volume.dims, vertices);
+        own_gain(filters.size()), total(filters.size()), floor_added(filters.size());
     // The surface direction and slope come from one filter: first Farid7 (the least noise), then
     // the filter that estimate ranks best (noise and detail balanced), until the ranking settles.
     std::size_t direction = nf - 1;
@@ -1276,7 +1326,10 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             std::array<double, kReach + 1> true_spread{};
             for (std::size_t k = 0; k < G; ++k)
                 true_spread[k] = std::max(0.0, (spread[k] - 2 * std::sqrt(8 * noise2[k])) / double(groups.size[k]));
-            double sum = 0, bias2_sum = 0;
+            // And at the floor's vertices, the same with each squared bias raised to its floor:
+            // the rise, over those vertices, is what the floor adds to the mean (nothing, and no
+            // sampling noise, where every bias estimate is above its floor).
+            double sum = 0, bias2_sum = 0, floor_rise = 0, floor_bias2_rise = 0;
             for (std::size_t v = 0; v < nv; ++v) {
                 const std::size_t k = groups.of[v];
                 const double n = noise_variance(v, mean[k]),
@@ -1286,10 +1339,14 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 bias2_sum += bias2;
                 const Shares& o = en[v];
                 const Scaled& w = scaled[v];
-                sum += h(w.bias * bias2 + o.own_along * w.along + o.own_across * w.across);
+                const double noise = o.own_along * w.along + o.own_across * w.across, risk = h(w.bias * bias2 + noise);
+                sum += risk;
+                if (const double raised = floor_of(f, v); raised > bias2)
+                    floor_rise += h(w.bias * raised + noise) - risk, floor_bias2_rise += raised - bias2;
             }
-            out.risks[f].bias2 = bias2_sum / double(nv);
-            total[f] = sum;
+            out.risks[f].bias2 = (bias2_sum + per_sampled * floor_bias2_rise) / double(nv);
+            total[f] = sum + per_sampled * floor_rise;
+            floor_added[f] = per_sampled * floor_rise;
         });
         std::size_t best = 0;
         for (std::size_t f = 1; f < filters.size(); ++f)
@@ -1299,17 +1356,21 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     }
     // The shares of the final estimate: bias alone and noise alone.
     parallel_filters([&](std::size_t f) {
-        double noise = 0, bias = 0;
+        double noise = 0, bias = 0, bias_rise = 0;
         for (std::size_t v = 0; v < nv; ++v) {
             const Shares& o = shares[f * nv + v];
             const Scaled& w = scaled[v];
             noise += h(o.own_along * w.along + o.own_across * w.across);
             bias += h(w.bias * double(o.bias2));
+            if (const double raised = floor_of(f, v); raised > double(o.bias2))
+                bias_rise += h(w.bias * raised) - h(w.bias * double(o.bias2));
         }
+        bias += per_sampled * bias_rise;
         FilterRisk& risk = out.risks[f];
         risk.error = deg * total[f] / double(nv);
         risk.noise_error = deg * noise / double(nv);
         risk.bias_error = deg * bias / double(nv);
+        risk.floor_error = deg * floor_added[f] / double(nv);
     });
     return out;
 }

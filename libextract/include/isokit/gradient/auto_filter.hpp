@@ -24,6 +24,7 @@ struct AutoFilterCandidate {
     double bias_error = 0;       // its share from the filter's bias alone, degrees
     double noise_error = 0;      // its share from noise alone, degrees
     double noise_factor = 1;     // what the rounding bootstrap found its noise variance to be, over white noise's
+    double floor_error = 0;      // of predicted_error, what holding the bias to its floor on the smoothed data added
 };
 
 // Wall time of each stage of the choice, seconds (for profiling; not part of the decision).

@@ -30,6 +30,13 @@
 // noise: there each filter's noise gains are scaled by factors a bootstrap measures (the data
 // smoothed, shifted by a random fraction of a value step and rounded again, every filter read on
 // the error that leaves).
+// Subtracting the noise can lose a bias: on clean rounded data the reference's rounding noise is
+// ten times a smoother's squared bias, and the noise level is known to 15 %. So each squared bias
+// is held at least at its floor: the
+// same difference from the reference measured on the data smoothed (Gaussian, 1.5 voxels), which
+// noise barely reaches and which keeps the detail coarser than the smoothing -- about a lower
+// bound. It is measured at every 12th vertex whose box lies inside the volume, and what raising the
+// biases there adds to the mean is added to the risk (FilterRisk::floor_error).
 #include <cstddef>
 #include <vector>
 
@@ -57,6 +64,7 @@ struct FilterRisk {
     double noise_error = 0;   // the same with the bias left out, degrees
     double bias2 = 0;         // mean squared perpendicular bias, (value units per physical unit)^2
     double noise_factor = 1;  // the rounding bootstrap's factor on sigma^2 |w|^2 (1 when not run)
+    double floor_error = 0;   // of `error`, what the bias floor added, degrees (0: the differences held)
 };
 
 struct RiskEstimate {
