@@ -111,7 +111,8 @@ nlohmann::json auto_candidate_json(const AutoFilterCandidate& c) {
             {"predicted_error", c.predicted_error},
             {"bias_error", c.bias_error},
             {"noise_error", c.noise_error},
-            {"noise_factor", c.noise_factor}};
+            {"noise_factor", c.noise_factor},
+            {"floor_error", c.floor_error}};
 }
 
 nlohmann::json auto_choice_json(const AutoFilterChoice& c, double iso) {
@@ -160,9 +161,10 @@ void print_auto_choice(const AutoFilterChoice& c, double iso) {
     }
     print_field("runners-up", next);
     print_field("why", c.reason);
-    std::printf("\n%-20s %10s %10s %10s\n", "candidate", "error", "bias", "noise");
+    std::printf("\n%-20s %10s %10s %10s %10s\n", "candidate", "error", "bias", "noise", "floor");
     for (const auto& r : c.ranking)
-        std::printf("%-20s %10.2f %10.2f %10.2f\n", r.name.c_str(), r.predicted_error, r.bias_error, r.noise_error);
+        std::printf("%-20s %10.2f %10.2f %10.2f %10.2f\n", r.name.c_str(), r.predicted_error, r.bias_error,
+                    r.noise_error, r.floor_error);
     std::fflush(stdout);
 }
 

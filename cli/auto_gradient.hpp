@@ -82,7 +82,7 @@ void print_output_field(const WrittenFile& file);
 // metadata, so the file says it (glTF extras).
 void record_extraction(ExportOptions& exp, const std::string& volume, double iso, const ChosenFilter& chosen);
 
-// One weighed candidate as JSON: name, predicted_error, bias_error, noise_error (degrees), noise_factor.
+// One weighed candidate as JSON: name, predicted_error, bias_error, noise_error, floor_error (degrees), noise_factor.
 nlohmann::json auto_candidate_json(const AutoFilterCandidate& c);
 // The evidence, the choice and why, as JSON (keys: name, spec {taps, alpha, cross_sigma},
 // predicted_error, estimate {iso, sigma, residual_sigma, rounding_sigma, sigma_fraction, surface_slope, relative_noise,

@@ -109,11 +109,12 @@ render::Report report_page(const FilterComparison& c, const std::vector<CompareV
             const auto& candidates = views[i].auto_candidates;
             const bool bootstrap = std::any_of(candidates.begin(), candidates.end(),
                                                [](const AutoFilterCandidate& k) { return k.noise_factor != 1.0; });
-            render::ReportTable t{{"candidate auto weighed", "estimated mean error", "bias alone", "noise alone"}, {}};
+            render::ReportTable t{
+                {"candidate auto weighed", "estimated mean error", "bias alone", "noise alone", "bias floor added"}, {}};
             if (bootstrap) t.header.push_back("rounding noise over white");
             for (const auto& k : candidates) {
-                t.rows.push_back(
-                    {k.name, fixed(k.predicted_error, 2), fixed(k.bias_error, 2), fixed(k.noise_error, 2)});
+                t.rows.push_back({k.name, fixed(k.predicted_error, 2), fixed(k.bias_error, 2), fixed(k.noise_error, 2),
+                                  fixed(k.floor_error, 2)});
                 if (bootstrap) t.rows.back().push_back(fixed(k.noise_factor, 2));
             }
             per.tables.push_back(t);

@@ -66,6 +66,7 @@ TEST_CASE("compare's report lists the candidates auto weighed, as filter --gradi
     }
     const std::string html = isokit::test::read_text(dir / "cmp/index.html");
     CHECK(html.find("candidate auto weighed") != std::string::npos);
+    CHECK(html.find("bias floor added") != std::string::npos);
     CHECK(html.find(theirs[1]["name"].get<std::string>()) != std::string::npos);
 }
 

@@ -147,6 +147,9 @@ TEST_CASE("filter --gradient auto --json lists every candidate weighed with its 
         CHECK(e >= last);      // best first
         CHECK(e >= b - 1e-9);  // the whole error is at least either share alone
         CHECK(e >= n - 1e-9);
+        // What the bias floor added is part of the error, never a subtraction from it.
+        CHECK(k["floor_error"].get<double>() >= 0);
+        CHECK(k["floor_error"].get<double>() <= e + 1e-9);
         last = e;
         const std::string name = k["name"];
         kinds.insert(name.substr(0, name.find_first_of(":+")));
@@ -181,6 +184,8 @@ TEST_CASE("filter --gradient auto --json lists every candidate weighed with its 
     REQUIRE(text.code == 0);
     CHECK_THAT(text.out, Catch::Contains(k["rounding_sigma"] > k["residual_sigma"] ? "rounding floor" : "Immerkaer"));
     CHECK_THAT(text.out, Catch::Contains("rounded again"));
+    CHECK_THAT(text.out, Catch::Contains("held at least to what it shows on the data smoothed"));
+    CHECK_THAT(text.out, Catch::Contains("noise      floor"));  // the table's column
 }
 
 TEST_CASE("bench of an empty surface reports no error values, not zeros", "[cli][bench]") {
