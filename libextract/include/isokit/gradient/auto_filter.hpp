@@ -5,7 +5,8 @@
 // estimated, a value of alpha can be selected to optimize the gradient filter response". isokit
 // estimates, from the voxels alone, each candidate's mean normal error at the surface
 // (filter_risk.hpp: the difference from a windowed ideal-derivative reference at sampled vertices,
-// with its exactly known noise share removed, plus the candidate's own noise) and picks the least. The
+// with its exactly known noise share removed and held at least at what it shows on the data
+// smoothed, plus the candidate's own noise) and picks the least. The
 // candidates span every family: central, Sobel, Zucker-Hummel, Farid 5/7, and Goss with taps 5-11
 // and alpha 0-16, central and Goss also with Gaussian smoothing across the axis (sigma 0.5-2).
 // No table calibrated on isokit's samples enters the choice.
