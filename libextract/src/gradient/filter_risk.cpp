@@ -1078,13 +1078,15 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     // there and smoothed into the box would bend what the filters read (on a tilted plane, exact
     // for every filter inside the volume, central's estimate rose from 1.21 to 1.34 deg).
     const std::size_t floors = (nv + kFloorEvery - 1) / kFloorEvery;
-    std::vector<float> floor_b2(floors * nf);
+    std::vector<float> floor_b2(floors * nf), floor_shrunk(floors * nf);
     std::vector<char> floor_held(floors, 0);
     // What a rise at the floor's vertices stands for: the vertices each one samples. Where no floor
     // is held (a box past a face) the rise counts as 0, as a lower bound should.
     const double per_sampled = double(nv) / double(std::max<std::size_t>(floors, 1));
+    // The floor the bias pass last settled on at vertex v (floor_shrunk), 0 where none is held.
     auto floor_of = [&](std::size_t f, std::size_t v) {
-        return v % kFloorEvery == 0 && floor_held[v / kFloorEvery] ? double(floor_b2[v / kFloorEvery * nf + f]) : 0.0;
+        return v % kFloorEvery == 0 && floor_held[v / kFloorEvery] ? double(floor_shrunk[v / kFloorEvery * nf + f])
+                                                                   : 0.0;
     };
     RoundingFactors rounding;
     visit(volume, [&](const auto& view) {
@@ -1328,7 +1330,21 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 true_spread[k] = std::max(0.0, (spread[k] - 2 * std::sqrt(8 * noise2[k])) / double(groups.size[k]));
             // And at the floor's vertices, the same with each squared bias raised to its floor:
             // the rise, over those vertices, is what the floor adds to the mean (nothing, and no
-            // sampling noise, where every bias estimate is above its floor).
+            // sampling noise, where every bias estimate is above its floor). Each floor is shrunk
+            // as the excess it bounds is, toward its group's mean floor by the same weight: with
+            // noise, every vertex's excess is its group's mean, and floors left to vary from vertex
+            // to vertex would put back a spread of biases the shrinkage found no evidence for
+            // (all 56 cases: 1.0094 / 1.0086 / 1.0092 on seeds 7 / 101 / 202 against 1.0106 /
+            // 1.0101 / 1.0096 unshrunk; noisy f32 metaballs 1.075 to 1.000).
+            std::array<double, kReach + 1> floor_mean{};
+            std::array<std::size_t, kReach + 1> floor_count{};
+            for (std::size_t m = 0; m < floors; ++m)
+                if (floor_held[m]) {
+                    const std::size_t k = groups.of[m * kFloorEvery];
+                    floor_mean[k] += double(floor_b2[m * nf + f]), ++floor_count[k];
+                }
+            for (std::size_t k = 0; k < G; ++k)
+                if (floor_count[k] > 0) floor_mean[k] /= double(floor_count[k]);
             double sum = 0, bias2_sum = 0, floor_rise = 0, floor_bias2_rise = 0;
             for (std::size_t v = 0; v < nv; ++v) {
                 const std::size_t k = groups.of[v];
@@ -1341,7 +1357,11 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const Scaled& w = scaled[v];
                 const double noise = o.own_along * w.along + o.own_across * w.across, risk = h(w.bias * bias2 + noise);
                 sum += risk;
-                if (const double raised = floor_of(f, v); raised > bias2)
+                if (v % kFloorEvery != 0 || !floor_held[v / kFloorEvery]) continue;
+                const std::size_t m = v / kFloorEvery;
+                const double raised = weight * double(floor_b2[m * nf + f]) + (1 - weight) * floor_mean[k];
+                floor_shrunk[m * nf + f] = float(raised);
+                if (raised > bias2)
                     floor_rise += h(w.bias * raised + noise) - risk, floor_bias2_rise += raised - bias2;
             }
             out.risks[f].bias2 = (bias2_sum + per_sampled * floor_bias2_rise) / double(nv);

@@ -35,8 +35,9 @@
 // is held at least at its floor: the
 // same difference from the reference measured on the data smoothed (Gaussian, 1.5 voxels), which
 // noise barely reaches and which keeps the detail coarser than the smoothing -- about a lower
-// bound. It is measured at every 12th vertex whose box lies inside the volume, and what raising the
-// biases there adds to the mean is added to the risk (FilterRisk::floor_error).
+// bound. It is measured at every 12th vertex whose box lies inside the volume, shrunk toward its
+// group's mean floor as the excess is toward its group's mean, and what raising the biases there
+// adds to the mean is added to the risk (FilterRisk::floor_error).
 #include <cstddef>
 #include <vector>
 
