@@ -165,6 +165,12 @@ std::array<double, 2> perpendicular_weights(const Vec3& u, int e, const Vec3& sp
     return {weight(e), weight(a1) + weight(a2)};
 }
 
+// |d|^2 across the unit direction u: what tilts a normal along u.
+double perpendicular_energy(const Vec3& d, const Vec3& u) {
+    const double along = dot(d, u);
+    return dot(d, d) - along * along;
+}
+
 // Linear interpolation in a table at fractional index p, 0 < p < N - 1.
 template <std::size_t N>
 double interpolate(const std::array<double, N>& table, double p) {
@@ -836,9 +842,7 @@ bool bias_floor(const BoxEvaluator& boxes, const Box& data, BoxEvaluator::Scratc
     if (!(length > 0)) return false;
     const Vec3 u = (1.0 / length) * reference;
     boxes.evaluate_all(smoothed, a, t, 0.0, nullptr, [&](std::size_t f, const Evaluation& ev) {
-        const Vec3 d = boxes.physical(e, ev.g) - reference;
-        const double along = dot(d, u);
-        row[f] = float(dot(d, d) - along * along);
+        row[f] = float(perpendicular_energy(boxes.physical(e, ev.g) - reference, u));
     });
     return true;
 }
@@ -928,10 +932,7 @@ RoundingFactors rounding_factors(const VolumeView<T>& view, double iso, const st
             const Vec3 reference =
                 boxes.physical(e, boxes.reference_gradient(a, [&](int x, int y, int z) { return sc.box.at(x, y, z); }));
             const Vec3 u = (1.0 / length) * g_ref[v];
-            auto perpendicular = [&](const Vec3& d) {
-                const double along = dot(d, u);
-                return dot(d, d) - along * along;
-            };
+            auto perpendicular = [&](const Vec3& d) { return perpendicular_energy(d, u); };
             // Plain copies, not a structured binding: clang 14 cannot capture one in a lambda.
             const std::array<double, 2> w = perpendicular_weights(u, e, boxes.spacing());
             const double along_w = w[0], across_w = w[1];
@@ -1082,7 +1083,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     std::vector<char> floor_held(floors, 0);
     // What a rise at the floor's vertices stands for: the vertices each one samples. Where no floor
     // is held (a box past a face) the rise counts as 0, as a lower bound should.
-    const double per_sampled = double(nv) / double(std::max<std::size_t>(floors, 1));
+    const double per_sampled = double(nv) / double(floors);  // nv > 0 here
     // The floor the bias pass last settled on at vertex v (floor_shrunk), 0 where none is held.
     auto floor_of = [&](std::size_t f, std::size_t v) {
         return v % kFloorEvery == 0 && floor_held[v / kFloorEvery] ? double(floor_shrunk[v / kFloorEvery * nf + f])
@@ -1222,9 +1223,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         double base_gain = 0, base_sum = 0, base_squares = 0;
         for (std::size_t v = 0; v < nv; ++v) {
             const Sampled& o = at[(nf - 1) * nv + v];
-            const Vec3 base = difference(nf - 1, v);
-            const double along = dot(base, dir[v]);
-            base_x[v] = dot(base, base) - along * along;
+            base_x[v] = perpendicular_energy(difference(nf - 1, v), dir[v]);
             base_sum += base_x[v], base_squares += base_x[v] * base_x[v];
             base_gain += o.diff_along * along_w[v] + o.diff_across * across_w[v];
         }
@@ -1240,9 +1239,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
                 g += xg;
                 own += w.own_along * along_w[v] + w.own_across * across_w[v];
-                const Vec3 diff{double(o.d[0]), double(o.d[1]), double(o.d[2])};
-                const double along = dot(diff, dir[v]);
-                const double x = dot(diff, diff) - along * along;
+                const double x = perpendicular_energy(difference(f, v), dir[v]);
                 e += x, e2 += x * x, eb += x * base_x[v];
                 const std::array<double, 3>& q = square_w[v];
                 const double a = o.diff_along, c = o.diff_across;
