@@ -10,6 +10,12 @@
 //       estimated error (and its bias and noise shares) next to its measured error, the surface
 //       slope the estimate used next to the true median |grad f| at the same vertices, and (on noisy
 //       cases) the noise at the vertices along the edge and across it against the unconditional.
+//   evaluate_auto_filter sweep [SEEDS]
+//       fields with next to no bias for any smoother -- a tilted plane (which meets the volume's faces)
+//       and a sphere (which does not; also on 1 x 1 x 2.5 voxels) -- at relative noise 0.25 to 3, over
+//       SEEDS noise draws (default 3): the biases each smoother is estimated to have there, against
+//       its measured error. What the estimate reads as bias on such fields is the misfit of its noise
+//       model, since the truth is exact to well under a degree.
 //   evaluate_auto_filter time VOLUME [ISO]
 //       the time of the choice against one extraction (marching cubes with normals, all cores,
 //       median of 5) of the chosen filter.
@@ -289,6 +295,72 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
+// The noise sweep (see the header): per field, relative noise and draw, the estimated bias share of
+// a few smoothers and the pick, next to their measured errors.
+int run_sweep(std::uint64_t seeds) {
+    const double n = 72;
+    const Vec3 normal = [] {
+        const Vec3 d{0.48, 0.6, 0.64};
+        return (1.0 / std::sqrt(dot(d, d))) * d;
+    }();
+    const Vec3 middle{n / 2, n / 2, n / 2};
+    auto sphere = [](const Vec3& c, double radius) {
+        return std::make_pair([=](const Vec3& p) { return std::sqrt(dot(p - c, p - c)) - radius; },
+                              [=](const Vec3& p) { return (1.0 / std::sqrt(dot(p - c, p - c))) * (p - c); });
+    };
+    const auto [round_f, round_g] = sphere(middle + Vec3{0.3, 0.1, -0.2}, 26);
+    // 36 slices of 2.5: 90 deep, the sphere 7.6 slices from either face.
+    const auto [flat_f, flat_g] = sphere(Vec3{n / 2 + 0.3, n / 2 + 0.1, 45.2}, 26);
+    const std::vector<Field> fields{
+        {"tilted plane 72^3",
+         {72, 72, 72},
+         {1, 1, 1},
+         [=](const Vec3& p) { return dot(normal, p - middle); },
+         [=](const Vec3&) { return normal; },
+         0.0},
+        {"sphere 72^3", {72, 72, 72}, {1, 1, 1}, round_f, round_g, 0.0},
+        {"sphere 72x72x36 spacing 1,1,2.5", {72, 72, 36}, {1, 1, 2.5}, flat_f, flat_g, 0.0}};
+    const std::vector<std::string> smoothers{"farid7", "farid5", "central+s2", "zucker-hummel"};
+    std::printf("%-32s %6s %5s  %-18s", "field", "noise", "seed", "pick (est. / bias / measured)");
+    for (const std::string& s : smoothers) std::printf("  %-24s", (s + " (bias / measured)").c_str());
+    std::printf("\n");
+    for (const Field& field : fields) {
+        // Every field has slope 1 per physical unit: noise r / min spacing voxels per step of the
+        // value, so the absolute noise is r; field_case takes it as a fraction of the range.
+        double lo = INFINITY, hi = -INFINITY;
+        for (std::size_t k = 0; k < field.dims[2]; ++k)
+            for (std::size_t j = 0; j < field.dims[1]; ++j)
+                for (std::size_t i = 0; i < field.dims[0]; ++i) {
+                    const double v = field.f(
+                        {double(i) * field.spacing[0], double(j) * field.spacing[1], double(k) * field.spacing[2]});
+                    lo = std::min(lo, v), hi = std::max(hi, v);
+                }
+        for (double r : {0.25, 0.5, 1.0, 1.5, 2.0, 3.0})
+            for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+                const Case c = field_case(field, r / (hi - lo), VoxelType::f32, seed);
+                const AutoFilterChoice choice = choose_filter(c.volume, c.iso);
+                std::vector<FilterSpec> fixed{parse_filter(choice.ranking[0].name)};
+                std::vector<const AutoFilterCandidate*> rows{&choice.ranking[0]};
+                for (const std::string& s : smoothers)
+                    for (const auto& candidate : choice.ranking)
+                        if (candidate.name == s) fixed.push_back(parse_filter(s)), rows.push_back(&candidate);
+                FilterBenchmarkOptions opt;
+                opt.repeat = 1;
+                const FilterBenchmark b = benchmark_filters(c.volume, c.iso, fixed, c.truth, opt);
+                char pick[96];
+                std::snprintf(pick, sizeof pick, "%s (%.2f / %.2f / %.2f)", rows[0]->name.c_str(),
+                              rows[0]->predicted_error, rows[0]->bias_error, b.rows[0].error->mean);
+                std::printf("%-32s %6.2f %5llu  %-30s", field.name.c_str(), choice.relative_noise,
+                            static_cast<unsigned long long>(seed), pick);
+                for (std::size_t i = 1; i < rows.size(); ++i)
+                    std::printf("  %8.2f / %-13.2f", rows[i]->bias_error, b.rows[i].error->mean);
+                std::printf("\n");
+                std::fflush(stdout);
+            }
+    }
+    return 0;
+}
+
 // Every candidate's estimate next to its measured error, for one case of the table (by its index).
 int run_explain(std::size_t index, std::uint64_t seed) {
     std::vector<Case> cases = all_cases(seed);
@@ -436,6 +508,8 @@ int main(int argc, char** argv) {
         if (!a.empty() && a[0] == "cases" && a.size() <= 2) return run_cases(a.size() == 2 ? a[1] : "", 0, SIZE_MAX);
         if ((a.size() == 4 || a.size() == 5) && a[0] == "cases")
             return run_cases(a[1], std::stoul(a[2]), std::stoul(a[3]), a.size() == 5 ? std::stoull(a[4]) : 7);
+        if ((a.size() == 1 || a.size() == 2) && a[0] == "sweep")
+            return run_sweep(a.size() == 2 ? std::stoull(a[1]) : 3);
         if ((a.size() == 2 || a.size() == 3) && a[0] == "explain")
             return run_explain(std::stoul(a[1]), a.size() == 3 ? std::stoull(a[2]) : 7);
         if (!a.empty() && a[0] == "time" && (a.size() == 2 || a.size() == 3))
@@ -445,7 +519,8 @@ int main(int argc, char** argv) {
         std::cerr << "usage: evaluate_auto_filter cases [OUT.md [FIRST LAST [SEED]]]\n"
                      "       evaluate_auto_filter time VOLUME [ISO]\n"
                      "       evaluate_auto_filter repeat N VOLUME [ISO]\n"
-                     "       evaluate_auto_filter explain CASE [SEED]\n";
+                     "       evaluate_auto_filter explain CASE [SEED]\n"
+                     "       evaluate_auto_filter sweep [SEEDS]\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "evaluate_auto_filter: " << e.what() << '\n';
