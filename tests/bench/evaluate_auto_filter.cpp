@@ -325,8 +325,9 @@ int run_sweep(std::uint64_t seeds) {
     for (const std::string& s : smoothers) std::printf("  %-24s", (s + " (bias / measured)").c_str());
     std::printf("\n");
     for (const Field& field : fields) {
-        // Every field has slope 1 per physical unit: noise r / min spacing voxels per step of the
-        // value, so the absolute noise is r; field_case takes it as a fraction of the range.
+        // Every field has slope 1 per physical unit, so noise of standard deviation r is relative
+        // noise r on unit voxels (r / 1 on the 2.5-voxel sphere, whose finest spacing is 1);
+        // field_case takes the noise as a fraction of the value range.
         double lo = INFINITY, hi = -INFINITY;
         for (std::size_t k = 0; k < field.dims[2]; ++k)
             for (std::size_t j = 0; j < field.dims[1]; ++j)
