@@ -100,7 +100,12 @@ void store(Volume& v, const std::vector<double>& values, double lo, double hi) {
     }
 }
 
-Case field_case(const Field& field, double noise, VoxelType type, std::uint64_t seed) {
+// How field_case reads its noise level: as a fraction of the field's value range on the grid (the
+// table's cases), or as a standard deviation in value units (the sweep's, on fields of slope 1).
+enum class NoiseUnit { range_fraction, value };
+
+Case field_case(const Field& field, double noise, VoxelType type, std::uint64_t seed,
+                NoiseUnit unit = NoiseUnit::range_fraction) {
     Volume v = make_volume(field.dims, type, field.name);
     v.spacing = field.spacing;
     std::vector<double> values(v.voxel_count());
@@ -112,7 +117,7 @@ Case field_case(const Field& field, double noise, VoxelType type, std::uint64_t 
                 values[v.index(i, j, k)] = x;
                 lo = std::min(lo, x), hi = std::max(hi, x);
             }
-    const double sd = noise * (hi - lo);
+    const double sd = unit == NoiseUnit::value ? noise : noise * (hi - lo);
     double nlo = INFINITY, nhi = -INFINITY;
     for (std::size_t n = 0; n < values.size(); ++n) {
         values[n] += sd * gaussian_deviate(seed, n);
@@ -326,19 +331,10 @@ int run_sweep(std::uint64_t seeds) {
     std::printf("\n");
     for (const Field& field : fields) {
         // Every field has slope 1 per physical unit, so noise of standard deviation r is relative
-        // noise r on unit voxels (r / 1 on the 2.5-voxel sphere, whose finest spacing is 1);
-        // field_case takes the noise as a fraction of the value range.
-        double lo = INFINITY, hi = -INFINITY;
-        for (std::size_t k = 0; k < field.dims[2]; ++k)
-            for (std::size_t j = 0; j < field.dims[1]; ++j)
-                for (std::size_t i = 0; i < field.dims[0]; ++i) {
-                    const double v = field.f(
-                        {double(i) * field.spacing[0], double(j) * field.spacing[1], double(k) * field.spacing[2]});
-                    lo = std::min(lo, v), hi = std::max(hi, v);
-                }
+        // noise r (the finest spacing is 1 on every field).
         for (double r : {0.25, 0.5, 1.0, 1.5, 2.0, 3.0})
             for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
-                const Case c = field_case(field, r / (hi - lo), VoxelType::f32, seed);
+                const Case c = field_case(field, r, VoxelType::f32, seed, NoiseUnit::value);
                 const AutoFilterChoice choice = choose_filter(c.volume, c.iso);
                 std::vector<FilterSpec> fixed{parse_filter(choice.ranking[0].name)};
                 std::vector<const AutoFilterCandidate*> rows{&choice.ranking[0]};

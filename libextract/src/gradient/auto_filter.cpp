@@ -18,6 +18,9 @@ std::string fixed(double v, int digits) {
     return buf;
 }
 
+// Whether the bias floor raised an estimate by more than the reason's two decimals round away.
+bool floor_shown(const AutoFilterCandidate& k) { return k.floor_error > 0.005; }
+
 }  // namespace
 
 std::vector<FilterSpec> auto_filter_candidates() {
@@ -104,8 +107,7 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
     c.predicted_error = c.ranking.front().predicted_error;
 
     const AutoFilterCandidate& best = c.ranking.front();
-    const auto raised = std::count_if(c.ranking.begin(), c.ranking.end(),
-                                      [](const AutoFilterCandidate& k) { return k.floor_error > 0.005; });
+    const auto raised = std::count_if(c.ranking.begin(), c.ranking.end(), floor_shown);
     std::string why =
         "Noise sigma " + fixed(c.sigma, 4) + " (" + fixed(100 * c.sigma_fraction, 2) + " % of the value range" +
         (c.rounding_sigma > c.residual_sigma
@@ -124,7 +126,7 @@ AutoFilterChoice choose_filter(const Volume& volume, double iso, std::size_t max
         std::to_string(raised) + " of the estimates: " + c.name + " has the least estimated mean normal error, " +
         fixed(best.predicted_error, 2) + " deg (bias alone " + fixed(best.bias_error, 2) + ", noise alone " +
         fixed(best.noise_error, 2) +
-        (best.floor_error > 0.005 ? ", the floor adding " + fixed(best.floor_error, 2) : std::string()) + ")";
+        (floor_shown(best) ? ", the floor adding " + fixed(best.floor_error, 2) : std::string()) + ")";
     for (std::size_t i = 1; i < c.ranking.size() && i < 4; ++i)
         why += "; " + c.ranking[i].name + " " + fixed(c.ranking[i].predicted_error, 2);
     why += ". ";

@@ -1084,10 +1084,11 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     // What a rise at the floor's vertices stands for: the vertices each one samples. Where no floor
     // is held (a box past a face) the rise counts as 0, as a lower bound should.
     const double per_sampled = double(nv) / double(floors);  // nv > 0 here
+    // Whether vertex v holds a floor (its row is then v / kFloorEvery).
+    auto holds_floor = [&](std::size_t v) { return v % kFloorEvery == 0 && floor_held[v / kFloorEvery]; };
     // The floor the bias pass last settled on at vertex v (floor_shrunk), 0 where none is held.
     auto floor_of = [&](std::size_t f, std::size_t v) {
-        return v % kFloorEvery == 0 && floor_held[v / kFloorEvery] ? double(floor_shrunk[v / kFloorEvery * nf + f])
-                                                                   : 0.0;
+        return holds_floor(v) ? double(floor_shrunk[v / kFloorEvery * nf + f]) : 0.0;
     };
     RoundingFactors rounding;
     visit(volume, [&](const auto& view) {
@@ -1354,12 +1355,11 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const Scaled& w = scaled[v];
                 const double noise = o.own_along * w.along + o.own_across * w.across, risk = h(w.bias * bias2 + noise);
                 sum += risk;
-                if (v % kFloorEvery != 0 || !floor_held[v / kFloorEvery]) continue;
+                if (!holds_floor(v)) continue;
                 const std::size_t m = v / kFloorEvery;
                 const double raised = weight * double(floor_b2[m * nf + f]) + (1 - weight) * floor_mean[k];
                 floor_shrunk[m * nf + f] = float(raised);
-                if (raised > bias2)
-                    floor_rise += h(w.bias * raised + noise) - risk, floor_bias2_rise += raised - bias2;
+                if (raised > bias2) floor_rise += h(w.bias * raised + noise) - risk, floor_bias2_rise += raised - bias2;
             }
             out.risks[f].bias2 = (bias2_sum + per_sampled * floor_bias2_rise) / double(nv);
             total[f] = sum + per_sampled * floor_rise;
