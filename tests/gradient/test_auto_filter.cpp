@@ -283,6 +283,42 @@ TEST_CASE("the risk estimate counts the noise a vertex's selection adds along it
     }
 }
 
+TEST_CASE("with white noise the faces' own noise level keeps invented bias off the estimates", "[auto]") {
+    // A noisy tilted plane meets every face: no filter has a bias worth a degree inside, and near
+    // the faces the reference reads the volume continued by odd reflection, whose noise the white
+    // model understates (1.44x on the vertices whose edge lies in a face). With one noise level
+    // for all vertices that excess read as 10-11 deg of bias on each of these smoothers at
+    // relative noise 1 (the plane of evaluate_auto_filter sweep, whose draws are seeds 1-3; this
+    // is another), and each was estimated at 1.8-2.2x its measured error (farid7 14.4 deg against
+    // 6.5). Each face group now raises its own level.
+    // What it leaves is each candidate's own misfit there (its clamped reads and the reference's
+    // continued ones share voxels differently): here central+s2 still reads 1.4x, and on a 56^3
+    // plane the smoothers 1.4-1.9x.
+    const Vec3 n = normalized_or_zero(Vec3{0.48, 0.6, 0.64});
+    Volume v = make_volume({72, 72, 72}, VoxelType::f32, "noisy tilted plane");
+    auto& data = std::get<std::vector<float>>(v.voxels);
+    for (std::size_t k = 0; k < 72; ++k)
+        for (std::size_t j = 0; j < 72; ++j)
+            for (std::size_t i = 0; i < 72; ++i) {
+                const Vec3 p{double(i) - 36, double(j) - 36, double(k) - 36};
+                data[v.index(i, j, k)] = float(dot(n, p) + gaussian_deviate(11, v.index(i, j, k)));  // slope 1, sigma 1
+            }
+    const AutoFilterChoice c = choose_filter(v, 0.0);
+    CHECK(c.relative_noise == Approx(1.0).epsilon(0.15));
+    const auto errors = estimated_and_measured(v, 0.0, "farid7,farid5,central+s2", [&](const Vec3&) { return n; });
+    for (const auto& [name, e] : errors) {
+        const std::string spec = name;  // a structured binding cannot be captured by clang 14
+        const auto it = std::find_if(c.ranking.begin(), c.ranking.end(), [&](const auto& q) { return q.name == spec; });
+        INFO(name << ": estimated " << e.first << " deg (bias " << it->bias_error << "), measured " << e.second);
+        CHECK(e.first < 1.5 * e.second);
+        CHECK(e.first > 0.8 * e.second);
+        CHECK(it->bias_error < it->noise_error);
+    }
+    CHECK(errors.at("farid7").first == Approx(errors.at("farid7").second).epsilon(0.3));
+    CHECK(measured_error(v, 0.0, c.ranking[0].name, [&](const Vec3&) { return n; }) <
+          1.1 * std::min({errors.at("farid7").second, errors.at("farid5").second, errors.at("central+s2").second}));
+}
+
 TEST_CASE("on a rounded tilted plane the estimates match the measured errors", "[auto]") {
     // A tilted plane stored as u8: inside the volume every filter is exact on the ramp and only the
     // rounding errs; where a filter reaches past a face it reads the face voxel repeated and is

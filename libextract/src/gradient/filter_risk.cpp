@@ -62,6 +62,13 @@ constexpr double kFieldSmoothing = 1.5;
 // the same 168 picks of evaluate_auto_filter at twice the cost. What raising the biases there adds
 // is added, so where no estimate is below its floor it adds no sampling noise.
 constexpr std::size_t kFloorEvery = 12;
+// The refit of the noise level takes the least of about a hundred candidates' upper bounds, each
+// counted with this many standard errors of its own share. At two, one bound in 44 falls below the
+// level by chance: on a sphere far from the faces at relative noise 0.26 (evaluate_auto_filter
+// sweep, draw 1) goss:2:5+s1.2 did, 2.8 standard errors below Farid7, and every smoother read 3 deg
+// of bias. Three fixed that but lost real biases the level then absorbed (the torus and
+// Marschner-Lobb 80^3 at 3 %, seed 7, 1.12x the best each).
+constexpr double kRefitMargin = 2.0;
 
 struct Box {
     std::array<double, kAlong * kAcross * kAcross> v;
@@ -1163,8 +1170,15 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                               for (std::size_t f = r.begin(); f != r.end(); ++f) body(f);
                           });
     };
-    std::vector<double> energy(filters.size()), energy_margin(filters.size()), gain(filters.size()),
-        own_gain(filters.size()), total(filters.size()), floor_added(filters.size());
+    std::vector<double> gain(filters.size()), own_gain(filters.size()), total(filters.size()),
+        floor_added(filters.size());
+    // Per candidate and group of vertices (FaceGroups): the sums the refit of the difference's
+    // noise level reads.
+    struct RefitSums {
+        double e = 0, e2 = 0, eb = 0, g = 0;  // sum x, x^2, x b (b: Farid7's x) and the noise gain
+    };
+    std::vector<std::array<RefitSums, kReach + 1>> refit_sums(filters.size());
+    std::array<double, kReach + 1> level2{};  // the difference's refitted noise variance, per group
     // The surface direction and slope come from one filter: first Farid7 (the least noise), then
     // the filter that estimate ranks best (noise and detail balanced), until the ranking settles.
     std::size_t direction = nf - 1;
@@ -1218,72 +1232,104 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             for (double& g2 : slope2) g2 = std::max(g2, 0.05 * median2);
             return median2;
         };
-        // Farid7's perpendicular difference energy at each vertex and its noise gain: the baseline
-        // each candidate's margin is measured from.
+        // Farid7's perpendicular difference energy at each vertex and its noise gain, summed per
+        // group: the baseline each candidate's margin is measured from.
         std::vector<double> base_x(nv);
-        double base_gain = 0, base_sum = 0, base_squares = 0;
+        std::array<RefitSums, kReach + 1> base{};
         for (std::size_t v = 0; v < nv; ++v) {
             const Sampled& o = at[(nf - 1) * nv + v];
+            RefitSums& b = base[groups.of[v]];
             base_x[v] = perpendicular_energy(difference(nf - 1, v), dir[v]);
-            base_sum += base_x[v], base_squares += base_x[v] * base_x[v];
-            base_gain += o.diff_along * along_w[v] + o.diff_across * across_w[v];
+            b.e += base_x[v], b.e2 += base_x[v] * base_x[v];
+            b.g += o.diff_along * along_w[v] + o.diff_across * across_w[v];
         }
         // Each candidate's perpendicular difference energy and its noise gain, summed over the vertices.
         parallel_filters([&](std::size_t f) {
-            // One read of the filter's entries: the margin below measures each vertex's energy x
+            // One read of the filter's entries: the refit's margin measures each vertex's energy x
             // against Farid7's b scaled by the ratio c of the two gains, known only at the end, so
             // the sums of x, x^2 and x b are kept and sum (x - c b)^2 formed from them.
-            double g = 0, own = 0, e = 0, e2 = 0, eb = 0;
+            std::array<RefitSums, kReach + 1>& sums = refit_sums[f];
+            sums.fill(RefitSums{});
+            double own = 0;
             for (std::size_t v = 0; v < nv; ++v) {
                 const Sampled& o = at[f * nv + v];
                 Shares& w = shares[f * nv + v];
+                RefitSums& r = sums[groups.of[v]];
                 const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
-                g += xg;
                 own += w.own_along * along_w[v] + w.own_across * across_w[v];
                 const double x = perpendicular_energy(difference(f, v), dir[v]);
-                e += x, e2 += x * x, eb += x * base_x[v];
+                r.e += x, r.e2 += x * x, r.eb += x * base_x[v], r.g += xg;
                 const std::array<double, 3>& q = square_w[v];
                 const double a = o.diff_along, c = o.diff_across;
                 w.x = float(x), w.gain = float(xg), w.gain2 = float(a * a * q[0] + a * c * q[1] + c * c * q[2]);
             }
-            const double to_base = base_gain > 0 ? g / base_gain : 0.0;
-            const double d = e - to_base * base_sum;
-            const double d2 = e2 - 2 * to_base * eb + to_base * to_base * base_squares;
-            energy[f] = e, gain[f] = g, own_gain[f] = own;
-            // Two standard errors of what sets this candidate's ratio energy / gain apart from
-            // Farid7's: the per-vertex energy less Farid7's scaled by the gains' ratio. The
-            // reference's own noise energy, the bulk of every candidate's, is common to both and
-            // cancels there, and from the bias estimates with the refitted sigma^2; only the
-            // candidate's own share can make the least ratio fall below the effective variance by
-            // chance.
-            energy_margin[f] = 2 * std::sqrt(std::max(0.0, d2 - d * d / double(nv)));
+            gain[f] = 0;
+            for (std::size_t k = 0; k < groups.count; ++k) gain[f] += sums[k].g;
+            own_gain[f] = own;
         });
         // sigma^2 is known only as well as the residual estimate (kSigmaUncertainty), and every
         // bias estimate subtracts sigma^2 times the large noise gain of the reference (whose
         // effective variance at the vertices also feels that vertices sit where the noisy values
-        // cross iso). So sigma^2 is refitted, within that uncertainty, to what the differences show.
-        // Each candidate's energy / gain is sigma^2 plus its bias^2 / gain: an upper bound on the
-        // effective noise variance, so the least is the tightest -- counted with two standard
-        // errors of its own share (energy_margin), so that the least of a hundred estimates does
-        // not fall below the variance by chance (the bias of the lower quartile, an earlier rule,
-        // came from the biased candidates it includes; two standard errors of the whole energy,
-        // the next, over-subtracted on clean rounded data until every bias read 0). Only
-        // candidates whose own noise is below the reference's count: their difference's noise is the reference's, whose
+        // cross iso). So the difference's noise level is refitted, within that uncertainty, to what
+        // the differences show. Each candidate's energy / gain is that level plus its bias^2 / gain:
+        // an upper bound on it, so the least is the tightest -- counted with kRefitMargin standard
+        // errors of the candidate's own share, so that the least of a hundred estimates does not
+        // fall below the level by chance (the bias of the lower quartile, an earlier rule, came from
+        // the biased candidates it includes; two standard errors of the whole energy, the next,
+        // over-subtracted on clean rounded data until every bias read 0). Only candidates whose own
+        // noise is below the reference's count: their difference's noise is the reference's, whose
         // effective variance is what is refitted (filters near the unnormalisable limit, such as
         // goss:2:5, carry several times the reference's noise, and theirs does not feel the
         // crossing the same way).
+        // With white noise each group of vertices at one distance from the faces (FaceGroups) may
+        // then raise its own level: next to a face the reference reads the volume continued by odd
+        // reflection, whose noise the white model understates (on the vertices whose edge lies in
+        // a face, 1.44x the model), and the excess that leaves is common to every candidate: on a
+        // tilted plane at relative noise 1.6 it read 12-21 deg of bias on every smoother, and the
+        // pick among them followed its noise.
         const double high2 = sigma * sigma, low2 = std::min(sigma_low, sigma) * std::min(sigma_low, sigma);
         double reference_gain = 0;
         for (std::size_t v = 0; v < nv; ++v)
             reference_gain += ref_gain[v][0] * along_w[v] + ref_gain[v][1] * across_w[v];
-        std::vector<double> ratios;
-        for (std::size_t f = 0; f < filters.size(); ++f)
-            if (gain[f] > 0 && own_gain[f] <= reference_gain)
-                ratios.push_back((energy[f] + energy_margin[f]) / gain[f]);
         const double band = (1 + kSigmaUncertainty) * (1 + kSigmaUncertainty);
-        s2 = high2;
-        if (!ratios.empty() && high2 > 0)
-            s2 = std::clamp(*std::min_element(ratios.begin(), ratios.end()), low2 / band, high2 * band);
+        // The least ratio over the candidates, from the sums over some vertices (sums_of(f), and
+        // Farid7's b, over n vertices), clamped to the band.
+        auto refit = [&](auto&& sums_of, const RefitSums& b, std::size_t n) {
+            double least = HUGE_VAL;
+            for (std::size_t f = 0; f < filters.size(); ++f) {
+                const RefitSums r = sums_of(f);
+                if (!(gain[f] > 0 && own_gain[f] <= reference_gain && r.g > 0)) continue;
+                // The standard error of what sets this candidate's ratio apart from Farid7's: the
+                // per-vertex energy less Farid7's scaled by the gains' ratio. The reference's own
+                // noise energy, the bulk of every candidate's, is common to both and cancels there
+                // (and from the bias estimates with the refitted level): only the candidate's own
+                // share can make the least ratio fall below the level by chance.
+                const double c = b.g > 0 ? r.g / b.g : 0.0, d = r.e - c * b.e;
+                const double d2 = r.e2 - 2 * c * r.eb + c * c * b.e2;
+                least = std::min(least, (r.e + kRefitMargin * std::sqrt(std::max(0.0, d2 - d * d / double(n)))) / r.g);
+            }
+            return least < HUGE_VAL && high2 > 0 ? std::clamp(least, low2 / band, high2 * band) : high2;
+        };
+        auto all_groups = [&](const std::array<RefitSums, kReach + 1>& per_group) {
+            RefitSums t;
+            for (std::size_t k = 0; k < groups.count; ++k) {
+                const RefitSums& r = per_group[k];
+                t.e += r.e, t.e2 += r.e2, t.eb += r.eb, t.g += r.g;
+            }
+            return t;
+        };
+        s2 = refit([&](std::size_t f) { return all_groups(refit_sums[f]); }, all_groups(base), nv);
+        level2.fill(s2);
+        // A group's own fit only raises its level: a group's least ratio rests on fewer vertices,
+        // and lowered, the level shows every other candidate's misfit of the model as bias (on a
+        // rounded tilted plane the inside's fit was 0.68x the level of all, and every estimate
+        // doubled). Rounded data keep one level: the misfit at the faces is white noise's, and on
+        // the clean rounded height field the nearest group's fit, 1.75x the level of all, held real
+        // biases (central+s2 estimated 1.41 deg, measured 1.80).
+        if (rounding.draws == 0 && groups.count > 1)
+            for (std::size_t k = 0; k < groups.count; ++k)
+                level2[k] =
+                    std::max(s2, refit([&](std::size_t f) { return refit_sums[f][k]; }, base[k], groups.size[k]));
         out.sigma = std::sqrt(s2);
         const double median2 = variance_at(s2);
         out.surface_slope = std::sqrt(median2);
@@ -1293,23 +1339,25 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         for (std::size_t v = 0; v < nv; ++v)
             scaled[v] = {s2 * along_w[v] / slope2[v], s2 * across_w[v] / slope2[v], kBiasWeight / slope2[v]};
         parallel_filters([&](std::size_t f) {
-            // The squared bias at each vertex, in gradient units: its excess energy x - sigma^2 gain,
-            // shrunk toward the mean excess of its group of vertices (at one distance from the
-            // faces) as far as noise makes it uncertain (empirical Bayes: the weight on the vertex's
-            // own excess is the spread of the true biases over that spread plus the excess's noise
-            // variance). With noise the mean of the group serves every vertex, since one vertex's
-            // excess is mostly noise; on clean data each vertex keeps its own, which matters because
-            // the mean angle grows as the square root of the squared bias: a bias concentrated on a
-            // few vertices (where the surface meets a face at a grazing angle, say) costs far less
-            // mean angle than the same mean squared bias spread evenly.
+            // The squared bias at each vertex, in gradient units: its excess energy x - level^2
+            // gain (its group's refitted level), shrunk toward the mean excess of its group of
+            // vertices (at one distance from the faces) as far as noise makes it uncertain
+            // (empirical Bayes: the weight on the vertex's own excess is the spread of the true
+            // biases over that spread plus the excess's noise variance). With noise the mean of the
+            // group serves every vertex, since one vertex's excess is mostly noise; on clean data
+            // each vertex keeps its own, which matters because the mean angle grows as the square
+            // root of the squared bias: a bias concentrated on a few vertices (where the surface
+            // meets a face at a grazing angle, say) costs far less mean angle than the same mean
+            // squared bias spread evenly.
             const std::size_t G = groups.count;
             Shares* en = &shares[f * nv];
-            auto excess = [&](std::size_t v) { return double(en[v].x) - s2 * double(en[v].gain); };
+            auto excess = [&](std::size_t v) { return double(en[v].x) - level2[groups.of[v]] * double(en[v].gain); };
             // The variance of one vertex's excess from noise: x is the squared length of the
             // perpendicular bias b plus Gaussian noise of covariance C, so 2 tr(C^2) + 4 b'Cb,
             // the last taken as 2 |b|^2 tr C.
             auto noise_variance = [&](std::size_t v, double b2_mean) {
-                return 2 * s2 * s2 * double(en[v].gain2) + 2 * s2 * double(en[v].gain) * std::max(b2_mean, 0.0);
+                const double n2 = level2[groups.of[v]];
+                return 2 * n2 * n2 * double(en[v].gain2) + 2 * n2 * double(en[v].gain) * std::max(b2_mean, 0.0);
             };
             std::array<double, kReach + 1> mean{}, spread{}, noise2{};
             for (std::size_t v = 0; v < nv; ++v) mean[groups.of[v]] += excess(v);

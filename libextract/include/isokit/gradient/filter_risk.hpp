@@ -24,7 +24,9 @@
 // rounded data, the value step's floor (noise_estimate.hpp), and is refitted within them (+-15 %)
 // to what the differences show (the least, over the candidates whose own noise is below the
 // reference's, of |difference|^2 / its noise gain: each is an upper bound on the effective noise
-// variance). The surface direction and slope |grad f| (noise share removed) come from Farid7
+// variance); with white noise, a group of vertices at one distance from the faces may raise its
+// own level so (the reference reads the volume continued there, whose noise the white model
+// understates). The surface direction and slope |grad f| (noise share removed) come from Farid7
 // first, then from the best-ranked filter; where that filter reads past a face, the slope comes
 // from the reference. Rounded data whose noise is too weak to dither the rounding do not have white
 // noise: there each filter's noise gains are scaled by factors a bootstrap measures (the data
