@@ -734,6 +734,13 @@ public:
     }
 
     std::size_t size() const { return prep_.size(); }
+    // Whether filter f's derivative kernel alone carries more than twice the noise of the
+    // reference's (sum h^2 against sum D0^2): Goss's filters near the unnormalisable limit
+    // (goss:2:5 and goss:2:9, 5.5x) and any cross smoothing of them.
+    bool near_unnormalisable(std::size_t f) const {
+        const Prepared& p = prep_[f];
+        return p.filter->separable && p.h0 > 2 * d0_2_;
+    }
     const Vec3& spacing() const { return sp_; }
 
     Scratch scratch() const {
@@ -1280,7 +1287,12 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         // noise is below the reference's count: their difference's noise is the reference's, whose
         // effective variance is what is refitted (filters near the unnormalisable limit, such as
         // goss:2:5, carry several times the reference's noise, and theirs does not feel the
-        // crossing the same way).
+        // crossing the same way). Nor do those whose derivative alone does (near_unnormalisable):
+        // cross smoothing brings goss:2:5+s1.2's noise below the reference's, but the goss:2:5 and
+        // goss:2:9 families read up to 7 % below their model on the sweep's spheres, and as the
+        // least ratio one invented bias on every other candidate (evaluate_auto_filter sweep 10,
+        // the flat sphere at relative noise 1.6, draw 6: goss:0:7+s2 at 1.30x farid7; all 180
+        // runs 1.0017 against 1.0034 with them; no pick of the 168 case runs moved).
         // With white noise each group of vertices at one distance from the faces (FaceGroups) may
         // then raise its own level: next to a face the reference reads the volume continued by odd
         // reflection, whose noise the white model understates (on the vertices whose edge lies in
@@ -1298,7 +1310,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             double least = HUGE_VAL;
             for (std::size_t f = 0; f < filters.size(); ++f) {
                 const RefitSums r = sums_of(f);
-                if (!(gain[f] > 0 && own_gain[f] <= reference_gain && r.g > 0)) continue;
+                if (!(gain[f] > 0 && own_gain[f] <= reference_gain && r.g > 0) || boxes.near_unnormalisable(f))
+                    continue;
                 // The standard error of what sets this candidate's ratio apart from Farid7's: the
                 // per-vertex energy less Farid7's scaled by the gains' ratio. The reference's own
                 // noise energy, the bulk of every candidate's, is common to both and cancels there
