@@ -65,8 +65,8 @@ constexpr std::size_t kFloorEvery = 12;
 // The refit of the noise level takes the least of about a hundred candidates' upper bounds, each
 // counted with this many standard errors of its own share. At two, one bound in 44 falls below the
 // level by chance: on a sphere far from the faces at relative noise 0.26 (evaluate_auto_filter
-// sweep, draw 1) goss:2:5+s1.2 did, 2.8 standard errors below Farid7, and every smoother read 3 deg
-// of bias. Three fixed that but lost real biases the level then absorbed (the torus and
+// sweep, draw 1) one fell 2.8 standard errors below Farid7's, and every smoother read 3 deg of
+// bias. Three fixed that but lost real biases the level then absorbed (the torus and
 // Marschner-Lobb 80^3 at 3 %, seed 7, 1.12x the best each).
 constexpr double kRefitMargin = 2.0;
 
