@@ -292,8 +292,8 @@ TEST_CASE("with white noise the faces' own noise level keeps invented bias off t
     // is another), and each was estimated at 1.8-2.2x its measured error (farid7 14.4 deg against
     // 6.5). Each face group now raises its own level.
     // What it leaves is each candidate's own misfit there (its clamped reads and the reference's
-    // continued ones share voxels differently): here central+s2 still reads 1.4x, and on a 56^3
-    // plane the smoothers 1.4-1.9x.
+    // continued ones share voxels differently): here central+s2 still reads 1.4x its measured
+    // error (bias 4.7 deg), farid7 1.16x and farid5 1.25x.
     const Vec3 n = normalized_or_zero(Vec3{0.48, 0.6, 0.64});
     Volume v = make_volume({72, 72, 72}, VoxelType::f32, "noisy tilted plane");
     auto& data = std::get<std::vector<float>>(v.voxels);

@@ -1177,8 +1177,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                               for (std::size_t f = r.begin(); f != r.end(); ++f) body(f);
                           });
     };
-    std::vector<double> gain(filters.size()), own_gain(filters.size()), total(filters.size()),
-        floor_added(filters.size());
+    std::vector<double> own_gain(filters.size()), total(filters.size()), floor_added(filters.size());
     // Per candidate and group of vertices (FaceGroups): the sums the refit of the difference's
     // noise level reads.
     struct RefitSums {
@@ -1270,8 +1269,6 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const double a = o.diff_along, c = o.diff_across;
                 w.x = float(x), w.gain = float(xg), w.gain2 = float(a * a * q[0] + a * c * q[1] + c * c * q[2]);
             }
-            gain[f] = 0;
-            for (std::size_t k = 0; k < groups.count; ++k) gain[f] += sums[k].g;
             own_gain[f] = own;
         });
         // sigma^2 is known only as well as the residual estimate (kSigmaUncertainty), and every
@@ -1304,14 +1301,26 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         for (std::size_t v = 0; v < nv; ++v)
             reference_gain += ref_gain[v][0] * along_w[v] + ref_gain[v][1] * across_w[v];
         const double band = (1 + kSigmaUncertainty) * (1 + kSigmaUncertainty);
+        auto all_groups = [&](const std::array<RefitSums, kReach + 1>& per_group) {
+            RefitSums t;
+            for (std::size_t k = 0; k < groups.count; ++k) {
+                const RefitSums& r = per_group[k];
+                t.e += r.e, t.e2 += r.e2, t.eb += r.eb, t.g += r.g;
+            }
+            return t;
+        };
+        // The candidates the refit weighs (the same for every group of vertices).
+        std::vector<char> refits(filters.size());
+        for (std::size_t f = 0; f < filters.size(); ++f)
+            refits[f] =
+                all_groups(refit_sums[f]).g > 0 && own_gain[f] <= reference_gain && !boxes.near_unnormalisable(f);
         // The least ratio over the candidates, from the sums over some vertices (sums_of(f), and
         // Farid7's b, over n vertices), clamped to the band.
         auto refit = [&](auto&& sums_of, const RefitSums& b, std::size_t n) {
             double least = HUGE_VAL;
             for (std::size_t f = 0; f < filters.size(); ++f) {
                 const RefitSums r = sums_of(f);
-                if (!(gain[f] > 0 && own_gain[f] <= reference_gain && r.g > 0) || boxes.near_unnormalisable(f))
-                    continue;
+                if (!refits[f] || !(r.g > 0)) continue;
                 // The standard error of what sets this candidate's ratio apart from Farid7's: the
                 // per-vertex energy less Farid7's scaled by the gains' ratio. The reference's own
                 // noise energy, the bulk of every candidate's, is common to both and cancels there
@@ -1322,14 +1331,6 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 least = std::min(least, (r.e + kRefitMargin * std::sqrt(std::max(0.0, d2 - d * d / double(n)))) / r.g);
             }
             return least < HUGE_VAL && high2 > 0 ? std::clamp(least, low2 / band, high2 * band) : high2;
-        };
-        auto all_groups = [&](const std::array<RefitSums, kReach + 1>& per_group) {
-            RefitSums t;
-            for (std::size_t k = 0; k < groups.count; ++k) {
-                const RefitSums& r = per_group[k];
-                t.e += r.e, t.e2 += r.e2, t.eb += r.eb, t.g += r.g;
-            }
-            return t;
         };
         s2 = refit([&](std::size_t f) { return all_groups(refit_sums[f]); }, all_groups(base), nv);
         level2.fill(s2);
