@@ -291,9 +291,10 @@ TEST_CASE("with white noise the faces' own noise level keeps invented bias off t
     // relative noise 1 (the plane of evaluate_auto_filter sweep, whose draws are seeds 1-3; this
     // is another), and each was estimated at 1.8-2.2x its measured error (farid7 14.4 deg against
     // 6.5). Each face group now raises its own level.
-    // What it leaves is each candidate's own misfit there (its clamped reads and the reference's
-    // continued ones share voxels differently): here central+s2 still reads 1.4x its measured
-    // error (bias 4.7 deg), farid7 1.16x and farid5 1.25x.
+    // Each candidate's own misfit there (its clamped reads and the reference's continued ones
+    // share voxels differently) is now modelled by folding the weights (the next test); here
+    // central+s2 reads 1.31x its measured error (bias 2.7 deg, 4.7 unfolded), farid7 1.19x and
+    // farid5 1.22x.
     const Vec3 n = normalized_or_zero(Vec3{0.48, 0.6, 0.64});
     Volume v = make_volume({72, 72, 72}, VoxelType::f32, "noisy tilted plane");
     auto& data = std::get<std::vector<float>>(v.voxels);
@@ -317,6 +318,41 @@ TEST_CASE("with white noise the faces' own noise level keeps invented bias off t
     CHECK(errors.at("farid7").first == Approx(errors.at("farid7").second).epsilon(0.3));
     CHECK(measured_error(v, 0.0, c.ranking[0].name, [&](const Vec3&) { return n; }) <
           1.1 * std::min({errors.at("farid7").second, errors.at("farid5").second, errors.at("central+s2").second}));
+}
+
+TEST_CASE("where the surface meets the faces the noise model reads past them as the filters do", "[auto]") {
+    // A noisy tilted plane in a 24^3 volume: nearly every filter's box there reads past a face,
+    // where the filters read the volume clamped and the reference continued by odd reflection.
+    // No filter has a bias worth a degree on a plane, so each estimate must be about its noise
+    // share, and that share the noise of the weights as they fall on the voxels read. With the
+    // weights unfolded (the white model of a box inside the volume), the reference's excess noise
+    // at the faces read as bias on every filter: 6.6-9.2 deg, and the smoothers were estimated at
+    // 1.9-2.0x their measured errors (farid7 9.78 deg against 5.18). What is left: the sharp
+    // filters' noise share reads 1.2-1.3x their measured error here (central 26.3 deg against
+    // 21.6), far less than it separates them from the smoothers.
+    const Vec3 n = normalized_or_zero(Vec3{0.48, 0.6, 0.64});
+    Volume v = make_volume({24, 24, 24}, VoxelType::f32, "small noisy tilted plane");
+    auto& data = std::get<std::vector<float>>(v.voxels);
+    for (std::size_t k = 0; k < 24; ++k)
+        for (std::size_t j = 0; j < 24; ++j)
+            for (std::size_t i = 0; i < 24; ++i) {
+                const Vec3 p{double(i) - 12, double(j) - 12, double(k) - 12};
+                data[v.index(i, j, k)] = float(dot(n, p) + 0.5 * gaussian_deviate(13, v.index(i, j, k)));
+            }
+    const AutoFilterChoice c = choose_filter(v, 0.0);
+    const auto errors = estimated_and_measured(v, 0.0, "central,sobel,zucker-hummel,farid5,farid7,central+s2",
+                                               [&](const Vec3&) { return n; });
+    for (const auto& [name, e] : errors) {
+        const std::string spec = name;  // a structured binding cannot be captured by clang 14
+        const auto it = std::find_if(c.ranking.begin(), c.ranking.end(), [&](const auto& q) { return q.name == spec; });
+        INFO(name << ": estimated " << e.first << " deg (bias " << it->bias_error << ", noise " << it->noise_error
+                  << "), measured " << e.second);
+        CHECK(e.first < 1.4 * e.second);
+        CHECK(e.first > 0.8 * e.second);
+        CHECK(it->bias_error < 0.5 * it->noise_error);
+    }
+    for (const char* smoother : {"farid5", "farid7", "central+s2"})
+        CHECK(errors.at(smoother).first == Approx(errors.at(smoother).second).epsilon(0.25));
 }
 
 TEST_CASE("on a rounded tilted plane the estimates match the measured errors", "[auto]") {

@@ -148,11 +148,13 @@ struct Prepared {
     double across_inner = 0;                            // sum_m h(-m) D0(m)
 };
 
-// Gradient components (local axes) at the vertex and the two squared weight norms of each: the
-// filter's own (noise of the filter) and the difference with the reference (noise of the difference).
+// Gradient components (local axes) at the vertex and the squared weight norm of each: the filter's
+// own (noise of the filter) and the difference with the reference (noise of the difference), per
+// component (along the edge, across 1, across 2: the two across differ only where the box reads
+// past a face).
 struct Evaluation {
     std::array<double, 3> g{};
-    double own_along = 0, own_across = 0, diff_along = 0, diff_across = 0;
+    std::array<double, 3> own{}, diff{};
     double edge_step = 0;  // the along component's weight on the edge's far voxel less that on its near one
 };
 
@@ -163,13 +165,18 @@ const Table& built_once() {
     return table;
 }
 
-// The weights that turn noise variances along a vertex's edge (axis e) and across it, per voxel,
-// into their share perpendicular to the surface direction u, in physical units: a variance along
-// axis a projects by 1 - u_a^2 and divides by its squared spacing.
-std::array<double, 2> perpendicular_weights(const Vec3& u, int e, const Vec3& spacing) {
-    const int a1 = (e + 1) % 3, a2 = (e + 2) % 3;
+// The weights that turn noise variances of a vertex's three local components (along its edge,
+// axis e, and across it), per voxel, into their share perpendicular to the surface direction u, in
+// physical units: a variance along axis a projects by 1 - u_a^2 and divides by its squared spacing.
+std::array<double, 3> perpendicular_weights(const Vec3& u, int e, const Vec3& spacing) {
     auto weight = [&](int a) { return (1 - u[a] * u[a]) / (spacing[a] * spacing[a]); };
-    return {weight(e), weight(a1) + weight(a2)};
+    return {weight(e), weight((e + 1) % 3), weight((e + 2) % 3)};
+}
+
+// Per-component variances c weighted by w.
+template <class C>
+double weighted(const std::array<C, 3>& c, const std::array<double, 3>& w) {
+    return double(c[0]) * w[0] + double(c[1]) * w[1] + double(c[2]) * w[2];
 }
 
 // |d|^2 across the unit direction u: what tilts a normal along u.
@@ -473,24 +480,92 @@ void fill_box(const VolumeView<T>& v, const SurfaceVertex& s, Box& box) {
         }
 }
 
-// The voxel at grid point c, the volume continued beyond its faces by odd reflection about the
+// Where a vertex's box lies against the volume's faces: per local axis (0 along the edge), the
+// index of the edge's lower end and the grid's size. The box holds the volume read clamped, as the
+// filters read it (the face voxel repeated past a face).
+struct FacePlace {
+    struct Axis {
+        long base = 0, size = 0;
+        long clamped(int o) const { return std::clamp(base + o, 0L, size - 1) - base; }  // offset o's voxel
+    };
+    std::array<Axis, 3> axes;
+    bool past_faces = false;  // whether any read of the box lies past a face
+};
+
+FacePlace face_place(const Dims& dims, const SurfaceVertex& s) {
+    FacePlace p;
+    const long base[3] = {long(s.i), long(s.j), long(s.k)};
+    for (int L = 0; L < 3; ++L) {
+        const int axis = (s.axis + L) % 3;
+        FacePlace::Axis& a = p.axes[std::size_t(L)];
+        a = {base[axis], long(dims[std::size_t(axis)])};
+        p.past_faces = p.past_faces || a.base - kReach < 0 || a.base + kReach + (L == 0 ? 1 : 0) > a.size - 1;
+    }
+    return p;
+}
+
+// The box's value at offsets o, the volume continued beyond its faces by odd reflection about the
 // face voxel (f(-n) = 2 f(0) - f(n), and likewise at the far face): the continuation keeps value and
 // slope at the face, so the reference's derivative stays right next to it, where a clamped
-// continuation would halve it. Reflected indices beyond a small volume's far face are clamped.
-template <class T>
-double continued(const VolumeView<T>& v, std::array<long, 3> c) {
-    for (int a = 0; a < 3; ++a) {
-        const long n = long(v.dims[a]);
-        if (c[a] >= 0 && c[a] < n) continue;
-        const long face = c[a] < 0 ? 0 : n - 1;
-        std::array<long, 3> at_face = c, mirrored = c;
-        at_face[a] = face;
-        mirrored[a] = std::clamp(2 * face - c[a], 0L, n - 1);
-        return 2 * continued(v, at_face) - continued(v, mirrored);
+// continuation would halve it. Reflected indices beyond a small volume's far face are clamped. A
+// mirrored offset stays within the box's reach, so the clamped box holds every voxel it needs.
+double continued(const Box& box, const FacePlace& place, std::array<int, 3> o) {
+    for (std::size_t L = 0; L < 3; ++L) {
+        const FacePlace::Axis& a = place.axes[L];
+        const long i = a.base + o[L], last = a.size - 1;
+        if (i >= 0 && i <= last) continue;
+        const long face = i < 0 ? 0 : last;
+        std::array<int, 3> at_face = o, mirrored = o;
+        at_face[L] = int(face - a.base);
+        mirrored[L] = int(std::clamp(2 * face - i, 0L, last) - a.base);
+        return 2 * continued(box, place, at_face) - continued(box, place, mirrored);
     }
-    return v.scale *
-               static_cast<double>(v.data[std::size_t(c[0]) + v.sy * std::size_t(c[1]) + v.sz * std::size_t(c[2])]) +
-           v.offset;
+    return box.at(o[0], o[1], o[2]);
+}
+
+// A box made up voxel by voxel (the rounding bootstrap's error field) read as fill_box reads the
+// volume: every offset past a face takes the voxel it clamps to.
+void clamp_past_faces(Box& box, const FacePlace& place) {
+    const auto& ax = place.axes;
+    for (int x = -kReach; x <= kReach + 1; ++x)
+        for (int y = -kReach; y <= kReach; ++y)
+            for (int z = -kReach; z <= kReach; ++z) {
+                const int cx = int(ax[0].clamped(x)), cy = int(ax[1].clamped(y)), cz = int(ax[2].clamped(z));
+                if (cx != x || cy != y || cz != z) box.at(x, y, z) = box.at(cx, cy, cz);
+            }
+}
+
+// Weights w(o) at offsets lo..hi along one local axis, folded onto the voxels they read: clamped
+// (the filters) or continued by odd reflection (the reference). Index o - kFoldLow holds the voxel
+// at offset o; every read lands within kFoldLow..kFoldHigh.
+constexpr int kFoldLow = -kReach - 1, kFoldHigh = kReach + 1;
+using Folded = std::array<double, kFoldHigh - kFoldLow + 1>;
+
+template <class W>
+Folded fold(const FacePlace::Axis& axis, int lo, int hi, bool reflect, W w) {
+    Folded out{};
+    auto add = [&](long offset, double x) { out[std::size_t(offset - kFoldLow)] += x; };
+    for (int o = lo; o <= hi; ++o) {
+        const double x = w(o);
+        const long i = axis.base + o, last = axis.size - 1;
+        if (x == 0) continue;
+        if (i >= 0 && i <= last) {
+            add(o, x);
+        } else if (!reflect) {
+            add(axis.clamped(o), x);
+        } else {
+            const long face = i < 0 ? 0 : last;
+            add(face - axis.base, 2 * x);
+            add(std::clamp(2 * face - i, 0L, last) - axis.base, -x);
+        }
+    }
+    return out;
+}
+
+double folded_dot(const Folded& a, const Folded& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+    return s;
 }
 
 // A smoothing kernel applied across the component's axis, reduced from the box once per vertex:
@@ -580,12 +655,14 @@ Evaluation evaluate_separable(const Prepared& f, const Reduced& red, double t, d
         }
     ev.g = {(1 - t) * g0[0] + t * g0[1], (1 - t) * g1[0] + t * g1[1], (1 - t) * g2[0] + t * g2[1]};
     const double same = (1 - t) * (1 - t) + t * t, cross = 2 * t * (1 - t);
-    ev.own_along = (same * f.h0 + cross * f.h1) * f.s0 * f.s0;
-    ev.own_across = (same * f.s0 + cross * f.s1) * f.h0 * f.s0;
-    ev.diff_along = ev.own_along + ref_along2 - 2 * a_dt * f.centre * f.centre;
+    const double own_along = (same * f.h0 + cross * f.h1) * f.s0 * f.s0;
+    const double own_across = (same * f.s0 + cross * f.s1) * f.h0 * f.s0;
+    const double diff_along = own_along + ref_along2 - 2 * a_dt * f.centre * f.centre;
     ev.edge_step =
         (((1 - t) * tap(h, -1) + t * tap(h, 0)) - ((1 - t) * tap(h, 0) + t * tap(h, 1))) * f.centre * f.centre;
-    ev.diff_across = ev.own_across + ref_across2 - 2 * b_st * f.across_inner * f.centre;
+    const double diff_across = own_across + ref_across2 - 2 * b_st * f.across_inner * f.centre;
+    ev.own = {own_along, own_across, own_across};
+    ev.diff = {diff_along, diff_across, diff_across};
     return ev;
 }
 
@@ -633,11 +710,44 @@ Evaluation evaluate_stencil(const GradientFilter& f, const Box& box, double t, c
                 if (c == 1)
                     inner_across += kc * ref.st[static_cast<std::size_t>(x + kReach)] * d0[std::size_t(b - 1 + kReach)];
             }
-    ev.own_along = along2;
-    ev.own_across = across2;
-    ev.diff_along = along2 + ref_along2 - 2 * inner_along;
-    ev.diff_across = across2 + ref_across2 - 2 * inner_across;
+    const double diff_across = across2 + ref_across2 - 2 * inner_across;
+    ev.own = {along2, across2, across2};
+    ev.diff = {along2 + ref_along2 - 2 * inner_along, diff_across, diff_across};
     return ev;
+}
+
+// A 3x3x3 stencil's weights folded onto the voxels they read at a box past a face (as
+// evaluate_stencil, component L at end p reads offsets (p + a - 1, b - 1, c - 1) in its own order,
+// clamped): per component, |w|^2 in own and <w, the reference's w> in cross, the reference's
+// folded weights dt and st along the edge and d1, d2 across it.
+void fold_stencil(const GradientFilter& f, const FacePlace& place, double t, const Folded& dt, const Folded& st,
+                  const Folded& d1, const Folded& d2, std::array<double, 3>& own, std::array<double, 3>& cross) {
+    const auto& w = f.stencil;
+    const std::size_t centre = std::size_t(-kFoldLow);
+    for (int L = 0; L < 3; ++L) {
+        double map[4][3][3] = {};  // offsets -1..2 along the edge, -1..1 across
+        for (int p = 0; p < 2; ++p)
+            for (int c = 0; c < 3; ++c)
+                for (int b = 0; b < 3; ++b)
+                    for (int a = 0; a < 3; ++a) {
+                        const int o[3][3] = {
+                            {p + a - 1, b - 1, c - 1}, {p + b - 1, a - 1, c - 1}, {p + b - 1, c - 1, a - 1}};
+                        const long x = place.axes[0].clamped(o[L][0]), y = place.axes[1].clamped(o[L][1]),
+                                   z = place.axes[2].clamped(o[L][2]);
+                        map[x + 1][y + 1][z + 1] += (p == 0 ? 1 - t : t) * w[c][b][a];
+                    }
+        const Folded& along = L == 0 ? dt : st;
+        for (int x = 0; x < 4; ++x)
+            for (int y = 0; y < 3; ++y)
+                for (int z = 0; z < 3; ++z) {
+                    const double m = map[x][y][z];
+                    if (m == 0) continue;
+                    own[std::size_t(L)] += m * m;
+                    const double ry = L == 1 ? d1[centre + std::size_t(y) - 1] : (y == 1 ? 1.0 : 0.0);
+                    const double rz = L == 2 ? d2[centre + std::size_t(z) - 1] : (z == 1 ? 1.0 : 0.0);
+                    cross[std::size_t(L)] += m * along[centre + std::size_t(x) - 1] * ry * rz;
+                }
+    }
 }
 
 // Vertices grouped by how near their edge lies to a face of the volume, in voxels (0 .. kReach, at
@@ -698,12 +808,19 @@ public:
         Box box;
         std::vector<Reduced> reduced;
         std::vector<double> ys, zs, a_dt, b_st;
+        std::vector<std::array<double, 6>> folded;  // per filter: own and difference variances (fold_at_faces)
+        std::vector<std::array<double, 2>> along_d, along_s;    // per kernel: folded |w|^2 and <w, reference>
+        std::vector<std::array<double, 6>> across_d, across_s;  // the same across 1 and 2, and w(0) there
     };
-    // The reference at fraction t, with its squared weight norms along and across the edge and its
-    // weights' step across the edge (for the selection term).
+    // The reference at fraction t, with its squared weight norms along and across the edge, its
+    // own noise variance per component (ref_var: along2, across2, across2 inside the volume), and
+    // its weights' step across the edge (for the selection term). `folded`: the box reads past a
+    // face and the variances are the folded ones in the scratch (fold_at_faces).
     struct AtT {
         Reference ref;
         double along2 = 0, across2 = 0, step = 0;
+        std::array<double, 3> ref_var{};
+        bool folded = false;
     };
 
     BoxEvaluator(const std::vector<GradientFilter>& all, const Vec3& spacing) : d0_(reference_across()), sp_(spacing) {
@@ -748,6 +865,9 @@ public:
         sc.reduced.resize(smoothings_.size());
         sc.a_dt.resize(derivatives_.size());
         sc.b_st.resize(smoothings_.size());
+        sc.folded.resize(prep_.size());
+        sc.along_d.resize(derivatives_.size()), sc.across_d.resize(derivatives_.size());
+        sc.along_s.resize(smoothings_.size()), sc.across_s.resize(smoothings_.size());
         return sc;
     }
 
@@ -762,8 +882,72 @@ public:
         for (double w : a.ref.dt) a.along2 += w * w;
         for (double w : a.ref.st) st2 += w * w;
         a.across2 = st2 * d0_2_;
+        a.ref_var = {a.along2, a.across2, a.across2};
         a.step = a.ref.dt[std::size_t(kReach + 1)] - a.ref.dt[std::size_t(kReach)];
         return a;
+    }
+
+    // Where the box reads past a face, the noise variances of every filter and of the reference
+    // with their weights folded onto the voxels they read (fold): the filters read the volume
+    // clamped, the reference continued, and each weight on a voxel is the sum of the weights
+    // folded onto it. Every weight is a product of one function per local axis (for a stencil,
+    // its 4 x 3 x 3 interpolated weights are folded directly), and clamping and reflection act
+    // per axis, so the folding is per axis too. Checked against each weight's impulse response
+    // through the faces (farid7, central+s2, zucker-hummel on a tilted plane, 20 vertices at each
+    // distance from a face): equal to 4 digits. Unfolded, the difference's variance read 25 % low
+    // where the edge lies in a face (the reference's reflected reads, 2 f(0) - f(n), double the
+    // face voxel's weight) and 2-6 % high one to three voxels in (the reflection's reads
+    // anticorrelate), and a filter's own variance read half its size at the face (farid7 0.0131
+    // against 0.0245). The components' covariances, which folding makes nonzero, stay under 0.6 %
+    // of the variance there and are left out.
+    void fold_at_faces(const FacePlace& place, double t, Scratch& sc, AtT& a) const {
+        const auto& ax = place.axes;
+        auto folded_along = [&](bool reflect, auto&& w) { return fold(ax[0], -kReach, kReach + 1, reflect, w); };
+        auto folded_across = [&](std::size_t L, bool reflect, auto&& w) {
+            return fold(ax[L], -kReach, kReach, reflect, w);
+        };
+        auto d0 = [&](int o) { return d0_[std::size_t(o + kReach)]; };
+        const Folded dt = folded_along(true, [&](int o) { return a.ref.dt[std::size_t(o + kReach)]; });
+        const Folded st = folded_along(true, [&](int o) { return a.ref.st[std::size_t(o + kReach)]; });
+        const Folded d1 = folded_across(1, true, d0), d2 = folded_across(2, true, d0);
+        const double st2 = folded_dot(st, st);
+        a.ref_var = {folded_dot(dt, dt), st2 * folded_dot(d1, d1), st2 * folded_dot(d2, d2)};
+        a.folded = true;
+        const std::size_t centre = std::size_t(-kFoldLow);
+        // A kernel's folded weights across: |w|^2, <w, D0> and w(0), across 1 then across 2.
+        auto across = [&](auto&& w) {
+            const Folded x1 = folded_across(1, false, w), x2 = folded_across(2, false, w);
+            return std::array<double, 6>{folded_dot(x1, x1), folded_dot(x1, d1), x1[centre],
+                                         folded_dot(x2, x2), folded_dot(x2, d2), x2[centre]};
+        };
+        for (std::size_t d = 0; d < derivatives_.size(); ++d) {
+            const Kernel& h = derivatives_[d];
+            const Folded w = folded_along(false, [&](int o) { return (1 - t) * tap(h, -o) + t * tap(h, 1 - o); });
+            sc.along_d[d] = {folded_dot(w, w), folded_dot(w, dt)};
+            sc.across_d[d] = across([&](int o) { return tap(h, -o); });
+        }
+        for (std::size_t k = 0; k < smoothings_.size(); ++k) {
+            const Kernel& sm = smoothings_[k].kernel;
+            const Folded w = folded_along(false, [&](int o) { return (1 - t) * tap(sm, o) + t * tap(sm, o - 1); });
+            sc.along_s[k] = {folded_dot(w, w), folded_dot(w, st)};
+            sc.across_s[k] = across([&](int o) { return tap(sm, o); });
+        }
+        for (std::size_t f = 0; f < prep_.size(); ++f) {
+            const Prepared& p = prep_[f];
+            std::array<double, 3> own{}, cross{};  // |w|^2 and <w, reference's w> per component
+            if (p.filter->separable) {
+                const auto& A = sc.along_d[std::size_t(p.derivative)];
+                const auto& B = sc.along_s[std::size_t(p.smoothing)];
+                const auto& H = sc.across_d[std::size_t(p.derivative)];
+                const auto& S = sc.across_s[std::size_t(p.smoothing)];
+                own = {A[0] * S[0] * S[3], B[0] * H[0] * S[3], B[0] * S[0] * H[3]};
+                cross = {A[1] * S[2] * S[5], B[1] * H[1] * S[5], B[1] * S[2] * H[4]};
+            } else {
+                fold_stencil(*p.filter, place, t, dt, st, d1, d2, own, cross);
+            }
+            std::array<double, 6>& g = sc.folded[f];
+            for (std::size_t L = 0; L < 3; ++L) g[L] = own[L], g[3 + L] = own[L] + a.ref_var[L] - 2 * cross[L];
+        }
     }
 
     Evaluation evaluate(std::size_t f, const Scratch& sc, const AtT& a, double t) const {
@@ -791,6 +975,12 @@ public:
             gr[2] += a.ref.st[i] * a2;
         }
         return gr;
+    }
+
+    // The reference's gradient from a box read clamped, the volume continued past its faces.
+    std::array<double, 3> reference_through_faces(const AtT& a, const Box& box, const FacePlace& place) const {
+        if (!place.past_faces) return reference_gradient(a, [&](int x, int y, int z) { return box.at(x, y, z); });
+        return reference_gradient(a, [&](int x, int y, int z) { return continued(box, place, {x, y, z}); });
     }
 
     // Local axis L is volume axis (axis + L) % 3: physical units divide by its spacing.
@@ -821,8 +1011,12 @@ public:
         const std::size_t nf = prep_.size();
         for (std::size_t f = 0; f < nf; ++f) {
             Evaluation ev = f + 1 == nf && farid7 ? *farid7 : evaluate(f, sc, a, t);
-            ev.own_along += k * ev.edge_step * ev.edge_step;
-            ev.diff_along += k * (ev.edge_step - a.step) * (ev.edge_step - a.step);
+            if (a.folded) {
+                const std::array<double, 6>& g = sc.folded[f];
+                ev.own = {g[0], g[1], g[2]}, ev.diff = {g[3], g[4], g[5]};
+            }
+            ev.own[0] += k * ev.edge_step * ev.edge_step;
+            ev.diff[0] += k * (ev.edge_step - a.step) * (ev.edge_step - a.step);
             body(f, ev);
         }
     }
@@ -913,6 +1107,7 @@ RoundingFactors rounding_factors(const VolumeView<T>& view, double iso, const st
             const std::size_t v = m * kRoundingEvery;
             const SurfaceVertex& s = vertices[v];
             const int e = s.axis;
+            const FacePlace place = face_place(view.dims, s);
             const double length = std::sqrt(dot(g_ref[v], g_ref[v]));
             if (!(length > 0)) continue;
             // The vertex pass read this box already; reading it again costs less than keeping 500
@@ -942,21 +1137,21 @@ RoundingFactors rounding_factors(const VolumeView<T>& view, double iso, const st
                 sc.box.at(0, 0, 0) = a - f0, sc.box.at(1, 0, 0) = b - f1;
             }
             if (t < 0) continue;
-            const BoxEvaluator::AtT a = boxes.prepare(sc, t);
-            const Vec3 reference =
-                boxes.physical(e, boxes.reference_gradient(a, [&](int x, int y, int z) { return sc.box.at(x, y, z); }));
+            // Read past the faces as the data are: the filters clamped, the reference continued.
+            if (place.past_faces) clamp_past_faces(sc.box, place);
+            BoxEvaluator::AtT a = boxes.prepare(sc, t);
+            if (place.past_faces) boxes.fold_at_faces(place, t, sc, a);
+            const Vec3 reference = boxes.physical(e, boxes.reference_through_faces(a, sc.box, place));
             const Vec3 u = (1.0 / length) * g_ref[v];
             auto perpendicular = [&](const Vec3& d) { return perpendicular_energy(d, u); };
-            // Plain copies, not a structured binding: clang 14 cannot capture one in a lambda.
-            const std::array<double, 2> w = perpendicular_weights(u, e, boxes.spacing());
-            const double along_w = w[0], across_w = w[1];
-            drawn[m] = {true, perpendicular(reference), s2 * (a.along2 * along_w + a.across2 * across_w)};
+            const std::array<double, 3> w = perpendicular_weights(u, e, boxes.spacing());
+            drawn[m] = {true, perpendicular(reference), s2 * weighted(a.ref_var, w)};
             boxes.evaluate_all(sc, a, t, selection_at[v], nullptr, [&](std::size_t f, const Evaluation& ev) {
                 const Vec3 d = boxes.physical(e, ev.g);
                 own[m * nf + f] = perpendicular(d);
-                own_model[m * nf + f] = s2 * (ev.own_along * along_w + ev.own_across * across_w);
+                own_model[m * nf + f] = s2 * weighted(ev.own, w);
                 diff[m * nf + f] = perpendicular(d - reference);
-                diff_model[m * nf + f] = s2 * (ev.diff_along * along_w + ev.diff_across * across_w);
+                diff_model[m * nf + f] = s2 * weighted(ev.diff, w);
             });
         }
     });
@@ -1054,27 +1249,27 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
 
     const std::size_t nf = all.size(), nv = vertices.size();
     // Per vertex and filter: the filter's gradient (physical units) and the noise variances of it
-    // and of its difference from the reference, per unit sigma^2 in voxel units, along the edge's
-    // axis and across it (the components' weights are orthogonal, odd along their own axis and
-    // even across, so the covariance is diagonal).
+    // and of its difference from the reference, per unit sigma^2 in voxel units, per component
+    // (the components' weights are orthogonal, odd along their own axis and even across, so the
+    // covariance is diagonal; past a face, folded, nearly so: BoxEvaluator::fold_at_faces).
     // Stored as floats, the difference from the reference rather than the gradient: the passes
     // below read every entry several times, and at 56 bytes a filter and vertex in doubles those
     // reads, not arithmetic, set their pace (the estimate's figures need far less than float's 7
     // digits; the difference keeps them relative to itself). What the risk passes read sits apart (Shares):
     // the own variances, and the energy pass's results kept for the bias pass.
     struct Sampled {
-        std::array<float, 3> d;  // g_F - g_R, physical units
-        float diff_along, diff_across;
+        std::array<float, 3> d;     // g_F - g_R, physical units
+        std::array<float, 3> diff;  // the difference's noise variances per component
     };
     struct Shares {
-        float own_along, own_across;  // the filter's own noise variances (the vertex pass)
-        float x, gain, gain2;         // perpendicular difference energy, its noise gain, and the trace of
-                                      // the squared perpendicular noise covariance (the energy pass)
-        float bias2;                  // the squared bias the estimate settles on (the bias pass)
+        std::array<float, 3> own;  // the filter's own noise variances per component (the vertex pass)
+        float x, gain, gain2;      // perpendicular difference energy, its noise gain, and the trace of
+                                   // the squared perpendicular noise covariance (the energy pass)
+        float bias2;               // the squared bias the estimate settles on (the bias pass)
     };
-    // Every entry is written before it is read. About 8 MB in all, on huge pages: on a virtual
-    // machine each first touch of a 4 KiB page costs ~10 us (five arrays on small pages cost
-    // 1,000 faults, 10 ms).
+    // Every entry is written before it is read. About 9 MB in all (52 bytes a filter and vertex),
+    // on huge pages: on a virtual machine each first touch of a 4 KiB page costs ~10 us (five
+    // arrays on small pages cost 1,000 faults, 10 ms).
     const std::shared_ptr<void> at_memory = uninitialized_buffer(nf * nv * sizeof(Sampled));
     Sampled* const at = static_cast<Sampled*>(at_memory.get());
     const std::shared_ptr<void> shares_memory = uninitialized_buffer(nf * nv * sizeof(Shares));
@@ -1084,7 +1279,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         return Vec3{double(d[0]), double(d[1]), double(d[2])};
     };
     std::vector<Vec3> g_ref(nv);
-    std::vector<std::array<double, 2>> ref_gain(nv);  // the reference's own variance along and across
+    std::vector<std::array<double, 3>> ref_gain(nv);  // the reference's own variance per component
     const Vec3 sp = volume.spacing;
     std::vector<double> selection_at(nv);
     const FaceGroups groups = face_groups(volume.dims, vertices);
@@ -1111,29 +1306,22 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             for (std::size_t v = r.begin(); v != r.end(); ++v) {
                 const SurfaceVertex& s = vertices[v];
                 fill_box(view, s, sc.box);
-                const BoxEvaluator::AtT a = boxes.prepare(sc, s.t);
-                ref_gain[v] = {a.along2, a.across2};
+                const FacePlace place = face_place(view.dims, s);
+                BoxEvaluator::AtT a = boxes.prepare(sc, s.t);
+                if (place.past_faces) boxes.fold_at_faces(place, s.t, sc, a);
+                ref_gain[v] = a.ref_var;
                 // The reference reads the volume continued beyond its faces (the filters read it
                 // clamped, as extraction does): near a face it is then still the gradient there.
-                const int e = s.axis, e1 = (e + 1) % 3, e2 = (e + 2) % 3;
-                const long base[3] = {long(s.i), long(s.j), long(s.k)};
-                const std::array<double, 3> gr = boxes.reference_gradient(a, [&](int x, int y, int z) {
-                    std::array<long, 3> c;
-                    c[e] = base[e] + x, c[e1] = base[e1] + y, c[e2] = base[e2] + z;
-                    if (c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < long(view.dims[0]) && c[1] < long(view.dims[1]) &&
-                        c[2] < long(view.dims[2]))
-                        return sc.box.at(x, y, z);
-                    return continued(view, c);
-                });
+                const int e = s.axis;
+                const std::array<double, 3> gr = boxes.reference_through_faces(a, sc.box, place);
                 g_ref[v] = boxes.physical(e, gr);
                 const Evaluation farid7 = boxes.evaluate(nf - 1, sc, a, s.t);
                 selection_at[v] = boxes.selection_k(farid7, gr[0], a, sigma);
                 boxes.evaluate_all(sc, a, s.t, selection_at[v], &farid7, [&](std::size_t f, const Evaluation& ev) {
                     const Vec3 d = boxes.physical(e, ev.g) - g_ref[v];
-                    at[f * nv + v] = {
-                        {float(d[0]), float(d[1]), float(d[2])}, float(ev.diff_along), float(ev.diff_across)};
-                    shares[f * nv + v].own_along = float(ev.own_along);
-                    shares[f * nv + v].own_across = float(ev.own_across);
+                    at[f * nv + v] = {{float(d[0]), float(d[1]), float(d[2])},
+                                      {float(ev.diff[0]), float(ev.diff[1]), float(ev.diff[2])}};
+                    shares[f * nv + v].own = {float(ev.own[0]), float(ev.own[1]), float(ev.own[2])};
                 });
                 if (v % kFloorEvery == 0 && groups.distance[v] >= std::size_t(kReach)) {
                     const std::size_t m = v / kFloorEvery;
@@ -1146,12 +1334,11 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     if (rounding.draws > 0) {
         for (std::size_t f = 0; f < nf; ++f)
             for (std::size_t v = 0; v < nv; ++v) {
-                shares[f * nv + v].own_along *= float(rounding.own[f]);
-                shares[f * nv + v].own_across *= float(rounding.own[f]);
-                at[f * nv + v].diff_along *= float(rounding.difference[f]);
-                at[f * nv + v].diff_across *= float(rounding.difference[f]);
+                for (float& x : shares[f * nv + v].own) x *= float(rounding.own[f]);
+                for (float& x : at[f * nv + v].diff) x *= float(rounding.difference[f]);
             }
-        for (auto& gains : ref_gain) gains = {gains[0] * rounding.reference, gains[1] * rounding.reference};
+        for (auto& gains : ref_gain)
+            for (double& x : gains) x *= rounding.reference;
     }
     out.rounding_draws = rounding.draws;
     for (std::size_t f = 0; f < filters.size(); ++f)
@@ -1160,14 +1347,16 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     const MeanAngleTable& h = built_once<MeanAngleTable>();
     const double deg = 180.0 / kPi;
     // Per vertex: the surface direction, the squared slope, and the perpendicular noise trace's
-    // weights of a variance along the edge's axis (along) and across it (across), physical units.
+    // weights of each component's variance (perpendicular_weights), physical units.
     std::vector<Vec3> dir(nv);
-    std::vector<double> slope2(nv), along_w(nv), across_w(nv);
-    // And the weights of the squared trace of that perpendicular covariance: for variances a along
-    // and c across (per axis, before the spacing), a^2 w[0] + a c w[1] + c^2 w[2].
-    std::vector<std::array<double, 3>> square_w(nv);
+    std::vector<double> slope2(nv);
+    std::vector<std::array<double, 3>> perp_w(nv);
+    // And the weights of the squared trace of that perpendicular covariance: for variances c per
+    // component (before the spacing), c0^2 q0 + c1^2 q1 + c2^2 q2 + c0 c1 q3 + c0 c2 q4 + c1 c2 q5.
+    std::vector<std::array<double, 6>> square_w(nv);
     struct Scaled {
-        double along, across, bias;
+        std::array<double, 3> noise;  // a variance per component to its share of the table's T
+        double bias;
     };
     std::vector<Scaled> scaled(nv);
     auto inverse_square = [&](int a) { return 1.0 / (sp[a] * sp[a]); };
@@ -1195,9 +1384,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             const double len = std::sqrt(dot(g, g));
             dir[v] = len > 0 ? (1.0 / len) * g : Vec3{0, 0, 0};
             const int e = vertices[v].axis, a1 = (e + 1) % 3, a2 = (e + 2) % 3;
-            const std::array<double, 2> w = perpendicular_weights(dir[v], e, sp);
-            along_w[v] = w[0], across_w[v] = w[1];
-            // The covariance is diagonal in the edge's frame, C = diag(a i_e, c i_a1, c i_a2) with
+            perp_w[v] = perpendicular_weights(dir[v], e, sp);
+            // The covariance is diagonal in the edge's frame, C = diag(c0 i_e, c1 i_a1, c2 i_a2) with
             // i the inverse squared spacings; projected across the direction d by P = I - d d',
             // its squared trace is sum_ab C_a C_b P_ab^2.
             auto p2 = [&](int a, int b) {
@@ -1205,8 +1393,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 return p * p;
             };
             const double ie = inverse_square(e), i1 = inverse_square(a1), i2 = inverse_square(a2);
-            square_w[v] = {ie * ie * p2(e, e), 2 * ie * (i1 * p2(e, a1) + i2 * p2(e, a2)),
-                           i1 * i1 * p2(a1, a1) + i2 * i2 * p2(a2, a2) + 2 * i1 * i2 * p2(a1, a2)};
+            square_w[v] = {ie * ie * p2(e, e),      i1 * i1 * p2(a1, a1),    i2 * i2 * p2(a2, a2),
+                           2 * ie * i1 * p2(e, a1), 2 * ie * i2 * p2(e, a2), 2 * i1 * i2 * p2(a1, a2)};
         }
         auto variance_at = [&](double noise2) {
             for (std::size_t v = 0; v < nv; ++v) {
@@ -1214,8 +1402,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const Vec3 g = difference(direction, v) + g_ref[v];
                 const int e = vertices[v].axis;
                 const double g2 = dot(g, g);
-                const double own = o.own_along * inverse_square(e) +
-                                   o.own_across * (inverse_square((e + 1) % 3) + inverse_square((e + 2) % 3));
+                const double own =
+                    weighted(o.own, {inverse_square(e), inverse_square((e + 1) % 3), inverse_square((e + 2) % 3)});
                 slope2[v] = std::max(g2 - noise2 * own, 0.1 * g2);
                 if (groups.distance[v] < std::size_t(all[direction].radius())) {
                     // The filter reads past a face here and, clamped there, sees the slope too
@@ -1225,7 +1413,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                     double noise = 0;
                     for (int L = 0; L < 3; ++L) {
                         const int a = (e + L) % 3;
-                        noise += ref_gain[v][L == 0 ? 0 : 1] * inverse_square(a) * dir[v][a] * dir[v][a];
+                        noise += ref_gain[v][std::size_t(L)] * inverse_square(a) * dir[v][a] * dir[v][a];
                     }
                     slope2[v] = std::max(p * p - noise2 * noise, 0.1 * p * p);
                 }
@@ -1247,7 +1435,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             RefitSums& b = base[groups.of[v]];
             base_x[v] = perpendicular_energy(difference(nf - 1, v), dir[v]);
             b.e += base_x[v], b.e2 += base_x[v] * base_x[v];
-            b.g += o.diff_along * along_w[v] + o.diff_across * across_w[v];
+            b.g += weighted(o.diff, perp_w[v]);
         }
         // Each candidate's perpendicular difference energy and its noise gain, summed over the vertices.
         parallel_filters([&](std::size_t f) {
@@ -1261,13 +1449,15 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const Sampled& o = at[f * nv + v];
                 Shares& w = shares[f * nv + v];
                 RefitSums& r = sums[groups.of[v]];
-                const double xg = o.diff_along * along_w[v] + o.diff_across * across_w[v];
-                own += w.own_along * along_w[v] + w.own_across * across_w[v];
+                const double xg = weighted(o.diff, perp_w[v]);
+                own += weighted(w.own, perp_w[v]);
                 const double x = perpendicular_energy(difference(f, v), dir[v]);
                 r.e += x, r.e2 += x * x, r.eb += x * base_x[v], r.g += xg;
-                const std::array<double, 3>& q = square_w[v];
-                const double a = o.diff_along, c = o.diff_across;
-                w.x = float(x), w.gain = float(xg), w.gain2 = float(a * a * q[0] + a * c * q[1] + c * c * q[2]);
+                const std::array<double, 6>& q = square_w[v];
+                const double c0 = o.diff[0], c1 = o.diff[1], c2 = o.diff[2];
+                w.x = float(x), w.gain = float(xg);
+                w.gain2 = float(c0 * c0 * q[0] + c1 * c1 * q[1] + c2 * c2 * q[2] + c0 * c1 * q[3] + c0 * c2 * q[4] +
+                                c1 * c2 * q[5]);
             }
             own_gain[f] = own;
         });
@@ -1291,15 +1481,16 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         // the flat sphere at relative noise 1.6, draw 6: goss:0:7+s2 at 1.30x farid7; all 180
         // runs 1.0017 against 1.0034 with them; no pick of the 168 case runs moved).
         // With white noise each group of vertices at one distance from the faces (FaceGroups) may
-        // then raise its own level: next to a face the reference reads the volume continued by odd
-        // reflection, whose noise the white model understates (on the vertices whose edge lies in
-        // a face, 1.44x the model), and the excess that leaves is common to every candidate: on a
-        // tilted plane at relative noise 1.6 it read 12-21 deg of bias on every smoother, and the
-        // pick among them followed its noise.
+        // then raise its own level: next to a face the differences show more noise than even the
+        // folded weights give (fold_at_faces), and an excess common to every candidate reads as
+        // bias on all of them, and the pick among them follows its noise. Before the folding the
+        // excess was 1.44x the model where the edge lies in a face, and on a tilted plane at
+        // relative noise 1.6 it read 12-21 deg of bias on every smoother; with it, the groups'
+        // own levels still keep the sweep's plane at relative noise 2.1 (draw 2) from a goss
+        // smoother at 1.34x farid7's error (evaluate_auto_filter sweep).
         const double high2 = sigma * sigma, low2 = std::min(sigma_low, sigma) * std::min(sigma_low, sigma);
         double reference_gain = 0;
-        for (std::size_t v = 0; v < nv; ++v)
-            reference_gain += ref_gain[v][0] * along_w[v] + ref_gain[v][1] * across_w[v];
+        for (std::size_t v = 0; v < nv; ++v) reference_gain += weighted(ref_gain[v], perp_w[v]);
         const double band = (1 + kSigmaUncertainty) * (1 + kSigmaUncertainty);
         auto all_groups = [&](const std::array<RefitSums, kReach + 1>& per_group) {
             RefitSums t;
@@ -1351,7 +1542,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         out.relative_noise = median2 > 0 ? out.sigma / (std::sqrt(median2) * min_spacing) : 0.0;
         // What turns a filter's own variances and squared bias at a vertex into the table's T.
         for (std::size_t v = 0; v < nv; ++v)
-            scaled[v] = {s2 * along_w[v] / slope2[v], s2 * across_w[v] / slope2[v], kBiasWeight / slope2[v]};
+            scaled[v] = {{s2 * perp_w[v][0] / slope2[v], s2 * perp_w[v][1] / slope2[v], s2 * perp_w[v][2] / slope2[v]},
+                         kBiasWeight / slope2[v]};
         parallel_filters([&](std::size_t f) {
             // The squared bias at each vertex, in gradient units: its excess energy x - level^2
             // gain (its group's refitted level), shrunk toward the mean excess of its group of
@@ -1415,7 +1607,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 bias2_sum += bias2;
                 const Shares& o = en[v];
                 const Scaled& w = scaled[v];
-                const double noise = o.own_along * w.along + o.own_across * w.across, risk = h(w.bias * bias2 + noise);
+                const double noise = weighted(o.own, w.noise), risk = h(w.bias * bias2 + noise);
                 sum += risk;
                 if (!holds_floor(v)) continue;
                 const std::size_t m = v / kFloorEvery;
@@ -1439,7 +1631,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         for (std::size_t v = 0; v < nv; ++v) {
             const Shares& o = shares[f * nv + v];
             const Scaled& w = scaled[v];
-            noise += h(o.own_along * w.along + o.own_across * w.across);
+            noise += h(weighted(o.own, w.noise));
             bias += h(w.bias * double(o.bias2));
             if (const double raised = floor_of(f, v); raised > double(o.bias2))
                 bias_rise += h(w.bias * raised) - h(w.bias * double(o.bias2));
