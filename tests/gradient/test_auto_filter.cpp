@@ -61,6 +61,21 @@ std::map<std::string, std::pair<double, double>> estimated_and_measured(const Vo
 }
 
 // The measured mean normal error of one filter on a volume whose gradient is known.
+// An f32 cube of `size` voxels holding a plane through its centre, slope 1 along the unit normal n,
+// with Gaussian noise of sigma drawn from `seed`.
+Volume noisy_tilted_plane(std::size_t size, const Vec3& n, double sigma, std::uint64_t seed) {
+    Volume v = make_volume({size, size, size}, VoxelType::f32, "noisy tilted plane");
+    auto& data = std::get<std::vector<float>>(v.voxels);
+    const double c = double(size / 2);
+    for (std::size_t k = 0; k < size; ++k)
+        for (std::size_t j = 0; j < size; ++j)
+            for (std::size_t i = 0; i < size; ++i) {
+                const Vec3 p{double(i) - c, double(j) - c, double(k) - c};
+                data[v.index(i, j, k)] = float(dot(n, p) + sigma * gaussian_deviate(seed, v.index(i, j, k)));
+            }
+    return v;
+}
+
 double measured_error(const Volume& v, double iso, const std::string& filter, const GradientFunction& truth) {
     FilterBenchmarkOptions o;
     o.repeat = 1;
@@ -286,7 +301,8 @@ TEST_CASE("the risk estimate counts the noise a vertex's selection adds along it
 TEST_CASE("with white noise the faces' own noise level keeps invented bias off the estimates", "[auto]") {
     // A noisy tilted plane meets every face: no filter has a bias worth a degree inside, and near
     // the faces the reference reads the volume continued by odd reflection, whose noise the white
-    // model understates (1.44x on the vertices whose edge lies in a face). With one noise level
+    // model of a box inside the volume understated (1.44x on the vertices whose edge lies in a
+    // face). With one noise level
     // for all vertices that excess read as 10-11 deg of bias on each of these smoothers at
     // relative noise 1 (the plane of evaluate_auto_filter sweep, whose draws are seeds 1-3; this
     // is another), and each was estimated at 1.8-2.2x its measured error (farid7 14.4 deg against
@@ -296,14 +312,7 @@ TEST_CASE("with white noise the faces' own noise level keeps invented bias off t
     // central+s2 reads 1.31x its measured error (bias 2.7 deg, 4.7 unfolded), farid7 1.19x and
     // farid5 1.22x.
     const Vec3 n = normalized_or_zero(Vec3{0.48, 0.6, 0.64});
-    Volume v = make_volume({72, 72, 72}, VoxelType::f32, "noisy tilted plane");
-    auto& data = std::get<std::vector<float>>(v.voxels);
-    for (std::size_t k = 0; k < 72; ++k)
-        for (std::size_t j = 0; j < 72; ++j)
-            for (std::size_t i = 0; i < 72; ++i) {
-                const Vec3 p{double(i) - 36, double(j) - 36, double(k) - 36};
-                data[v.index(i, j, k)] = float(dot(n, p) + gaussian_deviate(11, v.index(i, j, k)));  // slope 1, sigma 1
-            }
+    const Volume v = noisy_tilted_plane(72, n, 1.0, 11);
     const AutoFilterChoice c = choose_filter(v, 0.0);
     CHECK(c.relative_noise == Approx(1.0).epsilon(0.15));
     const auto errors = estimated_and_measured(v, 0.0, "farid7,farid5,central+s2", [&](const Vec3&) { return n; });
@@ -331,14 +340,7 @@ TEST_CASE("where the surface meets the faces the noise model reads past them as 
     // filters' noise share reads 1.2-1.3x their measured error here (central 26.3 deg against
     // 21.6), far less than it separates them from the smoothers.
     const Vec3 n = normalized_or_zero(Vec3{0.48, 0.6, 0.64});
-    Volume v = make_volume({24, 24, 24}, VoxelType::f32, "small noisy tilted plane");
-    auto& data = std::get<std::vector<float>>(v.voxels);
-    for (std::size_t k = 0; k < 24; ++k)
-        for (std::size_t j = 0; j < 24; ++j)
-            for (std::size_t i = 0; i < 24; ++i) {
-                const Vec3 p{double(i) - 12, double(j) - 12, double(k) - 12};
-                data[v.index(i, j, k)] = float(dot(n, p) + 0.5 * gaussian_deviate(13, v.index(i, j, k)));
-            }
+    const Volume v = noisy_tilted_plane(24, n, 0.5, 13);
     const AutoFilterChoice c = choose_filter(v, 0.0);
     const auto errors = estimated_and_measured(v, 0.0, "central,sobel,zucker-hummel,farid5,farid7,central+s2",
                                                [&](const Vec3&) { return n; });

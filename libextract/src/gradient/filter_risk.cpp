@@ -1255,19 +1255,21 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     // Stored as floats, the difference from the reference rather than the gradient: the passes
     // below read every entry several times, and at 56 bytes a filter and vertex in doubles those
     // reads, not arithmetic, set their pace (the estimate's figures need far less than float's 7
-    // digits; the difference keeps them relative to itself). What the risk passes read sits apart (Shares):
-    // the own variances, and the energy pass's results kept for the bias pass.
+    // digits; the difference keeps them relative to itself). What the bias pass reads sits apart (Shares):
+    // the energy pass's results, the own variance projected across the surface direction among them,
+    // so that the bias pass, which reads each entry three times, reads 20 bytes of it, not 28.
     struct Sampled {
         std::array<float, 3> d;     // g_F - g_R, physical units
         std::array<float, 3> diff;  // the difference's noise variances per component
+        std::array<float, 3> own;   // the filter's own noise variances per component
     };
     struct Shares {
-        std::array<float, 3> own;  // the filter's own noise variances per component (the vertex pass)
-        float x, gain, gain2;      // perpendicular difference energy, its noise gain, and the trace of
-                                   // the squared perpendicular noise covariance (the energy pass)
-        float bias2;               // the squared bias the estimate settles on (the bias pass)
+        float own;             // the filter's own noise variance across the surface direction
+        float x, gain, gain2;  // perpendicular difference energy, its noise gain, and the trace of
+                               // the squared perpendicular noise covariance (all four: the energy pass)
+        float bias2;           // the squared bias the estimate settles on (the bias pass)
     };
-    // Every entry is written before it is read. About 9 MB in all (52 bytes a filter and vertex),
+    // Every entry is written before it is read. About 10 MB in all (56 bytes a filter and vertex),
     // on huge pages: on a virtual machine each first touch of a 4 KiB page costs ~10 us (five
     // arrays on small pages cost 1,000 faults, 10 ms).
     const std::shared_ptr<void> at_memory = uninitialized_buffer(nf * nv * sizeof(Sampled));
@@ -1320,8 +1322,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 boxes.evaluate_all(sc, a, s.t, selection_at[v], &farid7, [&](std::size_t f, const Evaluation& ev) {
                     const Vec3 d = boxes.physical(e, ev.g) - g_ref[v];
                     at[f * nv + v] = {{float(d[0]), float(d[1]), float(d[2])},
-                                      {float(ev.diff[0]), float(ev.diff[1]), float(ev.diff[2])}};
-                    shares[f * nv + v].own = {float(ev.own[0]), float(ev.own[1]), float(ev.own[2])};
+                                      {float(ev.diff[0]), float(ev.diff[1]), float(ev.diff[2])},
+                                      {float(ev.own[0]), float(ev.own[1]), float(ev.own[2])}};
                 });
                 if (v % kFloorEvery == 0 && groups.distance[v] >= std::size_t(kReach)) {
                     const std::size_t m = v / kFloorEvery;
@@ -1334,7 +1336,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     if (rounding.draws > 0) {
         for (std::size_t f = 0; f < nf; ++f)
             for (std::size_t v = 0; v < nv; ++v) {
-                for (float& x : shares[f * nv + v].own) x *= float(rounding.own[f]);
+                for (float& x : at[f * nv + v].own) x *= float(rounding.own[f]);
                 for (float& x : at[f * nv + v].diff) x *= float(rounding.difference[f]);
             }
         for (auto& gains : ref_gain)
@@ -1355,8 +1357,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     // component (before the spacing), c0^2 q0 + c1^2 q1 + c2^2 q2 + c0 c1 q3 + c0 c2 q4 + c1 c2 q5.
     std::vector<std::array<double, 6>> square_w(nv);
     struct Scaled {
-        std::array<double, 3> noise;  // a variance per component to its share of the table's T
-        double bias;
+        double noise, bias;  // what turns the own noise variance and a squared bias into the table's T
     };
     std::vector<Scaled> scaled(nv);
     auto inverse_square = [&](int a) { return 1.0 / (sp[a] * sp[a]); };
@@ -1398,7 +1399,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         }
         auto variance_at = [&](double noise2) {
             for (std::size_t v = 0; v < nv; ++v) {
-                const Shares& o = shares[direction * nv + v];
+                const Sampled& o = at[direction * nv + v];
                 const Vec3 g = difference(direction, v) + g_ref[v];
                 const int e = vertices[v].axis;
                 const double g2 = dot(g, g);
@@ -1449,13 +1450,13 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const Sampled& o = at[f * nv + v];
                 Shares& w = shares[f * nv + v];
                 RefitSums& r = sums[groups.of[v]];
-                const double xg = weighted(o.diff, perp_w[v]);
-                own += weighted(w.own, perp_w[v]);
+                const double xg = weighted(o.diff, perp_w[v]), own_perp = weighted(o.own, perp_w[v]);
+                own += own_perp;
                 const double x = perpendicular_energy(difference(f, v), dir[v]);
                 r.e += x, r.e2 += x * x, r.eb += x * base_x[v], r.g += xg;
                 const std::array<double, 6>& q = square_w[v];
                 const double c0 = o.diff[0], c1 = o.diff[1], c2 = o.diff[2];
-                w.x = float(x), w.gain = float(xg);
+                w.own = float(own_perp), w.x = float(x), w.gain = float(xg);
                 w.gain2 = float(c0 * c0 * q[0] + c1 * c1 * q[1] + c2 * c2 * q[2] + c0 * c1 * q[3] + c0 * c2 * q[4] +
                                 c1 * c2 * q[5]);
             }
@@ -1541,9 +1542,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         const double min_spacing = std::min({sp[0], sp[1], sp[2]});
         out.relative_noise = median2 > 0 ? out.sigma / (std::sqrt(median2) * min_spacing) : 0.0;
         // What turns a filter's own variances and squared bias at a vertex into the table's T.
-        for (std::size_t v = 0; v < nv; ++v)
-            scaled[v] = {{s2 * perp_w[v][0] / slope2[v], s2 * perp_w[v][1] / slope2[v], s2 * perp_w[v][2] / slope2[v]},
-                         kBiasWeight / slope2[v]};
+        for (std::size_t v = 0; v < nv; ++v) scaled[v] = {s2 / slope2[v], kBiasWeight / slope2[v]};
         parallel_filters([&](std::size_t f) {
             // The squared bias at each vertex, in gradient units: its excess energy x - level^2
             // gain (its group's refitted level), shrunk toward the mean excess of its group of
@@ -1607,7 +1606,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 bias2_sum += bias2;
                 const Shares& o = en[v];
                 const Scaled& w = scaled[v];
-                const double noise = weighted(o.own, w.noise), risk = h(w.bias * bias2 + noise);
+                const double noise = double(o.own) * w.noise, risk = h(w.bias * bias2 + noise);
                 sum += risk;
                 if (!holds_floor(v)) continue;
                 const std::size_t m = v / kFloorEvery;
@@ -1631,7 +1630,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         for (std::size_t v = 0; v < nv; ++v) {
             const Shares& o = shares[f * nv + v];
             const Scaled& w = scaled[v];
-            noise += h(weighted(o.own, w.noise));
+            noise += h(double(o.own) * w.noise);
             bias += h(w.bias * double(o.bias2));
             if (const double raised = floor_of(f, v); raised > double(o.bias2))
                 bias_rise += h(w.bias * raised) - h(w.bias * double(o.bias2));
