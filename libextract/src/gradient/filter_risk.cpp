@@ -480,6 +480,18 @@ void fill_box(const VolumeView<T>& v, const SurfaceVertex& s, Box& box) {
         }
 }
 
+// How near a vertex's edge lies to a face of the volume, in voxels, at most kReach: below kReach
+// its box reads past a face.
+std::size_t face_distance(const Dims& dims, const SurfaceVertex& s) {
+    const std::size_t c[3] = {s.i, s.j, s.k};
+    std::size_t d = kReach;
+    for (int a = 0; a < 3; ++a) {
+        const std::size_t far = dims[a] - 1 - c[a] - (a == s.axis ? 1 : 0);  // the edge's far end
+        d = std::min({d, c[a], far});
+    }
+    return d;
+}
+
 // Where a vertex's box lies against the volume's faces: per local axis (0 along the edge), the
 // index of the edge's lower end and the grid's size. The box holds the volume read clamped, as the
 // filters read it (the face voxel repeated past a face).
@@ -499,8 +511,8 @@ FacePlace face_place(const Dims& dims, const SurfaceVertex& s) {
         const int axis = (s.axis + L) % 3;
         FacePlace::Axis& a = p.axes[std::size_t(L)];
         a = {base[axis], long(dims[std::size_t(axis)])};
-        p.past_faces = p.past_faces || a.base - kReach < 0 || a.base + kReach + (L == 0 ? 1 : 0) > a.size - 1;
     }
+    p.past_faces = face_distance(dims, s) < std::size_t(kReach);
     return p;
 }
 
@@ -765,18 +777,9 @@ struct FaceGroups {
 constexpr std::size_t kMinGroup = 128;
 
 FaceGroups face_groups(const Dims& dims, const std::vector<SurfaceVertex>& vertices) {
-    auto distance = [&](const SurfaceVertex& s) {
-        const std::size_t c[3] = {s.i, s.j, s.k};
-        std::size_t d = kReach;
-        for (int a = 0; a < 3; ++a) {
-            const std::size_t far = dims[a] - 1 - c[a] - (a == s.axis ? 1 : 0);  // the edge's far end
-            d = std::min({d, c[a], far});
-        }
-        return d;
-    };
     std::array<std::size_t, kReach + 1> at{};
     std::vector<std::size_t> d(vertices.size());
-    for (std::size_t v = 0; v < vertices.size(); ++v) ++at[d[v] = distance(vertices[v])];
+    for (std::size_t v = 0; v < vertices.size(); ++v) ++at[d[v] = face_distance(dims, vertices[v])];
     std::array<std::size_t, kReach + 1> label{};
     std::size_t next = 0, open = 0;
     for (std::size_t k = 0; k < kReach; ++k) {
