@@ -298,6 +298,24 @@ TEST_CASE("the risk estimate counts the noise a vertex's selection adds along it
     }
 }
 
+TEST_CASE("an excess within its standard error is not read as bias", "[auto]") {
+    // The same sphere with another noise draw. Where noise moves the surface by more than a voxel,
+    // the standard error of a candidate's mean excess over the level (its energy less the level
+    // setter's) is as large as a smoother's whole noise variance. On this draw Farid7's excess was
+    // 0.7 standard errors and read as 8.6 deg of bias (its noise share 7.6, measured 7.0 in all),
+    // and auto took central+s2 (8.1 measured). Shrunk by its standard error, the excess is gone.
+    const Sample s = sample("sample:sphere:80x80x80", 0.03, 404);
+    const AutoFilterChoice c = choose_filter(s.volume, s.iso);
+    CHECK(c.relative_noise > 1);
+    const auto it = std::find_if(c.ranking.begin(), c.ranking.end(), [](const auto& r) { return r.name == "farid7"; });
+    REQUIRE(it != c.ranking.end());
+    INFO("farid7: estimated " << it->predicted_error << " deg (bias " << it->bias_error << ", noise " << it->noise_error
+                              << "); auto picks " << c.name);
+    CHECK(it->bias_error < 0.5 * it->noise_error);
+    const auto measured = mean_errors(s, ("farid7," + c.name).c_str());
+    CHECK(measured.at(c.name) < 1.1 * measured.at("farid7"));
+}
+
 TEST_CASE("with white noise the faces' own noise level keeps invented bias off the estimates", "[auto]") {
     // A noisy tilted plane meets every face: no filter has a bias worth a degree inside, and near
     // the faces the reference reads the volume continued by odd reflection, whose noise the white

@@ -1511,8 +1511,13 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 all_groups(refit_sums[f]).g > 0 && own_gain[f] <= reference_gain && !boxes.near_unnormalisable(f);
         // The least ratio over the candidates, from the sums over some vertices (sums_of(f), and
         // Farid7's b, over n vertices), clamped to the band.
+        struct Level {
+            double level2;
+            std::size_t setter;  // the candidate whose bound set it (filters.size(): none)
+        };
         auto refit = [&](auto&& sums_of, const RefitSums& b, std::size_t n) {
             double least = HUGE_VAL;
+            std::size_t setter = filters.size();
             for (std::size_t f = 0; f < filters.size(); ++f) {
                 const RefitSums r = sums_of(f);
                 if (!refits[f] || !(r.g > 0)) continue;
@@ -1523,12 +1528,17 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 // share can make the least ratio fall below the level by chance.
                 const double c = b.g > 0 ? r.g / b.g : 0.0, d = r.e - c * b.e;
                 const double d2 = r.e2 - 2 * c * r.eb + c * c * b.e2;
-                least = std::min(least, (r.e + kRefitMargin * std::sqrt(std::max(0.0, d2 - d * d / double(n)))) / r.g);
+                const double bound = (r.e + kRefitMargin * std::sqrt(std::max(0.0, d2 - d * d / double(n)))) / r.g;
+                if (bound < least) least = bound, setter = f;
             }
-            return least < HUGE_VAL && high2 > 0 ? std::clamp(least, low2 / band, high2 * band) : high2;
+            if (!(least < HUGE_VAL && high2 > 0)) return Level{high2, filters.size()};
+            return Level{std::clamp(least, low2 / band, high2 * band), setter};
         };
-        s2 = refit([&](std::size_t f) { return all_groups(refit_sums[f]); }, all_groups(base), nv);
+        const Level all_level = refit([&](std::size_t f) { return all_groups(refit_sums[f]); }, all_groups(base), nv);
+        s2 = all_level.level2;
         level2.fill(s2);
+        std::array<std::size_t, kReach + 1> setter;
+        setter.fill(all_level.setter);
         // A group's own fit only raises its level: a group's least ratio rests on fewer vertices,
         // and lowered, the level shows every other candidate's misfit of the model as bias (on a
         // rounded tilted plane the inside's fit was 0.68x the level of all, and every estimate
@@ -1536,9 +1546,10 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
         // the clean rounded height field the nearest group's fit, 1.75x the level of all, held real
         // biases (central+s2 estimated 1.41 deg, measured 1.80).
         if (rounding.draws == 0 && groups.count > 1)
-            for (std::size_t k = 0; k < groups.count; ++k)
-                level2[k] =
-                    std::max(s2, refit([&](std::size_t f) { return refit_sums[f][k]; }, base[k], groups.size[k]));
+            for (std::size_t k = 0; k < groups.count; ++k) {
+                const Level own = refit([&](std::size_t f) { return refit_sums[f][k]; }, base[k], groups.size[k]);
+                if (own.level2 > s2) level2[k] = own.level2, setter[k] = own.setter;
+            }
         out.sigma = std::sqrt(s2);
         const double median2 = variance_at(s2);
         out.surface_slope = std::sqrt(median2);
@@ -1582,6 +1593,41 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             std::array<double, kReach + 1> true_spread{};
             for (std::size_t k = 0; k < G; ++k)
                 true_spread[k] = std::max(0.0, (spread[k] - 2 * std::sqrt(8 * noise2[k])) / double(groups.size[k]));
+            // What each vertex's excess is shrunk toward: its group's mean, itself shrunk toward 0 as
+            // far as noise makes the mean uncertain (positive-part James-Stein: the factor
+            // 1 - se^2 / mean^2). The mean excess is the candidate's energy less the level's
+            // setter's scaled by their gains' ratio, so its standard error is that contrast's (the
+            // reference's own noise, common to both, cancels), of which only the share noise makes
+            // counts: the share the vertices' shrinkage gives noise (1 - weight), since on clean
+            // data the contrast spreads with the biases alone and their mean is what it is. Where
+            // the surface moves by a voxel under the noise, that error is as large as a smoother's
+            // whole noise variance, and an excess of under one standard error had read as 8.6 deg of
+            // bias on Farid7 (80^3 sphere at 3 %, seed 404; on six other draws it read none),
+            // enough to rank first the smoother it beats.
+            std::array<double, kReach + 1> target = mean;
+            {
+                std::array<double, kReach + 1> gain_f{}, gain_c{}, z{}, z2{}, noise_share{};
+                for (std::size_t v = 0; v < nv; ++v) {
+                    const std::size_t k = groups.of[v], c = setter[k];
+                    const double n = noise_variance(v, mean[k]);
+                    noise_share[k] += n > 0 ? n / (true_spread[k] + n) : 0.0;
+                    if (c == f || c >= filters.size()) continue;
+                    gain_f[k] += double(en[v].gain), gain_c[k] += double(shares[c * nv + v].gain);
+                }
+                for (std::size_t v = 0; v < nv; ++v) {
+                    const std::size_t k = groups.of[v], c = setter[k];
+                    if (!(gain_c[k] > 0)) continue;
+                    const double d = double(en[v].x) - gain_f[k] / gain_c[k] * double(shares[c * nv + v].x);
+                    z[k] += d, z2[k] += d * d;
+                }
+                for (std::size_t k = 0; k < G; ++k) {
+                    const double count = double(groups.size[k]);
+                    if (!(gain_c[k] > 0) || !(mean[k] > 0) || count < 2) continue;
+                    const double se2 =
+                        noise_share[k] / count * std::max(0.0, z2[k] - z[k] * z[k] / count) / (count * (count - 1));
+                    target[k] = mean[k] * std::max(0.0, 1 - se2 / (mean[k] * mean[k]));
+                }
+            }
             // And at the floor's vertices, the same with each squared bias raised to its floor:
             // the rise, over those vertices, is what the floor adds to the mean (nothing, and no
             // sampling noise, where every bias estimate is above its floor). Each floor is shrunk
@@ -1604,7 +1650,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const std::size_t k = groups.of[v];
                 const double n = noise_variance(v, mean[k]),
                              weight = n > 0 ? true_spread[k] / (true_spread[k] + n) : 1.0;
-                const double bias2 = std::max(0.0, mean[k] + weight * (excess(v) - mean[k]));
+                const double bias2 = std::max(0.0, target[k] + weight * (excess(v) - mean[k]));
                 en[v].bias2 = float(bias2);
                 bias2_sum += bias2;
                 const Shares& o = en[v];

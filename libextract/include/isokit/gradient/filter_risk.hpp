@@ -17,7 +17,8 @@
 // (the mean taken within groups of vertices at one distance from the volume's faces, since
 // clamping makes the bias there unlike the bias inside; each vertex's own excess is shrunk toward
 // its group's mean as far as noise makes it uncertain, so that on clean data every vertex keeps
-// its own bias)
+// its own bias, and that mean toward 0 as far as noise makes it uncertain: at relative noise
+// near 1 its standard error is as large as a smoother's whole noise variance)
 //     risk_F = mean over vertices of h((bias^2 + sigma^2 |w_F|^2 perp) / |grad f|^2)
 // with h(T) the mean angle between a unit vector and itself plus a Gaussian error of total
 // perpendicular variance T (tabulated). sigma starts from the robust residual estimate and, for
