@@ -1596,14 +1596,16 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             // What each vertex's excess is shrunk toward: its group's mean, itself shrunk toward 0 as
             // far as noise makes the mean uncertain (positive-part James-Stein: the factor
             // 1 - se^2 / mean^2). The mean excess is the candidate's energy less the level's
-            // setter's scaled by their gains' ratio, so its standard error is that contrast's (the
-            // reference's own noise, common to both, cancels), of which only the share noise makes
-            // counts: the share the vertices' shrinkage gives noise (1 - weight), since on clean
-            // data the contrast spreads with the biases alone and their mean is what it is. Where
-            // the surface moves by a voxel under the noise, that error is as large as a smoother's
-            // whole noise variance, and an excess of under one standard error had read as 8.6 deg of
-            // bias on Farid7 (80^3 sphere at 3 %, seed 404; on six other draws it read none),
-            // enough to rank first the smoother it beats.
+            // setter's scaled by their gains' ratio, so its standard error is that contrast's: the
+            // reference's own noise, common to both, cancels (where the band clamps the level, the
+            // candidate of the least bound still serves: what moves one candidate's rank against
+            // the others is what it does not share with them). Of that error only the share noise
+            // makes counts, the share the vertices' shrinkage gives noise (1 - weight), since on
+            // clean data the contrast spreads with the biases alone and their mean is what it is.
+            // Where the surface moves by a voxel under the noise, the error is as large as a
+            // smoother's whole noise variance, and an excess of under one standard error had read
+            // as 8.6 deg of bias on Farid7 (80^3 sphere at 3 %, seed 404; on six other draws it
+            // read none), enough to rank first the smoother it beats.
             std::array<double, kReach + 1> target = mean;
             {
                 std::array<double, kReach + 1> gain_f{}, gain_c{}, z{}, z2{}, noise_share{};
