@@ -369,9 +369,11 @@ int run_explain(std::size_t index, std::uint64_t seed) {
     FilterBenchmarkOptions opt;
     opt.repeat = 1;
     const FilterBenchmark b = benchmark_filters(c.volume, c.iso, fixed, c.truth, opt);
-    std::printf("%s: sigma %.4g (the added noise's %.4g), relative noise %.3f, %zu vertices\n%-20s %9s %9s %9s %9s\n",
-                c.name.c_str(), choice.sigma, c.sigma, choice.relative_noise, choice.vertices, "candidate", "estimate",
-                "bias", "noise", "measured");
+    std::printf(
+        "%s: sigma %.4g (the added noise's %.4g; the residual estimate %.4g), relative noise %.3f, %zu vertices\n"
+        "%-20s %9s %9s %9s %9s\n",
+        c.name.c_str(), choice.sigma, c.sigma, choice.residual_sigma, choice.relative_noise, choice.vertices,
+        "candidate", "estimate", "bias", "noise", "measured");
     for (std::size_t i = 0; i < fixed.size(); ++i)
         std::printf("%-20s %9.2f %9.2f %9.2f %9.2f\n", choice.ranking[i].name.c_str(),
                     choice.ranking[i].predicted_error, choice.ranking[i].bias_error, choice.ranking[i].noise_error,
