@@ -7,9 +7,10 @@
 //       SEED (default 7) draws the noise: another seed gives the same volumes with fresh noise.
 //   evaluate_auto_filter explain CASE [SEED]
 //       for case CASE (counted from 0, as in the table; SEED as for cases): every candidate's
-//       estimated error (and its bias and noise shares) next to its measured error, the surface
-//       slope the estimate used next to the true median |grad f| at the same vertices, and (on noisy
-//       cases) the noise at the vertices along the edge and across it against the unconditional.
+//       estimated error (and its bias and noise shares) next to its measured error, the noise
+//       sigma (the added noise's where known, and the residual estimate's), the surface slope the
+//       estimate used next to the true median |grad f| at the same vertices, and (on noisy cases)
+//       the noise at the vertices along the edge and across it against the unconditional.
 //   evaluate_auto_filter sweep [SEEDS]
 //       fields with next to no bias for any smoother -- a tilted plane (which meets the volume's faces)
 //       and a sphere (which does not; also on 1 x 1 x 2.5 voxels) -- at relative noise 0.25 to 3, over
