@@ -1374,7 +1374,14 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
     // Per candidate and group of vertices (FaceGroups): the sums the refit of the difference's
     // noise level reads.
     struct RefitSums {
-        double e = 0, e2 = 0, eb = 0, g = 0;  // sum x, x^2, x b (b: Farid7's x) and the noise gain
+        double e = 0, e2 = 0, eb = 0, g = 0;  // sum x, x^2, x b (b: a base's x) and the noise gain
+    };
+    // Over n vertices, the sum of squared deviations of x - c b, c the gains' ratio r.g / b.g, from
+    // the sums of x, x^2 and x b (r) and of b and b^2 (b.e, b.e2): the spread of what sets a
+    // candidate's energy apart from a base's, whose shared noise cancels.
+    auto contrast_spread = [](const RefitSums& r, const RefitSums& b, double n) {
+        const double c = b.g > 0 ? r.g / b.g : 0.0, d = r.e - c * b.e;
+        return std::max(0.0, r.e2 - 2 * c * r.eb + c * c * b.e2 - d * d / n);
     };
     std::vector<std::array<RefitSums, kReach + 1>> refit_sums(filters.size());
     std::array<double, kReach + 1> level2{};  // the difference's refitted noise variance, per group
@@ -1526,9 +1533,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 // noise energy, the bulk of every candidate's, is common to both and cancels there
                 // (and from the bias estimates with the refitted level): only the candidate's own
                 // share can make the least ratio fall below the level by chance.
-                const double c = b.g > 0 ? r.g / b.g : 0.0, d = r.e - c * b.e;
-                const double d2 = r.e2 - 2 * c * r.eb + c * c * b.e2;
-                const double bound = (r.e + kRefitMargin * std::sqrt(std::max(0.0, d2 - d * d / double(n)))) / r.g;
+                const double bound = (r.e + kRefitMargin * std::sqrt(contrast_spread(r, b, double(n)))) / r.g;
                 if (bound < least) least = bound, setter = f;
             }
             if (!(least < HUGE_VAL && high2 > 0)) return Level{high2, filters.size()};
@@ -1579,7 +1584,17 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 return 2 * n2 * n2 * double(en[v].gain2) + 2 * n2 * double(en[v].gain) * std::max(b2_mean, 0.0);
             };
             std::array<double, kReach + 1> mean{}, spread{}, noise2{};
-            for (std::size_t v = 0; v < nv; ++v) mean[groups.of[v]] += excess(v);
+            // Per group, the sums of this candidate's energies against its group's level setter's
+            // (below: the standard error of the mean excess), where another candidate set it.
+            std::array<RefitSums, kReach + 1> mine{}, setters{};
+            for (std::size_t v = 0; v < nv; ++v) {
+                const std::size_t k = groups.of[v], c = setter[k];
+                mean[k] += excess(v);
+                if (c == f || c >= filters.size()) continue;
+                const double x = en[v].x, xc = shares[c * nv + v].x;
+                mine[k].e += x, mine[k].e2 += x * x, mine[k].eb += x * xc, mine[k].g += en[v].gain;
+                setters[k].e += xc, setters[k].e2 += xc * xc, setters[k].g += shares[c * nv + v].gain;
+            }
             for (std::size_t k = 0; k < G; ++k) mean[k] /= double(groups.size[k]);
             for (std::size_t v = 0; v < nv; ++v) {
                 const std::size_t k = groups.of[v];
@@ -1606,29 +1621,18 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
             // smoother's whole noise variance, and an excess of under one standard error had read
             // as 8.6 deg of bias on Farid7 (80^3 sphere at 3 %, seed 404; on six other draws it
             // read none), enough to rank first the smoother it beats.
-            std::array<double, kReach + 1> target = mean;
-            {
-                std::array<double, kReach + 1> gain_f{}, gain_c{}, z{}, z2{}, noise_share{};
-                for (std::size_t v = 0; v < nv; ++v) {
-                    const std::size_t k = groups.of[v], c = setter[k];
-                    const double n = noise_variance(v, mean[k]);
-                    noise_share[k] += n > 0 ? n / (true_spread[k] + n) : 0.0;
-                    if (c == f || c >= filters.size()) continue;
-                    gain_f[k] += double(en[v].gain), gain_c[k] += double(shares[c * nv + v].gain);
-                }
-                for (std::size_t v = 0; v < nv; ++v) {
-                    const std::size_t k = groups.of[v], c = setter[k];
-                    if (!(gain_c[k] > 0)) continue;
-                    const double d = double(en[v].x) - gain_f[k] / gain_c[k] * double(shares[c * nv + v].x);
-                    z[k] += d, z2[k] += d * d;
-                }
-                for (std::size_t k = 0; k < G; ++k) {
-                    const double count = double(groups.size[k]);
-                    if (!(gain_c[k] > 0) || !(mean[k] > 0) || count < 2) continue;
-                    const double se2 =
-                        noise_share[k] / count * std::max(0.0, z2[k] - z[k] * z[k] / count) / (count * (count - 1));
-                    target[k] = mean[k] * std::max(0.0, 1 - se2 / (mean[k] * mean[k]));
-                }
+            std::array<double, kReach + 1> target = mean, noise_share{};
+            for (std::size_t v = 0; v < nv; ++v) {
+                const std::size_t k = groups.of[v];
+                const double n = noise_variance(v, mean[k]);
+                noise_share[k] += n > 0 ? n / (true_spread[k] + n) : 0.0;
+            }
+            for (std::size_t k = 0; k < G; ++k) {
+                const double count = double(groups.size[k]);
+                if (!(setters[k].g > 0) || !(mean[k] > 0) || count < 2) continue;
+                const double se2 =
+                    noise_share[k] / count * contrast_spread(mine[k], setters[k], count) / (count * (count - 1));
+                target[k] = mean[k] * std::max(0.0, 1 - se2 / (mean[k] * mean[k]));
             }
             // And at the floor's vertices, the same with each squared bias raised to its floor:
             // the rise, over those vertices, is what the floor adds to the mean (nothing, and no
