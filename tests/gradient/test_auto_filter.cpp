@@ -298,6 +298,28 @@ TEST_CASE("the risk estimate counts the noise a vertex's selection adds along it
     }
 }
 
+TEST_CASE("the selection term's slope is read beside the edge, where the crossing selects nothing", "[auto]") {
+    // The ramp's selection term needs the clean field's slope along the edge. The slopes that read
+    // the edge's own two voxels see it steepened by the very selection the term models: at relative
+    // noise 1.3 the term came out 0.27 on average against the clean slope's 0.45, the differences'
+    // noise along the edge ran 1.24x the model, and the refit took the noise level to 1.13-1.14
+    // sigma^2 to make up for it. Read on the grid lines beside the edge, the model holds, and the
+    // refitted level stays within 5 % of the residual estimate's sigma^2.
+    for (const std::uint64_t seed : {7, 404}) {
+        const Sample s = sample("sample:sphere:80x80x80", 0.03, seed);
+        const AutoFilterChoice c = choose_filter(s.volume, s.iso);
+        REQUIRE(c.relative_noise > 1);
+        std::vector<GradientFilter> filters;
+        for (const FilterSpec& f : auto_filter_candidates()) filters.push_back(make_filter(f));
+        const std::vector<SurfaceVertex> vertices = sample_surface_vertices(s.volume, s.iso, kAutoFilterVertices);
+        const RiskEstimate r =
+            estimate_filter_risks(s.volume, s.iso, vertices, filters, c.residual_sigma, c.residual_sigma, 0.0);
+        const double level = (r.sigma * r.sigma) / (c.residual_sigma * c.residual_sigma);
+        INFO("seed " << seed << ": refitted level " << level << " sigma^2");
+        CHECK(level == Approx(1.0).epsilon(0.05));
+    }
+}
+
 TEST_CASE("an excess within its standard error is not read as bias", "[auto]") {
     // The same sphere with another noise draw. Where noise moves the surface by more than a voxel,
     // the standard error of a candidate's mean excess over the level (its energy less the level

@@ -158,6 +158,16 @@ struct Evaluation {
     double edge_step = 0;  // the along component's weight on the edge's far voxel less that on its near one
 };
 
+// The two voxels of a vertex's edge are the ones its existence selects (SelectionTable); the grid
+// lines beside the edge, (x, +-1, 0) and (x, 0, +-1), are not. Their mean slope along the edge,
+// with Farid7's derivative taps interpolated to the vertex (the least noise: under a thirtieth of
+// sigma^2 for the mean of the four), stands in for the clean field's slope there. (Where the edge
+// lies in a face, the box clamped there repeats the edge's own line for one of them.)
+struct EdgeLines {
+    double slope = 0;     // the lines' mean slope along the edge (voxel units)
+    double variance = 0;  // its white-noise variance per sigma^2
+};
+
 // A table built on first use and immutable after (the static's initialisation is thread-safe).
 template <class Table>
 const Table& built_once() {
@@ -996,14 +1006,32 @@ public:
         return p;
     }
 
-    // The selection's noise along the edge (SelectionTable) for noise sigma. Its ramp slope:
-    // Farid7's along the edge (the least noise), or the reference's with its noise removed where
-    // that is steeper. Farid7 sees a fifth to a third of Marschner-Lobb's slope, and k at that
-    // many times the relative noise wiped out every bias on Marschner-Lobb 48^3.
-    double selection_k(const Evaluation& farid7, double ref_along, const AtT& a, double sigma) const {
-        const double slope_along =
-            std::sqrt(std::max(farid7.g[0] * farid7.g[0], ref_along * ref_along - sigma * sigma * a.along2));
-        return built_once<SelectionTable>()(sigma / slope_along);
+    // The grid lines beside the edge (EdgeLines) in the box, read as the filters read it.
+    EdgeLines edge_lines(const Box& box, double t) const {
+        const Kernel& h = prep_.back().filter->derivative;  // Farid7's (it is last)
+        EdgeLines l;
+        double sum = 0;
+        for (int x = -kReach; x <= kReach + 1; ++x) {
+            const double u = (1 - t) * tap(h, -x) + t * tap(h, 1 - x);
+            sum += u * (box.at(x, 1, 0) + box.at(x, -1, 0) + box.at(x, 0, 1) + box.at(x, 0, -1));
+            l.variance += u * u / 4;
+        }
+        l.slope = sum / 4;
+        return l;
+    }
+
+    // The selection's noise along the edge (SelectionTable) for noise sigma. Its ramp slope: the
+    // lines' beside the edge, its noise removed (at least a tenth of its square kept). A slope that
+    // reads the edge's own two voxels sees them as the crossing selected them, steeper along the
+    // edge: the ramp's term from Farid7's slope there, or the reference's less its noise, came out
+    // 0.27 on average against the clean field's 0.45 on the 80^3 sphere at 3 % (seed 7), and the
+    // differences read 1.24x their model along the edge (`bench/experiments/risk_readings.patch`,
+    // CLEANCASE). From the lines: 0.448 against 0.447 and 1.03x; 0.383 against 0.375 on the f32
+    // metaballs at 5 % (0.234 before). On Marschner-Lobb's ripple the taps see too little of the
+    // slope (80^3 at 3 %, seed 101: 0.37 against 0.22; 0.18 before).
+    double selection_k(const EdgeLines& lines, double sigma) const {
+        const double g2 = lines.slope * lines.slope;
+        return built_once<SelectionTable>()(sigma / std::sqrt(std::max(g2 - sigma * sigma * lines.variance, 0.1 * g2)));
     }
 
     // Every filter evaluated in the prepared box, the selection term k added: body(f, evaluation).
@@ -1321,7 +1349,7 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const std::array<double, 3> gr = boxes.reference_through_faces(a, sc.box, place);
                 g_ref[v] = boxes.physical(e, gr);
                 const Evaluation farid7 = boxes.evaluate(nf - 1, sc, a, s.t);
-                selection_at[v] = boxes.selection_k(farid7, gr[0], a, sigma);
+                selection_at[v] = boxes.selection_k(boxes.edge_lines(sc.box, s.t), sigma);
                 boxes.evaluate_all(sc, a, s.t, selection_at[v], &farid7, [&](std::size_t f, const Evaluation& ev) {
                     const Vec3 d = boxes.physical(e, ev.g) - g_ref[v];
                     at[f * nv + v] = {{float(d[0]), float(d[1]), float(d[2])},
