@@ -9,6 +9,9 @@
 3. The selection term k(r) (SelectionTable): the closed form, with 64 and with 600 Simpson
    intervals, against a Monte Carlo of the ramp it models (slope 1 per voxel along the edge, noise
    r, the crossing anywhere on the line): k = (E[(n1 - n0)^2 | crossing] / (2 r^2) - 1) / 2.
+4. The same term on a 3-D grid: every crossing edge of a noisy tilted plane and of spheres of
+   radius 10 and 30 voxels (distance fields, slope 1), the pair's measured excess E[(n1 - n0)^2] /
+   (2 sigma^2) - 1 against the mean of 2 k(sigma / |g|), g each edge's clean chord.
 
 usage: /usr/bin/python3 tests/bench/reference_checks.py
 """
@@ -86,6 +89,33 @@ def selection_checks():
     print(f"  worst |closed form - Monte Carlo| {worst_mc:.4f}, |64 - 600 intervals| {worst_intervals:.1e}")
 
 
+def selection_grid_checks():
+    print("selection k on a 3-D grid: measured excess / modelled, every crossing edge (n crossings)")
+    rs = np.logspace(-1, 2, 121)
+    ks = np.array([selection_k(r, 64) for r in rs])
+    k_of = lambda r: np.interp(np.log10(np.clip(r, 0.1, 100)), np.log10(rs), ks)
+    n = 80
+    x = np.arange(n) - n / 2 + 0.37
+    X, Y, Z = np.meshgrid(x, x + 0.11, x - 0.23, indexing="ij")
+    R = np.sqrt(X * X + Y * Y + Z * Z)
+    fields = [("tilted plane", (0.3 * X + 0.5 * Y + 0.81 * Z) / sqrt(0.09 + 0.25 + 0.6561)),
+              ("sphere r 30", R - 30), ("sphere r 10", R - 10)]
+    for name, field in fields:
+        for sigma in (0.2, 0.4, 0.7, 1.4, 2.5):
+            rng = np.random.default_rng(1)
+            noise = rng.normal(0, sigma, field.shape)
+            d, g = [], []
+            for axis in range(3):
+                v, f, e = (np.moveaxis(a, axis, 0) for a in (field + noise, field, noise))
+                crossing = (v[:-1] < 0) != (v[1:] < 0)
+                d.append((e[1:] - e[:-1])[crossing]), g.append((f[1:] - f[:-1])[crossing])
+            d, g = np.concatenate(d), np.concatenate(g)
+            measured = np.mean(d * d) / (2 * sigma * sigma) - 1
+            modelled = np.mean(2 * k_of(sigma / np.abs(g)))
+            print(f"  {name:12s} relative noise {sigma:3.1f}: {measured / modelled:.3f} ({len(d)})")
+
+
 if __name__ == "__main__":
     selection_checks()
+    selection_grid_checks()
     main()

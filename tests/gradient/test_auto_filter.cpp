@@ -307,14 +307,13 @@ TEST_CASE("the selection term's slope is read beside the edge, where the crossin
     // refitted level stays within 5 % of the residual estimate's sigma^2.
     for (const std::uint64_t seed : {7, 404}) {
         const Sample s = sample("sample:sphere:80x80x80", 0.03, seed);
-        const AutoFilterChoice c = choose_filter(s.volume, s.iso);
-        REQUIRE(c.relative_noise > 1);
+        const double sigma = residual_noise_sigma(s.volume, kAutoFilterResidualSamples);  // as auto's choice
         std::vector<GradientFilter> filters;
         for (const FilterSpec& f : auto_filter_candidates()) filters.push_back(make_filter(f));
         const std::vector<SurfaceVertex> vertices = sample_surface_vertices(s.volume, s.iso, kAutoFilterVertices);
-        const RiskEstimate r =
-            estimate_filter_risks(s.volume, s.iso, vertices, filters, c.residual_sigma, c.residual_sigma, 0.0);
-        const double level = (r.sigma * r.sigma) / (c.residual_sigma * c.residual_sigma);
+        const RiskEstimate r = estimate_filter_risks(s.volume, s.iso, vertices, filters, sigma, sigma, 0.0);
+        REQUIRE(r.relative_noise > 1);
+        const double level = (r.sigma * r.sigma) / (sigma * sigma);
         INFO("seed " << seed << ": refitted level " << level << " sigma^2");
         CHECK(level == Approx(1.0).epsilon(0.05));
     }

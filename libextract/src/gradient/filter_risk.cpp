@@ -1035,13 +1035,11 @@ public:
     }
 
     // Every filter evaluated in the prepared box, the selection term k added: body(f, evaluation).
-    // `farid7`, if given, is Farid7's evaluation there already made.
     template <class Body>
-    void evaluate_all(const Scratch& sc, const AtT& a, double t, double k, const Evaluation* farid7,
-                      Body&& body) const {
+    void evaluate_all(const Scratch& sc, const AtT& a, double t, double k, Body&& body) const {
         const std::size_t nf = prep_.size();
         for (std::size_t f = 0; f < nf; ++f) {
-            Evaluation ev = f + 1 == nf && farid7 ? *farid7 : evaluate(f, sc, a, t);
+            Evaluation ev = evaluate(f, sc, a, t);
             if (a.folded) {
                 const std::array<double, 6>& g = sc.folded[f];
                 ev.own = {g[0], g[1], g[2]}, ev.diff = {g[3], g[4], g[5]};
@@ -1080,7 +1078,7 @@ bool bias_floor(const BoxEvaluator& boxes, const Box& data, BoxEvaluator::Scratc
     const double length = std::sqrt(dot(reference, reference));
     if (!(length > 0)) return false;
     const Vec3 u = (1.0 / length) * reference;
-    boxes.evaluate_all(smoothed, a, t, 0.0, nullptr, [&](std::size_t f, const Evaluation& ev) {
+    boxes.evaluate_all(smoothed, a, t, 0.0, [&](std::size_t f, const Evaluation& ev) {
         row[f] = float(perpendicular_energy(boxes.physical(e, ev.g) - reference, u));
     });
     return true;
@@ -1177,7 +1175,7 @@ RoundingFactors rounding_factors(const VolumeView<T>& view, double iso, const st
             auto perpendicular = [&](const Vec3& d) { return perpendicular_energy(d, u); };
             const std::array<double, 3> w = perpendicular_weights(u, e, boxes.spacing());
             drawn[m] = {true, perpendicular(reference), s2 * weighted(a.ref_var, w)};
-            boxes.evaluate_all(sc, a, t, selection_at[v], nullptr, [&](std::size_t f, const Evaluation& ev) {
+            boxes.evaluate_all(sc, a, t, selection_at[v], [&](std::size_t f, const Evaluation& ev) {
                 const Vec3 d = boxes.physical(e, ev.g);
                 own[m * nf + f] = perpendicular(d);
                 own_model[m * nf + f] = s2 * weighted(ev.own, w);
@@ -1348,9 +1346,8 @@ RiskEstimate estimate_filter_risks(const Volume& volume, double iso, const std::
                 const int e = s.axis;
                 const std::array<double, 3> gr = boxes.reference_through_faces(a, sc.box, place);
                 g_ref[v] = boxes.physical(e, gr);
-                const Evaluation farid7 = boxes.evaluate(nf - 1, sc, a, s.t);
                 selection_at[v] = boxes.selection_k(boxes.edge_lines(sc.box, s.t), sigma);
-                boxes.evaluate_all(sc, a, s.t, selection_at[v], &farid7, [&](std::size_t f, const Evaluation& ev) {
+                boxes.evaluate_all(sc, a, s.t, selection_at[v], [&](std::size_t f, const Evaluation& ev) {
                     const Vec3 d = boxes.physical(e, ev.g) - g_ref[v];
                     at[f * nv + v] = {{float(d[0]), float(d[1]), float(d[2])},
                                       {float(ev.diff[0]), float(ev.diff[1]), float(ev.diff[2])},
