@@ -66,6 +66,15 @@ isokit_module(gradient
   src/gradient/bessel_i0.cpp
   src/gradient/filter.cpp
   src/gradient/filter_risk.cpp
+  src/gradient/risk/bias_floor.cpp
+  src/gradient/risk/box_evaluator.cpp
+  src/gradient/risk/box_smoothing.cpp
+  src/gradient/risk/face_groups.cpp
+  src/gradient/risk/mean_angle_table.cpp
+  src/gradient/risk/reference_derivative.cpp
+  src/gradient/risk/rounding_bootstrap.cpp
+  src/gradient/risk/selection_table.cpp
+  src/gradient/surface_vertices.cpp
   src/gradient/frequency_response.cpp
   src/gradient/gradient_field.cpp
   src/gradient/kaiser_window.cpp

@@ -392,10 +392,11 @@ int run_explain(std::size_t index, std::uint64_t seed) {
     }
     std::printf("surface slope: the estimate's %.4g, the true median %.4g at the same vertices\n", choice.surface_slope,
                 slopes.empty() ? 0.0 : median(slopes));
-    // The selection's share of the noise along the edge (filter_risk.cpp, SelectionTable): each
-    // filter's measured mean squared error along the edge and across it at those vertices (voxel
-    // units), against the unconditional noise variance sigma^2 sum w^2 of its weights. Noise alone
-    // should give 1 across; bias adds to both, so only noisy cases say something.
+    // The selection's share of the noise along the edge (SelectionTable, in
+    // libextract/src/gradient/risk/selection_table.hpp): each filter's measured mean squared error
+    // along the edge and across it at those vertices (voxel units), against the unconditional noise
+    // variance sigma^2 sum w^2 of its weights. Noise alone should give 1 across; bias adds to both,
+    // so only noisy cases say something.
     if (choice.relative_noise > 0.1) {
         std::printf("noise at the vertices, measured / unconditional (along the edge, across):");
         const double s2 = choice.sigma * choice.sigma;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Two figures the risk estimate (libextract/src/gradient/filter_risk.cpp) rests on, recomputed:
+"""Two figures the risk estimate (libextract/src/gradient/filter_risk.cpp and risk/) rests on, recomputed:
 
 1. The relative error of the 8-lobe Lanczos derivative at a grid point (the reference before the
    Kaiser one) at several frequencies: it is 2-7 % low from 0.06 pi on. The Kaiser reference's own
