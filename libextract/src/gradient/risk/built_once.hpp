@@ -1,5 +1,5 @@
 #pragma once
-// Internal to libextract.
+// Internal to libextract: the risk estimate's tables (mean angle, selection, box smoothing), each built once.
 
 namespace isokit::risk_detail {
 
