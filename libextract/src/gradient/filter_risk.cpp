@@ -12,11 +12,11 @@
 #include "isokit/uninitialized_buffer.hpp"
 #include "risk/bias_floor.hpp"
 #include "risk/box_evaluator.hpp"
-#include "risk/built_once.hpp"
 #include "risk/edge_box.hpp"
 #include "risk/face_groups.hpp"
 #include "risk/mean_angle_table.hpp"
 #include "risk/rounding_bootstrap.hpp"
+#include "risk/table.hpp"
 
 namespace isokit {
 
@@ -261,9 +261,9 @@ struct RiskPasses {
     void energies() {
         base.fill(RefitSums{});
         for (std::size_t v = 0; v < nv; ++v) {
-            const Sampled& o = at[(nf - 1) * nv + v];
+            const Sampled& o = at[farid7() * nv + v];
             RefitSums& b = base[groups.of[v]];
-            base_x[v] = perpendicular_energy(difference(nf - 1, v), dir[v]);
+            base_x[v] = perpendicular_energy(difference(farid7(), v), dir[v]);
             b.e += base_x[v], b.e2 += base_x[v] * base_x[v];
             b.g += weighted(o.diff, perp_w[v]);
         }

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "box_smoothing.hpp"
-#include "built_once.hpp"
+#include "table.hpp"
 
 namespace isokit::risk_detail {
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <string>
 
-#include "built_once.hpp"
 #include "isokit/error.hpp"
 #include "selection_table.hpp"
+#include "table.hpp"
 
 namespace isokit::risk_detail {
 

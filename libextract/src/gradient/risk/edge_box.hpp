@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
-#include <vector>
 
 #include "isokit/gradient/surface_vertices.hpp"
 #include "isokit/volume.hpp"

@@ -6,6 +6,12 @@
 
 namespace isokit::risk_detail {
 
+namespace {
+
+constexpr std::size_t kMinGroup = 128;  // vertices a group holds at least (FaceGroups)
+
+}  // namespace
+
 FaceGroups face_groups(const Dims& dims, const std::vector<SurfaceVertex>& vertices) {
     std::array<std::size_t, kReach + 1> at{};
     std::vector<std::size_t> d(vertices.size());

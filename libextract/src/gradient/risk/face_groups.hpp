@@ -20,8 +20,6 @@ struct FaceGroups {
     std::size_t count = 0;
 };
 
-constexpr std::size_t kMinGroup = 128;
-
 FaceGroups face_groups(const Dims& dims, const std::vector<SurfaceVertex>& vertices);
 
 }  // namespace isokit::risk_detail

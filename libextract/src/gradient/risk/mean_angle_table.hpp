@@ -7,15 +7,9 @@
 #include <cstdint>
 #include <numbers>
 
-namespace isokit::risk_detail {
+#include "table.hpp"
 
-// Linear interpolation in a table at fractional index p, 0 < p < N - 1.
-template <std::size_t N>
-double interpolate(const std::array<double, N>& table, double p) {
-    const std::size_t i = static_cast<std::size_t>(p);
-    const double f = p - double(i);
-    return (1 - f) * table[i] + f * table[i + 1];
-}
+namespace isokit::risk_detail {
 
 // Mean angle (radians) between a unit vector and itself plus an isotropic Gaussian error whose two
 // perpendicular components have total variance T: tabulated in log T, interpolated. With

@@ -8,8 +8,8 @@
 #include <cstdint>
 
 #include "box_smoothing.hpp"
-#include "built_once.hpp"
 #include "isokit/counter_hash.hpp"
+#include "table.hpp"
 
 namespace isokit::risk_detail {
 

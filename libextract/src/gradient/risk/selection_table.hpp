@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "mean_angle_table.hpp"  // interpolate
+#include "table.hpp"
 
 namespace isokit::risk_detail {
 
